@@ -1,0 +1,1 @@
+"""Command-line interface (typer).  Each topic lives in ``cli/_<topic>.py`` with ``register(app)``."""

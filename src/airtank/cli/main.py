@@ -1,0 +1,106 @@
+"""Entry point of the ``airtank`` command.
+
+Each topic module ``airtank.cli._<topic>`` defines ``register(app)`` and adds its
+commands; modules must import only typer at module level (physics is imported inside the
+command functions) so that ``airtank --help`` stays fast.
+
+User errors print one line on stderr, ``error: --option: message``, and exit with 2.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from collections.abc import Sequence
+
+import typer
+
+from airtank.errors import AirtankError
+
+_TOPICS = (
+    "_engine",  # discharge, charge, both, transfer, flow, convert (issue 2)
+    "_calc",  # size, indicators, leak, cylinder, energy, savings (issue 3)
+    "_measure",  # fit ... (issue 4)
+    "_vehicle",  # vehicle (issue 5)
+    "_system",  # system (issue 6)
+    "_apps",  # brake, recovery, caes (issue 7)
+    "_sweep",  # sweep (issue 8)
+    "_cases",  # check, run, report (issue 9)
+    "_web",  # serve (issue 9)
+)
+
+
+def build_app() -> typer.Typer:
+    app = typer.Typer(
+        name="airtank",
+        help="Compressed-air receiver tanks: valve-tank-valve engine, calculators, "
+        "measurement analysis, propulsion and system simulation.  Pressures must say "
+        "gauge or absolute: '7 bar(g)', '8 bar(a)', '100 psig'.",
+        no_args_is_help=True,
+        add_completion=False,
+        pretty_exceptions_enable=False,
+        context_settings={"help_option_names": ["-h", "--help"]},
+    )
+
+    @app.callback()
+    def _root(
+        version: bool = typer.Option(False, "--version", help="Print the version and exit."),
+    ) -> None:
+        if version:
+            from airtank import __version__
+
+            typer.echo(__version__)
+            raise typer.Exit(0)
+
+    for name in _TOPICS:
+        try:
+            mod = importlib.import_module(f"airtank.cli.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"airtank.cli.{name}":
+                continue
+            raise
+        mod.register(app)
+    return app
+
+
+def _option_name(param: str | None) -> str:
+    if not param:
+        return ""
+    return "--" + param.replace("_", "-") + ": "
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit code (0 ok, 2 user error)."""
+    import click
+
+    app = build_app()
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        rv = app(args=args, prog_name="airtank", standalone_mode=False)
+    except AirtankError as exc:
+        typer.echo(f"error: {_option_name(exc.param)}{exc.message}", err=True)
+        return 2
+    except click.exceptions.UsageError as exc:
+        hint = ""
+        if exc.ctx is not None:
+            hint = f" (see '{exc.ctx.command_path} --help')"
+        typer.echo(f"error: {exc.format_message()}{hint}", err=True)
+        return 2
+    except click.exceptions.Abort:
+        typer.echo("error: aborted", err=True)
+        return 130
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code)
+    except click.ClickException as exc:
+        typer.echo(f"error: {exc.format_message()}", err=True)
+        return 2
+    except BrokenPipeError:  # pragma: no cover
+        return 0
+    except OSError as exc:
+        typer.echo(f"error: {exc.strerror or exc}: {getattr(exc, 'filename', '') or ''}".rstrip(": "), err=True)
+        return 2
+    return int(rv) if isinstance(rv, int) else 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,257 @@
+"""Flow components: ISO 6358 (C, b, m, Δp_c), sharp orifice (review eqs. 48–52) and
+isentropic nozzle; conversions from S, Cv, Kv (approximate).
+
+Every component has ``qm(pa, Ta, pb, Tb, gas=None)`` → signed mass flow from side a to
+side b [kg/s] (negative when b is upstream: flow reverses when the pressures swap), a
+critical ratio ``b`` used for regime events, and ``to_dict()``.
+
+>>> v = ISO6358(C=2e-8, b=0.3)                  # 2 dm³/(s·bar)
+>>> round(v.qm(5e5, 293.15, 4e5, 293.15) / 1.185 * 6e4)   # dm³/min (ANR)
+420
+>>> round(orifice_C(1e-3, 1.0) / 1e-8, 4)         # 1 mm, C_d = 1: C in dm³/(s·bar)
+0.1563
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..constants import DM3_S_BAR, KAPPA_AIR, P_ANR, R_AIR, R_ANR, T_ANR
+from ..errors import InputError
+from .iso6358 import R_LAM_DEFAULT, regime, signed_mass_flow_scalar
+
+__all__ = [
+    "ISO6358",
+    "Nozzle",
+    "Orifice",
+    "S_to_C",
+    "critical_ratio",
+    "cv_to_C",
+    "kv_to_C",
+    "nozzle_mass_flow",
+    "orifice_C",
+    "psi_max",
+]
+
+
+def psi_max(kappa: float = KAPPA_AIR) -> float:
+    """Maximum flow function Ψ_max (review eq. 51); 0.4842 for κ = 1.4.
+
+    >>> round(psi_max(1.4), 4)
+    0.4842
+    """
+    return (2.0 / (kappa + 1.0)) ** (1.0 / (kappa - 1.0)) * math.sqrt(kappa / (kappa + 1.0))
+
+
+def critical_ratio(kappa: float = KAPPA_AIR) -> float:
+    """Critical pressure ratio of an isentropic nozzle (review eq. 52); 0.5283 for κ = 1.4.
+
+    >>> round(critical_ratio(1.4), 4)
+    0.5283
+    """
+    return (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
+
+
+def orifice_K(kappa: float = KAPPA_AIR) -> float:
+    """Factor K = Ψ_max √(2 R_N T_N)/p_N of review eq. (50) [m/(s·Pa)] ≈ 1.99e-3.
+
+    >>> round(orifice_K() * 1e3, 3)
+    1.99
+    """
+    return psi_max(kappa) * math.sqrt(2.0 * R_ANR * T_ANR) / P_ANR
+
+
+def orifice_C(d: float, cd: float = 1.0, kappa: float = KAPPA_AIR) -> float:
+    """Sonic conductance of an orifice, C = A·C_d·K (review eqs. 48–50) [m³/(s·Pa)].
+
+    Parameters
+    ----------
+    d : float — orifice diameter [m]
+    cd : float — discharge coefficient [-]
+    """
+    return math.pi * d * d / 4.0 * cd * orifice_K(kappa)
+
+
+def S_to_C(S: float) -> float:
+    """JIS B 8390 effective area S [m²] → C [m³/(s·Pa)]: S[mm²] = 5·C[dm³/(s·bar)].
+
+    >>> round(S_to_C(5e-6) / 1e-8, 9)
+    1.0
+    """
+    return S * 1e6 / 5.0 * DM3_S_BAR
+
+
+def cv_to_C(cv: float) -> float:
+    """Cv → C ≈ 4.0·Cv dm³/(s·bar) (approximation, used with b = 0.3)."""
+    return 4.0 * cv * DM3_S_BAR
+
+
+def kv_to_C(kv: float) -> float:
+    """Kv → C ≈ 4.78·Kv dm³/(s·bar) (approximation, used with b = 0.3)."""
+    return 4.78 * kv * DM3_S_BAR
+
+
+def _gas_R(gas: Any) -> float:
+    return R_AIR if gas is None else float(gas.R)
+
+
+@dataclass
+class ISO6358:
+    """A component characterised by ISO 6358 (C, b, m) and optional cracking pressure.
+
+    Parameters
+    ----------
+    C : float — sonic conductance [m³/(s·Pa)]
+    b : float — critical pressure ratio, 0 < b < 1
+    m : float — subsonic index (0.5 = ISO 6358:1989 ellipse), 0 < m ≤ 2
+    dp_crack : float — cracking pressure [Pa] (check valves); 0 for none
+    reverse : bool — allow reverse flow (False for a check valve)
+    r_lam : float — start of the laminar band (1 disables it)
+    """
+
+    C: float
+    b: float
+    m: float = 0.5
+    dp_crack: float = 0.0
+    reverse: bool = True
+    r_lam: float = R_LAM_DEFAULT
+    kind: str = "iso6358"
+    note: str = ""
+    source: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.C) and self.C > 0):
+            raise InputError(f"sonic conductance C must be positive, got {self.C:g} m3/(s*Pa)", param="C")
+        if not (0.0 < self.b < 1.0):
+            raise InputError(f"critical pressure ratio b = {self.b:g} is outside (0, 1)", param="b")
+        if not (0.0 < self.m <= 2.0):
+            raise InputError(f"subsonic index m = {self.m:g} is outside (0, 2]", param="m")
+        if self.dp_crack < 0:
+            raise InputError(f"cracking pressure must not be negative, got {self.dp_crack:g} Pa", param="dp_crack")
+        if not (self.b < self.r_lam <= 1.0):
+            self.r_lam = 1.0 if self.r_lam >= 1.0 else max(self.r_lam, self.b + 1e-9)
+
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
+        """Signed mass flow a → b [kg/s]."""
+        kR = 1.0 if gas is None else math.sqrt(R_AIR / gas.R)
+        return signed_mass_flow_scalar(self.C, self.b, self.m, pa, Ta, pb, Tb, kR,
+                                       self.dp_crack, self.r_lam, self.reverse)
+
+    def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Choked (maximum) mass flow at upstream p1, T1 [kg/s]."""
+        return self.qm(p1, T1, 0.0, T1, gas)
+
+    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+        return self.b
+
+    def regime(self, p1: float, p2: float) -> str:
+        return regime(p1 - self.dp_crack, p2, self.b, self.r_lam)
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"kind": self.kind, "C_m3_s_Pa": self.C, "b": self.b, "m": self.m}
+        if self.dp_crack:
+            d["dp_crack_Pa"] = self.dp_crack
+        if not self.reverse:
+            d["reverse"] = False
+        if self.note:
+            d["note"] = self.note
+        d.update(self.source)
+        return d
+
+
+def Orifice(d: float, cd: float = 0.8, b: float | None = None, m: float = 0.5) -> ISO6358:
+    """Orifice of diameter ``d`` [m] and discharge coefficient ``cd`` as an ISO 6358
+    component, C = A·C_d·K (review eqs. 48–52), b = 0.528 unless given.
+
+    >>> o = Orifice(3e-3, 0.84)
+    >>> round(o.C / 1e-8, 4), o.b
+    (1.1813, 0.528)
+    """
+    if not (math.isfinite(d) and d > 0):
+        raise InputError(f"orifice diameter must be positive, got {d:g} m", param="d")
+    if not (0.0 < cd <= 1.0):
+        raise InputError(f"discharge coefficient cd = {cd:g} is outside (0, 1]", param="cd")
+    return ISO6358(orifice_C(d, cd), 0.528 if b is None else b, m, kind="orifice",
+                   source={"d_m": d, "cd": cd})
+
+
+def nozzle_mass_flow(A_eff: float, p1: float, T1: float, p2: float, kappa: float, R: float,
+                     Z: float = 1.0) -> float:
+    """Isentropic nozzle mass flow [kg/s] for p1 ≥ p2 (choked below the critical ratio).
+
+    .. math:: \\dot m = A_{eff}\\,p_1\\sqrt{\\frac{2\\kappa}{(\\kappa-1) Z R T_1}
+              \\bigl(r^{2/\\kappa}-r^{(\\kappa+1)/\\kappa}\\bigr)}
+
+    >>> q = nozzle_mass_flow(1e-6, 8e5, 293.15, 1e5, 1.4, 287.05)
+    >>> round(q * 1e3, 4)      # choked: A p1 Ψmax √(2/(R T1))
+    1.8884
+    """
+    if p1 <= p2:
+        return 0.0
+    r = max(p2 / p1, critical_ratio(kappa))
+    f = r ** (2.0 / kappa) - r ** ((kappa + 1.0) / kappa)
+    return A_eff * p1 * math.sqrt(2.0 * kappa / ((kappa - 1.0) * Z * R * T1) * max(f, 0.0))
+
+
+@dataclass
+class Nozzle:
+    """Isentropic nozzle (orifice) of diameter ``d`` [m] and discharge coefficient ``cd``.
+
+    Uses κ and Z of the gas backend at the upstream state (real gas if the run is real),
+    and the nozzle's own critical ratio b = (2/(κ+1))^(κ/(κ−1)).  Near p2/p1 → 1 a
+    laminar band (r > 0.999) keeps the slope finite, as for ISO 6358.
+    """
+
+    d: float
+    cd: float = 0.84
+    reverse: bool = True
+    r_lam: float = R_LAM_DEFAULT
+    kind: str = "nozzle"
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.d) and self.d > 0):
+            raise InputError(f"nozzle diameter must be positive, got {self.d:g} m", param="d")
+        if not (0.0 < self.cd <= 1.0):
+            raise InputError(f"discharge coefficient cd = {self.cd:g} is outside (0, 1]", param="cd")
+        self.A = math.pi * self.d**2 / 4.0 * self.cd
+
+    def _kz(self, p1: float, T1: float, gas: Any) -> tuple[float, float, float]:
+        if gas is None:
+            return KAPPA_AIR, 1.0, R_AIR
+        k = gas.kappa(p1, T1)
+        Z = 1.0 if gas.name == "ideal" else gas.pressure(gas.rho(p1, T1), T1) / (gas.rho(p1, T1) * gas.R * T1)
+        return k, Z, gas.R
+
+    def _q(self, p1: float, T1: float, p2: float, gas: Any) -> float:
+        k, Z, R = self._kz(p1, T1, gas)
+        r = p2 / p1
+        if self.r_lam < 1.0 and r > self.r_lam:
+            ql = nozzle_mass_flow(self.A, p1, T1, self.r_lam * p1, k, R, Z)
+            return ql * (1.0 - r) / (1.0 - self.r_lam)
+        return nozzle_mass_flow(self.A, p1, T1, p2, k, R, Z)
+
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
+        if pa >= pb:
+            return self._q(pa, Ta, pb, gas) if pa > pb else 0.0
+        if not self.reverse:
+            return 0.0
+        return -self._q(pb, Tb, pa, gas)
+
+    def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
+        return self._q(p1, T1, 0.0, gas)
+
+    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+        k = KAPPA_AIR if gas is None else gas.kappa(p1, T1)
+        return critical_ratio(k)
+
+    @property
+    def b(self) -> float:
+        return critical_ratio(KAPPA_AIR)
+
+    def regime(self, p1: float, p2: float) -> str:
+        return regime(p1, p2, self.b, self.r_lam)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": "nozzle", "d_m": self.d, "cd": self.cd, "A_eff_m2": self.A}

@@ -1,0 +1,92 @@
+"""Real-gas backend: CoolProp's Helmholtz equations of state (HEOS) for air and nitrogen.
+
+CoolProp is imported lazily (≈2 s).  Properties come from the low-level
+``AbstractState`` (≈1–4 µs a call) rather than ``PropsSI`` (≈55 µs).  Air is CoolProp's
+pseudo-pure fluid (Lemmon et al. 2000); nitrogen is Span et al. (2000).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+from ..errors import ModelRangeError
+from .base import FLUIDS, check_fluid, range_check
+
+
+@lru_cache(maxsize=1)
+def _cp() -> Any:
+    import CoolProp.CoolProp as CP
+
+    return CP
+
+
+class RealGas:
+    """Real gas through CoolProp ``AbstractState``.
+
+    >>> g = RealGas("air")
+    >>> round(g.Z(g.rho(100e5, 293.15), 293.15), 4)  # REFERENCE.md §3: 0.9881
+    0.9881
+    """
+
+    name = "real"
+
+    def __init__(self, fluid: str = "air", backend: str = "HEOS") -> None:
+        self.fluid = check_fluid(fluid)
+        name, self.R, *_ = FLUIDS[self.fluid]
+        CP = _cp()
+        self._CP = CP
+        self._as = CP.AbstractState(backend, name)
+        self._DT = CP.DmassT_INPUTS
+        self._PT = CP.PT_INPUTS
+        self._DP = CP.DmassP_INPUTS
+        self._iU, self._iD, self._iT = CP.iUmass, CP.iDmass, CP.iT
+        self.backend = backend
+
+    def _update(self, inputs: int, a: float, b: float) -> Any:
+        s = self._as
+        try:
+            s.update(inputs, a, b)
+        except ValueError as exc:
+            raise ModelRangeError(f"real-gas ({self.fluid}) state outside CoolProp's range: {exc}") from None
+        return s
+
+    def rho(self, p: float, T: float) -> float:
+        return float(self._update(self._PT, p, T).rhomass())
+
+    def pressure(self, rho: float, T: float) -> float:
+        return float(self._update(self._DT, rho, T).p())
+
+    def props(self, rho: float, T: float) -> tuple[float, float, float, float, float]:
+        s = self._update(self._DT, rho, T)
+        return (s.p(), s.umass(), s.hmass(), s.cvmass(),
+                s.first_partial_deriv(self._iU, self._iD, self._iT))
+
+    def h_pT(self, p: float, T: float) -> float:
+        return float(self._update(self._PT, p, T).hmass())
+
+    def u_pT(self, p: float, T: float) -> float:
+        return float(self._update(self._PT, p, T).umass())
+
+    def kappa(self, p: float, T: float) -> float:
+        s = self._update(self._PT, p, T)
+        return float(s.cpmass() / s.cvmass())
+
+    def Z(self, rho: float, T: float) -> float:
+        p = self.pressure(rho, T)
+        return p / (rho * self.R * T)
+
+    def T_from_rho_p(self, rho: float, p: float) -> float:
+        return float(self._update(self._DP, rho, p).T())
+
+    def T_from_rho_u(self, rho: float, u: float) -> float:
+        return float(self._update(self._CP.DmassUmass_INPUTS, rho, u).T())
+
+    def sound_speed(self, p: float, T: float) -> float:
+        return float(self._update(self._PT, p, T).speed_sound())
+
+    def check(self, p: float, T: float, param: str | None = None) -> None:
+        range_check(p, T, param, "real")
+
+    def __repr__(self) -> str:
+        return f"RealGas({self.fluid!r})"

@@ -1,0 +1,70 @@
+"""Choosing a gas backend (``ideal``, ``real`` or ``auto``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..constants import R_UNIVERSAL
+from ..errors import InputError
+from .base import FLUIDS, IdealGas, check_fluid
+
+#: relative density error of the ideal gas above which ``auto`` uses the real gas
+AUTO_TOLERANCE = 0.005
+
+_M = {"air": 0.0289647, "nitrogen": 0.0280134}
+
+
+def virial_Z(fluid: str, p: float, T: float) -> float:
+    """Compressibility from the second virial coefficient (Pitzer–Tsonopoulos).
+
+    Z = 1 + B p/(R_u T), B·p_c/(R_u T_c) = B0 + ω B1, B0 = 0.083 − 0.422/T_r^1.6,
+    B1 = 0.139 − 0.172/T_r^4.2.  Good to a few 0.1 % of Z below ≈ 50 bar near ambient —
+    enough to decide whether the ideal gas is within 0.5 %.
+
+    >>> round(virial_Z("air", 10e5, 293.15), 4)   # CoolProp: 0.9965
+    0.9963
+    """
+    _, _, _, Tc, pc, w = FLUIDS[check_fluid(fluid)]
+    Tr = T / Tc
+    B = R_UNIVERSAL * Tc / pc * ((0.083 - 0.422 / Tr**1.6) + w * (0.139 - 0.172 / Tr**4.2))
+    return 1.0 + B * p / (R_UNIVERSAL * T)
+
+
+def choose_model(fluid: str, p_max: float, T_min: float, T_max: float) -> str:
+    """Return ``"ideal"`` if the ideal-gas density is within 0.5 % over the envelope."""
+    worst = 0.0
+    for T in (T_min, 0.5 * (T_min + T_max), T_max):
+        worst = max(worst, abs(virial_Z(fluid, p_max, T) - 1.0))
+    return "real" if worst > AUTO_TOLERANCE * 0.8 else "ideal"
+
+
+_CACHE: dict[tuple[str, str], Any] = {}
+
+
+def get_gas(fluid: str = "air", model: str = "ideal", *, p_max: float | None = None,
+            T_min: float = 250.0, T_max: float = 320.0) -> Any:
+    """Return a gas backend.
+
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+    model : {"ideal", "real", "auto"}
+        ``auto`` needs ``p_max`` [Pa abs] and the temperature envelope [K].
+    """
+    f = check_fluid(fluid)
+    m = str(model).lower().strip()
+    if m not in ("ideal", "real", "auto"):
+        raise InputError(f"unknown gas model {model!r}: use auto, ideal or real", param="gas")
+    if m == "auto":
+        if p_max is None:
+            raise InputError("gas='auto' needs the run's maximum pressure", param="gas")
+        m = choose_model(f, p_max, T_min, T_max)
+    key = (f, m)
+    if key not in _CACHE:
+        if m == "ideal":
+            _CACHE[key] = IdealGas(f)
+        else:
+            from .real import RealGas
+
+            _CACHE[key] = RealGas(f)
+    return _CACHE[key]

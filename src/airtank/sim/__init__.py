@@ -1,0 +1,1 @@
+"""The valve–tank–valve engine (review §5): charge, discharge, both at once, tank-to-tank."""

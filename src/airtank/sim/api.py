@@ -1,0 +1,538 @@
+"""Public workflows of the engine: ``discharge``, ``charge``, ``charge_discharge``,
+``tank_to_tank`` and ``flow``.  They take the CLI's parameters by the same names, as SI
+floats (Pa absolute, K, m³) or strings with units (``"7 bar(g)"``, ``"20 degC"``,
+``"50 L"``), and return a :class:`~airtank.sim.result.TankResult` whose ``to_dict()`` is
+what ``airtank ... --json`` prints.
+
+>>> r = discharge(p0="10 bar(a)", until="2 bar(a)", back="1 bar(a)", outlet="C=1 dm3/(s*bar), b=0.5",
+...               volume="50 L", thermal="isothermal", gas="ideal")
+>>> round(r.time_s, 3)            # = closed form discharge_time(...) = 80.701 s
+80.701
+>>> [ph["regime"] for ph in r.phases]
+['choked', 'subsonic']
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import Any
+
+import numpy as np
+
+from ..constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
+from ..errors import InputError
+from ..flow.spec import component as parse_component
+from ..gas import get_gas
+from ..gas.select import choose_model
+from ..units import pressure, quantity, temperature
+from .engine import THERMAL, Link, Model, Network, Reservoir, Stop, TankNode, run
+from .result import TankResult
+from .tank import Vessel, parse_vessel, vessel_for_volume
+
+__all__ = ["charge", "charge_discharge", "discharge", "flow", "tank_to_tank"]
+
+_THERMAL_ALIASES = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
+                    "iso": "isothermal", "adiabatic": "adiabatic", "polytropic": "polytropic"}
+
+
+def _thermal(thermal: str | None, assumptions: list[str]) -> str:
+    if thermal is None:
+        assumptions.append("thermal model not given: heat-transfer (natural/forced convection inside, wall, 5 W/(m2 K) outside)")
+        return "heat-transfer"
+    t = str(thermal).strip().lower()
+    t = _THERMAL_ALIASES.get(t, t)
+    if t not in THERMAL:
+        raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(THERMAL)}", param="thermal")
+    return t
+
+
+def _tank_geometry(volume: Any, vessel: Any, thermal: str, assumptions: list[str],
+                   pv: str = "volume", pg: str = "vessel") -> tuple[float, Vessel | None]:
+    if volume is not None and vessel is not None:
+        raise InputError(f"give either --{pv} or --{pg}, not both", param=pv)
+    if volume is None and vessel is None:
+        raise InputError(f"the tank needs a size: --{pv} (e.g. '50 L') or --{pg} ('D=0.3 m, L=0.7 m, wall=5 mm')",
+                         param=pv)
+    if vessel is not None:
+        ves = parse_vessel(vessel, pg)
+        assumptions.extend(ves.assumed)
+        return ves.V, ves
+    V = quantity(volume, "m^3", pv, what="tank volume", positive=True)
+    if thermal == "heat-transfer":
+        ves = vessel_for_volume(V)
+        assumptions.extend(ves.assumed)
+        return V, ves
+    return V, None
+
+
+def _pressures_ok(gas: Any, ps: dict[str, float], temps: list[float]) -> None:
+    for name, p in ps.items():
+        for T in temps:
+            gas.check(p, T, name)
+
+
+def _select_gas(gas: Any, fluid: Any, p_all: list[float], T_all: list[float], assumptions: list[str]) -> Any:
+    if hasattr(gas, "props"):
+        return gas
+    g = "auto" if gas is None else str(gas).lower().strip()
+    if g not in ("auto", "ideal", "real"):
+        raise InputError(f"unknown gas model {gas!r}: use auto, ideal or real", param="gas")
+    f = "air" if fluid is None else str(fluid).lower().strip()
+    if fluid is None:
+        assumptions.append("fluid not given: air")
+    if g == "auto":
+        pmax = max(p_all)
+        m = choose_model(f if f != "n2" else "nitrogen", pmax, 0.9 * min(T_all), 1.2 * max(T_all))
+        if gas is None:
+            assumptions.append(f"gas model not given: auto chose {m} (ideal-gas density error "
+                               f"{'above' if m == 'real' else 'below'} 0.5 % up to {pmax / 1e5:.4g} bar(a))")
+        else:
+            assumptions.append(f"gas=auto chose {m} (ideal-gas density error "
+                               f"{'above' if m == 'real' else 'below'} 0.5 % up to {pmax / 1e5:.4g} bar(a))")
+        g = m
+    backend = get_gas(f, g)
+    from ..gas.base import range_check
+
+    for p in p_all:
+        for T in T_all:
+            range_check(p, T, None, backend.name)
+    return backend
+
+
+def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]:
+    if T0 is None and ambient is None:
+        assumptions.append("T0 and ambient not given: 293.15 K (20 °C)")
+        return T_AMB_DEFAULT, T_AMB_DEFAULT
+    if ambient is None:
+        t0 = temperature(T0, "T0")
+        assumptions.append("ambient not given: equal to T0")
+        return t0, t0
+    amb = temperature(ambient, "ambient")
+    if T0 is None:
+        assumptions.append("T0 not given: equal to ambient")
+        return amb, amb
+    return temperature(T0, "T0"), amb
+
+
+def _d_eff(comp: Any) -> float:
+    """Effective inlet jet diameter [m] from a component (for the forced-convection term)."""
+    if hasattr(comp, "d"):
+        return float(comp.d) * math.sqrt(getattr(comp, "cd", 1.0))
+    C = getattr(comp, "C", None)
+    if C is None and hasattr(comp, "equivalent"):
+        C = comp.equivalent().C
+    from ..flow.components import orifice_K
+
+    return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
+
+
+def _n(n: Any, thermal: str) -> float | None:
+    if thermal != "polytropic":
+        if n is not None:
+            raise InputError(f"--n is only used with --thermal polytropic (got thermal={thermal})", param="n")
+        return None
+    if n is None:
+        raise InputError("thermal model 'polytropic' needs the polytropic index: add e.g. --n 1.3", param="n")
+    try:
+        nv = float(n)
+    except (TypeError, ValueError):
+        raise InputError(f"polytropic index n must be a number, got {n!r}", param="n") from None
+    if not (1.0 <= nv <= 2.0):
+        raise InputError(f"polytropic index n = {nv:g} is outside [1, 2] (1 isothermal, 1.4 adiabatic air)", param="n")
+    return nv
+
+
+def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.ndarray]:
+    ts = np.union1d(raw.t[raw.t <= t_end], np.linspace(0.0, t_end, points))
+    ev_times = [te for te in raw.t_events if len(te)]
+    if ev_times:
+        ts = np.union1d(ts, np.concatenate(ev_times)[np.concatenate(ev_times) <= t_end])
+    nt = model.nt
+    P = np.zeros((nt, ts.size))
+    T = np.zeros_like(P)
+    Tw = np.zeros_like(P)
+    M = np.zeros_like(P)
+    Qin = np.zeros_like(P)
+    Qout = np.zeros_like(P)
+    Y = raw.sol(ts)
+    for k in range(ts.size):
+        y = Y[:, k]
+        dy = model.rhs(float(ts[k]), y)
+        for i in range(nt):
+            p, Ti, _, twi = model.tank_state(y, i)
+            P[i, k], T[i, k], M[i, k] = p, Ti, y[3 * i]
+            Tw[i, k] = twi if model.net.thermal == "heat-transfer" else Ti
+            c = 3 * nt + Model.NC * i
+            Qin[i, k], Qout[i, k] = dy[c + 3], dy[c + 4]
+    return {"t": ts, "p": P, "T": T, "Tw": Tw, "m": M, "qin": Qin, "qout": Qout, "Y": Y}
+
+
+def _phases(raw: Any, model: Model, port_links: dict[str, int], t_end: float) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Phases (choked / subsonic) and switch events per port, from the solver's events."""
+    evs = model.regime_events()
+    phases: list[dict[str, Any]] = []
+    events: list[dict[str, Any]] = []
+    for port, li in port_links.items():
+        times = [0.0, t_end]
+        for k, ev in enumerate(evs):
+            if ev.link == li and k < len(raw.t_events):
+                times += [float(x) for x in raw.t_events[k] if 0 < x < t_end]
+        times = sorted(set(times))
+        lk = model.net.links[li]
+        segs: list[tuple[str, float, float]] = []
+        for a, b in itertools.pairwise(times):
+            tm = 0.5 * (a + b)
+            y = raw.sol(tm)
+            pa, _ = model.node_pT(y, lk.a)
+            pb, _ = model.node_pT(y, lk.b)
+            hi, lo = max(pa, pb), min(pa, pb)
+            reg = lk.component.regime(hi, lo) if hasattr(lk.component, "regime") else "subsonic"
+            if segs and segs[-1][0] == reg:
+                segs[-1] = (reg, segs[-1][1], b)
+            else:
+                if segs:
+                    events.append({"t_s": a, "port": port, "from": segs[-1][0], "to": reg})
+                segs.append((reg, a, b))
+        merged: list[list[Any]] = []
+        for reg, a, b in segs:
+            r2 = "subsonic" if reg == "laminar" else reg
+            if r2 == "none":
+                r2 = "no-flow"
+            if merged and merged[-1][0] == r2:
+                merged[-1][2] = b
+            else:
+                merged.append([r2, a, b])
+        for r2, a, b in merged:
+            phases.append({"port": port, "regime": r2, "t_start_s": a, "t_end_s": b})
+    return phases, events
+
+
+def _energy(raw: Any, model: Model, y_end: np.ndarray) -> list[dict[str, float]]:
+    out = []
+    g = model.net.gas
+    nt = model.nt
+    y0 = model.y0()
+    for i in range(nt):
+        c = 3 * nt + Model.NC * i
+        tk = model.net.tanks[i]
+        _p0, T0, rho0, _ = model.tank_state(y0, i)
+        _p1, T1, rho1, _Tw1 = model.tank_state(y_end, i)
+        U0 = y0[3 * i] * g.props(rho0, T0)[1]
+        U1 = y_end[3 * i] * g.props(rho1, T1)[1]
+        Hin, Hout, Q, min_, mout = (float(y_end[c + k]) for k in range(5))
+        err = U1 - U0 - (Hin - Hout + Q)
+        out.append({
+            "Q_J": Q, "H_in_J": Hin, "H_out_J": Hout, "m_in_kg": min_, "m_out_kg": mout,
+            "U_start_J": U0, "U_end_J": U1, "energy_balance_error_J": err,
+            "mass_balance_error_kg": float(y_end[3 * i] - y0[3 * i] - (min_ - mout)),
+            "V_m3": tk.V,
+        })
+    return out
+
+
+def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
+            port_links: dict[str, int], assumptions: list[str], inputs: dict[str, Any],
+            points: int, extra: dict[str, Any] | None = None) -> TankResult:
+    model = Model(net)
+    s = _sample(raw, model, t_end, points)
+    phases, events = _phases(raw, model, port_links, t_end)
+    y_end = raw.sol(t_end)
+    energy = _energy(raw, model, y_end)
+    res = TankResult(
+        scenario=scenario, t=s["t"], p=s["p"], T=s["T"], Tw=s["Tw"], m=s["m"], qm_in=s["qin"],
+        qm_out=s["qout"], time_s=t_end, reached=reached, phases=phases, events=events,
+        energy=energy, gas={"model": net.gas.name, "fluid": net.gas.fluid,
+                            "backend": "CoolProp HEOS" if net.gas.name == "real" else "ideal gas"},
+        thermal=net.thermal, assumptions=assumptions, inputs=inputs,
+        tank_names=[t.name for t in net.tanks], extra=extra or {},
+    )
+    res._check_finite()
+    return res
+
+
+def _tau(gas: Any, V: float, p: float, T: float, comp: Any) -> float:
+    """Mass / choked flow: a time scale of the run [s]."""
+    q = comp.qm(p, T, 0.0, T, gas)
+    return gas.rho(p, T) * V / max(q, 1e-30)
+
+
+def _common(p_atm: Any) -> float:
+    if p_atm is None:
+        return P_ATM_DEFAULT
+    return pressure(p_atm, "p_atm", what="atmospheric pressure")
+
+
+def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, volume: Any = None,
+              vessel: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
+              ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, t_max: Any = None,
+              h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10, points: int = 400) -> TankResult:
+    """Discharge a tank through an outlet component to a back pressure.
+
+    Parameters
+    ----------
+    p0 : initial tank pressure [Pa abs] or text (``"10 bar(g)"``)
+    until : stop pressure [Pa abs] (back < until < p0); None runs to ``t_max`` or equilibrium
+    back : back pressure [Pa abs] (default: the atmosphere, 101325 Pa)
+    outlet : component SPEC (``"C=1.2 dm3/(s*bar), b=0.45"``, ``"d=3 mm, cd=0.8"``) or object
+    volume : tank volume [m³] or text (``"50 L"``); or ``vessel``: geometry SPEC or Vessel
+    thermal : isothermal | adiabatic | polytropic | heat-transfer (default heat-transfer)
+    n : polytropic index (thermal="polytropic" only)
+    T0, ambient : initial gas and ambient temperature [K] or text (default 293.15 K)
+    gas : auto | ideal | real;  fluid : air | nitrogen
+    t_max : longest simulated time [s] (default: 1000 time constants)
+    h_out : outer heat-transfer coefficient [W/(m² K)] (heat-transfer only)
+    """
+    assumptions: list[str] = []
+    patm = _common(p_atm)
+    thermal_ = _thermal(thermal, assumptions)
+    nn = _n(n, thermal_)
+    P0 = pressure(p0, "p0", p_atm=patm)
+    if back is None:
+        pb = patm
+        assumptions.append(f"back pressure not given: the atmosphere, {patm:g} Pa")
+    else:
+        pb = pressure(back, "back", p_atm=patm)
+    if not pb < P0:
+        raise InputError(f"back pressure {pb / 1e5:.6g} bar(a) is not below the tank pressure p0 "
+                         f"{P0 / 1e5:.6g} bar(a): nothing would flow out", param="back")
+    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    if pu is not None and not (pb < pu < P0):
+        raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between the back pressure {pb / 1e5:.6g} "
+                         f"and p0 {P0 / 1e5:.6g} bar(a): the discharge never reaches it", param="until")
+    if outlet is None:
+        raise InputError("the discharge needs an outlet component: e.g. --outlet 'C=1.2 dm3/(s*bar), b=0.45'",
+                         param="outlet")
+    comp = parse_component(outlet, "outlet")
+    V, ves = _tank_geometry(volume, vessel, thermal_, assumptions)
+    t0, tamb = _temps(T0, ambient, assumptions)
+    g = _select_gas(gas, fluid, [P0, pb] + ([pu] if pu else []), [t0, tamb], assumptions)
+    _note_component(comp, assumptions, "outlet")
+    net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(pb, tamb, "back")],
+                  [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
+    tm = _tmax(t_max, g, V, P0, t0, comp)
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None)
+    reached = bool(pu is not None and raw.stopped)
+    if pu is not None and not reached:
+        raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {tm:g} s",
+                         param="until")
+    t_end = float(raw.t[-1])
+    inputs = {"p0_Pa": P0, "until_Pa": pu, "back_Pa": pb, "V_m3": V, "T0_K": t0, "ambient_K": tamb,
+              "outlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None}
+    return _finish("discharge", net, raw, t_end, reached, {"outlet": 0}, assumptions, inputs, points)
+
+
+def _tmax(t_max: Any, g: Any, V: float, p: float, T: float, comp: Any) -> float:
+    if t_max is not None:
+        return quantity(t_max, "s", "t_max", what="maximum simulated time", positive=True)
+    return 1000.0 * _tau(g, V, p, T, comp) + 1.0
+
+
+def _note_component(comp: Any, assumptions: list[str], port: str) -> None:
+    note = getattr(comp, "note", "")
+    if note:
+        assumptions.append(f"{port}: {note}")
+    for el in getattr(comp, "elements", []):
+        _note_component(el, assumptions, port)
+
+
+def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None, inlet: Any = None,
+           volume: Any = None, vessel: Any = None, thermal: str | None = None, n: Any = None,
+           T0: Any = None, ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *,
+           t_max: Any = None, h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10,
+           points: int = 400) -> TankResult:
+    """Charge a tank from a supply at fixed pressure and temperature through an inlet.
+
+    Parameters as :func:`discharge`, plus ``supply`` [Pa abs] (p0 < until < supply),
+    ``T_supply`` [K] (default ambient) and ``inlet`` (component SPEC).
+    """
+    assumptions: list[str] = []
+    patm = _common(p_atm)
+    thermal_ = _thermal(thermal, assumptions)
+    nn = _n(n, thermal_)
+    P0 = pressure(p0, "p0", p_atm=patm)
+    if supply is None:
+        raise InputError("the charge needs a supply pressure: e.g. --supply '8 bar(g)'", param="supply")
+    ps = pressure(supply, "supply", p_atm=patm)
+    if not ps > P0:
+        raise InputError(f"supply pressure {ps / 1e5:.6g} bar(a) is not above the tank pressure p0 "
+                         f"{P0 / 1e5:.6g} bar(a): nothing would flow in", param="supply")
+    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    if pu is not None and not (P0 < pu < ps):
+        raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between p0 {P0 / 1e5:.6g} and the supply "
+                         f"{ps / 1e5:.6g} bar(a): the charge never reaches it", param="until")
+    if inlet is None:
+        raise InputError("the charge needs an inlet component: e.g. --inlet 'C=1.2 dm3/(s*bar), b=0.45'",
+                         param="inlet")
+    comp = parse_component(inlet, "inlet")
+    V, ves = _tank_geometry(volume, vessel, thermal_, assumptions)
+    t0, tamb = _temps(T0, ambient, assumptions)
+    if T_supply is None:
+        ts = tamb
+        assumptions.append("T_supply not given: equal to ambient")
+    else:
+        ts = temperature(T_supply, "T_supply")
+    g = _select_gas(gas, fluid, [P0, ps] + ([pu] if pu else []), [t0, tamb, ts], assumptions)
+    _note_component(comp, assumptions, "inlet")
+    net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
+                  [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out, d_in=[_d_eff(comp)])
+    tm = _tmax(t_max, g, V, ps, ts, comp)
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None)
+    reached = bool(pu is not None and raw.stopped)
+    if pu is not None and not reached:
+        raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {tm:g} s",
+                         param="until")
+    t_end = float(raw.t[-1])
+    inputs = {"p0_Pa": P0, "until_Pa": pu, "supply_Pa": ps, "T_supply_K": ts, "V_m3": V, "T0_K": t0,
+              "ambient_K": tamb, "inlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None}
+    return _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions, inputs, points)
+
+
+def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any = None, outlet: Any = None,
+                     volume: Any = None, vessel: Any = None, until: Any = None, duration: Any = None,
+                     T_supply: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
+                     ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, h_out: float = 5.0,
+                     p_atm: Any = None, rtol: float = 1e-10, points: int = 400) -> TankResult:
+    """Charge and discharge at once: supply → inlet → tank → outlet → back pressure.
+
+    Runs until ``until`` (a pressure between p0 and the steady state), for ``duration``, or
+    to the steady state.  The isothermal steady-state pressure, where inflow equals outflow,
+    is reported as ``steady_state`` {p_Pa, qm_kg_s}.
+    """
+    assumptions: list[str] = []
+    patm = _common(p_atm)
+    thermal_ = _thermal(thermal, assumptions)
+    nn = _n(n, thermal_)
+    P0 = pressure(p0, "p0", p_atm=patm)
+    if supply is None:
+        raise InputError("needs a supply pressure: e.g. --supply '8 bar(g)'", param="supply")
+    ps = pressure(supply, "supply", p_atm=patm)
+    pb = patm if back is None else pressure(back, "back", p_atm=patm)
+    if back is None:
+        assumptions.append(f"back pressure not given: the atmosphere, {patm:g} Pa")
+    if not pb < ps:
+        raise InputError(f"back pressure {pb / 1e5:.6g} bar(a) is not below the supply {ps / 1e5:.6g} bar(a)",
+                         param="back")
+    if not (pb <= P0 <= ps):
+        raise InputError(f"p0 {P0 / 1e5:.6g} bar(a) must lie between the back pressure and the supply", param="p0")
+    if inlet is None or outlet is None:
+        raise InputError("needs both --inlet and --outlet components", param="inlet" if inlet is None else "outlet")
+    cin = parse_component(inlet, "inlet")
+    cout = parse_component(outlet, "outlet")
+    V, ves = _tank_geometry(volume, vessel, thermal_, assumptions)
+    t0, tamb = _temps(T0, ambient, assumptions)
+    ts = tamb if T_supply is None else temperature(T_supply, "T_supply")
+    if T_supply is None:
+        assumptions.append("T_supply not given: equal to ambient")
+    g = _select_gas(gas, fluid, [P0, ps, pb], [t0, tamb, ts], assumptions)
+    # isothermal steady state: q_in(ps -> p) = q_out(p -> pb)
+    from scipy.optimize import brentq
+
+    Tss = ts if thermal_ == "isothermal" else tamb
+
+    def bal(p: float) -> float:
+        return cin.qm(ps, ts, p, Tss, g) - cout.qm(p, Tss, pb, tamb, g)
+
+    p_ss = float(brentq(bal, pb * (1 + 1e-12), ps * (1 - 1e-12), xtol=1e-9, rtol=1e-13))
+    q_ss = cout.qm(p_ss, Tss, pb, tamb, g)
+    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    if pu is not None and not (min(P0, p_ss) < pu < max(P0, p_ss)):
+        raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between p0 {P0 / 1e5:.6g} and the steady state "
+                         f"{p_ss / 1e5:.6g} bar(a)", param="until")
+    _note_component(cin, assumptions, "inlet")
+    _note_component(cout, assumptions, "outlet")
+    net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply"), Reservoir(pb, tamb, "back")],
+                  [Link(1, 0, cin, "inlet"), Link(0, 2, cout, "outlet")], g, thermal_, nn, tamb, h_out,
+                  d_in=[_d_eff(cin)])
+    tau = min(_tau(g, V, ps, ts, cin), _tau(g, V, max(P0, p_ss), t0, cout))
+    if duration is not None:
+        tm = quantity(duration, "s", "duration", what="duration", positive=True)
+    else:
+        tm = 1000.0 * tau + 1.0
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol,
+              equilibrium=(pu is None and duration is None))
+    reached = bool(pu is not None and raw.stopped)
+    t_end = float(raw.t[-1])
+    inputs = {"p0_Pa": P0, "supply_Pa": ps, "back_Pa": pb, "until_Pa": pu, "V_m3": V, "T0_K": t0,
+              "T_supply_K": ts, "ambient_K": tamb, "inlet": cin.to_dict(), "outlet": cout.to_dict(), "n": nn}
+    return _finish("charge-discharge", net, raw, t_end, reached, {"inlet": 0, "outlet": 1}, assumptions, inputs,
+                   points, extra={"steady_state": {"p_Pa": p_ss, "qm_kg_s": q_ss,
+                                                   "note": "isothermal steady state (inflow = outflow)"}})
+
+
+def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_2: Any = None,
+                 vessel: Any = None, vessel_2: Any = None, until: Any = None, thermal: str | None = None,
+                 n: Any = None, T0: Any = None, T0_2: Any = None, ambient: Any = None, gas: Any = "auto",
+                 fluid: Any = "air", *, t_max: Any = None, h_out: float = 5.0, p_atm: Any = None,
+                 rtol: float = 1e-10, points: int = 400) -> TankResult:
+    """Transfer air from tank 1 (p0) to tank 2 (p0_2 < p0) through a component.
+
+    Stops when tank 1 reaches ``until`` (above the equalisation pressure), or at
+    equalisation.  Both tanks follow the same thermal model.
+    """
+    assumptions: list[str] = []
+    patm = _common(p_atm)
+    thermal_ = _thermal(thermal, assumptions)
+    nn = _n(n, thermal_)
+    P1 = pressure(p0, "p0", p_atm=patm)
+    P2 = pressure(p0_2, "p0_2", p_atm=patm)
+    if not P2 < P1:
+        raise InputError(f"tank 2 pressure {P2 / 1e5:.6g} bar(a) is not below tank 1's {P1 / 1e5:.6g} bar(a)",
+                         param="p0_2")
+    comp = parse_component(component, "component")
+    V1, ves1 = _tank_geometry(volume, vessel, thermal_, assumptions)
+    V2, ves2 = _tank_geometry(volume_2, vessel_2, thermal_, assumptions, "volume_2", "vessel_2")
+    t1, tamb = _temps(T0, ambient, assumptions)
+    t2 = t1 if T0_2 is None else temperature(T0_2, "T0_2")
+    g = _select_gas(gas, fluid, [P1, P2], [t1, t2, tamb], assumptions)
+    p_eq_iso = (P1 * V1 / t1 + P2 * V2 / t2) / (V1 / t1 + V2 / t2)
+    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    if pu is not None and not (p_eq_iso < pu < P1):
+        raise InputError(f"until {pu / 1e5:.6g} bar(a) (tank 1) is not between the equalisation pressure "
+                         f"{p_eq_iso / 1e5:.6g} and p0 {P1 / 1e5:.6g} bar(a)", param="until")
+    _note_component(comp, assumptions, "component")
+    net = Network([TankNode(V1, P1, t1, ves1, "tank1"), TankNode(V2, P2, t2, ves2, "tank2")], [],
+                  [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out, d_in=[0.0, _d_eff(comp)])
+    tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None)
+    reached = bool(pu is not None and raw.stopped)
+    t_end = float(raw.t[-1])
+    inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,
+              "ambient_K": tamb, "component": comp.to_dict(), "until_Pa": pu, "n": nn}
+    return _finish("transfer", net, raw, t_end, reached, {"transfer": 0}, assumptions, inputs, points,
+                   extra={"equalisation_isothermal_p_Pa": p_eq_iso})
+
+
+def flow(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = "air", gas: Any = "ideal",
+         p_atm: Any = None) -> dict[str, Any]:
+    """Mass flow through a component at given upstream/downstream pressures.
+
+    Returns ``{qm_kg_s, q_anr_m3_s, q_normal_m3_s, q_scfm, regime, r, component}``; flow from
+    1 to 2 is positive (negative if p2 > p1: reverse flow).
+
+    >>> d = flow("C=2 dm3/(s*bar), b=0.3", "0.4 MPa(g)", "0.3 MPa(g)", "20 degC", p_atm="0.1 MPa(a)")
+    >>> round(d["q_anr_m3_s"] * 60000), d["regime"]
+    (420, 'subsonic')
+    """
+    from ..constants import RHO_ANR, RHO_NORMAL, RHO_SCF
+
+    patm = _common(p_atm)
+    comp = parse_component(component, "component")
+    P1 = pressure(p1, "p1", p_atm=patm)
+    P2 = pressure(p2, "p2", p_atm=patm)
+    t1 = T_AMB_DEFAULT if T1 is None else temperature(T1, "T1")
+    g = _select_gas(gas, fluid, [P1, P2], [t1], [])
+    q = comp.qm(P1, t1, P2, t1, g)
+    hi, lo = max(P1, P2), min(P1, P2)
+    reg = comp.regime(hi, lo) if hasattr(comp, "regime") else "subsonic"
+    assumptions = []
+    _note_component(comp, assumptions, "component")
+    if T1 is None:
+        assumptions.append("T1 not given: 293.15 K")
+    return {"qm_kg_s": q, "q_anr_m3_s": q / RHO_ANR, "q_normal_m3_s": q / RHO_NORMAL,
+            "q_scfm": q / RHO_SCF / 0.3048**3 * 60.0, "regime": reg, "r": lo / hi,
+            "direction": "1->2" if P1 >= P2 else "2->1 (reverse)", "component": comp.to_dict(),
+            "gas": {"model": g.name, "fluid": g.fluid}, "assumptions": assumptions}
+
+
+_ = (KAPPA_AIR, R_AIR)

@@ -1,0 +1,339 @@
+"""Core of the valve–tank–valve engine: tanks and reservoirs joined by flow components.
+
+Each tank carries mass m, gas temperature T and wall temperature T_w.  The balances are
+(review eqs. 39–45 generalised to a full energy balance):
+
+.. math::
+
+    \\dot m = \\sum_{in} q_j - \\sum_{out} q_j, \\qquad
+    \\frac{d(m u)}{dt} = \\sum_{in} q_j h_{up,j} - \\sum_{out} q_j h + \\dot Q
+
+    m c_v \\dot T = \\sum_{in} q_j (h_{up,j}-u) - \\sum_{out} q_j (h-u)
+                   - m \\Bigl(\\frac{\\partial u}{\\partial \\rho}\\Bigr)_T \\frac{\\dot m}{V} + \\dot Q
+
+with ρ = m/V and (∂u/∂ρ)_T = 0 for the ideal gas.  Thermal models:
+
+* ``isothermal``: T = T0 (the heat that keeps it so is reported);
+* ``adiabatic``: Q̇ = 0 (the full energy balance — not a polytrope with n = κ when
+  charging: the entering enthalpy raises T, see docs/seed-equations.md on eq. 54);
+* ``polytropic``: p/ρⁿ = const per tank (the review's model, eqs. 41–45, 53);
+* ``heat-transfer``: Q̇ = h_i A_i (T_w − T), m_w c_w Ṫ_w = h_o A_o (T_amb − T_w) − Q̇
+  (:mod:`airtank.thermo.heat`).
+
+Integration: SciPy ``solve_ivp`` (DOP853, rtol 1e-10 by default) with events at every
+choked/subsonic/laminar switch of every component and at the stop pressure.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import ConvergenceError, InputError, ModelRangeError
+from .tank import Vessel
+
+THERMAL = ("isothermal", "adiabatic", "polytropic", "heat-transfer")
+
+
+@dataclass
+class TankNode:
+    """A tank in the network: volume [m³], initial pressure [Pa abs] and temperature [K]."""
+
+    V: float
+    p0: float
+    T0: float
+    vessel: Vessel | None = None
+    name: str = "tank"
+
+
+@dataclass
+class Reservoir:
+    """A boundary at fixed pressure [Pa abs] and temperature [K] (supply, atmosphere)."""
+
+    p: float
+    T: float
+    name: str = "reservoir"
+
+
+@dataclass
+class Link:
+    """A component between node ``a`` and node ``b`` (indices into tanks + reservoirs)."""
+
+    a: int
+    b: int
+    component: Any
+    name: str = "link"
+
+
+@dataclass
+class Stop:
+    """Terminal condition: tank ``tank`` reaches pressure ``p`` [Pa abs]."""
+
+    tank: int
+    p: float
+
+
+@dataclass
+class Network:
+    tanks: list[TankNode]
+    reservoirs: list[Reservoir]
+    links: list[Link]
+    gas: Any
+    thermal: str = "heat-transfer"
+    n: float | None = None
+    T_amb: float = 293.15
+    h_out: float = 5.0
+    d_in: list[float] = field(default_factory=list)  # effective inlet diameter per tank [m]
+
+    def node_is_tank(self, i: int) -> bool:
+        return i < len(self.tanks)
+
+
+@dataclass
+class RawRun:
+    t: np.ndarray
+    y: np.ndarray
+    sol: Any
+    t_events: list[np.ndarray]
+    stopped: bool
+    status: str
+    net: Network
+    rhs_calls: int = 0
+
+
+def _poly_T(gas: Any, rho: float, p_ref: float, rho_ref: float, n: float) -> tuple[float, float]:
+    p = p_ref * (rho / rho_ref) ** n
+    if gas.name == "ideal":
+        return p / (rho * gas.R), p
+    return gas.T_from_rho_p(rho, p), p
+
+
+class Model:
+    """Right-hand side and helpers for a :class:`Network` (state: m, T, T_w per tank, then
+    cumulative H_in, H_out, Q, m_in, m_out per tank)."""
+
+    NS = 3  # m, T, Tw
+    NC = 5  # H_in, H_out, Q, m_in, m_out
+
+    def __init__(self, net: Network) -> None:
+        if net.thermal not in THERMAL:
+            raise InputError(f"unknown thermal model {net.thermal!r}: use {', '.join(THERMAL)}", param="thermal")
+        if net.thermal == "polytropic":
+            if net.n is None:
+                raise InputError("thermal model 'polytropic' needs the polytropic index n (e.g. --n 1.3)", param="n")
+            if not (0.5 <= net.n <= 2.0):
+                raise InputError(f"polytropic index n = {net.n:g} is outside [0.5, 2]", param="n")
+        self.net = net
+        g = net.gas
+        self.nt = len(net.tanks)
+        self.res_h = [g.h_pT(r.p, r.T) for r in net.reservoirs]
+        self.rho_ref = [t_.p0 / 1.0 for t_ in net.tanks]
+        self.rho0 = [g.rho(t_.p0, t_.T0) for t_ in net.tanks]
+        self.calls = 0
+        ves = []
+        for tk in net.tanks:
+            ves.append(tk.vessel)
+        self.vessels = ves
+        self.d_in = list(net.d_in) + [0.0] * (self.nt - len(net.d_in))
+
+    # -- state helpers ------------------------------------------------------------------
+    def y0(self) -> np.ndarray:
+        y = []
+        for i, tk in enumerate(self.net.tanks):
+            y += [self.rho0[i] * tk.V, tk.T0, tk.T0 if self.net.thermal == "heat-transfer" else self.net.T_amb]
+        y += [0.0] * (self.NC * self.nt)
+        return np.array(y, dtype=float)
+
+    def tank_state(self, y: np.ndarray, i: int) -> tuple[float, float, float, float]:
+        """(p, T, rho, Tw) of tank i from the state vector."""
+        tk = self.net.tanks[i]
+        m, T, Tw = y[3 * i], y[3 * i + 1], y[3 * i + 2]
+        rho = m / tk.V
+        if self.net.thermal == "isothermal":
+            T = tk.T0
+        elif self.net.thermal == "polytropic":
+            T, p = _poly_T(self.net.gas, rho, tk.p0, self.rho0[i], float(self.net.n))
+            return p, T, rho, Tw
+        if not (rho > 0.0 and T > 0.0):
+            raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
+        return self.net.gas.pressure(rho, T), T, rho, Tw
+
+    def pressures(self, y: np.ndarray) -> list[float]:
+        return [self.tank_state(y, i)[0] for i in range(self.nt)]
+
+    def node_pT(self, y: np.ndarray, j: int) -> tuple[float, float]:
+        if j < self.nt:
+            p, T, _, _ = self.tank_state(y, j)
+            return p, T
+        r = self.net.reservoirs[j - self.nt]
+        return r.p, r.T
+
+    def link_flows(self, t: float, y: np.ndarray) -> list[float]:
+        g = self.net.gas
+        out = []
+        for lk in self.net.links:
+            pa, Ta = self.node_pT(y, lk.a)
+            pb, Tb = self.node_pT(y, lk.b)
+            out.append(lk.component.qm(pa, Ta, pb, Tb, g))
+        return out
+
+    # -- right-hand side ------------------------------------------------------------------
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.calls += 1
+        net = self.net
+        g = net.gas
+        nt = self.nt
+        dy = np.zeros_like(y)
+        st = []
+        for i in range(nt):
+            tk = net.tanks[i]
+            m, T, Tw = y[3 * i], y[3 * i + 1], y[3 * i + 2]
+            rho = m / tk.V
+            if net.thermal == "isothermal":
+                T = tk.T0
+            elif net.thermal == "polytropic":
+                T, _ = _poly_T(g, rho, tk.p0, self.rho0[i], float(net.n))
+            if not (rho > 0.0 and T > 1.0):
+                raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
+            p, u, h, cv, dudrho = g.props(rho, T)
+            st.append((p, T, rho, Tw, u, h, cv, dudrho, m))
+        dm = [0.0] * nt
+        dH = [0.0] * nt
+        Hin = [0.0] * nt
+        Hout = [0.0] * nt
+        qin = [0.0] * nt
+        qout = [0.0] * nt
+        for lk in net.links:
+            if lk.a < nt:
+                pa, Ta, ha = st[lk.a][0], st[lk.a][1], st[lk.a][5]
+            else:
+                r = net.reservoirs[lk.a - nt]
+                pa, Ta, ha = r.p, r.T, self.res_h[lk.a - nt]
+            if lk.b < nt:
+                pb, Tb, hb = st[lk.b][0], st[lk.b][1], st[lk.b][5]
+            else:
+                r = net.reservoirs[lk.b - nt]
+                pb, Tb, hb = r.p, r.T, self.res_h[lk.b - nt]
+            q = lk.component.qm(pa, Ta, pb, Tb, g)
+            if q == 0.0:
+                continue
+            hup = ha if q > 0 else hb
+            src, dst = (lk.a, lk.b) if q > 0 else (lk.b, lk.a)
+            aq = abs(q)
+            if src < nt:
+                dm[src] -= aq
+                dH[src] -= aq * hup
+                Hout[src] += aq * hup
+                qout[src] += aq
+            if dst < nt:
+                dm[dst] += aq
+                dH[dst] += aq * hup
+                Hin[dst] += aq * hup
+                qin[dst] += aq
+        c0 = 3 * nt
+        for i in range(nt):
+            p, T, rho, Tw, u, h, cv, dudrho, m = st[i]
+            tk = net.tanks[i]
+            drho = dm[i] / tk.V
+            dy[3 * i] = dm[i]
+            Q = 0.0
+            if net.thermal == "isothermal":
+                Q = dm[i] * u + m * dudrho * drho - dH[i]
+            elif net.thermal == "polytropic":
+                eps = 1e-7 * rho
+                T2, _ = _poly_T(g, rho + eps, tk.p0, self.rho0[i], float(net.n))
+                dT = (T2 - T) / eps * drho
+                Q = dm[i] * u + m * (cv * dT + dudrho * drho) - dH[i]
+            else:
+                if net.thermal == "heat-transfer":
+                    from ..thermo.heat import h_inner
+
+                    ves = self.vessels[i]
+                    assert ves is not None
+                    cp = g.kappa(p, T) * cv if g.name != "ideal" else g.cp
+                    hi = h_inner(T, Tw, rho, cp, ves.L_char, g.fluid, qin[i], self.d_in[i])
+                    Q = hi * ves.A_inner * (Tw - T)
+                    dy[3 * i + 2] = (net.h_out * ves.A_outer * (net.T_amb - Tw) - Q) / (ves.wall_mass * ves.wall_cp)
+                dy[3 * i + 1] = (dH[i] + Q - dm[i] * u - m * dudrho * drho) / (m * cv)
+            k = c0 + self.NC * i
+            dy[k] = Hin[i]
+            dy[k + 1] = Hout[i]
+            dy[k + 2] = Q
+            dy[k + 3] = qin[i]
+            dy[k + 4] = qout[i]
+        return dy
+
+    # -- events -------------------------------------------------------------------------
+    def regime_events(self) -> list[Any]:
+        evs = []
+        for li, lk in enumerate(self.net.links):
+            comp = lk.component
+            for kind in ("b", "lam"):
+                if kind == "lam" and getattr(comp, "r_lam", 1.0) >= 1.0:
+                    continue
+
+                def ev(t: float, y: np.ndarray, lk: Link = lk, kind: str = kind) -> float:
+                    pa, Ta = self.node_pT(y, lk.a)
+                    pb, _ = self.node_pT(y, lk.b)
+                    hi, lo = (pa, pb) if pa >= pb else (pb, pa)
+                    if kind == "b":
+                        bb = lk.component.critical(hi, Ta, self.net.gas) if hasattr(lk.component, "critical") else lk.component.b
+                        return lo - bb * hi
+                    return lo - lk.component.r_lam * hi
+
+                ev.terminal = False  # type: ignore[attr-defined]
+                ev.link = li  # type: ignore[attr-defined]
+                ev.kind = kind  # type: ignore[attr-defined]
+                evs.append(ev)
+        return evs
+
+
+def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
+        atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool = False) -> RawRun:
+    """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium."""
+    from scipy.integrate import solve_ivp
+
+    model = Model(net)
+    y0 = model.y0()
+    nt = model.nt
+    scale = np.ones_like(y0)
+    for i, tk in enumerate(net.tanks):
+        scale[3 * i] = max(y0[3 * i], 1e-9)
+        scale[3 * i + 1] = tk.T0
+        scale[3 * i + 2] = tk.T0
+    c0 = 3 * nt
+    for i in range(nt):
+        k = c0 + Model.NC * i
+        m0 = max(y0[3 * i], 1e-9)
+        scale[k:k + 3] = m0 * 3e5
+        scale[k + 3:k + 5] = m0
+    atol = np.maximum(scale * atol_scale, 1e-300)
+    events = model.regime_events()
+    if stop is not None:
+        def ev_stop(t: float, y: np.ndarray) -> float:
+            return model.tank_state(y, stop.tank)[0] - stop.p
+
+        ev_stop.terminal = True  # type: ignore[attr-defined]
+        events.append(ev_stop)
+    if equilibrium:
+        def ev_eq(t: float, y: np.ndarray) -> float:
+            d = model.rhs(t, y)
+            rate = max(abs(d[3 * i]) / max(y[3 * i], 1e-30) for i in range(nt))
+            return rate * max(t, 1e-9) - 1e-9
+
+        ev_eq.terminal = True  # type: ignore[attr-defined]
+        events.append(ev_eq)
+    try:
+        sol = solve_ivp(model.rhs, (0.0, t_max), y0, method="DOP853", rtol=rtol, atol=atol,
+                        dense_output=True, events=events, max_step=max_step)
+    except (ModelRangeError, InputError):
+        raise
+    except ValueError as exc:
+        raise ModelRangeError(f"gas state left the backend's range during the run: {exc}") from None
+    if sol.status < 0:
+        raise ConvergenceError(f"the integration failed: {sol.message}")
+    stopped = sol.status == 1
+    return RawRun(sol.t, sol.y, sol.sol, list(sol.t_events), stopped, sol.message, net, model.calls)

@@ -1,0 +1,1 @@
+"""Thermodynamic models: heat transfer, polytropic relations, stored energy."""

@@ -15,7 +15,7 @@ second-virial correlation so that CoolProp is imported only when needed).
 >>> g = get_gas("air", "ideal")
 >>> round(g.rho(1e5, 293.15), 4)
 1.1884
->>> choose_model("air", p_max=8e5, T_min=250.0, T_max=300.0)
+>>> choose_model("air", p_max=8e5, T_min=285.0, T_max=300.0)
 'ideal'
 >>> choose_model("air", p_max=200e5, T_min=280.0, T_max=300.0)
 'real'

@@ -160,7 +160,8 @@ def discharge_time(p0: Any, p_end: Any, pb: Any, V: Any, C: Any, b: Any, T0: Any
     t_sub = np.where(Ps_hi > Ps_lo, rb ** (-e) * (1 - b) * sub_int / k, 0.0)
     # laminar band: dP/dt = -(k φl/(1-rl)) P^e (P - rb)
     Pl_hi = np.minimum(Pa, Pl)
-    kl = k * _phi_l(b, rl) / (1 - rl)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kl = k * _phi_l(b, rl) / (1 - rl)
     with np.errstate(divide="ignore", invalid="ignore"):
         s_hi = np.log(np.maximum(Pl_hi - rb, 1e-300))
         s_lo = np.log(np.maximum(Pe - rb, 1e-300))
@@ -208,7 +209,8 @@ def charge_time(p0: Any, p_end: Any, ps: Any, V: Any, C: Any, b: Any, T0: Any, T
     t_sub = np.where(hi2 > lo2, (1 - b) * sub / A, 0.0)
     # laminar x in [max(x0, rl), xe]: dx/dt = A φl x^e2 (1-x)/(1-rl); s = -ln(1-x)
     lo3 = np.maximum(x0, rl)
-    Al = A * _phi_l(b, rl) / (1 - rl)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        Al = A * _phi_l(b, rl) / (1 - rl)
     s1 = -np.log(np.maximum(1 - lo3, 1e-300))
     s2 = -np.log(np.maximum(1 - xe, 1e-300))
     lam_exact = (s2 - s1) / Al

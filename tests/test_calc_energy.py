@@ -102,7 +102,7 @@ def test_real_gas_isothermal_usable_is_exergy_difference():
 
 
 def test_real_gas_adiabatic_condensation_refused():
-    with pytest.raises(ModelRangeError, match="condense|gas region"):
+    with pytest.raises(ModelRangeError, match=r"condense|gas region"):
         en.usable_energy(1.0, 200e5, 1e5, 1e5, "adiabatic", gas="real")
 
 

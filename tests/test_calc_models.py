@@ -304,3 +304,12 @@ def test_cylinder_errors():
         cylinders.cylinder_air(0.02, 0.03, 0.1, 7e5)
     with pytest.raises(InputError, match="below atmospheric"):
         cylinders.cylinder_air(0.05, 0.02, 0.1, 0.5e5)
+
+
+def test_public_exports_resolve():
+    import airtank
+
+    mine = [n for n, m in airtank._EXPORTS.items() if m.startswith(("airtank.calc", "airtank.thermo.energy"))]
+    assert len(mine) >= 40
+    for n in mine:
+        assert callable(getattr(airtank, n)) and n in airtank.__all__

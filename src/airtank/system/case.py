@@ -1,0 +1,455 @@
+"""TOML case files for the system simulation: schema (pydantic) and conversion to SI.
+
+Every quantity is a string with its unit; pressures say gauge or absolute
+(``"7 bar(g)"``); free-air flows name their reference state (``"7.5 m3/min FAD"``,
+``"450 Nm3/h"``, ``"265 scfm"``).  Unknown keys are refused (typos do not pass silently)
+and every error names the TOML key.  See ``examples/system-*.toml``.
+
+>>> case = parse_case({
+...     "receiver": {"volume": "2 m3"},
+...     "compressor": [{"name": "A", "fad": "7.5 m3/min FAD", "power_loaded": "45 kW",
+...                     "power_unloaded": "12 kW", "load_pressure": "6.5 bar(g)",
+...                     "unload_pressure": "7.5 bar(g)"}],
+...     "demand": [{"flow": "4 m3/min FAD"}],
+...     "simulation": {"duration": "1 h"}})
+>>> case.plant.volume, case.duration, round(case.plant.p0)
+(2.0, 3600.0, 851325)
+>>> parse_case({"receiver": {"volume": "2 m3"}, "compressor": [], "demand": []})
+Traceback (most recent call last):
+...
+airtank.errors.InputError: [[compressor]]: at least one compressor is needed
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from airtank import units
+from airtank.constants import P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
+from airtank.errors import InputError
+
+from .compressors import LOADED, OFF, UNLOADED, Compressor
+from .demand import (
+    ConstantDemand,
+    Demand,
+    ScheduleDemand,
+    SeriesDemand,
+    TotalDemand,
+    choked_leak_coefficient,
+)
+from .engine import Plant
+
+__all__ = ["SystemCase", "load_case", "parse_case"]
+
+Q = str  # a quantity written with its unit
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+class SiteIn(_M):
+    atmospheric_pressure: Q | None = None
+    ambient_temperature: Q | None = None
+
+
+class ReceiverIn(_M):
+    volume: Q
+    temperature: Q | None = None
+    initial_pressure: Q | None = None
+
+
+class CompressorIn(_M):
+    name: str | None = None
+    control: Literal["load_unload", "start_stop", "modulation", "vsd"] = "load_unload"
+    fad: Q
+    power_loaded: Q
+    power_unloaded: Q | None = None
+    load_pressure: Q | None = None
+    unload_pressure: Q | None = None
+    run_on_time: Q | None = None
+    blowdown_time: Q | None = None
+    min_load_time: Q | None = None
+    start_time: Q | None = None
+    max_starts_per_hour: float | int | None = None
+    min_flow: Q | None = None
+    full_flow_pressure: Q | None = None
+    min_flow_pressure: Q | None = None
+    power_at_min_flow: Q | None = None
+    power_curve: list[list[Q]] | None = None
+    initial_state: Literal["off", "loaded", "unloaded"] | None = None
+
+
+class SequencerIn(_M):
+    order: list[str]
+    load_pressure: Q
+    unload_pressure: Q
+    step: Q = "0.2 bar"
+
+
+class DemandIn(_M):
+    name: str | None = None
+    flow: Q | None = None
+    schedule: list[list[Q]] | None = None
+    period: Q | None = None
+    csv: str | None = None
+    time_column: str | None = None
+    flow_column: str | None = None
+    time_unit: str = "s"
+    flow_unit: str | None = None
+    repeat: bool = True
+    scale: float | int = 1.0
+
+
+class LeaksIn(_M):
+    fraction: Q | None = None
+    flow: Q | None = None
+    reference_pressure: Q | None = None
+    hole_diameter: Q | None = None
+    holes: int = 1
+    discharge_coefficient: float | int = 0.61
+
+
+class NetworkIn(_M):
+    min_pressure: Q | None = None
+    pipe_pressure_drop: Q | None = None
+    pipe_design_flow: Q | None = None
+
+
+class SimulationIn(_M):
+    duration: Q = "1 d"
+    output_step: Q | None = None
+
+
+class EconomicsIn(_M):
+    energy_price: Q | None = None
+    co2_intensity: Q | None = None
+
+
+class StudyIn(_M):
+    receiver_volumes: list[Q] = []
+
+
+class CaseIn(_M):
+    title: str | None = None
+    site: SiteIn = SiteIn()
+    receiver: ReceiverIn
+    compressor: list[CompressorIn]
+    sequencer: SequencerIn | None = None
+    demand: list[DemandIn]
+    leaks: LeaksIn | None = None
+    network: NetworkIn = NetworkIn()
+    simulation: SimulationIn = SimulationIn()
+    economics: EconomicsIn = EconomicsIn()
+    study: StudyIn = StudyIn()
+
+
+@dataclass
+class SystemCase:
+    """A parsed case: the plant in SI plus run and economics settings."""
+
+    plant: Plant
+    duration: float
+    output_step: float | None = None
+    energy_price: float = 0.0  #: per kWh
+    currency: str = "EUR"
+    co2_intensity: float = 0.2958  #: kg/kWh (EU 2016, review eq. 12)
+    title: str = ""
+    study_volumes: list[float] = field(default_factory=list)
+    leak_note: str = ""
+    base_dir: Path | None = None
+    t_amb: float = T_AMB_DEFAULT  #: inlet (FAD) temperature [K]
+
+
+def _loc(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+def _validation_message(exc: ValidationError) -> InputError:
+    err = exc.errors()[0]
+    key = _loc(tuple(p for p in err["loc"] if p not in ("str", "float", "int", "list[str]")))
+    msg = err["msg"]
+    if err["type"] == "string_type":
+        msg = (f"write this quantity as a string with its unit, e.g. \"7 bar(g)\", \"2 m3\", "
+               f"\"30 s\" (got {err.get('input')!r})")
+    elif err["type"] == "extra_forbidden":
+        msg = "unknown key (check the spelling; see examples/system-plant.toml)"
+    elif err["type"] == "missing":
+        msg = "this key is required"
+    return InputError(f"{key}: {msg}", param=key.replace("[", ".").replace("]", "") or "case")
+
+
+def _fraction(text: str, key: str) -> float:
+    m = re.match(r"^\s*([-+]?[0-9.eE+-]+)\s*(%?)\s*$", text)
+    if not m:
+        raise InputError(f"{key}: cannot read {text!r} as a fraction: write e.g. '15 %' or '0.15'",
+                         param=key)
+    v = float(m.group(1)) / (100.0 if m.group(2) else 1.0)
+    if not 0 <= v < 1:
+        raise InputError(f"{key}: {text!r} must lie in [0 %, 100 %)", param=key)
+    return v
+
+
+def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase:
+    """Validate a case (the dict read from TOML) and convert it to SI."""
+    try:
+        ci = CaseIn.model_validate(data)
+    except ValidationError as exc:
+        raise _validation_message(exc) from None
+    if not ci.compressor:
+        raise InputError("[[compressor]]: at least one compressor is needed", param="compressor")
+    if not ci.demand:
+        raise InputError("[[demand]]: at least one demand is needed (use flow = \"0 m3/min FAD\" "
+                         "for none)", param="demand")
+
+    def P(v: str, key: str) -> float:
+        return units.pressure(v, key, p_atm=p_atm, what=key)
+
+    def Qty(v: str, target: str, key: str, **kw: Any) -> float:
+        return units.quantity(v, target, key, what=key, **kw)
+
+    def F(v: str, key: str) -> float:
+        return units.mass_flow(v, key, p_atm=p_atm, T_amb=T_amb, what=key)
+
+    p_atm = P_ATM_DEFAULT
+    if ci.site.atmospheric_pressure is not None:
+        p_atm = units.pressure(ci.site.atmospheric_pressure, "site.atmospheric_pressure",
+                               what="site.atmospheric_pressure")
+    T_amb = T_AMB_DEFAULT
+    if ci.site.ambient_temperature is not None:
+        T_amb = units.temperature(ci.site.ambient_temperature, "site.ambient_temperature")
+    V = Qty(ci.receiver.volume, "m^3", "receiver.volume", positive=True)
+    T_rec = (units.temperature(ci.receiver.temperature, "receiver.temperature")
+             if ci.receiver.temperature else T_amb)
+
+    # sequencer: per-machine bands stepped down in priority order
+    seq_bands: dict[str, tuple[float, float]] = {}
+    if ci.sequencer is not None:
+        s = ci.sequencer
+        lo = P(s.load_pressure, "sequencer.load_pressure")
+        hi = P(s.unload_pressure, "sequencer.unload_pressure")
+        st = units.pressure_difference(s.step, "sequencer.step", what="sequencer.step", positive=False)
+        names = [c.name or f"C{i + 1}" for i, c in enumerate(ci.compressor)]
+        for j, nm in enumerate(s.order):
+            if nm not in names:
+                raise InputError(f"sequencer.order: {nm!r} is not a compressor name ({', '.join(names)})",
+                                 param="sequencer.order")
+            seq_bands[nm] = (lo - j * st, hi - j * st)
+
+    comps: list[Compressor] = []
+    states: list[int] = []
+    for i, c in enumerate(ci.compressor):
+        k = f"compressor[{i}]"
+        name = c.name or f"C{i + 1}"
+        if name in seq_bands:
+            p_lo, p_hi = seq_bands[name]
+        else:
+            if c.load_pressure is None or c.unload_pressure is None:
+                raise InputError(f"{k}.load_pressure/unload_pressure: give both (or list {name!r} in "
+                                 "[sequencer] order)", param=f"{k}.load_pressure")
+            p_lo = P(c.load_pressure, f"{k}.load_pressure")
+            p_hi = P(c.unload_pressure, f"{k}.unload_pressure")
+        kw: dict[str, Any] = {}
+        for key in ("run_on_time", "blowdown_time", "min_load_time", "start_time"):
+            v = getattr(c, key)
+            if v is not None:
+                kw[key] = (math.inf if v.strip().lower() in ("inf", "never") else
+                           Qty(v, "s", f"{k}.{key}", nonnegative=True))
+        if c.max_starts_per_hour is not None:
+            kw["max_starts_per_hour"] = float(c.max_starts_per_hour)
+        if c.min_flow is not None:
+            kw["min_flow"] = F(c.min_flow, f"{k}.min_flow")
+        if c.full_flow_pressure is not None:
+            kw["full_flow_pressure"] = P(c.full_flow_pressure, f"{k}.full_flow_pressure")
+        if c.min_flow_pressure is not None:
+            kw["min_flow_pressure"] = P(c.min_flow_pressure, f"{k}.min_flow_pressure")
+        if c.power_at_min_flow is not None:
+            kw["power_at_min_flow"] = Qty(c.power_at_min_flow, "W", f"{k}.power_at_min_flow", nonnegative=True)
+        if c.power_curve:
+            pts = []
+            for j, pt in enumerate(c.power_curve):
+                if len(pt) != 2:
+                    raise InputError(f"{k}.power_curve[{j}]: write [\"flow\", \"power\"], e.g. "
+                                     "[\"4 m3/min FAD\", \"25 kW\"]", param=f"{k}.power_curve")
+                pts.append((F(pt[0], f"{k}.power_curve[{j}]"), Qty(pt[1], "W", f"{k}.power_curve[{j}]")))
+            kw["power_curve"] = tuple(pts)
+        pw_l = Qty(c.power_loaded, "W", f"{k}.power_loaded", positive=True)
+        pw_u = (Qty(c.power_unloaded, "W", f"{k}.power_unloaded", nonnegative=True)
+                if c.power_unloaded is not None else 0.25 * pw_l)
+        try:
+            comps.append(Compressor(name=name, fad=F(c.fad, f"{k}.fad"), power_loaded=pw_l,
+                                    power_unloaded=pw_u, load_pressure=p_lo, unload_pressure=p_hi,
+                                    control=c.control, **kw))
+        except InputError as exc:
+            raise InputError(f"{k}.{exc.param}: {exc.message}", param=f"{k}.{exc.param}") from None
+        states.append({"off": OFF, "loaded": LOADED, "unloaded": UNLOADED, None: OFF}[c.initial_state])
+
+    duration = Qty(ci.simulation.duration, "s", "simulation.duration", positive=True)
+    parts: list[Demand] = []
+    for i, d in enumerate(ci.demand):
+        parts.append(_demand(d, f"demand[{i}]", F, Qty, base_dir, p_atm, T_amb))
+    demand = parts[0] if len(parts) == 1 else TotalDemand(parts)
+
+    p_top = max(c.unload_pressure for c in comps)
+    p0 = P(ci.receiver.initial_pressure, "receiver.initial_pressure") if ci.receiver.initial_pressure else p_top
+
+    kL, note = 0.0, ""
+    if ci.leaks is not None:
+        kL, note = _leaks(ci.leaks, demand, duration, P, F, Qty, T_rec, p_top)
+    net = ci.network
+    p_min = P(net.min_pressure, "network.min_pressure") if net.min_pressure else min(c.load_pressure for c in comps)
+    pipe_dp = pipe_q = 0.0
+    if net.pipe_pressure_drop is not None:
+        pipe_dp = units.pressure_difference(net.pipe_pressure_drop, "network.pipe_pressure_drop",
+                                            what="network.pipe_pressure_drop")
+        if net.pipe_design_flow is None:
+            raise InputError("network.pipe_design_flow: give the flow at which pipe_pressure_drop "
+                             "occurs, e.g. \"8 m3/min FAD\"", param="network.pipe_design_flow")
+        pipe_q = F(net.pipe_design_flow, "network.pipe_design_flow")
+        if pipe_q <= 0:
+            raise InputError("network.pipe_design_flow must be positive", param="network.pipe_design_flow")
+    plant = Plant(volume=V, temperature=T_rec, compressors=comps, demand=demand, leak_coefficient=kL,
+                  p0=p0, p_atm=p_atm, min_pressure=p_min, pipe_dp=pipe_dp, pipe_flow=pipe_q or 1.0,
+                  R=R_AIR, initial_states=states)
+    out_step = (Qty(ci.simulation.output_step, "s", "simulation.output_step", positive=True)
+                if ci.simulation.output_step else None)
+    price, currency = 0.0, "EUR"
+    if ci.economics.energy_price:
+        price, currency = _price(ci.economics.energy_price)
+    co2 = 0.2958
+    if ci.economics.co2_intensity:
+        co2 = Qty(ci.economics.co2_intensity, "kg/kWh", "economics.co2_intensity", nonnegative=True)
+    vols = [Qty(v, "m^3", f"study.receiver_volumes[{j}]", positive=True)
+            for j, v in enumerate(ci.study.receiver_volumes)]
+    return SystemCase(plant=plant, duration=duration, output_step=out_step, energy_price=price,
+                      currency=currency, co2_intensity=co2, title=ci.title or "",
+                      study_volumes=vols, leak_note=note, base_dir=base_dir, t_amb=T_amb)
+
+
+def _price(text: str) -> tuple[float, str]:
+    m = re.match(r"^\s*([0-9.eE+-]+)\s*([A-Za-z€$£]+)\s*/\s*(kWh|MWh)\s*$", text)
+    if not m:
+        raise InputError(f"economics.energy_price: cannot read {text!r}: write e.g. '0.15 EUR/kWh'",
+                         param="economics.energy_price")
+    v = float(m.group(1)) / (1000.0 if m.group(3) == "MWh" else 1.0)
+    if v < 0 or not math.isfinite(v):
+        raise InputError("economics.energy_price must not be negative", param="economics.energy_price")
+    cur = {"€": "EUR", "$": "USD", "£": "GBP"}.get(m.group(2), m.group(2))
+    return v, cur
+
+
+def _demand(d: DemandIn, k: str, F: Any, Qty: Any, base_dir: Path | None, p_atm: float,
+            T_amb: float) -> Demand:
+    given = [x for x in ("flow", "schedule", "csv") if getattr(d, x) is not None]
+    if len(given) != 1:
+        raise InputError(f"{k}: give exactly one of flow, schedule or csv (got {', '.join(given) or 'none'})",
+                         param=k)
+    if d.scale <= 0:
+        raise InputError(f"{k}.scale must be positive, got {d.scale!r}", param=f"{k}.scale")
+    sc = float(d.scale)
+    if d.flow is not None:
+        return ConstantDemand(sc * F(d.flow, f"{k}.flow"))
+    if d.schedule is not None:
+        if d.period is None:
+            raise InputError(f"{k}.period: a schedule needs its period, e.g. \"24 h\" or \"168 h\"",
+                             param=f"{k}.period")
+        period = Qty(d.period, "s", f"{k}.period", positive=True)
+        starts, flows = [], []
+        for j, row in enumerate(d.schedule):
+            if len(row) != 2:
+                raise InputError(f"{k}.schedule[{j}]: write [\"start\", \"flow\"], e.g. [\"6 h\", "
+                                 "\"8 m3/min FAD\"]", param=f"{k}.schedule")
+            starts.append(Qty(row[0], "s", f"{k}.schedule[{j}]", nonnegative=True))
+            flows.append(sc * F(row[1], f"{k}.schedule[{j}]"))
+        try:
+            return ScheduleDemand(period, starts, flows)
+        except InputError as exc:
+            raise InputError(f"{k}.schedule: {exc.message}", param=f"{k}.schedule") from None
+    return _csv_demand(d, k, F, Qty, base_dir, sc)
+
+
+def _csv_demand(d: DemandIn, k: str, F: Any, Qty: Any, base_dir: Path | None, sc: float) -> Demand:
+    import numpy as np
+    import pandas as pd
+
+    path = Path(str(d.csv))
+    if not path.is_absolute() and base_dir is not None:
+        path = base_dir / path
+    if not path.exists():
+        raise InputError(f"{k}.csv: file {str(path)!r} not found", param=f"{k}.csv")
+    if d.flow_unit is None:
+        raise InputError(f"{k}.flow_unit: say the unit of the flow column, e.g. \"m3/min FAD\" or \"kg/s\"",
+                         param=f"{k}.flow_unit")
+    try:
+        df = pd.read_csv(path, engine="pyarrow") if path.stat().st_size > 1e6 else pd.read_csv(path)
+    except Exception as exc:
+        raise InputError(f"{k}.csv: cannot read {str(path)!r}: {exc}", param=f"{k}.csv") from None
+    tc = d.time_column or df.columns[0]
+    fc = d.flow_column or (df.columns[1] if len(df.columns) > 1 else None)
+    for col, key in ((tc, "time_column"), (fc, "flow_column")):
+        if col is None or col not in df.columns:
+            raise InputError(f"{k}.{key}: column {col!r} not in {str(path)!r} (columns: "
+                             f"{', '.join(map(str, df.columns))})", param=f"{k}.{key}")
+    t_scale = Qty(f"1 {d.time_unit}", "s", f"{k}.time_unit", positive=True)
+    f_scale = F(f"1 {d.flow_unit}", f"{k}.flow_unit")
+    t = pd.to_numeric(df[tc], errors="coerce").to_numpy(dtype=float) * t_scale
+    f = pd.to_numeric(df[fc], errors="coerce").to_numpy(dtype=float) * f_scale * sc
+    bad = ~np.isfinite(t) | ~np.isfinite(f)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InputError(f"{k}.csv: row {i + 2} of {path.name} is not numeric", param=f"{k}.csv")
+    try:
+        return SeriesDemand(t, f, repeat=d.repeat)
+    except InputError as exc:
+        raise InputError(f"{k}.csv: {exc.message}", param=f"{k}.csv") from None
+
+
+def _leaks(lk: LeaksIn, demand: Demand, duration: float, P: Any, F: Any, Qty: Any, T: float,
+           p_top: float) -> tuple[float, str]:
+    given = [x for x in ("fraction", "flow", "hole_diameter") if getattr(lk, x) is not None]
+    if len(given) != 1:
+        raise InputError(f"leaks: give exactly one of fraction, flow or hole_diameter (got "
+                         f"{', '.join(given) or 'none'})", param="leaks")
+    if lk.hole_diameter is not None:
+        dia = Qty(lk.hole_diameter, "m", "leaks.hole_diameter", positive=True)
+        if lk.holes < 1:
+            raise InputError("leaks.holes must be at least 1", param="leaks.holes")
+        try:
+            k = lk.holes * choked_leak_coefficient(dia, float(lk.discharge_coefficient), T)
+        except InputError as exc:
+            raise InputError(f"leaks.{exc.param}: {exc.message}", param=f"leaks.{exc.param}") from None
+        return k, f"{lk.holes} hole(s) of {lk.hole_diameter}, C_d = {lk.discharge_coefficient}"
+    p_ref = P(lk.reference_pressure, "leaks.reference_pressure") if lk.reference_pressure else p_top
+    if lk.flow is not None:
+        q = F(lk.flow, "leaks.flow")
+        return q / p_ref, f"{lk.flow} at {lk.reference_pressure or 'the top cut-out pressure'}"
+    frac = _fraction(str(lk.fraction), "leaks.fraction")
+    mean = demand.mean(min(duration, 366 * 86400.0))
+    q = frac / (1.0 - frac) * mean
+    return q / p_ref, (f"leaks = {frac:.1%} of (demand + leaks) at "
+                       f"{lk.reference_pressure or 'the top cut-out pressure'}")
+
+
+def load_case(path: str | Path) -> SystemCase:
+    """Read a system case from a TOML file."""
+    p = Path(path)
+    if not p.exists():
+        raise InputError(f"case file {str(p)!r} not found", param="case")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{p.name} is not valid TOML: {exc}", param="case") from None
+    return parse_case(data, base_dir=p.parent)

@@ -1,0 +1,541 @@
+"""Event-to-event analytic integration of a compressed-air plant with one receiver.
+
+Model (isothermal lumped receiver, stated): the air in the receiver, the pipes and the
+dryers is one volume ``V`` at the constant temperature ``T``; its pressure obeys the
+mass balance (review eq. 6 at constant T)
+
+.. math:: \\frac{V}{R T} \\frac{dp}{dt} = \\sum_i q_i(p) - d(t) - k_L p
+
+with the compressors' delivery ``q_i = q_{0,i} + q_{1,i} p`` (constant for load/unload,
+affine in a modulation band), the demand ``d(t)`` piecewise constant over the steps of
+its profile and the leak ``k_L p`` (choked orifices).  Between two control events the
+equation is linear with constant coefficients on each demand step,
+``dp/dt = alpha_k - beta p``, so over a step of length ``h``
+
+.. math:: p_{k+1} = p_k e^{-\\beta h} + \\alpha_k h \\, \\varphi(\\beta h), \\qquad
+          \\varphi(x) = \\frac{1 - e^{-x}}{x},
+
+which is evaluated for thousands of steps at once (an affine recurrence: a linear filter
+on uniform steps, a cumulative product otherwise).  A switching pressure ``p_s`` reached
+inside a step is found in closed form,
+
+.. math:: \\tau = \\frac{p_s - p_k}{\\alpha_k - \\beta p_k} \\,
+          \\frac{-\\ln(1 - r)}{r}, \\qquad r = \\frac{\\beta (p_s - p_k)}{\\alpha_k - \\beta p_k},
+
+timers (run-on, minimum load time, start lock-out, run-up) end a chunk at a known time,
+and integrals of pressure (energy of modulated machines, leak mass) are closed forms too.
+No time stepping is involved: the cost is proportional to the number of demand steps
+(vectorised) plus the number of control events (a Python loop).
+
+If the compressors cannot hold the pressure above atmospheric the receiver is *starved*:
+its pressure stays at ``p_floor`` and the part of the demand that cannot be served is
+booked as ``unserved`` (the result reports it instead of a wrong average).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from airtank.errors import ConvergenceError
+
+from .compressors import LOADED, UNLOADED, Compressor, Machine
+from .demand import Demand
+
+F64 = NDArray[np.float64]
+_INF = math.inf
+
+
+@dataclass
+class Plant:
+    """A plant in SI units: receiver, compressors, demand, leaks, end-use requirement.
+
+    Parameters
+    ----------
+    volume : float
+        Receiver (plus pipe) volume [m³].
+    temperature : float
+        Receiver temperature, constant (isothermal model) [K].
+    compressors : list of Compressor
+    demand : Demand
+        Total demand of the consumers [kg/s].
+    leak_coefficient : float
+        ``k_L`` in ``q_leak = k_L p`` [kg/(s Pa)].
+    p0 : float
+        Initial receiver pressure [Pa abs].
+    p_atm : float
+        Atmospheric pressure [Pa abs] (the floor of the receiver pressure).
+    min_pressure : float
+        End-use pressure requirement [Pa abs] (for ``time_below_min_s``).
+    pipe_dp : float
+        Pressure drop receiver -> end use at ``pipe_flow`` [Pa]; scales with the demand
+        squared (turbulent, quasi-steady pipe).
+    pipe_flow : float
+        Demand at which ``pipe_dp`` is given [kg/s].
+    R : float
+        Gas constant [J/(kg K)].
+    """
+
+    volume: float
+    temperature: float
+    compressors: list[Compressor]
+    demand: Demand
+    leak_coefficient: float = 0.0
+    p0: float = 0.0
+    p_atm: float = 101325.0
+    min_pressure: float = 0.0
+    pipe_dp: float = 0.0
+    pipe_flow: float = 1.0
+    R: float = 287.05
+    initial_states: list[int] = field(default_factory=list)
+
+
+@dataclass
+class RawRun:
+    """What the integrator measured (SI); turned into a SystemResult by the workflow."""
+
+    duration: float
+    p_end: float
+    p_min: float
+    p_max: float
+    p_enduse_min: float
+    int_p: float
+    demand_kg: float
+    leak_kg: float
+    unserved_kg: float
+    starved_s: float
+    below_s: float
+    n_events: int
+    machines: list[Machine]
+    samples: dict[str, Any]
+
+
+def _phi(x: F64) -> F64:
+    """(1 - e^-x)/x, stable at 0."""
+    small = np.abs(x) < 1e-6
+    xs = np.where(small, 1.0, x)
+    return np.where(small, 1.0 - 0.5 * x + x * x / 6.0, -np.expm1(-xs) / xs)
+
+
+def _psi(x: F64) -> F64:
+    """(x - 1 + e^-x)/x^2, stable at 0 (so that int_0^h p dt = p0 h + (a - b p0) h^2 psi)."""
+    small = np.abs(x) < 1e-4
+    xs = np.where(small, 1.0, x)
+    return np.where(small, 0.5 - x / 6.0 + x * x / 24.0, (xs + np.expm1(-xs)) / (xs * xs))
+
+
+def _phis(x: float) -> float:
+    return 1.0 - 0.5 * x + x * x / 6.0 if abs(x) < 1e-6 else -math.expm1(-x) / x
+
+
+def _cross_scalar(pk: float, h: float, alpha: float, beta: float, thr: float) -> float:
+    """Scalar version of :func:`_cross_time`."""
+    f0 = alpha - beta * pk
+    if f0 == 0.0:
+        return h
+    lin = (thr - pk) / f0
+    r = beta * lin
+    if r >= 1.0:
+        return h
+    L = 1.0 + 0.5 * r if abs(r) < 1e-8 else -math.log1p(-r) / r
+    return min(max(lin * L, 0.0), h)
+
+
+def _scan(p0: float, beta: float, h: F64, alpha: F64, uniform: bool = False) -> F64:
+    """Pressures at the ends of the steps of an affine recurrence (length len(h)+1)."""
+    n = h.size
+    if uniform and n > 8:
+        hp = np.empty(n)
+        hp[1:-1] = h[1] * _phis(beta * h[1])
+        hp[0] = h[0] * _phis(beta * h[0])
+        hp[-1] = h[-1] * _phis(beta * h[-1])
+        inc = alpha * hp
+    else:
+        inc = alpha * h * _phi(beta * h)
+    out = np.empty(n + 1)
+    out[0] = p0
+    if beta == 0.0:
+        np.cumsum(inc, out=out[1:])
+        out[1:] += p0
+        return out
+    x = beta * h
+    if n > 8 and (uniform or np.ptp(h[1:-1]) == 0.0) and beta * (h[1] * n) > 240.0:
+        from scipy.signal import lfilter
+
+        a0 = math.exp(-x[0])
+        p1 = a0 * p0 + inc[0]
+        ai = math.exp(-x[1])
+        y, _ = lfilter([1.0], [1.0, -ai], inc[1:-1], zi=[ai * p1])
+        out[1] = p1
+        out[2:-1] = y
+        out[-1] = math.exp(-x[-1]) * out[-2] + inc[-1]
+        return out
+    # irregular steps: p_n = A_n (p0 + sum_j inc_j / A_{j+1}) in blocks with bounded growth
+    E = np.cumsum(x)
+    start, pk, e0 = 0, p0, 0.0
+    while start < n:
+        stop = int(np.searchsorted(E, e0 + 30.0, side="right"))
+        if stop <= start + 1:
+            out[start + 1] = math.exp(-x[start]) * pk + inc[start]
+            start, pk, e0 = start + 1, out[start + 1], E[start]
+            continue
+        Eb = E[start:stop] - e0
+        s = np.cumsum(inc[start:stop] * np.exp(Eb))
+        out[start + 1: stop + 1] = np.exp(-Eb) * (pk + s)
+        start, pk, e0 = stop, out[stop], E[stop - 1]
+    return out
+
+
+class _UniformScan:
+    """Affine recurrence on uniform steps with cached growth factors.
+
+    For steps of equal length ``h`` the pressures are
+    ``p_j = w^-j (p_0 + sum_{i<j} inc_i w^(i+1))`` with ``w = e^(beta h)``; the powers are
+    kept between chunks (beta changes only when a modulating machine changes segment),
+    and a chunk is limited to ``beta h n <= 30`` so that the powers stay well scaled.
+    """
+
+    __slots__ = ("beta", "dn", "h", "hphi", "up")
+
+    def __init__(self) -> None:
+        self.beta = math.nan
+        self.h = math.nan
+        self.up = np.empty(0)
+        self.dn = np.empty(0)
+        self.hphi = 0.0
+
+    def max_steps(self, beta: float, h: float) -> int:
+        x = beta * h
+        return 1 << 62 if x <= 0.0 else max(int(30.0 / x), 1)
+
+    def __call__(self, p0: float, beta: float, grid: F64, alpha: F64) -> F64:
+        h = grid[2] - grid[1]
+        n = alpha.size
+        if beta != self.beta or h != self.h or self.up.size < n:
+            m = max(n, 2 * self.up.size if (beta == self.beta and h == self.h) else n, 64)
+            m = min(m, self.max_steps(beta, h) + 2)
+            e = beta * h * np.arange(1, m + 1, dtype=float)
+            self.up, self.dn = np.exp(e), np.exp(-e)
+            self.beta, self.h = beta, h
+            self.hphi = h * _phis(beta * h)
+        out = np.empty(n + 1)
+        out[0] = p0
+        h0 = grid[1] - grid[0]
+        p1 = p0 * math.exp(-beta * h0) + alpha[0] * h0 * _phis(beta * h0)
+        out[1] = p1
+        inc = alpha[1:] * self.hphi
+        m = n - 1
+        out[2:] = self.dn[:m] * (p1 + np.cumsum(inc * self.up[:m]))
+        # last step may be shorter: redo it exactly
+        hl = grid[-1] - grid[-2]
+        if hl != h and n >= 2:
+            out[-1] = out[-2] * math.exp(-beta * hl) + alpha[-1] * hl * _phis(beta * hl)
+        return out
+
+
+def _int_p(pk: F64, h: F64, alpha: F64, beta: float) -> F64:
+    """Integral of p over each step [Pa s]."""
+    return pk * h + (alpha - beta * pk) * h * h * _psi(beta * h)
+
+
+def _time_below(pa: F64, pb: F64, h: F64, alpha: F64, beta: float, thr: F64) -> float:
+    """Time spent with p < thr inside steps whose end pressures are pa, pb (monotone)."""
+    below_a, below_b = pa < thr, pb < thr
+    total = float(np.sum(h[below_a & below_b]))
+    cross = below_a != below_b
+    if np.any(cross):
+        tau = _cross_time(pa[cross], h[cross], alpha[cross], beta, thr[cross])
+        total += float(np.sum(np.where(below_a[cross], tau, h[cross] - tau)))
+    return total
+
+
+def _cross_time(pk: F64 | float, h: F64 | float, alpha: F64 | float, beta: float,
+                thr: F64 | float) -> Any:
+    """Time from p_k to reach thr inside a step (closed form), clipped to [0, h]."""
+    f0 = np.asarray(alpha - beta * np.asarray(pk), dtype=float)
+    dp = np.asarray(thr - np.asarray(pk), dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lin = np.where(f0 != 0.0, dp / np.where(f0 != 0.0, f0, 1.0), np.asarray(h, dtype=float))
+        r = beta * lin
+        small = np.abs(r) < 1e-8
+        rr = np.where(small | (r >= 1.0), 0.5, r)
+        L = np.where(small, 1.0 + 0.5 * r, -np.log1p(-rr) / rr)
+    tau = np.where(r >= 1.0, h, lin * L)
+    return np.clip(tau, 0.0, h)
+
+
+class _Samples:
+    def __init__(self, step: float, n_machines: int) -> None:
+        self.step = step
+        self.j = 0
+        self.t: list[F64] = []
+        self.p: list[F64] = []
+        self.d: list[F64] = []
+        self.states: list[list[F64]] = [[] for _ in range(n_machines)]
+        self.flow: list[list[F64]] = [[] for _ in range(n_machines)]
+        self.power: list[list[F64]] = [[] for _ in range(n_machines)]
+
+    def take(self, t0: float, grid: F64, pk: F64, alpha: F64, beta: float, t_stop: float,
+             d: F64, machines: list[Machine], coeffs: list[tuple[float, float, float, float]],
+             inclusive: bool = False) -> None:
+        """Record samples at j*step within [t0, t_stop) (or ] if inclusive)."""
+        j0 = self.j
+        j1 = math.floor(t_stop / self.step)
+        if not inclusive and j1 * self.step >= t_stop:
+            j1 -= 1
+        if j1 < j0:
+            return
+        ts = np.arange(j0, j1 + 1, dtype=float) * self.step
+        self.j = j1 + 1
+        k = np.clip(np.searchsorted(grid, ts, side="right") - 1, 0, pk.size - 1)
+        tau = ts - grid[k]
+        ps = pk[k] + (alpha[k] - beta * pk[k]) * tau * _phi(beta * tau)
+        self.t.append(ts)
+        self.p.append(ps)
+        self.d.append(d[k])
+        for i, (m, (q0, q1, w0, w1)) in enumerate(zip(machines, coeffs, strict=True)):
+            self.states[i].append(np.full(ts.size, float(m.state)))
+            self.flow[i].append(q0 + q1 * ps)
+            w = w0 + w1 * ps
+            if m.state == UNLOADED and m.c.blowdown_time > 0:
+                ramp = np.clip(1.0 - (ts - m.t_unl) / m.c.blowdown_time, 0.0, 1.0)
+                w = w + (m.p_at_unload_W - m.c.power_unloaded) * ramp
+            self.power[i].append(w)
+
+    def arrays(self) -> dict[str, Any]:
+        def cat(x: list[F64]) -> F64:
+            return np.concatenate(x) if x else np.empty(0)
+
+        return {
+            "time_s": cat(self.t),
+            "p_Pa": cat(self.p),
+            "demand_kg_s": cat(self.d),
+            "state": [cat(s) for s in self.states],
+            "qm_kg_s": [cat(s) for s in self.flow],
+            "P_W": [cat(s) for s in self.power],
+        }
+
+
+def run(plant: Plant, duration: float, output_step: float,
+        progress: Callable[[float], None] | None = None) -> RawRun:
+    """Integrate ``plant`` over ``[0, duration]`` event to event (see module docstring)."""
+    V, T, R = plant.volume, plant.temperature, plant.R
+    cst = R * T / V  # Pa per kg
+    kL = plant.leak_coefficient
+    demand = plant.demand
+    machines = [Machine(c) for c in plant.compressors]
+    for m, s in zip(machines, plant.initial_states, strict=False):
+        m.state = s
+        if s == UNLOADED:
+            m.t_unl = -1e300
+        if s == LOADED:
+            m.seg = m._seg_for(plant.p0, -1.0)
+    p_floor = plant.p_atm
+    p_req = plant.min_pressure
+    dp_pipe_coef = plant.pipe_dp / plant.pipe_flow**2 if plant.pipe_dp > 0 else 0.0
+    samples = _Samples(output_step, len(machines))
+
+    t, p = 0.0, float(plant.p0)
+    p_min = p_max = p
+    p_eu_min = math.inf
+    int_p = demand_kg = unserved = starved_s = below_s = 0.0
+    n_events = 0
+    hint = demand.step_hint if math.isfinite(demand.step_hint) else 60.0
+    span_max = max(3600.0, 2e5 * hint)
+    span = min(max(60.0, 50.0 * hint), span_max)
+    last_event_t = 0.0
+    zero_steps = 0
+    wall_next = _time.perf_counter() + 0.25
+
+    def rates(tq: float) -> float:
+        # demand just after tq (the step that starts at or contains tq)
+        return float(demand.values_at(np.array([tq + 1e-9 * max(1.0, abs(tq))]))[0])
+
+    nm = len(machines)
+    has_bps = any(m.c.breakpoints for m in machines)
+    uscan = _UniformScan()
+    varying = getattr(demand, "_varying", None)
+    uniform_demand = bool(getattr(demand, "uniform", False)) or (
+        varying is not None and len(varying) == 1 and bool(getattr(varying[0], "uniform", False)))
+    prev_gap = 0.0
+    while t < duration:
+        # --- settle the controls at (t, p) ---
+        d_now = rates(t) if (has_bps or p <= p_floor) else 0.0
+        for _ in range(4 * nm + 4):
+            q0s = q1s = 0.0
+            for m in machines:
+                c0, c1, _, _ = m.coeffs()
+                q0s += c0
+                q1s += c1
+            sgn = q0s + q1s * p - d_now - kL * p
+            changed = False
+            for m in machines:
+                if m.transition(p, t, sgn):
+                    changed = True
+            if not changed:
+                break
+        else:  # pragma: no cover - controls oscillating at one instant
+            raise ConvergenceError(f"compressor controls do not settle at t = {t:g} s, p = {p:g} Pa",
+                                   param="compressor")
+        lo, hi, t_timer = -_INF, _INF, _INF
+        coeffs = []
+        q0s = q1s = 0.0
+        for m in machines:
+            cf = m.coeffs()
+            coeffs.append(cf)
+            q0s += cf[0]
+            q1s += cf[1]
+            l_, h_, tt_ = m.thresholds(t)
+            if l_ > lo:
+                lo = l_
+            if h_ < hi:
+                hi = h_
+            if tt_ < t_timer:
+                t_timer = tt_
+        beta = cst * (kL - q1s)
+        a0 = cst * q0s
+        starved = p <= p_floor and (a0 - beta * p - cst * d_now) <= 0.0
+        if not starved and p_floor > lo:
+            lo = p_floor
+        t_end = min(t + span, t_timer, duration)
+        if uniform_demand and beta > 0.0:
+            t_end = min(t_end, t + hint * uscan.max_steps(beta, hint))
+        if t_end <= t:
+            t_end = min(duration, math.nextafter(t, _INF))
+        grid, d, uniform = demand.chunk(t, t_end)
+        h = np.diff(grid)
+        alpha = a0 - cst * d
+        event = False
+        if starved:
+            net = alpha - beta * p_floor
+            pos = np.flatnonzero(net > 0.0)
+            k = int(pos[0]) if pos.size else h.size
+            hh, nn = h[:k], net[:k]
+            T_c = float(grid[k] - t)
+            unserved += float(np.dot(-nn, hh)) / cst
+            starved_s += T_c
+            Ip = p_floor * T_c
+            int_p += Ip
+            demand_kg += float(np.dot(d[:k], hh))
+            if p_floor < p_req:
+                below_s += T_c
+            p_eu_min = min(p_eu_min, p_floor - (dp_pipe_coef * float(np.max(d[:k])) ** 2 if k else 0.0))
+            p_min = min(p_min, p_floor)
+            kk = max(k, 1)
+            if samples.j * output_step < t + T_c:
+                samples.take(t, grid[:kk], np.full(kk, p_floor), np.full(kk, beta * p_floor), beta,
+                             t + T_c, d[:kk], machines, coeffs)
+            t_new, p_new = float(grid[k]), p_floor
+            event = k < h.size or t_new == t_timer
+        else:
+            n = h.size
+            if uniform and n > 8 and beta > 0.0:
+                ps = uscan(p, beta, grid, alpha)
+            else:
+                ps = _scan(p, beta, h, alpha, uniform)
+            p_lo_c = float(ps.min())
+            p_hi_c = float(ps.max())
+            crossed = p_hi_c >= hi or p_lo_c <= lo
+            if crossed:
+                if hi < _INF and p_hi_c >= hi:
+                    hit = ps[1:] >= hi
+                    if p_lo_c <= lo:
+                        hit |= ps[1:] <= lo
+                else:
+                    hit = ps[1:] <= lo
+                k = int(np.argmax(hit))
+            if crossed:
+                thr = hi if ps[k + 1] >= hi else lo
+                tau = _cross_scalar(float(ps[k]), float(h[k]), float(alpha[k]), beta, thr)
+                event = True
+                t_new = float(grid[k]) + tau
+                p_new = float(thr)
+                n = k + 1
+                Dm = float(np.dot(d[:k], h[:k])) + float(d[k]) * tau
+                p_lo_c = min(float(np.min(ps[: k + 1])), p_new)
+                p_hi_c = max(float(np.max(ps[: k + 1])), p_new)
+            else:
+                t_new = float(t_end)
+                p_new = float(ps[-1])
+                event = t_new == t_timer
+                Dm = float(np.dot(d, h))
+            T_c = t_new - t
+            if beta * T_c > 1e-6:
+                Ip = (a0 * T_c - cst * Dm - (p_new - p)) / beta
+            else:
+                hs = h[:n].copy()
+                hs[-1] = T_c - (float(grid[n - 1]) - t)
+                Ip = float(np.sum(_int_p(ps[:n], hs, alpha[:n], beta)))
+            int_p += Ip
+            demand_kg += Dm
+            if p_lo_c < p_min:
+                p_min = p_lo_c
+            if p_hi_c > p_max:
+                p_max = p_hi_c
+            need_below = p_req > 0.0 and p_lo_c < p_req + (
+                dp_pipe_coef * float(np.max(d[:n])) ** 2 if dp_pipe_coef > 0.0 else 0.0)
+            need_samples = samples.j * output_step < t_new
+            if dp_pipe_coef > 0.0 or need_below or need_samples:
+                hs = h[:n].copy()
+                hs[-1] = T_c - (float(grid[n - 1]) - t)
+                pk = ps[:n]
+                pe = ps[1: n + 1].copy()
+                pe[-1] = p_new
+                dn, an = d[:n], alpha[:n]
+                if dp_pipe_coef > 0.0:
+                    dpp = dp_pipe_coef * dn * dn
+                    p_eu_min = min(p_eu_min, float(np.min(np.minimum(pk, pe) - dpp)))
+                    thr_arr = p_req + dpp
+                else:
+                    p_eu_min = min(p_eu_min, p_lo_c)
+                    thr_arr = np.full(n, p_req)
+                if need_below:
+                    below_s += _time_below(pk, pe, hs, an, beta, thr_arr)
+                if need_samples:
+                    samples.take(t, grid[:n], pk, an, beta, t_new, dn, machines, coeffs)
+            elif p_lo_c < p_eu_min:
+                p_eu_min = p_lo_c
+        for m, (q0, q1, w0, w1) in zip(machines, coeffs, strict=True):
+            m.E_J += w0 * T_c + w1 * Ip
+            m.m_kg += q0 * T_c + q1 * Ip
+            m.t_state[m.state] += T_c
+        # chunk sizing: about three event intervals, grow while nothing happens
+        if event:
+            n_events += 1
+            gap = t_new - last_event_t
+            last_event_t = t_new
+            span = min(max(1.25 * max(gap, prev_gap), 4.0 * hint, 1.0), span_max)
+            prev_gap = gap
+            zero_steps = zero_steps + 1 if t_new == t else 0
+            if zero_steps > 1000:  # pragma: no cover - defensive
+                raise ConvergenceError(f"events do not advance time at t = {t:g} s", param="compressor")
+        else:
+            span = min(2.0 * span, span_max)
+        t, p = t_new, p_new
+        if progress is not None and _time.perf_counter() > wall_next:
+            progress(min(t / duration, 1.0))
+            wall_next = _time.perf_counter() + 0.25
+    for m in machines:
+        m.finish(duration)
+        m.E_J += m.blow_extra_J
+    # final sample at t = duration
+    if samples.j * output_step <= duration + 1e-9 * max(1.0, duration):
+        d_end = demand.values_at(np.array([duration - 1e-9 * max(1.0, duration)]))
+        coeffs = [m.coeffs() for m in machines]
+        samples.take(duration, np.array([duration]), np.array([p]), np.zeros(1), 0.0, duration,
+                     d_end, machines, coeffs, inclusive=True)
+    if progress is not None:
+        progress(1.0)
+    if not math.isfinite(p_eu_min):
+        p_eu_min = p_min
+    leak_kg = kL * int_p
+    return RawRun(duration=duration, p_end=p, p_min=p_min, p_max=p_max, p_enduse_min=p_eu_min,
+                  int_p=int_p, demand_kg=demand_kg, leak_kg=leak_kg, unserved_kg=unserved,
+                  starved_s=starved_s, below_s=below_s, n_events=n_events, machines=machines,
+                  samples=samples.arrays())

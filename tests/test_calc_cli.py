@@ -252,3 +252,38 @@ def test_human_tables_print(capsys, units):
         assert main([*c, "--units", units]) == 0
         out = capsys.readouterr().out
         assert out.strip() and "nan" not in out.lower()
+
+
+def test_metered_and_bridging_solve_for_other_unknowns(capsys):
+    base = ("--flow", "300 scfm", "--metered-flow", "100 scfm", "--p-start", "110 psig", "--p-end", "90 psig")
+    V = run_json(capsys, "size", "metered", "--duration", "2 min", *base)["V_m3"]
+    t = run_json(capsys, "size", "metered", "--volume", f"{V!r} m3", *base)["t_s"]
+    assert t == pytest.approx(120.0, rel=1e-9)
+    b = run_json(capsys, "size", "bridging", "--distance", "250 ft", "--velocity", "25 ft/s", "--flow", "100 scfm",
+                 "--dp", "5 psi")
+    d = run_json(capsys, "size", "bridging", "--distance", "250 ft", "--velocity", "25 ft/s", "--flow", "100 scfm",
+                 "--volume", f"{b['V_m3']!r} m3")
+    assert d["dp_Pa"] == pytest.approx(5 * PSI, rel=1e-9)
+
+
+def test_leak_tests_with_cost_options(capsys):
+    o = run_json(capsys, "leak", "orifice", "--diameter", "0.125 in", "--pressure", "100 psig", "--hours", "8760 h",
+                 "--spc", "0.2 kW/scfm", "--rate", "0.1 USD/kWh", "--ei", "0.4 kg/kWh")
+    assert o["P_W"] == pytest.approx(0.2e3 * o["scfm"], rel=2e-3)  # scfm vs free air at 101.325 kPa
+    assert o["energy_kWh_per_year"] == pytest.approx(o["P_W"] / 1e3 * 8760, rel=1e-9)
+    assert o["co2_kg_per_year"] == pytest.approx(0.4 * o["energy_kWh_per_year"], rel=1e-9)
+    d = run_json(capsys, "leak", "decay", "--volume", "500 L", "--p-start", "7 bar(g)", "--p-end", "5 bar(g)",
+                 "--duration", "3 min", "--hours", "8760")
+    assert d["spc_assumed"] is True and d["P_W"] > 0  # review's 0.10 kWh/Nm³
+    assert "--hours" in run_err(capsys, "leak", "decay", "--volume", "500 L", "--p-start", "7 bar(g)", "--p-end",
+                                "5 bar(g)", "--duration", "3 min", "--rate", "0.1")
+    assert "--capacity" in run_err(capsys, "leak", "timing", "--load-time", "20 s", "--unload-time", "60 s",
+                                   "--hours", "8760")
+
+
+def test_cylinder_cost_keeps_air_power(capsys):
+    c = run_json(capsys, "cylinder", "--bore", "50 mm", "--rod", "20 mm", "--stroke", "200 mm", "--p-extend",
+                 "6 bar(g)", "--rate", "10/min", "--hours", "4000", "--price", "0.2 EUR/kWh")
+    assert c["P_W"] == pytest.approx(c["E_J"] * 10 / 60, rel=1e-12)
+    assert c["P_compressor_W"] > c["P_W"]  # the review's SPC is above the ideal expansion energy
+    assert c["cost_per_year"] == pytest.approx(0.2 * c["energy_kWh_per_year"], rel=1e-12)

@@ -166,12 +166,12 @@ def annual_energy(power: Any, hours: Any) -> Any:
 def annual_cost(energy_kWh: Any, rate: Any) -> Any:
     """Review eq. (11): AEC = EC·ER [currency/year] from kWh/year and the rate [currency/kWh].
 
-    >>> annual_cost(87600.0, 0.15)
+    >>> round(annual_cost(87600.0, 0.15), 6)
     13140.0
     """
     E = arr(energy_kWh, "energy", what="annual energy", unit="kWh", nonnegative=True)
     r = arr(rate, "rate", what="electricity rate", unit="per kWh", nonnegative=True)
-    return out(np.round(E * r, 9))
+    return out(E * r)
 
 
 def annual_co2(energy_kWh: Any, intensity: Any = EI_EU_2016) -> Any:

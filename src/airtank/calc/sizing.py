@@ -48,6 +48,7 @@ __all__ = [
     "loadunload_cycles",
     "loadunload_dp",
     "loadunload_volume",
+    "metered_net_flow",
     "metered_volume",
     "usable_free_air",
 ]
@@ -220,13 +221,25 @@ def metered_volume(duration: Any, flow: Any, metered_flow: Any, p_start: Any, p_
     >>> round(metered_volume(60.0, 2.0 / 60, 1.0 / 60, 8e5, 6e5, p_atm=1e5), 12)
     0.5
     """
+    return dedicated_volume(duration, metered_net_flow(flow, metered_flow), p_start, p_end, p_atm)
+
+
+def metered_net_flow(flow: Any, metered_flow: Any) -> Any:
+    """Flow [m³/s] drawn from storage when a metering valve refills at ``metered_flow``.
+
+    Use it with :func:`dedicated_duration` / :func:`dedicated_pressure_end` to solve the
+    metered method for the time or the end pressure.
+
+    >>> metered_net_flow(0.3, 0.1)
+    0.19999999999999998
+    """
     q = arr(flow, "flow", what="flow", unit="m³/s", nonnegative=True)
     qm = arr(metered_flow, "metered_flow", what="metered refill flow", unit="m³/s", nonnegative=True)
     if np.any(qm >= q):
         raise InputError("metered refill flow is not below the event flow: the receiver never "
                          "empties, no storage is needed; lower --metered-flow or check --flow",
                          param="metered_flow")
-    return dedicated_volume(duration, q - qm, p_start, p_end, p_atm)
+    return out(q - qm)
 
 
 def bridging_volume(distance: Any, velocity: Any, flow: Any, dp: Any,

@@ -285,6 +285,35 @@ def _solve_one(names: dict[str, Any]) -> str:
     return missing[0]
 
 
+_SPC = typer.Option(None, "--spc", help="Specific power for the leak cost, e.g. '0.2 kW/scfm' or '0.1 kWh/Nm3' (default: the review's 0.10 kWh/Nm3).")
+_HOURS = typer.Option(None, "--hours", help="Hours per year under pressure; gives power, energy, cost and CO2 of the leak.")
+_RATE = typer.Option(None, "--rate", help="Electricity price, e.g. '0.15 EUR/kWh'.")
+_EIO = typer.Option(None, "--ei", help="CO2 intensity, e.g. '0.2958 kg/kWh' (default EU 2016).")
+_COST_ROWS = [("power", "P_W", "P"), ("energy", "energy_kWh_per_year", "kWh"),
+              ("cost per year", "cost_per_year", ""), ("CO₂", "co2_kg_per_year", "co2")]
+
+
+def _add_cost(data: dict[str, Any], q: float | None, spc: str | None, hours: str | None,
+              rate: str | None, ei: str | None, p_atm: float, T: float, need: str = "capacity") -> None:
+    """With --hours: add P_W, energy_kWh_per_year, cost_per_year, co2_kg_per_year (eqs. 19-22)."""
+    if hours is None:
+        for name, v in (("spc", spc), ("rate", rate), ("ei", ei)):
+            if v is not None:
+                raise _err(f"--{name} needs --hours (the hours per year under pressure) to give a "
+                           "yearly energy, cost and CO2", "hours")
+        return
+    if q is None:
+        raise _err(f"the air flow is unknown: give --{need} to cost it", need)
+    from airtank.calc import leaks
+    from airtank.calc.indicators import SPC_REVIEW
+    from airtank.constants import R_AIR, RHO_NORMAL
+
+    s = _spc(spc, p_atm, T) if spc is not None else SPC_REVIEW / RHO_NORMAL * p_atm / (R_AIR * T)
+    price, cur = _rate_price(rate)
+    data.update(leaks.leak_cost(q, s, _hours(hours), price, _ei(ei)))
+    data.update({"spc_J_per_m3": s, "spc_assumed": spc is None, "currency": cur})
+
+
 # ----------------------------------------------------------------------- register ---
 def register(app: typer.Typer) -> None:
     size = typer.Typer(help="Receiver sizing (review eqs. 1-5; US DOE/MEASUR methods).", no_args_is_help=True)
@@ -365,22 +394,33 @@ def _register_size(size: typer.Typer) -> None:
         metered_flow: str | None = typer.Option(None, "--metered-flow", help="Refill flow through the metering valve, with reference state."),
         p_start: str | None = typer.Option(None, "--p-start", help="Receiver pressure at the start."),
         p_end: str | None = typer.Option(None, "--p-end", help="Lowest acceptable pressure."),
+        volume: str | None = typer.Option(None, "--volume", help="Receiver volume (give it instead of --duration or --p-end to solve for that)."),
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
-        """Metered storage: V = t·(Q − q_m)·p_a/(p_i − p_f)."""
+        """Metered storage: V = t·(Q − q_m)·p_a/(p_i − p_f) (solve for V, t or p_f)."""
         from airtank.calc import sizing
 
         pa, T = _p_atm(p_atm), _temp(temperature)
         q = _free_flow(flow, "flow", pa, T)
         qm = _free_flow(metered_flow, "metered_flow", pa, T)
-        t = _q(duration, "duration", "s", "2 min", nonnegative=True)
-        p1, p2 = _p(p_start, "p_start", pa), _p(p_end, "p_end", pa)
-        V = sizing.metered_volume(t, q, qm, p1, p2, pa)
-        data = {"method": "metered", "V_m3": V, "t_s": t, "q_free_m3_s": q, "q_metered_free_m3_s": qm,
-                "p_start_Pa": p1, "p_end_Pa": p2, "free_air_m3": (q - qm) * t, "p_atm_Pa": pa,
-                "free_air_reference": _ref(pa, T)}
+        net = sizing.metered_net_flow(q, qm)
+        p1 = _p(p_start, "p_start", pa)
+        unknown = _solve_one({"volume": volume, "duration": duration, "p_end": p_end})
+        if unknown == "volume":
+            t, p2 = _q(duration, "duration", "s", "2 min", nonnegative=True), _p(p_end, "p_end", pa)
+            V = sizing.metered_volume(t, q, qm, p1, p2, pa)
+        elif unknown == "duration":
+            V, p2 = _vol(volume), _p(p_end, "p_end", pa)
+            t = sizing.dedicated_duration(V, net, p1, p2, pa)
+        else:
+            V, t = _vol(volume), _q(duration, "duration", "s", "2 min", nonnegative=True)
+            p2 = sizing.dedicated_pressure_end(V, t, net, p1, pa)
+        data = {"method": "metered", "solved_for": unknown, "V_m3": V, "t_s": t, "q_free_m3_s": q,
+                "q_metered_free_m3_s": qm, "p_start_Pa": p1, "p_end_Pa": p2, "free_air_m3": net * t,
+                "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
         _show("Receiver sizing: metered storage", data, [("volume", "V_m3", "V"), ("duration", "t_s", "t"),
               ("event flow", "q_free_m3_s", "q"), ("metered refill", "q_metered_free_m3_s", "q"),
+              ("start pressure", "p_start_Pa", "p"), ("end pressure", "p_end_Pa", "p"),
               ("free air from storage", "free_air_m3", "free")], as_json, units, pa, T)
 
     @size.command("bridging")
@@ -389,18 +429,25 @@ def _register_size(size: typer.Typer) -> None:
         velocity: str | None = typer.Option(None, "--velocity", help="Speed of the air/pressure signal, e.g. '25 ft/s'."),
         flow: str | None = typer.Option(None, "--flow", help="Flow to bridge, with reference state."),
         dp: str | None = typer.Option(None, "--dp", help="Allowed pressure drop."),
+        volume: str | None = typer.Option(None, "--volume", help="Receiver volume (instead of --dp: find the pressure drop)."),
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
-        """Bridging a compressor's reaction delay: V = (L/v)·Q·p_a/Δp."""
+        """Bridging a compressor's reaction delay: V = (L/v)·Q·p_a/Δp (solve for V or Δp)."""
         from airtank.calc import sizing
 
         pa, T = _p_atm(p_atm), _temp(temperature)
         L = _q(distance, "distance", "m", "100 m", nonnegative=True)
         v = _q(velocity, "velocity", "m/s", "10 m/s", positive=True)
-        q, d = _free_flow(flow, "flow", pa, T), _dp(dp)
-        V = sizing.bridging_volume(L, v, q, d, pa)
-        data = {"method": "bridging", "V_m3": V, "t_s": L / v, "q_free_m3_s": q, "dp_Pa": d,
-                "free_air_m3": q * L / v, "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
+        q = _free_flow(flow, "flow", pa, T)
+        unknown = _solve_one({"volume": volume, "dp": dp})
+        if unknown == "volume":
+            d = _dp(dp)
+            V = sizing.bridging_volume(L, v, q, d, pa)
+        else:
+            V = _vol(volume)
+            d = sizing.general_dp(V, q * L / v, pa)
+        data = {"method": "bridging", "solved_for": unknown, "V_m3": V, "t_s": L / v, "q_free_m3_s": q,
+                "dp_Pa": d, "free_air_m3": q * L / v, "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
         _show("Receiver sizing: bridging the reaction delay", data, [("volume", "V_m3", "V"),
               ("reaction delay", "t_s", "t"), ("flow", "q_free_m3_s", "q"), ("pressure drop", "dp_Pa", "dp")],
               as_json, units, pa, T)
@@ -501,6 +548,7 @@ def _register_leak(leak: typer.Typer) -> None:
         duration: str | None = typer.Option(None, "--duration", help="Test duration, e.g. '5 min'."),
         n: float = typer.Option(1.0, "--n", help="Polytropic index during the test (1 isothermal ... 1.4 adiabatic)."),
         factor: float = typer.Option(1.0, "--factor", help="Practice factor (US practice 1.25 when p_end ≈ p_start/2)."),
+        spc: str | None = _SPC, hours: str | None = _HOURS, rate: str | None = _RATE, ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
         """Pressure-decay test (review eqs. 18, 25): q_L = k·V·(p1 − p2)/(n·p_a·t)."""
@@ -512,14 +560,16 @@ def _register_leak(leak: typer.Typer) -> None:
         q = leaks.decay_leak(V, p1, p2, t, pa, n, factor)
         data = {"method": "decay", "q_free_m3_s": q, "V_m3": V, "t_s": t, "p_start_Pa": p1, "p_end_Pa": p2,
                 "n": n, "factor": factor, "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
+        _add_cost(data, data["q_free_m3_s"], spc, hours, rate, ei, pa, T)
         _show("Leak: pressure decay", data, [("leak flow", "q_free_m3_s", "q"), ("volume", "V_m3", "V"),
-              ("duration", "t_s", "t")], as_json, units, pa, T)
+              ("duration", "t_s", "t"), *_COST_ROWS], as_json, units, pa, T)
 
     @leak.command("timing")
     def timing(
         load_time: str | None = typer.Option(None, "--load-time", help="Average time loaded, e.g. '20 s'."),
         unload_time: str | None = typer.Option(None, "--unload-time", help="Average time unloaded, e.g. '60 s'."),
         capacity: str | None = typer.Option(None, "--capacity", help="Compressor free air delivery (optional), with reference state."),
+        spc: str | None = _SPC, hours: str | None = _HOURS, rate: str | None = _RATE, ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
         """Load/unload timing test with no demand: leakage = T/(T + t)."""
@@ -532,8 +582,9 @@ def _register_leak(leak: typer.Typer) -> None:
         share, q = leaks.timing_leak(tl, tu, qc)
         data = {"method": "timing", "leak_fraction": share, "q_free_m3_s": q, "t_load_s": tl, "t_unload_s": tu,
                 "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
+        _add_cost(data, data["q_free_m3_s"], spc, hours, rate, ei, pa, T)
         _show("Leak: load/unload timing", data, [("leakage (share of capacity)", "leak_fraction", "%"),
-              ("leak flow", "q_free_m3_s", "q")], as_json, units, pa, T)
+              ("leak flow", "q_free_m3_s", "q"), *_COST_ROWS], as_json, units, pa, T)
 
     @leak.command("two-interval")
     def two_interval(
@@ -545,6 +596,7 @@ def _register_leak(leak: typer.Typer) -> None:
         p_end2: str | None = typer.Option(None, "--p-end2", help="Interval 2: end pressure."),
         duration2: str | None = typer.Option(None, "--duration2", help="Interval 2: duration."),
         method: str = typer.Option("log", "--method", help="'log' (review eq. 32) or 'linear' (eq. 35)."),
+        spc: str | None = _SPC, hours: str | None = _HOURS, rate: str | None = _RATE, ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
         """The review's two-interval leak measurement (eqs. 28-32 log, 33-35 linear)."""
@@ -559,8 +611,9 @@ def _register_leak(leak: typer.Typer) -> None:
         q = fn(q_ref, *a, *b)
         data = {"method": f"two-interval-{method}", "q_free_m3_s": q, "q_reference_free_m3_s": q_ref,
                 "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
+        _add_cost(data, data["q_free_m3_s"], spc, hours, rate, ei, pa, T)
         _show("Leak: two-interval method", data, [("leak flow", "q_free_m3_s", "q"),
-              ("reference flow", "q_reference_free_m3_s", "q")], as_json, units, pa, T)
+              ("reference flow", "q_reference_free_m3_s", "q"), *_COST_ROWS], as_json, units, pa, T)
 
     @leak.command("orifice")
     def orifice(
@@ -568,6 +621,7 @@ def _register_leak(leak: typer.Typer) -> None:
         pressure: str | None = typer.Option(None, "--pressure", help="Line pressure, e.g. '100 psig'."),
         cd: float = typer.Option(1.0, "--cd", help="Discharge coefficient (0.61 sharp-edged, 0.97 rounded, 1 ideal)."),
         count: int = typer.Option(1, "--count", help="Number of such holes."),
+        spc: str | None = _SPC, hours: str | None = _HOURS, rate: str | None = _RATE, ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
         """Orifice estimate: isentropic nozzle flow × C_d (choked or subsonic)."""
@@ -584,8 +638,9 @@ def _register_leak(leak: typer.Typer) -> None:
                 "scfm": qm / RHO_SCF / _FT3 * 60.0, "q_normal_m3_s": qm / RHO_NORMAL,
                 "diameter_m": d, "p_Pa": p, "cd": cd, "count": count, "T_K": T, "p_atm_Pa": pa,
                 "free_air_reference": _ref(pa, T)}
+        _add_cost(data, data["q_free_m3_s"], spc, hours, rate, ei, pa, T)
         _show("Leak: orifice estimate", data, [("leak flow", "q_free_m3_s", "q"), ("leak flow (scfm)", "scfm", ""),
-              ("mass flow, kg/s", "qm_kg_s", ""), ("line pressure", "p_Pa", "p")], as_json, units, pa, T)
+              ("mass flow, kg/s", "qm_kg_s", ""), ("line pressure", "p_Pa", "p"), *_COST_ROWS], as_json, units, pa, T)
 
     @leak.command("bag")
     def bag(
@@ -594,6 +649,7 @@ def _register_leak(leak: typer.Typer) -> None:
         diameter: str | None = typer.Option(None, "--diameter", help="Diameter of the (cylindrical) bag."),
         height: str | None = typer.Option(None, "--height", help="Height of the bag."),
         count: int = typer.Option(1, "--count", help="Number of similar leaks."),
+        spc: str | None = _SPC, hours: str | None = _HOURS, rate: str | None = _RATE, ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
         """Bag test: leak flow = bag volume / fill time (free air at the site)."""
@@ -615,7 +671,8 @@ def _register_leak(leak: typer.Typer) -> None:
         q = leaks.bag_leak(Vb, _time(fill_time, "fill_time"), count)
         data = {"method": "bag", "q_free_m3_s": q, "V_m3": Vb, "count": count, "p_atm_Pa": pa,
                 "free_air_reference": _ref(pa, T)}
-        _show("Leak: bag test", data, [("leak flow", "q_free_m3_s", "q"), ("bag volume", "V_m3", "V")],
+        _add_cost(data, data["q_free_m3_s"], spc, hours, rate, ei, pa, T)
+        _show("Leak: bag test", data, [("leak flow", "q_free_m3_s", "q"), ("bag volume", "V_m3", "V"), *_COST_ROWS],
               as_json, units, pa, T)
 
     @leak.command("cost")
@@ -850,6 +907,7 @@ def _register_single(app: typer.Typer) -> None:
         rate: str | None = typer.Option(None, "--rate", help="Cycles per time, e.g. '10/min'."),
         single_acting: bool = typer.Option(False, "--single-acting", help="Spring return: air on the extend stroke only."),
         dead_volume: str | None = typer.Option(None, "--dead-volume", help="Dead volume per chamber incl. tubing, e.g. '5 cm3'."),
+        spc: str | None = _SPC, hours: str | None = _HOURS, rate_price: str | None = typer.Option(None, "--price", help="Electricity price, e.g. '0.15 EUR/kWh'."), ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
         """Cylinder air consumption (review eq. 36, cycles multiply) and energy (eqs. 37-38)."""
@@ -871,8 +929,14 @@ def _register_single(app: typer.Typer) -> None:
         if pr is not None and not single_acting:
             a, e = cy.retract_reduction(pr, pe, pa)
             data.update({"retract_air_saving": a, "retract_energy_saving": e})
+        cost: dict[str, Any] = {}
+        _add_cost(cost, data.get("q_free_m3_s"), spc, hours, rate_price, ei, pa, T, need="rate")
+        if "P_W" in cost:  # keep P_W for the air power drawn from the receiver (eq. 37 × rate)
+            cost["P_compressor_W"] = cost.pop("P_W")
+        data.update(cost)
         _show("Cylinder", data, [("free air per cycle", "free_air_m3", "free"), ("air flow", "q_free_m3_s", "q"),
               ("energy per cycle", "E_J", "E"), ("power", "P_W", "P"),
               ("retract air saved vs --p-extend", "retract_air_saving", "%"),
-              ("retract energy saved vs --p-extend", "retract_energy_saving", "%")], as_json, units, pa, T)
+              ("retract energy saved vs --p-extend", "retract_energy_saving", "%"),
+              ("compressor power for this air", "P_compressor_W", "P"), *_COST_ROWS[1:]], as_json, units, pa, T)
 

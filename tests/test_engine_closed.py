@@ -95,7 +95,7 @@ def test_vectorised_equals_scalar():
     p0 = np.array([5e5, 10e5, 20e5])
     n = np.array([1.0, 1.2, 1.4])
     vec = closed.discharge_time(p0, 1.5e5, 1e5, 0.05, 1e-8, 0.4, 293.15, n)
-    sc = [closed.discharge_time(float(a), 1.5e5, 1e5, 0.05, 1e-8, 0.4, 293.15, float(k)) for a, k in zip(p0, n)]
+    sc = [closed.discharge_time(float(a), 1.5e5, 1e5, 0.05, 1e-8, 0.4, 293.15, float(k)) for a, k in zip(p0, n, strict=True)]
     np.testing.assert_allclose(vec, sc, rtol=1e-13)
 
 

@@ -38,7 +38,7 @@ _EXPORTS: dict[str, str] = {
     "charge": "airtank.sim.api",
     "charge_discharge": "airtank.sim.api",
     "tank_to_tank": "airtank.sim.api",
-    "flow": "airtank.sim.api",
+    "flow_rate": "airtank.sim.api",
     "TankResult": "airtank.sim.result",
     # --- calculators (issue 3) ---
     "general_volume": "airtank.calc.sizing",

@@ -99,7 +99,7 @@ _PRESSURE_UNITS = ("Pa", "kPa", "MPa", "GPa", "hPa", "bar", "mbar", "psi", "ksi"
 def _ureg() -> Any:
     import pint
 
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("kgf_cm2 = kilogram_force / centimeter ** 2")
     return ureg
 

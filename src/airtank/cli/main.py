@@ -42,14 +42,18 @@ def build_app() -> typer.Typer:
         context_settings={"help_option_names": ["-h", "--help"]},
     )
 
-    @app.callback()
+    @app.callback(invoke_without_command=True)
     def _root(
+        ctx: typer.Context,
         version: bool = typer.Option(False, "--version", help="Print the version and exit."),
     ) -> None:
         if version:
             from airtank import __version__
 
             typer.echo(__version__)
+            raise typer.Exit(0)
+        if ctx.invoked_subcommand is None:
+            typer.echo(ctx.get_help())
             raise typer.Exit(0)
 
     for name in _TOPICS:
@@ -69,10 +73,17 @@ def _option_name(param: str | None) -> str:
     return "--" + param.replace("_", "-") + ": "
 
 
+def _click_kind(exc: BaseException) -> str:
+    """Classify click exceptions (real click or typer's vendored copy) by class name."""
+    names = {c.__name__ for c in type(exc).__mro__}
+    for kind in ("Exit", "Abort", "UsageError", "ClickException"):
+        if kind in names:
+            return kind
+    return ""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code (0 ok, 2 user error)."""
-    import click
-
     app = build_app()
     args = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -80,26 +91,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AirtankError as exc:
         typer.echo(f"error: {_option_name(exc.param)}{exc.message}", err=True)
         return 2
-    except click.exceptions.UsageError as exc:
-        hint = ""
-        if exc.ctx is not None:
-            hint = f" (see '{exc.ctx.command_path} --help')"
-        typer.echo(f"error: {exc.format_message()}{hint}", err=True)
-        return 2
-    except click.exceptions.Abort:
-        typer.echo("error: aborted", err=True)
-        return 130
-    except click.exceptions.Exit as exc:
-        return int(exc.exit_code)
-    except click.ClickException as exc:
-        typer.echo(f"error: {exc.format_message()}", err=True)
-        return 2
     except BrokenPipeError:  # pragma: no cover
         return 0
-    except OSError as exc:
-        typer.echo(f"error: {exc.strerror or exc}: {getattr(exc, 'filename', '') or ''}".rstrip(": "), err=True)
-        return 2
-    return int(rv) if isinstance(rv, int) else 0
+    except Exception as exc:
+        kind = _click_kind(exc)
+        if kind == "Exit":
+            return int(getattr(exc, "exit_code", 0) or 0)
+        if kind == "Abort":
+            typer.echo("error: aborted", err=True)
+            return 130
+        if kind in ("UsageError", "ClickException"):
+            hint = ""
+            ctx = getattr(exc, "ctx", None)
+            if ctx is not None:
+                hint = f" (see '{ctx.command_path} --help')"
+            typer.echo(f"error: {exc.format_message()}{hint}", err=True)  # type: ignore[attr-defined]
+            return 2
+        if isinstance(exc, OSError):
+            fn = getattr(exc, "filename", None)
+            typer.echo(f"error: {exc.strerror or exc}" + (f": {fn}" if fn else ""), err=True)
+            return 2
+        raise
+    if isinstance(rv, int):
+        return rv
+    return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

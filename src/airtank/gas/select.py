@@ -35,7 +35,7 @@ def choose_model(fluid: str, p_max: float, T_min: float, T_max: float) -> str:
     worst = 0.0
     for T in (T_min, 0.5 * (T_min + T_max), T_max):
         worst = max(worst, abs(virial_Z(fluid, p_max, T) - 1.0))
-    return "real" if worst > AUTO_TOLERANCE * 0.8 else "ideal"
+    return "real" if worst > AUTO_TOLERANCE else "ideal"
 
 
 _CACHE: dict[tuple[str, str], Any] = {}

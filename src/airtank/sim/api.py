@@ -1,5 +1,5 @@
 """Public workflows of the engine: ``discharge``, ``charge``, ``charge_discharge``,
-``tank_to_tank`` and ``flow``.  They take the CLI's parameters by the same names, as SI
+``tank_to_tank`` and ``flow_rate``.  They take the CLI's parameters by the same names, as SI
 floats (Pa absolute, K, m³) or strings with units (``"7 bar(g)"``, ``"20 degC"``,
 ``"50 L"``), and return a :class:`~airtank.sim.result.TankResult` whose ``to_dict()`` is
 what ``airtank ... --json`` prints.
@@ -30,7 +30,7 @@ from .engine import THERMAL, Link, Model, Network, Reservoir, Stop, TankNode, ru
 from .result import TankResult
 from .tank import Vessel, parse_vessel, vessel_for_volume
 
-__all__ = ["charge", "charge_discharge", "discharge", "flow", "tank_to_tank"]
+__all__ = ["charge", "charge_discharge", "discharge", "flow_rate", "tank_to_tank"]
 
 _THERMAL_ALIASES = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
                     "iso": "isothermal", "adiabatic": "adiabatic", "polytropic": "polytropic"}
@@ -72,7 +72,13 @@ def _pressures_ok(gas: Any, ps: dict[str, float], temps: list[float]) -> None:
             gas.check(p, T, name)
 
 
-def _select_gas(gas: Any, fluid: Any, p_all: list[float], T_all: list[float], assumptions: list[str]) -> Any:
+def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumptions: list[str]) -> Any:
+    if isinstance(p_named, dict):
+        names = list(p_named)
+        p_all = [p_named[k] for k in names]
+    else:
+        p_all = list(p_named)
+        names = [None] * len(p_all)
     if hasattr(gas, "props"):
         return gas
     g = "auto" if gas is None else str(gas).lower().strip()
@@ -83,7 +89,7 @@ def _select_gas(gas: Any, fluid: Any, p_all: list[float], T_all: list[float], as
         assumptions.append("fluid not given: air")
     if g == "auto":
         pmax = max(p_all)
-        m = choose_model(f if f != "n2" else "nitrogen", pmax, 0.9 * min(T_all), 1.2 * max(T_all))
+        m = choose_model(f if f != "n2" else "nitrogen", pmax, min(T_all), max(T_all))
         if gas is None:
             assumptions.append(f"gas model not given: auto chose {m} (ideal-gas density error "
                                f"{'above' if m == 'real' else 'below'} 0.5 % up to {pmax / 1e5:.4g} bar(a))")
@@ -94,9 +100,9 @@ def _select_gas(gas: Any, fluid: Any, p_all: list[float], T_all: list[float], as
     backend = get_gas(f, g)
     from ..gas.base import range_check
 
-    for p in p_all:
+    for p, name in zip(p_all, names, strict=True):
         for T in T_all:
-            range_check(p, T, None, backend.name)
+            range_check(p, T, name, backend.name)
     return backend
 
 
@@ -122,6 +128,8 @@ def _d_eff(comp: Any) -> float:
     C = getattr(comp, "C", None)
     if C is None and hasattr(comp, "equivalent"):
         C = comp.equivalent().C
+    if C is None:
+        return 0.0
     from ..flow.components import orifice_K
 
     return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
@@ -306,12 +314,13 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     comp = parse_component(outlet, "outlet")
     V, ves = _tank_geometry(volume, vessel, thermal_, assumptions)
     t0, tamb = _temps(T0, ambient, assumptions)
-    g = _select_gas(gas, fluid, [P0, pb] + ([pu] if pu else []), [t0, tamb], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P0, "back": pb, **({"until": pu} if pu else {})}, [t0, tamb], assumptions)
     _note_component(comp, assumptions, "outlet")
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(pb, tamb, "back")],
                   [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, P0, t0, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None)
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None,
+              tau=_tau(g, V, P0, t0, comp))
     reached = bool(pu is not None and raw.stopped)
     if pu is not None and not reached:
         raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {tm:g} s",
@@ -372,12 +381,13 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
         assumptions.append("T_supply not given: equal to ambient")
     else:
         ts = temperature(T_supply, "T_supply")
-    g = _select_gas(gas, fluid, [P0, ps] + ([pu] if pu else []), [t0, tamb, ts], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, **({"until": pu} if pu else {})}, [t0, tamb, ts], assumptions)
     _note_component(comp, assumptions, "inlet")
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
                   [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out, d_in=[_d_eff(comp)])
     tm = _tmax(t_max, g, V, ps, ts, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None)
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None,
+              tau=_tau(g, V, ps, ts, comp))
     reached = bool(pu is not None and raw.stopped)
     if pu is not None and not reached:
         raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {tm:g} s",
@@ -413,8 +423,6 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     if not pb < ps:
         raise InputError(f"back pressure {pb / 1e5:.6g} bar(a) is not below the supply {ps / 1e5:.6g} bar(a)",
                          param="back")
-    if not (pb <= P0 <= ps):
-        raise InputError(f"p0 {P0 / 1e5:.6g} bar(a) must lie between the back pressure and the supply", param="p0")
     if inlet is None or outlet is None:
         raise InputError("needs both --inlet and --outlet components", param="inlet" if inlet is None else "outlet")
     cin = parse_component(inlet, "inlet")
@@ -424,7 +432,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     ts = tamb if T_supply is None else temperature(T_supply, "T_supply")
     if T_supply is None:
         assumptions.append("T_supply not given: equal to ambient")
-    g = _select_gas(gas, fluid, [P0, ps, pb], [t0, tamb, ts], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, "back": pb}, [t0, tamb, ts], assumptions)
     # isothermal steady state: q_in(ps -> p) = q_out(p -> pb)
     from scipy.optimize import brentq
 
@@ -450,7 +458,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     else:
         tm = 1000.0 * tau + 1.0
     raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol,
-              equilibrium=(pu is None and duration is None))
+              equilibrium=(pu is None and duration is None), tau=tau)
     reached = bool(pu is not None and raw.stopped)
     t_end = float(raw.t[-1])
     inputs = {"p0_Pa": P0, "supply_Pa": ps, "back_Pa": pb, "until_Pa": pu, "V_m3": V, "T0_K": t0,
@@ -484,7 +492,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     V2, ves2 = _tank_geometry(volume_2, vessel_2, thermal_, assumptions, "volume_2", "vessel_2")
     t1, tamb = _temps(T0, ambient, assumptions)
     t2 = t1 if T0_2 is None else temperature(T0_2, "T0_2")
-    g = _select_gas(gas, fluid, [P1, P2], [t1, t2, tamb], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P1, "p0_2": P2}, [t1, t2, tamb], assumptions)
     p_eq_iso = (P1 * V1 / t1 + P2 * V2 / t2) / (V1 / t1 + V2 / t2)
     pu = None if until is None else pressure(until, "until", p_atm=patm)
     if pu is not None and not (p_eq_iso < pu < P1):
@@ -494,7 +502,8 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     net = Network([TankNode(V1, P1, t1, ves1, "tank1"), TankNode(V2, P2, t2, ves2, "tank2")], [],
                   [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out, d_in=[0.0, _d_eff(comp)])
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None)
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None,
+              tau=_tau(g, min(V1, V2), P1, t1, comp))
     reached = bool(pu is not None and raw.stopped)
     t_end = float(raw.t[-1])
     inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,
@@ -503,14 +512,14 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
                    extra={"equalisation_isothermal_p_Pa": p_eq_iso})
 
 
-def flow(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = "air", gas: Any = "ideal",
+def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = "air", gas: Any = "ideal",
          p_atm: Any = None) -> dict[str, Any]:
     """Mass flow through a component at given upstream/downstream pressures.
 
     Returns ``{qm_kg_s, q_anr_m3_s, q_normal_m3_s, q_scfm, regime, r, component}``; flow from
     1 to 2 is positive (negative if p2 > p1: reverse flow).
 
-    >>> d = flow("C=2 dm3/(s*bar), b=0.3", "0.4 MPa(g)", "0.3 MPa(g)", "20 degC", p_atm="0.1 MPa(a)")
+    >>> d = flow_rate("C=2 dm3/(s*bar), b=0.3", "0.4 MPa(g)", "0.3 MPa(g)", "20 degC", p_atm="0.1 MPa(a)")
     >>> round(d["q_anr_m3_s"] * 60000), d["regime"]
     (420, 'subsonic')
     """
@@ -521,11 +530,11 @@ def flow(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = "air"
     P1 = pressure(p1, "p1", p_atm=patm)
     P2 = pressure(p2, "p2", p_atm=patm)
     t1 = T_AMB_DEFAULT if T1 is None else temperature(T1, "T1")
-    g = _select_gas(gas, fluid, [P1, P2], [t1], [])
+    g = _select_gas(gas, fluid, {"p1": P1, "p2": P2}, [t1], [])
     q = comp.qm(P1, t1, P2, t1, g)
     hi, lo = max(P1, P2), min(P1, P2)
     reg = comp.regime(hi, lo) if hasattr(comp, "regime") else "subsonic"
-    assumptions = []
+    assumptions: list[str] = []
     _note_component(comp, assumptions, "component")
     if T1 is None:
         assumptions.append("T1 not given: 293.15 K")

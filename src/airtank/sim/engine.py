@@ -127,6 +127,7 @@ class Model:
             if not (0.5 <= net.n <= 2.0):
                 raise InputError(f"polytropic index n = {net.n:g} is outside [0.5, 2]", param="n")
         self.net = net
+        self.n_poly = float(net.n) if net.n is not None else 1.0
         g = net.gas
         self.nt = len(net.tanks)
         self.res_h = [g.h_pT(r.p, r.T) for r in net.reservoirs]
@@ -155,7 +156,7 @@ class Model:
         if self.net.thermal == "isothermal":
             T = tk.T0
         elif self.net.thermal == "polytropic":
-            T, p = _poly_T(self.net.gas, rho, tk.p0, self.rho0[i], float(self.net.n))
+            T, p = _poly_T(self.net.gas, rho, tk.p0, self.rho0[i], self.n_poly)
             return p, T, rho, Tw
         if not (rho > 0.0 and T > 0.0):
             raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
@@ -195,7 +196,7 @@ class Model:
             if net.thermal == "isothermal":
                 T = tk.T0
             elif net.thermal == "polytropic":
-                T, _ = _poly_T(g, rho, tk.p0, self.rho0[i], float(net.n))
+                T, _ = _poly_T(g, rho, tk.p0, self.rho0[i], self.n_poly)
             if not (rho > 0.0 and T > 1.0):
                 raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
             p, u, h, cv, dudrho = g.props(rho, T)
@@ -244,7 +245,7 @@ class Model:
                 Q = dm[i] * u + m * dudrho * drho - dH[i]
             elif net.thermal == "polytropic":
                 eps = 1e-7 * rho
-                T2, _ = _poly_T(g, rho + eps, tk.p0, self.rho0[i], float(net.n))
+                T2, _ = _poly_T(g, rho + eps, tk.p0, self.rho0[i], self.n_poly)
                 dT = (T2 - T) / eps * drho
                 Q = dm[i] * u + m * (cv * dT + dudrho * drho) - dH[i]
             else:
@@ -292,8 +293,10 @@ class Model:
 
 
 def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
-        atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool = False) -> RawRun:
-    """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium."""
+        atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool = False,
+        tau: float = 1.0) -> RawRun:
+    """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
+    rate below 1e-9 per time scale ``tau`` [s])."""
     from scipy.integrate import solve_ivp
 
     model = Model(net)
@@ -322,9 +325,10 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
         def ev_eq(t: float, y: np.ndarray) -> float:
             d = model.rhs(t, y)
             rate = max(abs(d[3 * i]) / max(y[3 * i], 1e-30) for i in range(nt))
-            return rate * max(t, 1e-9) - 1e-9
+            return rate * tau - 1e-9
 
         ev_eq.terminal = True  # type: ignore[attr-defined]
+        ev_eq.direction = -1  # type: ignore[attr-defined]
         events.append(ev_eq)
     try:
         sol = solve_ivp(model.rhs, (0.0, t_max), y0, method="DOP853", rtol=rtol, atol=atol,

@@ -1,0 +1,214 @@
+"""CLI of the valve–tank–valve engine: discharge, charge, both, transfer, flow, convert."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import typer
+
+from ._common import emit_json, emit_table
+
+_T = "Thermal model: isothermal | adiabatic | polytropic | heat-transfer (default)."
+_SPEC = ("Component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45[, m=0.5]', 'd=3 mm, cd=0.8', "
+         "'nozzle, d=3 mm, cd=0.84', 'S=5 mm2', 'cv=0.6', 'kv=0.5'; ';' = series, '|' = parallel.")
+_GEOM = "Vessel 'D=0.2 m, L=0.515 m[, wall=8 mm][, orientation=vertical][, material=steel]'."
+
+
+def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: str) -> None:
+    if csv:
+        res.to_csv(csv)
+    if plot:
+        res.plot(plot)
+    if json_:
+        emit_json(res.to_dict())
+        return
+    d = res.to_dict(series=False)
+    rows = [
+        ("time", f"{d['time_s']:.6g} s" + ("" if d["reached"] else " (end of run, target not set)")),
+        ("final pressure", f"{d['final']['p_Pa'] / 1e5:.6g} bar(a)  ({(d['final']['p_Pa'] - 101325) / 1e5:.6g} bar(g))"),
+        ("final temperature", f"{d['final']['T_K']:.5g} K  ({d['final']['T_K'] - 273.15:.4g} °C)"),
+        ("T min / max", f"{d['T_min_K']:.5g} K / {d['T_max_K']:.5g} K"),
+        ("final mass", f"{d['final']['m_kg']:.6g} kg"),
+        ("gas", f"{d['gas']['model']} ({d['gas']['fluid']}, {d['gas']['backend']})"),
+        ("thermal model", d["thermal"]),
+    ]
+    for ph in d["phases"]:
+        rows.append((f"{ph['port']} {ph['regime']}", f"{ph['t_start_s']:.5g} – {ph['t_end_s']:.5g} s"))
+    if "steady_state" in d:
+        rows.append(("steady state", f"{d['steady_state']['p_Pa'] / 1e5:.6g} bar(a), "
+                                     f"{d['steady_state']['qm_kg_s'] * 1e3:.5g} g/s"))
+    e = d["energy"] if isinstance(d["energy"], dict) else d["energy"][0]
+    rows.append(("heat exchanged", f"{e['Q_J'] / 1e3:.5g} kJ (into the gas)"))
+    for a in d["assumptions"]:
+        rows.append(("assumed", a))
+    emit_table(title, rows)
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("discharge")
+    def discharge_cmd(
+        p0: str = typer.Option(..., "--p0", help="Initial tank pressure, e.g. '10 bar(g)'."),
+        until: str = typer.Option(None, "--until", help="Stop pressure (above --back)."),
+        back: str = typer.Option(None, "--back", help="Back pressure (default: atmosphere)."),
+        outlet: str = typer.Option(..., "--outlet", help=_SPEC),
+        volume: str = typer.Option(None, "--volume", help="Tank volume, e.g. '50 L'."),
+        vessel: str = typer.Option(None, "--vessel", help=_GEOM),
+        thermal: str = typer.Option(None, "--thermal", help=_T),
+        n: float = typer.Option(None, "--n", help="Polytropic index (with --thermal polytropic)."),
+        T0: str = typer.Option(None, "--T0", help="Initial gas temperature, e.g. '20 degC'."),
+        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
+        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
+        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        t_max: str = typer.Option(None, "--t-max", help="Longest simulated time, e.g. '10 min'."),
+        h_out: float = typer.Option(5.0, "--h-out", help="Outer heat-transfer coefficient [W/(m2 K)]."),
+        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
+        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
+        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+    ) -> None:
+        """Discharge a tank through an outlet component (review §5.2)."""
+        from airtank.sim.api import discharge
+
+        res = discharge(p0=p0, until=until, back=back, outlet=outlet, volume=volume, vessel=vessel,
+                        thermal=thermal, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max,
+                        h_out=h_out)
+        _outputs(res, json_, csv, plot, "airtank discharge")
+
+    @app.command("charge")
+    def charge_cmd(
+        p0: str = typer.Option(..., "--p0", help="Initial tank pressure, e.g. '0 bar(g)'."),
+        until: str = typer.Option(None, "--until", help="Stop pressure (below --supply)."),
+        supply: str = typer.Option(..., "--supply", help="Supply pressure, e.g. '8 bar(g)'."),
+        T_supply: str = typer.Option(None, "--T-supply", help="Supply temperature (default ambient)."),
+        inlet: str = typer.Option(..., "--inlet", help=_SPEC),
+        volume: str = typer.Option(None, "--volume", help="Tank volume, e.g. '50 L'."),
+        vessel: str = typer.Option(None, "--vessel", help=_GEOM),
+        thermal: str = typer.Option(None, "--thermal", help=_T),
+        n: float = typer.Option(None, "--n", help="Polytropic index (with --thermal polytropic)."),
+        T0: str = typer.Option(None, "--T0", help="Initial gas temperature."),
+        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
+        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
+        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        t_max: str = typer.Option(None, "--t-max", help="Longest simulated time."),
+        h_out: float = typer.Option(5.0, "--h-out", help="Outer heat-transfer coefficient [W/(m2 K)]."),
+        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
+        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
+        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+    ) -> None:
+        """Charge a tank from a supply through an inlet component (review §5.1)."""
+        from airtank.sim.api import charge
+
+        res = charge(p0=p0, until=until, supply=supply, T_supply=T_supply, inlet=inlet, volume=volume,
+                     vessel=vessel, thermal=thermal, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid,
+                     t_max=t_max, h_out=h_out)
+        _outputs(res, json_, csv, plot, "airtank charge")
+
+    @app.command("both")
+    def both_cmd(
+        p0: str = typer.Option(..., "--p0", help="Initial tank pressure."),
+        supply: str = typer.Option(..., "--supply", help="Supply pressure."),
+        inlet: str = typer.Option(..., "--inlet", help=_SPEC),
+        outlet: str = typer.Option(..., "--outlet", help=_SPEC),
+        back: str = typer.Option(None, "--back", help="Back pressure (default: atmosphere)."),
+        until: str = typer.Option(None, "--until", help="Stop pressure (between p0 and the steady state)."),
+        duration: str = typer.Option(None, "--duration", help="Simulated time (default: to steady state)."),
+        T_supply: str = typer.Option(None, "--T-supply", help="Supply temperature."),
+        volume: str = typer.Option(None, "--volume", help="Tank volume."),
+        vessel: str = typer.Option(None, "--vessel", help=_GEOM),
+        thermal: str = typer.Option(None, "--thermal", help=_T),
+        n: float = typer.Option(None, "--n", help="Polytropic index."),
+        T0: str = typer.Option(None, "--T0", help="Initial gas temperature."),
+        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
+        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
+        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
+        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
+        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+    ) -> None:
+        """Charge and discharge at once (supply → inlet → tank → outlet), with the steady state."""
+        from airtank.sim.api import charge_discharge
+
+        res = charge_discharge(p0=p0, supply=supply, back=back, inlet=inlet, outlet=outlet, volume=volume,
+                               vessel=vessel, until=until, duration=duration, T_supply=T_supply,
+                               thermal=thermal, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid)
+        _outputs(res, json_, csv, plot, "airtank both")
+
+    @app.command("transfer")
+    def transfer_cmd(
+        p0: str = typer.Option(..., "--p0", help="Initial pressure of tank 1 (upstream)."),
+        p0_2: str = typer.Option(..., "--p0-2", help="Initial pressure of tank 2."),
+        component: str = typer.Option(..., "--component", help=_SPEC),
+        volume: str = typer.Option(None, "--volume", help="Volume of tank 1."),
+        volume_2: str = typer.Option(None, "--volume-2", help="Volume of tank 2."),
+        vessel: str = typer.Option(None, "--vessel", help=_GEOM + " (tank 1)"),
+        vessel_2: str = typer.Option(None, "--vessel-2", help="Vessel of tank 2."),
+        until: str = typer.Option(None, "--until", help="Stop when tank 1 reaches this pressure."),
+        thermal: str = typer.Option(None, "--thermal", help=_T),
+        n: float = typer.Option(None, "--n", help="Polytropic index."),
+        T0: str = typer.Option(None, "--T0", help="Initial temperature of tank 1."),
+        T0_2: str = typer.Option(None, "--T0-2", help="Initial temperature of tank 2."),
+        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
+        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
+        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
+        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
+        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+    ) -> None:
+        """Tank-to-tank transfer through a component, until a pressure or equalisation."""
+        from airtank.sim.api import tank_to_tank
+
+        res = tank_to_tank(p0=p0, p0_2=p0_2, component=component, volume=volume, volume_2=volume_2,
+                           vessel=vessel, vessel_2=vessel_2, until=until, thermal=thermal, n=n, T0=T0,
+                           T0_2=T0_2, ambient=ambient, gas=gas, fluid=fluid)
+        _outputs(res, json_, csv, plot, "airtank transfer")
+
+    @app.command("flow")
+    def flow_cmd(
+        component: str = typer.Option(..., "--component", "-c", help=_SPEC),
+        p1: str = typer.Option(..., "--p1", help="Upstream pressure, e.g. '6 bar(g)'."),
+        p2: str = typer.Option(..., "--p2", help="Downstream pressure."),
+        T1: str = typer.Option(None, "--T1", help="Upstream temperature (default 20 °C)."),
+        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        gas: str = typer.Option("ideal", "--gas", help="ideal | real | auto."),
+        p_atm: str = typer.Option(None, "--p-atm", help="Atmospheric pressure for gauge values."),
+        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
+    ) -> None:
+        """Mass flow through a component at given pressures (ISO 6358), with its regime."""
+        from airtank.sim.api import flow_rate
+
+        d = flow_rate(component, p1, p2, T1, fluid=fluid, gas=gas, p_atm=p_atm)
+        if json_:
+            emit_json(d)
+            return
+        rows = [("mass flow", f"{d['qm_kg_s'] * 1e3:.6g} g/s ({d['direction']})"),
+                ("volume flow", f"{d['q_anr_m3_s'] * 6e4:.6g} L/min (ANR), {d['q_normal_m3_s'] * 3600:.5g} Nm3/h, "
+                                f"{d['q_scfm']:.5g} scfm"),
+                ("regime", f"{d['regime']} (p2/p1 = {d['r']:.4g})")]
+        rows += [("assumed", a) for a in d["assumptions"]]
+        emit_table("airtank flow", rows)
+
+    @app.command("convert")
+    def convert_cmd(
+        component: str = typer.Option(..., "--component", "-c", help=_SPEC),
+        json_: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    ) -> None:
+        """Equivalent ISO 6358 C, b (and S, Cv, Kv) of a component or a network."""
+        from airtank.constants import DM3_S_BAR
+        from airtank.flow.spec import component as parse
+
+        comp = parse(component, "component")
+        eq = comp.equivalent() if hasattr(comp, "equivalent") else comp
+        if not hasattr(eq, "C"):  # nozzle
+            from airtank.flow.components import ISO6358, orifice_C
+
+            eq = ISO6358(orifice_C(comp.d, comp.cd), comp.b, note="nozzle as orifice, C = A cd K")
+        C = float(eq.C)
+        d = {"C_m3_s_Pa": C, "C_dm3_s_bar": C / DM3_S_BAR, "b": float(eq.b), "m": float(eq.m),
+             "S_m2": 5.0 * C / DM3_S_BAR * 1e-6, "cv_approx": C / DM3_S_BAR / 4.0,
+             "kv_approx": C / DM3_S_BAR / 4.78, "component": comp.to_dict(),
+             "note": "Cv and Kv are approximate (C ≈ 4.0 Cv, 4.78 Kv dm3/(s*bar))"}
+        if json_:
+            emit_json(d)
+            return
+        emit_table("airtank convert", [("C", f"{d['C_dm3_s_bar']:.5g} dm3/(s*bar)"), ("b", f"{d['b']:.4g}"),
+                                       ("S", f"{d['S_m2'] * 1e6:.5g} mm2"), ("Cv ≈", f"{d['cv_approx']:.4g}"),
+                                       ("Kv ≈", f"{d['kv_approx']:.4g}"), ("note", d["note"])])

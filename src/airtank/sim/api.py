@@ -8,8 +8,8 @@ what ``airtank ... --json`` prints.
 ...               volume="50 L", thermal="isothermal", gas="ideal")
 >>> round(r.time_s, 3)            # = closed form discharge_time(...) = 80.701 s
 80.701
->>> [ph["regime"] for ph in r.phases]
-['choked', 'subsonic']
+>>> [ph["regime"] for ph in r.phases]      # choked until p_out/p = b, i.e. p = 2 bar(a)
+['choked']
 """
 
 from __future__ import annotations

@@ -287,3 +287,33 @@ def test_cylinder_cost_keeps_air_power(capsys):
     assert c["P_W"] == pytest.approx(c["E_J"] * 10 / 60, rel=1e-12)
     assert c["P_compressor_W"] > c["P_W"]  # the review's SPC is above the ideal expansion energy
     assert c["cost_per_year"] == pytest.approx(0.2 * c["energy_kWh_per_year"], rel=1e-12)
+
+
+def test_measur_style_us_cases(capsys):
+    # US DOE MEASUR receiver formulas (cfm as free air at 14.7 psia, 7.48 gal/ft³ -> 1e-4):
+    us = ("--p-atm", "14.7 psia", "--temperature", "68 degF")
+    d = run_json(capsys, "size", "dedicated", "--duration", "0.5 min", "--flow", "100 cfm FAD",
+                 "--p-start", "110 psig", "--p-end", "100 psig", *us)
+    assert d["V_m3"] / GAL == pytest.approx(0.5 * 100 * 14.7 / 10 * 7.48, rel=1e-4)  # 549.78 gal
+    m = run_json(capsys, "size", "metered", "--duration", "0.5 min", "--flow", "900 cfm FAD", "--metered-flow",
+                 "45 cfm FAD", "--p-start", "100 psig", "--p-end", "70 psig", *us)
+    assert m["V_m3"] / GAL == pytest.approx(0.5 * 855 * 14.7 / 30 * 7.48, rel=1e-4)  # 1566.87 gal
+    b = run_json(capsys, "size", "bridging", "--distance", "1000 ft", "--velocity", "250 ft/s", "--flow",
+                 "600 cfm FAD", "--dp", "2 psi", *us)
+    assert b["V_m3"] / GAL == pytest.approx(4 * 600 / 60 * 14.7 / 2 * 7.48, rel=1e-4)
+    u = run_json(capsys, "size", "usable", "--volume", "660 gal", "--p-start", "110 psig", "--p-end", "100 psig", *us)
+    assert u["free_air_m3"] / CUBIC_FOOT == pytest.approx(660 / 7.48 * 10 / 14.7, rel=1e-4)
+    lk = run_json(capsys, "leak", "decay", "--volume", "100 ft3", "--p-start", "100 psig", "--p-end", "50 psig",
+                  "--duration", "5 min", "--factor", "1.25", *us)
+    assert lk["q_free_m3_s"] * 60 / CUBIC_FOOT == pytest.approx(100 * 50 / (5 * 14.7) * 1.25, rel=1e-9)
+
+
+def test_help_does_not_import_calculators(capsys):
+    # other areas' imports are theirs to test; this one checks that _calc imports lazily
+    import subprocess
+    import sys
+
+    code = ("import sys; from airtank.cli.main import main; main(['size', '--help']); "
+            "print([m for m in ('airtank.calc', 'airtank.thermo.energy') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"

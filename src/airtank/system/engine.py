@@ -450,6 +450,7 @@ def run(plant: Plant, duration: float, output_step: float,
                 else:
                     hit = ps[1:] <= lo
                 k = int(np.argmax(hit))
+                crossed = bool(hit[k])
             if crossed:
                 thr = hi if ps[k + 1] >= hi else lo
                 tau = _cross_scalar(float(ps[k]), float(h[k]), float(alpha[k]), beta, thr)

@@ -1,0 +1,105 @@
+"""CLI of the compressed-air system simulation (issue 6).
+
+``airtank system CASE.toml [--duration T] [--output-step T] [--volumes "1 m3,2 m3"]
+[--json] [--csv FILE] [--plot FILE]``
+
+Runs the plant described in the case file (see ``examples/system-*.toml``) event to
+event and prints the audit figures; ``--json`` prints one object with (at least)
+``cycles_per_hour``, ``load_factor``, ``energy_kWh``, ``spc_kWh_per_m3``, ``cost``,
+``co2_kg``, ``p_min_Pa``, ``time_below_min_s`` and a per-compressor breakdown under
+``compressors``.  Physics is imported inside the command.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from airtank.cli._common import emit_json, emit_table
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("system")
+    def system(
+        case: Path = typer.Argument(..., help="TOML case file of the plant (see examples/system-plant.toml)."),
+        duration: str | None = typer.Option(None, "--duration", help="Simulated time, e.g. '8 h', '7 d', '365 d' (overrides [simulation] duration)."),
+        output_step: str | None = typer.Option(None, "--output-step", help="Sampling step of the time series in --csv/--plot, e.g. '10 s' (does not change the figures)."),
+        volumes: str | None = typer.Option(None, "--volumes", help="Receiver-upsizing study: comma-separated volumes, e.g. '1 m3,2 m3,4 m3' (overrides [study])."),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key)."),
+        csv: Path | None = typer.Option(None, "--csv", help="Write the pressure/compressor time series to this CSV file."),
+        plot: Path | None = typer.Option(None, "--plot", help="Write an interactive HTML plot to this file."),
+        progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar on long runs (stderr)."),
+    ) -> None:
+        """Simulate a compressed-air plant (compressors, controls, receiver, demand, leaks)
+        and report cycles, load factor, energy, SPC, cost, CO2 and pressure figures."""
+        from dataclasses import replace
+
+        from airtank import units
+        from airtank.system import load_case, simulate, volume_study
+
+        sc = load_case(case)
+        if duration is not None:
+            sc = replace(sc, duration=units.quantity(duration, "s", "duration", positive=True))
+        if output_step is not None:
+            sc = replace(sc, output_step=units.quantity(output_step, "s", "output_step", positive=True))
+        vols: list[float] | None = None
+        if volumes is not None:
+            vols = [units.quantity(v.strip(), "m^3", "volumes", positive=True)
+                    for v in volumes.split(",") if v.strip()]
+        long_run = progress and sc.duration > 7 * 86400.0
+        if long_run:
+            res = _with_progress(sc, simulate, study=vols is None)
+        else:
+            res = simulate(sc, study=vols is None)
+        if vols:
+            res.volume_study = volume_study(sc, vols)
+        if csv is not None:
+            res.to_csv(csv)
+        if plot is not None:
+            res.plot(plot)
+        if as_json:
+            emit_json(res.to_dict())
+            return
+        _print_human(res.to_dict())
+
+
+def _with_progress(sc: Any, simulate: Any, study: bool) -> Any:
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task("sim", total=1.0)
+        return simulate(sc, study=study, progress=lambda f: bar.update(task, completed=f))
+
+
+def _print_human(d: dict[str, Any]) -> None:
+    from airtank.units import format_pressure
+
+    cur = d["currency"]
+    rows = [
+        ("duration", f"{d['duration_s'] / 3600:.4g} h"),
+        ("receiver", f"{d['receiver_volume_m3']:.4g} m3 (isothermal)"),
+        ("cycles per hour", f"{d['cycles_per_hour']:.3g}"),
+        ("load factor", f"{d['load_factor']:.1%}"),
+        ("energy", f"{d['energy_kWh']:.5g} kWh"),
+        ("SPC", f"{d['spc_kWh_per_m3']:.4g} kWh/m3 FAD"),
+        ("cost", f"{d['cost']:.5g} {cur}"),
+        ("CO2", f"{d['co2_kg']:.5g} kg"),
+        ("p min", format_pressure(d["p_min_Pa"], gauge=True)),
+        ("time below min", f"{d['time_below_min_s']:.4g} s"),
+        ("leaks", f"{d['leak_fraction']:.1%} of the air used"),
+    ]
+    for c in d["compressors"]:
+        rows.append((f"  {c['name']} ({c['control']})",
+                     f"{c['cycles_per_hour']:.3g} cycles/h, load {c['load_factor']:.1%}, "
+                     f"{c['energy_kWh']:.5g} kWh"))
+    for v in d.get("volume_study", []):
+        rows.append((f"  V = {v['receiver_volume_m3']:.4g} m3",
+                     f"{v['cycles_per_hour']:.3g} cycles/h ({v['cycles_per_hour_change']:+.0%}), "
+                     f"{v['energy_kWh']:.5g} kWh ({v['energy_kWh_change']:+.1%})"))
+    emit_table("airtank system", rows)
+    for w in d["warnings"]:
+        typer.echo(f"warning: {w}", err=True)

@@ -101,7 +101,7 @@ def test_size_metered_bridging_cycle_loadunload_usable(capsys):
 
 @pytest.mark.parametrize("args, match", [
     (("size", "dedicated", "--duration", "2 min", "--flow", "100 scfm", "--p-start", "5 bar(g)",
-      "--p-end", "7 bar(g)"), "--p-end: the end pressure must be below"),
+      "--p-end", "7 bar(g)"), r"--p-end: the end pressure \S+ bar\(a\) must be below"),
     (("size", "dedicated", "--duration", "-2 min", "--flow", "100 scfm", "--p-start", "7 bar(g)",
       "--p-end", "5 bar(g)"), "--duration:"),
     (("size", "dedicated", "--duration", "2 min", "--flow", "1 m3/min", "--p-start", "7 bar(g)",

@@ -126,7 +126,7 @@ def test_energy_density_below_batteries_per_mass():
 
 
 @pytest.mark.parametrize("call, match", [
-    (lambda: en.usable_energy(1.0, 6e5, 8e5), "end pressure must be below"),
+    (lambda: en.usable_energy(1.0, 6e5, 8e5), "end pressure .* must be below"),
     (lambda: en.usable_energy(1.0, 8e5, 0.5e5, 1e5), "below atmospheric"),
     (lambda: en.usable_energy(1.0, 8e5, 2e5, process="polytropic"), "isothermal"),
     (lambda: en.tank_exergy(-1.0, 8e5), "must be positive"),

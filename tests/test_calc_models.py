@@ -94,7 +94,7 @@ def test_sizing_array_equals_scalar():
 
 
 @pytest.mark.parametrize("call, match", [
-    (lambda: sizing.dedicated_volume(60, 0.1, 6e5, 8e5), "end pressure must be below"),
+    (lambda: sizing.dedicated_volume(60, 0.1, 6e5, 8e5), "end pressure .* must be below"),
     (lambda: sizing.dedicated_volume(-1, 0.1, 8e5, 6e5), "duration must not be negative"),
     (lambda: sizing.metered_volume(60, 0.1, 0.2, 8e5, 6e5), "metered refill flow"),
     (lambda: sizing.loadunload_volume(0.1, 0.2, 0.01, 8e5, 7e5), "never unloads"),
@@ -263,7 +263,7 @@ def test_leak_co2_tied_to_leak_flow():
 
 
 @pytest.mark.parametrize("call, match", [
-    (lambda: leaks.decay_leak(1, 6e5, 8e5, 10), "end pressure must be below"),
+    (lambda: leaks.decay_leak(1, 6e5, 8e5, 10), "end pressure .* must be below"),
     (lambda: leaks.decay_leak(1, 8e5, 6e5, -10), "duration must be positive"),
     (lambda: leaks.decay_leak(1, 8e5, 6e5, 10, n=2), "between 1"),
     (lambda: leaks.orifice_leak(0.001, 8e5, cd=1.5), "discharge coefficient"),

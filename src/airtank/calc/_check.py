@@ -44,11 +44,12 @@ def out(a: np.ndarray) -> Any:
 def below(lower: np.ndarray, upper: np.ndarray, lname: str, uname: str, *, param: str,
           hint: str) -> None:
     """Require ``lower < upper`` elementwise (pressures in Pa absolute)."""
-    if np.any(lower >= upper):
-        lo = float(np.ravel(lower)[0]) if np.size(lower) == 1 else np.nan
-        up = float(np.ravel(upper)[0]) if np.size(upper) == 1 else np.nan
-        shown = f" ({lo / 1e5:g} bar(a) vs {up / 1e5:g} bar(a))" if np.size(lower) == np.size(upper) == 1 else ""
-        raise InputError(f"{lname} must be below {uname}{shown}: {hint}", param=param)
+    bad = np.broadcast_to(lower >= upper, np.broadcast(lower, upper).shape)
+    if np.any(bad):
+        lo = float(np.broadcast_to(lower, bad.shape)[bad][0])
+        up = float(np.broadcast_to(upper, bad.shape)[bad][0])
+        raise InputError(f"{lname} {lo / 1e5:.6g} bar(a) must be below {uname} {up / 1e5:.6g} bar(a): "
+                         f"{hint}", param=param)
 
 
 def pa_check(p_atm: ArrayLike) -> np.ndarray:

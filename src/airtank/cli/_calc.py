@@ -120,6 +120,8 @@ def _rate(text: str | None, param: str, example: str = "30/h") -> float:
     from airtank.units import parse_number_unit, quantity
 
     t = str(_need(text, param, example)).strip()
+    if not re.match(r"^\s*[-+]?[0-9.]", t):
+        raise _err(f"cannot read cycle rate {t!r}: write e.g. '{example}', '10/min' or '0.5 1/s'", param)
     m = re.match(r"^\s*([-+0-9.eE_,]+)\s*(?:/|per\s+|1/)\s*([A-Za-z]+)\s*$", t)
     if m:
         num, _ = parse_number_unit(m.group(1), param)

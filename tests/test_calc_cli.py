@@ -317,3 +317,16 @@ def test_help_does_not_import_calculators(capsys):
             "print([m for m in ('airtank.calc', 'airtank.thermo.energy') if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_two_interval_eq30_and_real_gas_free_air(capsys):
+    import math
+
+    tw = run_json(capsys, "leak", "two-interval", "--reference-flow", "100 L/min ANR", "--p-start1", "6 bar(g)",
+                  "--p-end1", "5.8 bar(g)", "--duration1", "60 s", "--p-start2", "6 bar(g)", "--p-end2", "5.6 bar(g)",
+                  "--duration2", "60 s", "--volume", "100 L")
+    assert tw["q_eq30_m3_s"] == pytest.approx(0.1 * math.log(701325 / 681325) / 60, rel=1e-12)
+    u = run_json(capsys, "energy", "usable", "--volume", "50 L", "--p-start", "300 bar(g)", "--p-end", "20 bar(g)",
+                 "--gas", "real")
+    i = run_json(capsys, "energy", "usable", "--volume", "50 L", "--p-start", "300 bar(g)", "--p-end", "20 bar(g)")
+    assert u["free_air_m3"] < i["free_air_m3"] and u["E_J"] < i["E_J"]  # Z > 1 at 300 bar

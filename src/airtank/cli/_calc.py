@@ -598,6 +598,8 @@ def _register_leak(leak: typer.Typer) -> None:
         p_end2: str | None = typer.Option(None, "--p-end2", help="Interval 2: end pressure."),
         duration2: str | None = typer.Option(None, "--duration2", help="Interval 2: duration."),
         method: str = typer.Option("log", "--method", help="'log' (review eq. 32) or 'linear' (eq. 35)."),
+        volume: str | None = typer.Option(None, "--volume", help="Volume under test (optional): adds the direct estimate of eq. (30)."),
+        n: float = typer.Option(1.0, "--n", help="Polytropic index for eq. (30) (1 isothermal)."),
         spc: str | None = _SPC, hours: str | None = _HOURS, rate: str | None = _RATE, ei: str | None = _EIO,
         p_atm: str | None = _PATM, temperature: str | None = _TEMP, units: str = _UNITS, as_json: bool = _JSON,
     ) -> None:
@@ -613,8 +615,13 @@ def _register_leak(leak: typer.Typer) -> None:
         q = fn(q_ref, *a, *b)
         data = {"method": f"two-interval-{method}", "q_free_m3_s": q, "q_reference_free_m3_s": q_ref,
                 "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
+        if volume is not None:
+            # eq. (30): volume flow at the tank pressure; as free air at the start of interval 1
+            qv = leaks.log_decay_flow(_vol(volume), a[0], a[1], a[2], n)
+            data.update({"q_eq30_m3_s": qv, "q_eq30_free_m3_s": qv * a[0] / pa})
         _add_cost(data, data["q_free_m3_s"], spc, hours, rate, ei, pa, T)
         _show("Leak: two-interval method", data, [("leak flow", "q_free_m3_s", "q"),
+              ("leak flow, eq. 30 at the start pressure", "q_eq30_free_m3_s", "q"),
               ("reference flow", "q_reference_free_m3_s", "q"), *_COST_ROWS], as_json, units, pa, T)
 
     @leak.command("orifice")
@@ -733,6 +740,7 @@ def _register_energy(energy: typer.Typer) -> None:
         if gas == "real":
             data["m_kg"] = _real_mass(V, p, T)
             data["E_charge_isothermal_J"] = X - float(en.tank_exergy(V, pa, T, pa, "real"))
+            data["E_charge_adiabatic_J"] = None  # ideal-gas formula only
         _show("Stored energy", data, [("exergy of the tank contents", "E_J", "E"),
               ("adiabatic discharge to p_atm", "E_adiabatic_discharge_J", "E"),
               ("review eq. 90·V (gas volume)", "E_gas_volume_adiabatic_expansion_J", "E"),
@@ -765,10 +773,12 @@ def _register_energy(energy: typer.Typer) -> None:
         else:
             E = en.usable_energy(V, p1, p2, pa, process, T, gas)
         from airtank.calc.sizing import usable_free_air
+        from airtank.constants import R_AIR
 
         data = {"V_m3": V, "p_start_Pa": p1, "p_end_Pa": p2, "process": process, "gas": gas,
                 "regulated": regulated, "E_J": E, "E_J_per_m3": E / V,
-                "free_air_m3": usable_free_air(V, p1, p2, pa) if p2 < p1 else 0.0,
+                "free_air_m3": (usable_free_air(V, p1, p2, pa) if gas == "ideal" else
+                                (_real_mass(V, p1, T) - _real_mass(V, p2, T)) * R_AIR * T / pa),
                 "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
         _show("Usable energy", data, [("usable energy", "E_J", "E"), ("free air delivered", "free_air_m3", "free")],
               as_json, units, pa, T)

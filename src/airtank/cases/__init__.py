@@ -1,0 +1,290 @@
+"""TOML case files: one file holds a whole design, ``airtank check`` validates it and
+``airtank run`` turns it into a report.
+
+A case says what it runs with a top-level ``kind``:
+
+* engine scenarios (:mod:`airtank.cases.engine`): ``discharge``, ``charge``,
+  ``charge-discharge``, ``transfer`` and ``sequence`` (``[[step]]`` tables run one after
+  the other on the same tank);
+* ``system``: a compressed-air plant simulated by :mod:`airtank.system` (its own schema,
+  see ``examples/system-*.toml``; a file without ``kind`` that has ``[[compressor]]`` is a
+  system case);
+* the other areas (``vehicle``, ``fit``, ``sweep``, ``brake``, ``recovery``, ``caes``,
+  ``calc``) are dispatched lazily to their package, which provides
+  ``run_case(data, base_dir=...)`` (and optionally ``check_case``) in ``airtank.<area>.case``
+  or ``airtank.<area>``.  A kind whose package is not installed gives a clear error.
+
+Every quantity is a string with a unit; pressures say gauge or absolute.  Errors are
+:class:`~airtank.errors.InputError` whose ``param`` is the TOML key (``"tank.p0"``,
+``"step[1].outlet"``) and whose message starts with ``file:line:`` for files.
+
+>>> case = parse_case({"kind": "discharge", "model": {"gas": "ideal"},
+...                    "tank": {"volume": "50 L", "p0": "7 bar"}, "discharge": {"outlet": "d=3 mm"}})
+Traceback (most recent call last):
+...
+airtank.errors.InputError: tank.p0 '7 bar' does not say gauge or absolute: write '7 bar(g)' (gauge) or '7 bar(a)' (absolute)
+>>> case = parse_case({"kind": "discharge", "model": {"gas": "ideal", "thermal": "isothermal"},
+...                    "tank": {"volume": "50 L", "p0": "10 bar(a)"},
+...                    "discharge": {"outlet": "C=1 dm3/(s*bar), b=0.5", "until": "2 bar(a)", "back": "1 bar(a)"}})
+>>> case.describe()["steps"][0]["function"]
+'airtank.discharge'
+>>> round(run_case(case).to_dict()["result"]["total_time_s"], 3)
+80.701
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import re
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import AirtankError, InputError
+from ._toml import format_key, locate, parse_toml, read_toml
+
+__all__ = ["ENGINE_KINDS", "KINDS", "Case", "CaseResult", "load_case", "parse_case", "parse_key", "run_case"]
+
+ENGINE_KINDS = ("discharge", "charge", "charge-discharge", "transfer", "sequence")
+
+#: kind -> package that runs it ("engine" and "system" are adapted here)
+KINDS: dict[str, str] = {
+    **{k: "engine" for k in ENGINE_KINDS},
+    "system": "airtank.system",
+    "vehicle": "airtank.vehicle",
+    "fit": "airtank.measure",
+    "measure": "airtank.measure",
+    "sweep": "airtank.sweep",
+    "brake": "airtank.apps",
+    "recovery": "airtank.apps",
+    "caes": "airtank.apps",
+    "calc": "airtank.calc",
+}
+
+
+def parse_key(key: str) -> tuple[Any, ...]:
+    """``"step[1].outlet"`` → ``("step", 1, "outlet")``.
+
+    >>> parse_key("compressor[0].fad"), parse_key("tank.p0")
+    (('compressor', 0, 'fad'), ('tank', 'p0'))
+    """
+    out: list[Any] = []
+    for part in re.findall(r"\[(\d+)\]|([^.\[\]]+)", key):
+        if part[0]:
+            out.append(int(part[0]))
+        else:
+            out.append(part[1])
+    return tuple(out)
+
+
+@dataclass
+class Case:
+    """A validated case file, ready to run."""
+
+    kind: str
+    title: str
+    data: dict[str, Any]
+    plan: Any  #: the area's parsed case (engine: :class:`~airtank.cases.engine.EnginePlan`)
+    source: str | None = None  #: file name for messages
+    text: str | None = None  #: TOML text (for line numbers)
+    base_dir: Path | None = None
+    notes: list[str] = field(default_factory=list)  #: assumptions made by the case layer
+
+    def locate(self, key: str) -> int | None:
+        return locate(self.text, parse_key(key))
+
+    def describe(self) -> dict[str, Any]:
+        """What would run, as a JSON-able dict (``airtank check --json``)."""
+        d: dict[str, Any] = {"kind": self.kind, "title": self.title, "source": self.source,
+                             "assumptions": list(self.notes)}
+        if KINDS.get(self.kind) == "engine":
+            d["steps"] = [s.describe() for s in self.plan.steps]
+            d["assumptions"] += list(self.plan.notes)
+        elif hasattr(self.plan, "describe"):
+            d.update(self.plan.describe())
+        return d
+
+
+@dataclass
+class CaseResult:
+    """The result of :func:`run_case`: the case, the area's result and run metadata."""
+
+    case: Case
+    result: Any
+    elapsed_s: float
+    version: str
+
+    @property
+    def kind(self) -> str:
+        return self.case.kind
+
+    def to_dict(self, series: bool = True) -> dict[str, Any]:
+        res = self.result
+        try:
+            body = res.to_dict(series=series)
+        except TypeError:
+            body = res.to_dict()
+        return {"airtank_version": self.version, "kind": self.case.kind, "title": self.case.title,
+                "source": self.case.source, "case": self.case.data,
+                "assumptions": self.case.describe()["assumptions"], "elapsed_s": self.elapsed_s,
+                "result": body}
+
+
+def _located(exc: AirtankError, source: str | None, text: str | None) -> AirtankError:
+    if not source:
+        return exc
+    line = locate(text, parse_key(exc.param)) if exc.param and exc.param != "case" else None
+    where = f"{source}:{line}: " if line else f"{source}: "
+    return type(exc)(where + exc.message, param=exc.param)
+
+
+def _infer_kind(data: dict[str, Any], notes: list[str]) -> str:
+    kind = data.get("kind")
+    if kind is None:
+        if "compressor" in data:
+            notes.append("kind not given: 'system' (the case has [[compressor]] tables)")
+            return "system"
+        raise InputError("kind: say what the case runs, e.g. kind = \"discharge\" (one of "
+                         f"{', '.join(KINDS)})", param="kind")
+    if not isinstance(kind, str):
+        raise InputError(f"kind: write it as a string, e.g. kind = \"discharge\" (got {kind!r})", param="kind")
+    if kind not in KINDS:
+        raise InputError(f"kind: unknown kind {kind!r}: use one of {', '.join(KINDS)}", param="kind")
+    return kind
+
+
+def _area_module(kind: str) -> Any:
+    pkg = KINDS[kind]
+    for name in (f"{pkg}.case", pkg):
+        try:
+            mod = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name is not None and (name == exc.name or name.startswith(exc.name + ".")):
+                continue
+            raise
+        if hasattr(mod, "run_case"):
+            return mod
+    try:
+        importlib.import_module(pkg)
+    except ModuleNotFoundError:
+        raise InputError(f"kind: {kind!r} cases need the {pkg} package, which is not installed in this "
+                         f"version of airtank (available now: {', '.join(available_kinds())})",
+                         param="kind") from None
+    raise InputError(f"kind: {pkg} does not read case files yet (it has no run_case); "
+                     f"available now: {', '.join(available_kinds())}", param="kind")
+
+
+def available_kinds() -> list[str]:
+    """The kinds this installation can run (engine, system and areas providing run_case)."""
+    out = []
+    for kind, pkg in KINDS.items():
+        if pkg == "engine":
+            out.append(kind)
+            continue
+        if pkg == "airtank.system":
+            if importlib.util.find_spec("airtank.system") is not None:
+                out.append(kind)
+            continue
+        for name in (f"{pkg}.case", pkg):
+            try:
+                if importlib.util.find_spec(name) is None:
+                    continue
+            except ModuleNotFoundError:
+                continue
+            try:
+                mod = importlib.import_module(name)
+            except Exception:
+                continue
+            if hasattr(mod, "run_case"):
+                out.append(kind)
+                break
+    return out
+
+
+def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | None = None,
+               base_dir: Path | None = None) -> Case:
+    """Validate a case given as a dict (read from TOML, or the web app's JSON)."""
+    if not isinstance(data, dict):
+        raise InputError("a case must be a table of keys (a TOML document / JSON object)", param="case")
+    notes: list[str] = []
+    try:
+        kind = _infer_kind(data, notes)
+        pkg = KINDS[kind]
+        title = data.get("title") if isinstance(data.get("title"), str) else ""
+        if pkg == "engine":
+            from .engine import build_plan
+
+            plan: Any = build_plan(data)
+            title = plan.title
+        elif pkg == "airtank.system":
+            from ._system import SystemPlan
+
+            plan = SystemPlan.build(data, base_dir)
+            title = plan.title
+        else:
+            mod = _area_module(kind)
+            body = {k: v for k, v in data.items() if k != "kind"}
+            plan = _AreaPlan(kind, mod, body, base_dir)
+            if hasattr(mod, "check_case"):
+                plan.checked = mod.check_case(body, base_dir=base_dir)
+    except AirtankError as exc:
+        raise _located(exc, source, text) from None
+    return Case(kind=kind, title=title or "", data=data, plan=plan, source=source, text=text,
+                base_dir=base_dir, notes=notes)
+
+
+@dataclass
+class _AreaPlan:
+    kind: str
+    module: Any
+    body: dict[str, Any]
+    base_dir: Path | None
+    checked: Any = None
+
+    def describe(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"runs": f"{self.module.__name__}.run_case"}
+        if isinstance(self.checked, dict):
+            d["check"] = self.checked
+        return d
+
+    def run(self) -> Any:
+        return self.module.run_case(self.body, base_dir=self.base_dir)
+
+
+def load_case(path: str | Path) -> Case:
+    """Read and validate a TOML case file."""
+    p = Path(path)
+    data, text = read_toml(p)
+    return parse_case(data, source=str(path), text=text, base_dir=p.resolve().parent)
+
+
+def loads_case(text: str, name: str = "case.toml") -> Case:
+    """Validate a case given as TOML text (the web app's upload)."""
+    data = parse_toml(text, name)
+    return parse_case(data, source=name, text=text)
+
+
+def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:
+    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result."""
+    from .. import __version__
+
+    if isinstance(case, str | Path):
+        case = load_case(case)
+    elif isinstance(case, dict):
+        case = parse_case(case)
+    t0 = time.perf_counter()
+    try:
+        if KINDS[case.kind] == "engine":
+            from .engine import run_plan
+
+            res = run_plan(case.plan)
+        else:
+            res = case.plan.run()
+    except AirtankError as exc:
+        raise _located(exc, case.source, case.text) from None
+    return CaseResult(case=case, result=res, elapsed_s=time.perf_counter() - t0, version=__version__)
+
+
+_ = format_key

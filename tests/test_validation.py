@@ -1,0 +1,92 @@
+"""Validation of the engine against the measured datasets (docs/validation.md).
+
+The documented errors of the heat-transfer model are locked: the test fails if any of
+them grows beyond the value in docs/validation.md plus a small margin (0.5 percentage
+point for pressure, 0.5 K for temperature: above the run-to-run noise of an rtol 1e-10
+integration, far below any physics change).  Improving the model passes; then update
+docs/validation.md and the numbers here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from airtank.errors import InputError
+from airtank.sim import validation as v
+
+#: documented values (docs/validation.md, heat-transfer rows)
+DOCUMENTED = {
+    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.275, "p_rel_max": 0.434, "p_span_rms": 0.019,
+                                 "T_gas_rms_K": 17.6, "T_gas_max_K": 37.6, "T_wall_rms_K": 2.7,
+                                 "T_wall_max_K": 5.1},
+    "thorncroft2007-air-fill-vacuum": {"p_rel_rms": 0.585, "p_rel_max": 2.187, "p_span_rms": 0.024,
+                                       "T_gas_rms_K": 10.9, "T_gas_max_K": 15.9},
+}
+MARGIN_P, MARGIN_T = 0.005, 0.5
+
+
+@pytest.fixture(scope="module")
+def rows() -> dict[tuple[str, str], dict]:
+    return {(r["dataset"], r["thermal"]): r for r in v.validate()}
+
+
+def test_datasets_ship_with_the_package():
+    # found through importlib.resources, not through the repository's data/ directory
+    assert v.datasets() == sorted(DOCUMENTED)
+    ds = v.load("haque1992-n2-blowdown-I1")
+    assert ds.scenario == "discharge"
+    assert {s.kind for s in ds.series} == {"pressure", "gas", "wall"}
+    assert ds.of_kind("pressure")[0].y[0] == pytest.approx(150.02e5)  # bar → Pa
+    assert (ds.path.parent / "README.md").read_text().count("Haque") >= 1
+
+
+def test_unknown_dataset_is_refused():
+    with pytest.raises(InputError, match="no validation dataset 'nope'"):
+        v.load("nope")
+
+
+def test_metrics_by_construction():
+    # a fake run 10 % above every measured pressure and 5 K above every gas temperature
+    ds = v.load("thorncroft2007-air-fill-vacuum")
+    ps, tg = ds.of_kind("pressure")[0], ds.of_kind("gas")[0]
+    t = np.union1d(ps.t, tg.t)
+
+    class Fake:
+        thermal, gas = "adiabatic", {"model": "ideal"}
+
+    f = Fake()
+    f.t = t
+    f.p = (np.interp(t, ps.t, ps.y) * 1.1)[None, :]
+    f.T = (np.interp(t, tg.t, tg.y) + 5.0)[None, :]
+    e = v.errors(ds, f)
+    assert e["p_rel_rms"] == pytest.approx(0.1, rel=1e-9)
+    assert e["p_rel_max"] == pytest.approx(0.1, rel=1e-9)
+    assert e["T_gas_rms_K"] == pytest.approx(5.0, rel=1e-9)
+    assert "T_wall_rms_K" not in e
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(DOCUMENTED))
+def test_heat_transfer_errors_do_not_grow(rows, name):
+    r = rows[(name, "heat-transfer")]
+    assert r["note"] == ""  # the run covers every measured point
+    for key, doc in DOCUMENTED[name].items():
+        margin = MARGIN_T if key.endswith("_K") else MARGIN_P
+        assert r[key] <= doc + margin, f"{name}: {key} = {r[key]:.4g} > documented {doc} + {margin}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(DOCUMENTED))
+def test_heat_transfer_beats_isothermal_and_adiabatic_on_temperature(rows, name):
+    ht = rows[(name, "heat-transfer")]["T_gas_rms_K"]
+    for other in ("isothermal", "adiabatic", "polytropic"):
+        assert ht < rows[(name, other)]["T_gas_rms_K"], other
+
+
+@pytest.mark.slow
+def test_real_gas_used_at_150_bar(rows):
+    assert rows[("haque1992-n2-blowdown-I1", "heat-transfer")]["gas"] == "real"
+    # the adiabatic 150-bar blowdown reaches the N2 saturation line: covered only in part
+    ad = rows[("haque1992-n2-blowdown-I1", "adiabatic")]
+    assert ad["note"] and 0 < ad["p_points"] < 21

@@ -62,6 +62,11 @@ class RealGas:
         return (s.p(), s.umass(), s.hmass(), s.cvmass(),
                 s.first_partial_deriv(self._iU, self._iD, self._iT))
 
+    def props_cp(self, rho: float, T: float) -> tuple[float, float, float, float, float, float]:
+        s = self._update(self._DT, rho, T)
+        return (s.p(), s.umass(), s.hmass(), s.cvmass(),
+                s.first_partial_deriv(self._iU, self._iD, self._iT), s.cpmass())
+
     def h_pT(self, p: float, T: float) -> float:
         return float(self._update(self._PT, p, T).hmass())
 

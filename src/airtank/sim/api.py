@@ -228,10 +228,11 @@ def _energy(raw: Any, model: Model, y_end: np.ndarray) -> list[dict[str, float]]
         _p1, T1, rho1, _Tw1 = model.tank_state(y_end, i)
         U0 = y0[3 * i] * g.props(rho0, T0)[1]
         U1 = y_end[3 * i] * g.props(rho1, T1)[1]
-        Hin, Hout, Q, min_, mout = (float(y_end[c + k]) for k in range(5))
+        Hin, Hout, Q, min_, mout, Win, Wout = (float(y_end[c + k]) for k in range(7))
         err = U1 - U0 - (Hin - Hout + Q)
         out.append({
             "Q_J": Q, "H_in_J": Hin, "H_out_J": Hout, "m_in_kg": min_, "m_out_kg": mout,
+            "flow_work_in_J": Win, "flow_work_out_J": Wout,
             "U_start_J": U0, "U_end_J": U1, "energy_balance_error_J": err,
             "mass_balance_error_kg": float(y_end[3 * i] - y0[3 * i] - (min_ - mout)),
             "V_m3": tk.V,

@@ -116,7 +116,7 @@ class Model:
     cumulative H_in, H_out, Q, m_in, m_out per tank)."""
 
     NS = 3  # m, T, Tw
-    NC = 5  # H_in, H_out, Q, m_in, m_out
+    NC = 7  # H_in, H_out, Q, m_in, m_out, W_in, W_out (flow work p/ρ·dm)
 
     def __init__(self, net: Network) -> None:
         if net.thermal not in THERMAL:
@@ -131,6 +131,7 @@ class Model:
         g = net.gas
         self.nt = len(net.tanks)
         self.res_h = [g.h_pT(r.p, r.T) for r in net.reservoirs]
+        self.res_pv = [r.p / g.rho(r.p, r.T) for r in net.reservoirs]
         self.rho_ref = [t_.p0 / 1.0 for t_ in net.tanks]
         self.rho0 = [g.rho(t_.p0, t_.T0) for t_ in net.tanks]
         self.calls = 0
@@ -188,6 +189,7 @@ class Model:
         g = net.gas
         nt = self.nt
         dy = np.zeros_like(y)
+        ht = net.thermal == "heat-transfer"
         st = []
         for i in range(nt):
             tk = net.tanks[i]
@@ -199,29 +201,38 @@ class Model:
                 T, _ = _poly_T(g, rho, tk.p0, self.rho0[i], self.n_poly)
             if not (rho > 0.0 and T > 1.0):
                 raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
-            p, u, h, cv, dudrho = g.props(rho, T)
-            st.append((p, T, rho, Tw, u, h, cv, dudrho, m))
+            if ht:
+                p, u, h, cv, dudrho, cp = g.props_cp(rho, T)
+            else:
+                p, u, h, cv, dudrho = g.props(rho, T)
+                cp = 0.0
+            st.append((p, T, rho, Tw, u, h, cv, dudrho, m, cp))
         dm = [0.0] * nt
         dH = [0.0] * nt
         Hin = [0.0] * nt
         Hout = [0.0] * nt
         qin = [0.0] * nt
         qout = [0.0] * nt
+        Win = [0.0] * nt
+        Wout = [0.0] * nt
         for lk in net.links:
             if lk.a < nt:
-                pa, Ta, ha = st[lk.a][0], st[lk.a][1], st[lk.a][5]
+                sa = st[lk.a]
+                pa, Ta, ha, pva = sa[0], sa[1], sa[5], sa[0] / sa[2]
             else:
                 r = net.reservoirs[lk.a - nt]
-                pa, Ta, ha = r.p, r.T, self.res_h[lk.a - nt]
+                pa, Ta, ha, pva = r.p, r.T, self.res_h[lk.a - nt], self.res_pv[lk.a - nt]
             if lk.b < nt:
-                pb, Tb, hb = st[lk.b][0], st[lk.b][1], st[lk.b][5]
+                sb = st[lk.b]
+                pb, Tb, hb, pvb = sb[0], sb[1], sb[5], sb[0] / sb[2]
             else:
                 r = net.reservoirs[lk.b - nt]
-                pb, Tb, hb = r.p, r.T, self.res_h[lk.b - nt]
+                pb, Tb, hb, pvb = r.p, r.T, self.res_h[lk.b - nt], self.res_pv[lk.b - nt]
             q = lk.component.qm(pa, Ta, pb, Tb, g)
             if q == 0.0:
                 continue
             hup = ha if q > 0 else hb
+            pvup = pva if q > 0 else pvb
             src, dst = (lk.a, lk.b) if q > 0 else (lk.b, lk.a)
             aq = abs(q)
             if src < nt:
@@ -229,14 +240,16 @@ class Model:
                 dH[src] -= aq * hup
                 Hout[src] += aq * hup
                 qout[src] += aq
+                Wout[src] += aq * pvup
             if dst < nt:
                 dm[dst] += aq
                 dH[dst] += aq * hup
                 Hin[dst] += aq * hup
                 qin[dst] += aq
+                Win[dst] += aq * pvup
         c0 = 3 * nt
         for i in range(nt):
-            p, T, rho, Tw, u, h, cv, dudrho, m = st[i]
+            p, T, rho, Tw, u, h, cv, dudrho, m, cp = st[i]
             tk = net.tanks[i]
             drho = dm[i] / tk.V
             dy[3 * i] = dm[i]
@@ -254,7 +267,6 @@ class Model:
 
                     ves = self.vessels[i]
                     assert ves is not None
-                    cp = g.kappa(p, T) * cv if g.name != "ideal" else g.cp
                     hi = h_inner(T, Tw, rho, cp, ves.L_char, g.fluid, qin[i], self.d_in[i])
                     Q = hi * ves.A_inner * (Tw - T)
                     dy[3 * i + 2] = (net.h_out * ves.A_outer * (net.T_amb - Tw) - Q) / (ves.wall_mass * ves.wall_cp)
@@ -265,6 +277,8 @@ class Model:
             dy[k + 2] = Q
             dy[k + 3] = qin[i]
             dy[k + 4] = qout[i]
+            dy[k + 5] = Win[i]
+            dy[k + 6] = Wout[i]
         return dy
 
     # -- events -------------------------------------------------------------------------
@@ -313,6 +327,7 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
         m0 = max(y0[3 * i], 1e-9)
         scale[k:k + 3] = m0 * 3e5
         scale[k + 3:k + 5] = m0
+        scale[k + 5:k + 7] = m0 * 1e5
     atol = np.maximum(scale * atol_scale, 1e-300)
     events = model.regime_events()
     if stop is not None:

@@ -1,0 +1,104 @@
+r"""Smoothing, derivatives and noise of irregularly sampled records.
+
+:func:`local_poly` fits, at each sample, a polynomial of degree ``order`` to the samples
+within ``± window/2`` seconds (a Savitzky–Golay filter generalised to irregular
+sampling).  At the ends and beside gaps the window simply holds fewer, one-sided real
+samples: nothing is padded, mirrored or extrapolated, so no data are invented; a point
+whose window holds fewer than ``order + 2`` samples gets no value (``valid`` is False).
+The standard error of the smoothed value and of the derivative come from the local
+residuals.
+
+>>> t = np.array([0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.7, 0.9, 1.0])   # irregular
+>>> r = local_poly(t, 3 * t**2 + 1, window=0.9)
+>>> bool(r.valid.all() and np.allclose(r.dy, 6 * t))   # exact for a quadratic, ends included
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["LocalFit", "default_window", "local_poly", "noise_sigma"]
+
+
+@dataclass
+class LocalFit:
+    """Output of :func:`local_poly` (arrays on the input times)."""
+
+    t: np.ndarray
+    y: np.ndarray  #: smoothed value
+    dy: np.ndarray  #: first derivative [unit/s]
+    se_y: np.ndarray  #: standard error of y
+    se_dy: np.ndarray  #: standard error of dy
+    valid: np.ndarray  #: enough real samples in the window
+
+
+def noise_sigma(y: np.ndarray) -> float:
+    """Robust white-noise level of a smooth record from its third differences
+    (MAD; a smooth trend contributes nothing to first order).
+
+    >>> rng = np.random.default_rng(1)
+    >>> s = noise_sigma(np.linspace(0, 5, 4000) ** 2 + rng.normal(0, 0.01, 4000))
+    >>> bool(abs(s - 0.01) < 0.001)
+    True
+    """
+    y = np.asarray(y, dtype=float)
+    if y.size < 8:
+        return 0.0
+    d3 = np.diff(y, 3)
+    return float(1.4826 * np.median(np.abs(d3 - np.median(d3))) / np.sqrt(20.0))
+
+
+def default_window(t: np.ndarray, points: int = 15) -> float:
+    """A window [s] holding about ``points`` samples at the median spacing."""
+    dt = float(np.median(np.diff(t)))
+    return points * dt
+
+
+def local_poly(t: np.ndarray, y: np.ndarray, window: float | None = None, order: int = 2) -> LocalFit:
+    """Local polynomial smoothing and first derivative on an irregular time base.
+
+    Parameters
+    ----------
+    t : sample times [s], strictly increasing
+    y : samples
+    window : full width of the local window [s] (default: 15 median sample spacings)
+    order : polynomial degree (1 or 2 … 4)
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = t.size
+    if window is None:
+        window = default_window(t)
+    if not (window > 0):
+        raise InputError(f"smoothing window must be positive, got {window:g} s", param="window")
+    h = 0.5 * window
+    lo = np.searchsorted(t, t - h, side="left")
+    hi = np.searchsorted(t, t + h, side="right")
+    ys = np.zeros(n)
+    dys = np.zeros(n)
+    se = np.zeros(n)
+    sed = np.zeros(n)
+    valid = np.zeros(n, dtype=bool)
+    k = order + 1
+    for i in range(n):
+        a, b = lo[i], hi[i]
+        if b - a < order + 2:
+            continue
+        x = (t[a:b] - t[i]) / h
+        X = np.vander(x, k, increasing=True)
+        coef, _res, rank, _sv = np.linalg.lstsq(X, y[a:b], rcond=None)
+        if rank < k:
+            continue
+        r = y[a:b] - X @ coef
+        dof = (b - a) - k
+        s2 = float(r @ r) / dof if dof > 0 else 0.0
+        cov = s2 * np.linalg.inv(X.T @ X)
+        ys[i], dys[i] = coef[0], coef[1] / h
+        se[i], sed[i] = np.sqrt(cov[0, 0]), np.sqrt(cov[1, 1]) / h
+        valid[i] = True
+    return LocalFit(t, ys, dys, se, sed, valid)

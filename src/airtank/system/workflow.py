@@ -36,7 +36,7 @@ from .case import SystemCase, load_case, parse_case
 from .compressors import STATE_NAMES
 from .engine import Plant, RawRun, run
 
-__all__ = ["SystemResult", "simulate", "volume_study"]
+__all__ = ["SystemResult", "simulate", "simulate_system", "volume_study"]
 
 
 @dataclass
@@ -161,6 +161,9 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
     if study and case.study_volumes:
         res.volume_study = volume_study(case, case.study_volumes)
     return res
+
+
+simulate_system = simulate  #: the name under which :func:`simulate` is exported as ``airtank.simulate_system``
 
 
 def volume_study(case_or_path: Any, volumes: list[float]) -> list[dict[str, Any]]:

@@ -84,6 +84,12 @@ _EXPORTS: dict[str, str] = {
     # --- measurement (issue 4) ---
     # --- vehicle (issue 5) ---
     # --- system simulation (issue 6) ---
+    "simulate_system": "airtank.system.workflow",
+    "volume_study": "airtank.system.workflow",
+    "SystemResult": "airtank.system.workflow",
+    "SystemCase": "airtank.system.case",
+    "Compressor": "airtank.system.compressors",
+    "Plant": "airtank.system.engine",
     # --- applications (issue 7) ---
     # --- sweeps (issue 8) ---
     # --- cases / report / web (issue 9) ---

@@ -145,9 +145,8 @@ def least_squares_ci(
               f"inflated ×{np.sqrt(infl):.2f} for residual autocorrelation (lag-1 ρ = {rho:.2f})")
     for j, nm in enumerate(names):
         zl, zh = z[j] - tq * se_z[j], z[j] + tq * se_z[j]
-        a, b = float(to_x(np.array([zl]))[0] if lg[j] else zl), float(np.exp(zh) if lg[j] else zh)
-        if lg[j]:
-            a = float(np.exp(zl))
+        a = float(np.exp(min(zl, 700.0)) if lg[j] else zl)
+        b = float(np.exp(min(zh, 700.0)) if lg[j] else zh)
         half = 0.5 * (b - a)
         scale = abs(x[j]) if not lg[j] else x[j]
         bad = colnorm[j] == 0 or not np.isfinite(half) or half > rel_ident * max(scale, 1e-300) \

@@ -300,10 +300,10 @@ def read_log(
         nm, un = _split_header(h)
         role: str | None = _role_of(nm, un)
         if role is None and not un:
-            for r in ("t", "p", "T", "p1"):
-                nm2, un2 = _underscore_unit(nm, r)
-                if un2 and _role_of(nm2, un2) == r:
-                    role = r
+            for rr in ("t", "p", "T", "p1"):
+                nm2, un2 = _underscore_unit(nm, rr)
+                if un2 and _role_of(nm2, un2) == rr:
+                    role = rr
                     break
         if role is None:
             continue

@@ -36,11 +36,12 @@ def emit_json(obj: Any) -> None:
 def emit_table(title: str, rows: list[tuple[str, str]]) -> None:
     """Print a two-column table of name/value with rich."""
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     t = Table(title=title, show_header=False, box=None, pad_edge=False)
     t.add_column(style="bold")
     t.add_column()
     for k, v in rows:
-        t.add_row(k, v)
+        t.add_row(escape(str(k)), escape(str(v)))
     Console().print(t)

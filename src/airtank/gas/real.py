@@ -21,8 +21,23 @@ def _cp() -> Any:
     return CP
 
 
+def _tables_dir() -> str:
+    """Cache directory for CoolProp's bicubic tables (must end with '/')."""
+    import os
+
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    d = os.path.join(base, "airtank", "coolprop") + "/"
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
 class RealGas:
     """Real gas through CoolProp ``AbstractState``.
+
+    ``backend="HEOS"`` (default) evaluates the Helmholtz equation of state (≈1–4 µs a
+    call); ``"BICUBIC&HEOS"`` uses CoolProp's bicubic tables (≈0.3 µs, relative error
+    ≈2e-5; built once, ≈4 s, cached in ``~/.cache/airtank/coolprop/``).  Select it with the
+    environment variable ``AIRTANK_REAL_GAS_BACKEND=BICUBIC&HEOS``.
 
     >>> g = RealGas("air")
     >>> round(g.Z(g.rho(100e5, 293.15), 293.15), 4)  # REFERENCE.md §3: 0.9881
@@ -36,6 +51,8 @@ class RealGas:
         name, self.R, *_ = FLUIDS[self.fluid]
         CP = _cp()
         self._CP = CP
+        if backend.startswith(("BICUBIC", "TTSE")):
+            CP.set_config_string(CP.ALTERNATIVE_TABLES_DIRECTORY, _tables_dir())
         self._as = CP.AbstractState(backend, name)
         self._DT = CP.DmassT_INPUTS
         self._PT = CP.PT_INPUTS

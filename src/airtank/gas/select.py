@@ -64,7 +64,9 @@ def get_gas(fluid: str = "air", model: str = "ideal", *, p_max: float | None = N
         if m == "ideal":
             _CACHE[key] = IdealGas(f)
         else:
+            import os
+
             from .real import RealGas
 
-            _CACHE[key] = RealGas(f)
+            _CACHE[key] = RealGas(f, os.environ.get("AIRTANK_REAL_GAS_BACKEND", "HEOS"))
     return _CACHE[key]

@@ -19,12 +19,12 @@ demo: $(STAMP)
 	@echo "report written to demo-out/report.html (results in demo-out/results.json)"
 
 test: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests $(wildcard benchmarks)
 	$(BIN)/mypy src/airtank/errors.py src/airtank/units.py src/airtank/constants.py $(wildcard src/airtank/flow src/airtank/gas src/airtank/thermo src/airtank/calc src/airtank/sim)
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests $(wildcard benchmarks)
 
 bench: $(STAMP)
 	$(BIN)/pip install -q -e '.[bench]'

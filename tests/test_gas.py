@@ -8,7 +8,7 @@ from airtank.gas import choose_model, get_gas, virial_Z
 
 def test_ideal_identities():
     g = get_gas("air", "ideal")
-    p, u, h, cv, dudrho = g.props(1.2, 290.0)
+    p, u, h, _cv, _dudrho = g.props(1.2, 290.0)
     assert h - u == pytest.approx(p / 1.2, rel=1e-14)
     assert g.cp - g.cv == pytest.approx(287.05)
     assert g.T_from_rho_p(1.2, p) == pytest.approx(290.0)
@@ -37,7 +37,7 @@ def test_real_gas_energy_derivative_consistent():
     u1 = g.props(rho + d, T)[1]
     u0 = g.props(rho - d, T)[1]
     assert g.props(rho, T)[4] == pytest.approx((u1 - u0) / (2 * d), rel=1e-5)
-    p, u, h, cv, _ = g.props(rho, T)
+    p, u, h, _cv, _ = g.props(rho, T)
     assert h - u == pytest.approx(p / rho, rel=1e-9)
 
 

@@ -1,0 +1,369 @@
+"""The local web app: ``airtank serve`` (FastAPI).
+
+One page (``/``) with a form for the engine scenarios (discharge, charge,
+charge-discharge, transfer): live validation of every field as you type, a run button,
+the plot and the numbers, downloads (results JSON, series CSV, the HTML report) and
+loading/saving the form as a TOML case file.  The page only talks to the JSON API under
+``/api/`` (OpenAPI schema at ``/openapi.json``, docs at ``/docs``); the case JSON is the
+same document as a TOML case file.  Everything is served locally: plotly.js comes from
+the installed plotly package, so the app works offline.
+
+Limits: request bodies above :data:`MAX_BODY` bytes get 413; a run is bounded by the
+schema (at most 20 steps, 5000 points per step) and by :data:`RUN_TIMEOUT_S`; at most
+:data:`MAX_CONCURRENT` runs at a time; the last :data:`KEEP_RUNS` results are kept for
+download.  Bad input gives 422 with ``detail[0].param`` = the case key (``"tank.p0"``).
+
+>>> from fastapi.testclient import TestClient
+>>> c = TestClient(create_app())
+>>> r = c.post("/api/validate", json={"kind": "discharge", "tank": {"volume": "50 L", "p0": "7 bar"},
+...                                   "discharge": {"outlet": "d=3 mm, cd=0.8"}})
+>>> r.json()["errors"][0]["param"]
+'tank.p0'
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import threading
+import uuid
+from collections import OrderedDict
+from pathlib import Path
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse, Response
+from fastapi.staticfiles import StaticFiles
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..cases.schema import EngineCaseIn
+from ..errors import AirtankError, InputError
+
+__all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "RUN_TIMEOUT_S", "create_app"]
+
+MAX_BODY = 256_000
+RUN_TIMEOUT_S = 60.0
+MAX_CONCURRENT = 1  # the gas backends (CoolProp states) are shared
+KEEP_RUNS = 32
+
+_HERE = Path(__file__).parent
+
+_ERR_422 = {"description": "Invalid input: detail[0].param names the case key, detail[0].msg says what "
+                           "is wrong and how to fix it",
+            "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_404 = {"description": "Unknown run id (runs are kept in memory, the last 32)",
+            "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_413 = {"description": "Request body too large", "content": {"application/json": {"schema": {"type": "object"}}}}
+
+
+class TomlIn(BaseModel):
+    """A TOML case file as text (the page's "load case")."""
+
+    model_config = ConfigDict(extra="forbid")
+    toml: str = Field(..., max_length=MAX_BODY)
+
+
+def _detail(param: str, msg: str, typ: str = "input_error") -> dict[str, Any]:
+    from ..cases import parse_key
+
+    return {"loc": ["body", *parse_key(param)] if param not in ("", "case", "body") else ["body"],
+            "param": param or "body", "msg": msg, "type": typ}
+
+
+def _input_error_response(exc: AirtankError) -> JSONResponse:
+    return JSONResponse(status_code=422, content={"detail": [_detail(exc.param or "case", exc.message)]})
+
+
+def _plotly_js() -> Path:
+    import plotly
+
+    return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+
+
+def case_to_toml(data: dict[str, Any]) -> str:
+    """Write a case dict (strings, numbers, tables, a list of step tables) as TOML text.
+
+    >>> print(case_to_toml({"kind": "sequence", "tank": {"p0": "0 bar(g)"}, "step": [{"scenario": "charge"}]}))
+    kind = "sequence"
+    <BLANKLINE>
+    [tank]
+    p0 = "0 bar(g)"
+    <BLANKLINE>
+    [[step]]
+    scenario = "charge"
+    <BLANKLINE>
+    """
+    def val(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, int | float):
+            return repr(v)
+        if isinstance(v, list):
+            return "[" + ", ".join(val(x) for x in v) + "]"
+        return json.dumps(str(v), ensure_ascii=False)
+
+    def key(k: str) -> str:
+        import re
+
+        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else json.dumps(k)
+
+    lines: list[str] = []
+    tables: list[tuple[str, Any]] = []
+    for k, v in data.items():
+        if v is None:
+            continue
+        if isinstance(v, dict) and not any(x is not None for x in v.values()):
+            continue
+        if isinstance(v, dict) or (isinstance(v, list) and v and all(isinstance(x, dict) for x in v)):
+            tables.append((k, v))
+        else:
+            lines.append(f"{key(k)} = {val(v)}")
+    for k, v in tables:
+        items = v if isinstance(v, list) else [v]
+        for it in items:
+            lines.append("")
+            lines.append(f"[[{key(k)}]]" if isinstance(v, list) else f"[{key(k)}]")
+            for k2, v2 in it.items():
+                if v2 is not None:
+                    lines.append(f"{key(k2)} = {val(v2)}")
+    return "\n".join(lines) + "\n"
+
+
+def validate_fields(data: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every field error of an engine case (not only the first), then the structural one."""
+    from ..cases import parse_case
+    from ..cases.engine import FIELD_PARSERS, parse_field
+    from ..constants import P_ATM_DEFAULT
+
+    errors: list[dict[str, Any]] = []
+    p_atm = P_ATM_DEFAULT
+    site = data.get("site") or {}
+    if isinstance(site, dict) and site.get("atmospheric_pressure"):
+        try:
+            p_atm = parse_field("p0", site["atmospheric_pressure"], "site.atmospheric_pressure")
+        except InputError as exc:
+            errors.append(_detail(exc.param or "", exc.message))
+
+    def walk(tbl: Any, prefix: str) -> None:
+        if not isinstance(tbl, dict):
+            return
+        for k, v in tbl.items():
+            key = f"{prefix}.{k}" if prefix else k
+            if key == "site.atmospheric_pressure":
+                continue
+            if isinstance(v, str) and k in FIELD_PARSERS:
+                try:
+                    parse_field(k, v, key, p_atm)
+                except InputError as exc:
+                    errors.append(_detail(exc.param or key, exc.message))
+
+    for k, v in data.items():
+        if isinstance(v, dict):
+            walk(v, k)
+        elif isinstance(v, list):
+            for i, st in enumerate(v):
+                walk(st, f"{k}[{i}]")
+    if not errors:
+        try:
+            parse_case(data)
+        except AirtankError as exc:
+            errors.append(_detail(exc.param or "case", exc.message))
+    return errors
+
+
+def create_app() -> FastAPI:
+    """Build the FastAPI application (``uvicorn.run(create_app())``)."""
+    from .. import __version__
+
+    app = FastAPI(title="airtank", version=__version__,
+                  description="Local web app and JSON API of airtank: run the valve–tank–valve engine "
+                              "from a case (the same document as a TOML case file).  Quantities are "
+                              "strings with units; pressures say gauge or absolute ('7 bar(g)').")
+    runs: OrderedDict[str, Any] = OrderedDict()
+    lock = threading.Lock()
+    sem = asyncio.Semaphore(MAX_CONCURRENT)
+
+    @app.middleware("http")
+    async def _limit_body(request: Request, call_next: Any) -> Any:
+        cl = request.headers.get("content-length")
+        if cl is not None:
+            try:
+                n = int(cl)
+            except ValueError:
+                return JSONResponse(status_code=400, content={"detail": [_detail("body", "bad Content-Length")]})
+            if n > MAX_BODY:
+                return JSONResponse(status_code=413, content={"detail": [_detail(
+                    "body", f"request body of {n} bytes is larger than the limit of {MAX_BODY} bytes")]})
+        return await call_next(request)
+
+    @app.exception_handler(RequestValidationError)
+    async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
+        from ..cases._toml import format_key
+
+        out = []
+        for e in exc.errors():
+            loc = [p for p in e.get("loc", ()) if p != "body"]
+            if e.get("type") == "json_invalid":
+                loc = []
+            key = format_key(loc) or "body"
+            msg = e.get("msg", "invalid")
+            if e.get("type") == "string_type":
+                msg = f"write this value as a string with its unit (got {e.get('input')!r})"
+            elif e.get("type") == "extra_forbidden":
+                msg = "unknown key"
+            elif e.get("type") == "missing":
+                msg = "this key is required"
+            out.append({"loc": ["body", *loc], "param": key, "msg": f"{key}: {msg}", "type": e.get("type")})
+        return JSONResponse(status_code=422, content={"detail": out})
+
+    @app.exception_handler(AirtankError)
+    async def _airtank(request: Request, exc: AirtankError) -> JSONResponse:
+        return _input_error_response(exc)
+
+    app.mount("/static", StaticFiles(directory=_HERE / "static"), name="static")
+
+    @app.get("/", response_class=HTMLResponse, include_in_schema=False)
+    def index() -> HTMLResponse:
+        import jinja2
+
+        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
+        return HTMLResponse(env.get_template("index.html").render(version=__version__))
+
+    @app.get("/vendor/plotly.min.js", include_in_schema=False)
+    def plotly_js() -> FileResponse:
+        return FileResponse(_plotly_js(), media_type="application/javascript",
+                            headers={"Cache-Control": "max-age=86400"})
+
+    @app.get("/api/version", summary="airtank version and the case kinds this installation runs")
+    def version() -> dict[str, Any]:
+        from ..cases import available_kinds
+
+        return {"version": __version__, "kinds": available_kinds(),
+                "web_kinds": ["discharge", "charge", "charge-discharge", "transfer", "sequence"]}
+
+    @app.post("/api/validate", summary="Check a case without running it",
+              responses={422: _ERR_422, 413: _ERR_413})
+    def validate(case: EngineCaseIn) -> dict[str, Any]:
+        """Returns ``{"valid": bool, "errors": [{param, msg}], "plan": ...}``: every field with a
+        bad unit or value is listed (the page shows each message next to its field)."""
+        from ..cases import parse_case
+
+        data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        errors = validate_fields(data)
+        plan = None
+        if not errors:
+            plan = parse_case(data).describe()
+        return {"valid": not errors, "errors": errors, "plan": plan}
+
+    @app.post("/api/run", summary="Run a case with the engine",
+              responses={422: _ERR_422, 413: _ERR_413})
+    async def run(case: EngineCaseIn) -> dict[str, Any]:
+        """Runs the case (the same document as a TOML case file) and returns the results in SI
+        (units in the keys), the plotly figure, and links to download JSON, CSV and the report."""
+        from starlette.concurrency import run_in_threadpool
+
+        from ..cases import parse_case, run_case
+
+        data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        c = parse_case(data)
+        c.text = case_to_toml(data)
+        async with sem:
+            try:
+                res = await asyncio.wait_for(run_in_threadpool(run_case, c), RUN_TIMEOUT_S)
+            except TimeoutError:
+                raise InputError(f"the run did not finish within the web app's limit of {RUN_TIMEOUT_S:g} s: "
+                                 "use fewer points or a stop pressure (until), or run it with "
+                                 "'airtank run CASE.toml'", param="case") from None
+        rid = uuid.uuid4().hex[:12]
+        with lock:
+            runs[rid] = res
+            while len(runs) > KEEP_RUNS:
+                runs.popitem(last=False)
+        from ..cli._common import to_jsonable
+        from ..report.figures import figures_for
+
+        figs = [json.loads(f.to_json()) for _, f in figures_for(res)]
+        body = to_jsonable(res.to_dict(series=True))
+        base = f"/api/runs/{rid}"
+        return {"run_id": rid, **body, "figure": figs[0] if figs else None,
+                "links": {"json": f"{base}/results.json", "csv": f"{base}/series.csv",
+                          "report": f"{base}/report.html", "toml": f"{base}/case.toml"}}
+
+    def _get(rid: str) -> Any:
+        with lock:
+            res = runs.get(rid)
+        if res is None:
+            return None
+        return res
+
+    def _missing(rid: str) -> JSONResponse:
+        return JSONResponse(status_code=404, content={"detail": [_detail("run_id", f"no run {rid!r} (the app keeps "
+                                                                          f"the last {KEEP_RUNS} runs in memory)")]})
+
+    @app.get("/api/runs/{run_id}/results.json", summary="Download the results (JSON, SI)",
+             responses={404: _ERR_404})
+    def results_json(run_id: str) -> Response:
+        from ..report import results_json as rj
+
+        res = _get(run_id)
+        if res is None:
+            return _missing(run_id)
+        return Response(rj(res), media_type="application/json",
+                        headers={"Content-Disposition": 'attachment; filename="results.json"'})
+
+    @app.get("/api/runs/{run_id}/series.csv", summary="Download the time series (CSV)",
+             responses={404: _ERR_404})
+    def series(run_id: str) -> Response:
+        from ..report import series_csv
+
+        res = _get(run_id)
+        if res is None:
+            return _missing(run_id)
+        return Response(series_csv(res) or "", media_type="text/csv",
+                        headers={"Content-Disposition": 'attachment; filename="series.csv"'})
+
+    @app.get("/api/runs/{run_id}/report.html", summary="Download the self-contained HTML report",
+             responses={404: _ERR_404})
+    def report(run_id: str) -> Response:
+        from ..report import render_html
+
+        res = _get(run_id)
+        if res is None:
+            return _missing(run_id)
+        return HTMLResponse(render_html(res, links=False),
+                            headers={"Content-Disposition": 'attachment; filename="report.html"'})
+
+    @app.get("/api/runs/{run_id}/case.toml", summary="Download the case of a run as a TOML case file",
+             responses={404: _ERR_404})
+    def run_toml(run_id: str) -> Response:
+        res = _get(run_id)
+        if res is None:
+            return _missing(run_id)
+        return PlainTextResponse(case_to_toml(res.case.data),
+                                 headers={"Content-Disposition": 'attachment; filename="case.toml"'})
+
+    @app.post("/api/case/toml", summary="Write a case as a TOML case file (the page's 'save case')",
+              response_class=PlainTextResponse, responses={422: _ERR_422, 413: _ERR_413})
+    def to_toml(case: EngineCaseIn) -> PlainTextResponse:
+        data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        return PlainTextResponse(case_to_toml(data), media_type="application/toml",
+                                 headers={"Content-Disposition": 'attachment; filename="case.toml"'})
+
+    @app.post("/api/case/parse", summary="Read a TOML case file into the case JSON (the page's 'load case')",
+              responses={422: _ERR_422, 413: _ERR_413})
+    def parse(body: TomlIn) -> dict[str, Any]:
+        from ..cases import ENGINE_KINDS
+        from ..cases._toml import parse_toml
+
+        data = parse_toml(body.toml, "case.toml")
+        kind = data.get("kind")
+        if kind not in ENGINE_KINDS:
+            raise InputError(f"the web app runs engine cases (kind = {', '.join(ENGINE_KINDS)}); this file has "
+                             f"kind = {kind!r}: run it with 'airtank run'", param="kind")
+        from ..cases import loads_case
+
+        loads_case(body.toml)  # validates, errors with the line
+        return {"case": data}
+
+    return app

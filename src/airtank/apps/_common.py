@@ -254,11 +254,15 @@ class TankState:
 def run_network(tanks: list[tuple[float, float, float, str]], reservoirs: list[tuple[float, float, str]],
                 links: list[tuple[int, int, Any, str]], thermal: str, T_amb: float, *,
                 stop: tuple[int, float] | None = None, t_max: float, equilibrium: bool = False,
-                rtol: float = 1e-9, gas: Any = None) -> tuple[Any, Any, list[TankState], float]:
+                rtol: float = 1e-9, gas: Any = None,
+                max_step: float = math.inf) -> tuple[Any, Any, list[TankState], float]:
     """Integrate a small network; returns (raw run, model, final tank states, end time).
 
     ``tanks`` are (V [m³], p0 [Pa abs], T0 [K], name); heat-transfer tanks get the
     engine's default vessel for their volume (:func:`airtank.sim.tank.vessel_for_volume`).
+    ``max_step`` bounds the solver step: near equalisation a large trial step can
+    overshoot into a negative mass, which the engine reports as an error instead of
+    rejecting the step.
     """
     from airtank.sim.engine import Link, Model, Network, Reservoir, Stop, TankNode, run
     from airtank.sim.tank import vessel_for_volume
@@ -268,7 +272,8 @@ def run_network(tanks: list[tuple[float, float, float, str]], reservoirs: list[t
              for V, p, T, nm in tanks]
     net = Network(nodes, [Reservoir(p, T, nm) for p, T, nm in reservoirs],
                   [Link(a, b, c, nm) for a, b, c, nm in links], g, thermal, None, T_amb, 5.0)
-    raw = run(net, t_max, Stop(*stop) if stop is not None else None, rtol=rtol, equilibrium=equilibrium)
+    raw = run(net, t_max, Stop(*stop) if stop is not None else None, rtol=rtol, equilibrium=equilibrium,
+              max_step=max_step)
     model = Model(net)
     t_end = float(raw.t[-1])
     y = raw.y[:, -1]

@@ -260,14 +260,24 @@ def run_network(tanks: list[tuple[float, float, float, str]], reservoirs: list[t
 
     ``tanks`` are (V [m³], p0 [Pa abs], T0 [K], name); heat-transfer tanks get the
     engine's default vessel for their volume (:func:`airtank.sim.tank.vessel_for_volume`).
-    ``max_step`` bounds the solver step: near equalisation a large trial step can
-    overshoot into a negative mass, which the engine reports as an error instead of
-    rejecting the step.
+    ``max_step`` bounds the solver step (default: half the shortest fill time constant
+    ρV/q_choked of the links): near equalisation a large trial step can overshoot into a
+    negative mass, which the engine reports as an error instead of rejecting the step.
     """
     from airtank.sim.engine import Link, Model, Network, Reservoir, Stop, TankNode, run
     from airtank.sim.tank import vessel_for_volume
 
     g = gas if gas is not None else ideal_air()
+    if max_step == math.inf:
+        p_hi = max([t[1] for t in tanks] + [r[0] for r in reservoirs])
+        taus = []
+        for a, b, comp, _nm in links:
+            Vs = [tanks[i][0] for i in (a, b) if i < len(tanks)]
+            q = abs(comp.qm(p_hi, T_amb, 0.0, T_amb, g))
+            if Vs and q > 0:
+                taus.append(g.rho(p_hi, T_amb) * min(Vs) / q)
+        if taus:
+            max_step = 0.5 * min(taus)
     nodes = [TankNode(V, p, T, vessel_for_volume(V) if thermal == "heat-transfer" else None, nm)
              for V, p, T, nm in tanks]
     net = Network(nodes, [Reservoir(p, T, nm) for p, T, nm in reservoirs],

@@ -98,8 +98,7 @@ def _transfer(V1: float, p1: float, T1: float, V2: float, p2: float, T2: float, 
     tau = g.rho(p1, T1) * min(V1, V2) / max(comp.qm(p1, T1, 0.0, T2, g), 1e-30)
     raw, model, st, t_end = c.run_network([(V1, p1, T1, "from"), (V2, p2, T2, "to")], [],
                                           [(0, 1, comp, "valve")], thermal, T_amb, stop=(0, p_stop),
-                                          t_max=1e4 * tau + 1.0, rtol=1e-9,
-                                          max_step=0.5 * tau)
+                                          t_max=1e4 * tau + 1.0, rtol=1e-9)
     if not raw.stopped:  # pragma: no cover - the transfer always approaches p_eq
         raise InputError("the transfer did not reach the requested equalisation", param="equalisation")
     b = c.balances(model, raw)
@@ -117,8 +116,7 @@ def _fill_from(p_src: float, T_src: float, V: float, p_atm: float, p_to: float, 
     tau = g.rho(p_to, T_amb) * V / max(comp.qm(p_src, T_src, 0.0, T_amb, g), 1e-30)
     _raw, _m, st, t_end = c.run_network([(V, p_atm, T_amb, "chamber")], [(p_src, T_src, "source")],
                                        [(1, 0, comp, "valve")], thermal, T_amb, stop=(0, p_to),
-                                       t_max=1e4 * tau + 1.0, rtol=1e-9,
-                                          max_step=0.5 * tau)
+                                       t_max=1e4 * tau + 1.0, rtol=1e-9)
     return st[0], t_end
 
 
@@ -358,8 +356,7 @@ def _fill_tank_to(Vt: float, pt: float, Tt: float, Vc: float, p_atm: float, T: f
     tau = g.rho(pt, Tt) * Vc / max(comp.qm(pt, Tt, 0.0, T, g), 1e-30)
     raw, model, st, t_end = c.run_network([(Vt, pt, Tt, "tank"), (Vc, p_atm, T, "chamber")], [],
                                           [(0, 1, comp, "valve")], thermal, T_amb, stop=(1, p_to),
-                                          t_max=1e4 * tau + 1.0, rtol=1e-9,
-                                          max_step=0.5 * tau)
+                                          t_max=1e4 * tau + 1.0, rtol=1e-9)
     if not raw.stopped:  # pragma: no cover - guarded by pt > p_to
         raise InputError("the rod chamber did not reach p_retract from the tank", param="p_retract")
     b = c.balances(model, raw)

@@ -135,6 +135,7 @@ class Model:
         self.rho_ref = [t_.p0 / 1.0 for t_ in net.tanks]
         self.rho0 = [g.rho(t_.p0, t_.T0) for t_ in net.tanks]
         self.calls = 0
+        self.bad_trials = 0
         ves = []
         for tk in net.tanks:
             ves.append(tk.vessel)
@@ -200,12 +201,18 @@ class Model:
             elif net.thermal == "polytropic":
                 T, _ = _poly_T(g, rho, tk.p0, self.rho0[i], self.n_poly)
             if not (rho > 0.0 and T > 1.0):
-                raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
-            if ht:
-                p, u, h, cv, dudrho, cp = g.props_cp(rho, T)
-            else:
-                p, u, h, cv, dudrho = g.props(rho, T)
-                cp = 0.0
+                # a trial step of the explicit solver overshot: NaN makes it reject the step
+                self.bad_trials += 1
+                return np.full_like(y, np.nan)
+            try:
+                if ht:
+                    p, u, h, cv, dudrho, cp = g.props_cp(rho, T)
+                else:
+                    p, u, h, cv, dudrho = g.props(rho, T)
+                    cp = 0.0
+            except ModelRangeError:
+                self.bad_trials += 1
+                return np.full_like(y, np.nan)
             st.append((p, T, rho, Tw, u, h, cv, dudrho, m, cp))
         dm = [0.0] * nt
         dH = [0.0] * nt
@@ -345,14 +352,22 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
         ev_eq.terminal = True  # type: ignore[attr-defined]
         ev_eq.direction = -1  # type: ignore[attr-defined]
         events.append(ev_eq)
-    try:
-        sol = solve_ivp(model.rhs, (0.0, t_max), y0, method="DOP853", rtol=rtol, atol=atol,
-                        dense_output=True, events=events, max_step=max_step)
-    except (ModelRangeError, InputError):
-        raise
-    except ValueError as exc:
-        raise ModelRangeError(f"gas state left the backend's range during the run: {exc}") from None
-    if sol.status < 0:
-        raise ConvergenceError(f"the integration failed: {sol.message}")
+    sol = None
+    for method in ("DOP853", "LSODA", "Radau"):
+        # DOP853 (explicit, 8th order) for the usual non-stiff runs; an implicit method if
+        # it fails (small volumes behind large valves make the problem stiff)
+        try:
+            sol = solve_ivp(model.rhs, (0.0, t_max), y0, method=method, rtol=max(rtol, 1e-12),
+                            atol=atol, dense_output=True, events=events, max_step=max_step)
+        except (ModelRangeError, InputError):
+            raise
+        except (ValueError, ZeroDivisionError, FloatingPointError) as exc:
+            raise ModelRangeError(f"gas state left the backend's range during the run: {exc}") from None
+        if sol.status >= 0 and np.all(np.isfinite(sol.y[:, -1])):
+            break
+    assert sol is not None
+    if sol.status < 0 or not np.all(np.isfinite(sol.y[:, -1])):
+        raise ConvergenceError(f"the integration failed: {sol.message} (a state may have left the gas "
+                               "model's range: check temperatures and pressures)")
     stopped = sol.status == 1
     return RawRun(sol.t, sol.y, sol.sol, list(sol.t_events), stopped, sol.message, net, model.calls)

@@ -32,7 +32,10 @@ _EXPORTS: dict[str, str] = {
     # --- gas (issue 2) ---
     "get_gas": "airtank.gas",
     # --- engine (issue 2) ---
-    "Tank": "airtank.sim.tank",
+    "TankNode": "airtank.sim.engine",
+    "Reservoir": "airtank.sim.engine",
+    "Link": "airtank.sim.engine",
+    "Network": "airtank.sim.engine",
     "Vessel": "airtank.sim.tank",
     "discharge": "airtank.sim.api",
     "charge": "airtank.sim.api",

@@ -1,0 +1,352 @@
+r"""Small-scale compressed-air energy storage (review section 4, Fig. 13; refs. [38]–[40], [68]).
+
+Three phases on the valve–tank–valve engine, each its own run:
+
+1. **charge** — a compressor of constant delivery ``flow`` fills the tank from ``p_min``
+   to ``p_max``; the air enters at ``T_supply`` (after the aftercooler).  The electrical
+   energy is :math:`E_{in} = \int q\, w_c(p)\, dt / (η_c η_m)` with the ideal specific work
+   of the compression from (p_a, T_a) to the tank pressure p:
+
+   .. math:: w_{iso} = R T_a \ln\frac{p}{p_a}, \qquad
+             w_z = \frac{z}{e} R T_a\left[\left(\frac{p}{p_a}\right)^{e/z} - 1\right],
+             \quad e = \frac{κ-1}{κ}
+
+   (``compressor = "isothermal"``, or ``"adiabatic"`` (z = 1) and ``"staged"`` with ``stages`` = z
+   and intercooling to ambient between equal-ratio stages);
+2. **hold** — ``hold`` time with an optional ``leak``; a charge-heated tank cools (heat
+   transfer) and loses pressure;
+3. **discharge** — through the air motor or turbine (its inlet ``expander`` as a flow
+   component) to the atmosphere down to ``p_min``; shaft power
+   :math:`P = η_e\, q\, w_e(p, T)` with the isentropic expansion work from the tank state,
+   :math:`w_e = c_p T [1 - (p_a/p)^e]` (``expander_process = "adiabatic"``), or the flow
+   exergy (``"isothermal"``, reversible with heat from the surroundings); electrical
+   :math:`P_{el} = η_g P`.
+
+The round-trip efficiency E_out/E_in is bounded by the ideal limits from
+:mod:`airtank.thermo.energy` (isothermal tank between the pressures): 1 for isothermal
+compression and expansion, and
+``usable_energy(adiabatic) / charge_work(adiabatic)`` for a single-stage adiabatic
+compressor and an adiabatic discharge through an isentropic expander.  Energy density:
+E_out per tank volume and per mass of tank (thin-wall bound,
+:func:`airtank.thermo.energy.tank_mass`) and air.
+
+>>> r = caes(volume="50 L", p_max="10 bar(g)", p_min="2 bar(g)", compressor="isothermal",
+...          expander_process="isothermal", thermal="isothermal")
+>>> round(r.round_trip_efficiency, 6)
+1.0
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from airtank.constants import KAPPA_AIR, R_AIR
+from airtank.errors import InputError
+
+from . import _common as c
+
+__all__ = ["CaesResult", "caes", "caes_case", "staged_charge_work"]
+
+_COMPRESSORS = ("isothermal", "adiabatic", "staged")
+_EXPANDERS = ("adiabatic", "isothermal")
+
+
+def staged_charge_work(V: float, p_start: float, p_end: float, p_atm: float, stages: int = 1,
+                       kappa: float = KAPPA_AIR) -> float:
+    r"""Ideal work [J] to charge a rigid isothermal tank with a z-stage intercooled compressor.
+
+    .. math:: W = \frac{z V}{e}\left[\frac{p^{1+e/z}}{(1+e/z)\,p_a^{e/z}} - p\right]_{p_s}^{p_e}
+
+    z = 1 is :func:`airtank.thermo.energy.charge_work` (adiabatic); z → ∞ tends to the
+    isothermal value.
+
+    >>> from airtank.thermo.energy import charge_work
+    >>> round(staged_charge_work(1.0, 1e5, 8e5, 1e5, 1) / float(charge_work(1.0, 1e5, 8e5, 1e5, "adiabatic")), 12)
+    1.0
+    """
+    if not (isinstance(stages, int) and stages >= 1):
+        raise InputError(f"stages must be a whole number ≥ 1, got {stages!r}", param="stages")
+    e = (kappa - 1.0) / kappa / stages
+
+    def g(p: float) -> float:
+        return p ** (1.0 + e) / ((1.0 + e) * p_atm**e) - p
+
+    return V / e * (g(p_end) - g(p_start))
+
+
+@dataclass
+class CaesResult:
+    """Result of :func:`caes`; ``to_dict()`` is what ``airtank caes --json`` prints."""
+
+    title: str
+    charge: dict[str, Any]
+    hold: dict[str, Any]
+    discharge: dict[str, Any]
+    round_trip_efficiency: float
+    limits: dict[str, Any]
+    density: dict[str, Any]
+    economics: dict[str, Any] | None
+    series: dict[str, list[float]]
+    balances: dict[str, float]
+    assumptions: list[str]
+    inputs: dict[str, Any]
+    reference: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self, series: bool = True) -> dict[str, Any]:
+        d = {"title": self.title, "round_trip_efficiency": self.round_trip_efficiency,
+             "charge": self.charge, "hold": self.hold, "discharge": self.discharge,
+             "limits": self.limits, "density": self.density, "economics": self.economics,
+             "balances": self.balances, "assumptions": self.assumptions, "inputs": self.inputs,
+             "reference": self.reference}
+        if series:
+            d["series"] = self.series
+        return d
+
+
+def _w_comp(p: float, pa: float, T: float, process: str, z: int) -> float:
+    if process == "isothermal":
+        return R_AIR * T * math.log(p / pa)
+    e = (KAPPA_AIR - 1.0) / KAPPA_AIR / z
+    return R_AIR * T / e * ((p / pa) ** e - 1.0)
+
+
+def _w_exp(p: float, T: float, pa: float, Ta: float, process: str) -> float:
+    cp = KAPPA_AIR * R_AIR / (KAPPA_AIR - 1.0)
+    if p <= pa:
+        return 0.0
+    if process == "adiabatic":
+        return cp * T * (1.0 - (pa / p) ** ((KAPPA_AIR - 1.0) / KAPPA_AIR))
+    return cp * (T - Ta) - Ta * (cp * math.log(T / Ta) - R_AIR * math.log(p / pa))
+
+
+def _economics(econ: Any, E_out: float, E_per_m3: float) -> dict[str, Any] | None:
+    if econ is None:
+        return None
+    if not isinstance(econ, dict):
+        raise InputError("economics must be a table {cost = '23780 USD', energy = '840 kWh', compare = [...]}",
+                         param="economics")
+    c.check_keys(econ, {"cost", "energy", "power", "compare", "note"}, "economics")
+    out: dict[str, Any] = {"note": econ.get("note", "")}
+    E = c_quantity(econ.get("energy"), "economics.energy") if econ.get("energy") is not None else E_out
+    out["E_design_J"] = E
+    out["V_needed_m3"] = E / E_per_m3 if E_per_m3 > 0 else None
+    if econ.get("power") is not None:
+        out["P_design_W"] = c_quantity(econ["power"], "economics.power", "W")
+    if econ.get("cost") is not None:
+        cost, cur = c.money(econ["cost"], "economics.cost")
+        out["cost"], out["currency"] = cost, cur
+        out["cost_per_kWh"] = cost / (E / 3.6e6)
+    rows = []
+    for k, row in enumerate(econ.get("compare", []) or []):
+        where = f"economics.compare[{k}]"
+        if not isinstance(row, dict):
+            raise InputError(f"{where} must be a table {{name, energy, cost}}", param=where)
+        c.check_keys(row, {"name", "energy", "cost", "power", "note"}, where)
+        Ek = c_quantity(row.get("energy"), f"{where}.energy")
+        ck, cur = c.money(row.get("cost"), f"{where}.cost")
+        rows.append({"name": str(row.get("name", f"option{k + 1}")), "E_J": Ek, "cost": ck, "currency": cur,
+                     "cost_per_kWh": ck / (Ek / 3.6e6), "note": row.get("note", "")})
+    out["compare"] = rows
+    return out
+
+
+def c_quantity(value: Any, param: str, unit: str = "J") -> float:
+    from airtank.units import quantity
+
+    if value is None:
+        raise InputError(f"missing {param}", param=param)
+    return quantity(value, unit, param, what=param, positive=True)
+
+
+def caes(volume: Any = None, p_max: Any = None, p_min: Any = None, *, compressor: str = "adiabatic",
+         stages: int = 1, compressor_efficiency: Any = 1.0, motor_efficiency: Any = 1.0,
+         flow: Any = "200 L/min ANR", T_supply: Any = None, thermal: Any = "heat-transfer",
+         thermal_discharge: Any = None, hold: Any = 0.0, leak: Any = None,
+         expander: Any = "C=0.5 dm3/(s*bar), b=0.3", expander_process: str = "adiabatic",
+         expander_efficiency: Any = 1.0, generator_efficiency: Any = 1.0, material: str = "steel",
+         economics: Any = None, ambient: Any = None, p_atm: Any = None, points: int = 200,
+         title: str = "", reference: Any = None) -> CaesResult:
+    """Charge, hold and discharge a small CAES tank; round-trip efficiency and energy density.
+
+    Parameters
+    ----------
+    volume : tank volume [m³] or '50 L'
+    p_max, p_min : charge-to and discharge-to pressures [Pa abs] or '10 bar(g)'
+    compressor : 'isothermal' | 'adiabatic' | 'staged' (with ``stages``)
+    compressor_efficiency, motor_efficiency : of the compressor (vs its ideal process) and its motor
+    flow : compressor delivery (constant), '200 L/min ANR'
+    T_supply : air temperature entering the tank (after the aftercooler; default ambient)
+    thermal : tank model while charging and holding: 'heat-transfer' (default) | 'isothermal' | 'adiabatic'
+    thermal_discharge : tank model while discharging (default ``thermal``)
+    hold, leak : storage time and a leak component SPEC
+    expander : inlet of the air motor/turbine as a component SPEC
+    expander_process : 'adiabatic' (isentropic) | 'isothermal'
+    expander_efficiency, generator_efficiency : of the expander (vs ideal) and the generator
+    material : tank material for the per-mass density ('steel', 'aluminium', 'stainless')
+    economics : {cost, energy, power, compare = [{name, energy, cost}]} (optional)
+    """
+    from airtank.thermo.energy import charge_work, tank_mass, usable_energy
+
+    assumptions: list[str] = []
+    patm = c.p_atm_of(p_atm)
+    Ta = c.temp(ambient, "ambient")
+    if ambient is None:
+        assumptions.append("ambient not given: 20 °C")
+    Ts = c.temp(T_supply, "T_supply", Ta)
+    if T_supply is None:
+        assumptions.append("T_supply not given: the aftercooler delivers at ambient temperature")
+    V = c.volume(volume, "volume")
+    pmax = c.p_abs(p_max, "p_max", patm)
+    pmin = c.p_abs(p_min, "p_min", patm) if p_min is not None else patm * (1 + 1e-3)
+    if p_min is None:
+        assumptions.append("p_min not given: the tank is used down to atmospheric pressure")
+    if not pmin < pmax:
+        raise InputError(f"p_min {pmin / 1e5:.4g} bar(a) must lie below p_max {pmax / 1e5:.4g} bar(a)",
+                         param="p_min")
+    if pmin < patm:
+        raise InputError("p_min must not be below atmospheric pressure", param="p_min")
+    if compressor not in _COMPRESSORS:
+        raise InputError(f"compressor {compressor!r}: use {', '.join(_COMPRESSORS)}", param="compressor")
+    if compressor == "staged":
+        if not (isinstance(stages, int) and not isinstance(stages, bool) and 1 <= stages <= 10):
+            raise InputError(f"stages must be a whole number 1–10, got {stages!r}", param="stages")
+    elif stages != 1:
+        raise InputError(f"stages is used only with compressor='staged' (got {compressor!r})", param="stages")
+    z = stages if compressor == "staged" else 1
+    if expander_process not in _EXPANDERS:
+        raise InputError(f"expander_process {expander_process!r}: use {', '.join(_EXPANDERS)}",
+                         param="expander_process")
+    eta_c = c.fraction(compressor_efficiency, "compressor_efficiency")
+    eta_m = c.fraction(motor_efficiency, "motor_efficiency")
+    eta_e = c.fraction(expander_efficiency, "expander_efficiency")
+    eta_g = c.fraction(generator_efficiency, "generator_efficiency")
+    q = c.flow(flow, "flow", patm, Ta)
+    if q <= 0:
+        raise InputError("flow must be positive", param="flow")
+    th_c = c.thermal_model(thermal)
+    th_d = th_c if thermal_discharge is None else c.thermal_model(thermal_discharge, "thermal_discharge")
+    t_hold = 0.0 if hold in (None, 0, 0.0) else c.duration(hold, "hold")
+    exp = c.component(expander, "expander")
+    if th_c == "heat-transfer" or th_d == "heat-transfer":
+        assumptions.append("heat-transfer: the engine's default steel vessel for the volume; the wall starts "
+                           "each phase at the gas temperature")
+    assumptions.append("the expander's inlet component sets the flow; the expansion work is taken from the "
+                       "tank state (no throttling loss in the inlet)")
+
+    # 1. charge --------------------------------------------------------------------------
+    comp = c.CompressorFlow((patm,), (q,))
+    g = c.ideal_air()
+    t_fill = g.rho(pmax, Ta) * V / q
+    raw, model, st, t_c = c.run_network([(V, pmin, Ta, "tank")], [(patm, Ts, "compressor outlet")],
+                                        [(1, 0, comp, "compressor")], th_c, Ta, stop=(0, pmax),
+                                        t_max=100.0 * t_fill + 10.0)
+    bal_c = c.balances(model, raw)[0]
+
+    def p_of(mm: Any, y: np.ndarray) -> float:
+        return float(mm.tank_state(y, 0)[0])
+
+    W_ideal = c.integrate(raw, lambda t, y: q * _w_comp(p_of(model, y), patm, Ta, compressor, z))
+    E_in = W_ideal / (eta_c * eta_m)
+    charge = {"time_s": t_c, "p_start_Pa": pmin, "p_end_Pa": st[0].p, "T_end_K": st[0].T,
+              "m_in_kg": bal_c["m_in_kg"], "W_ideal_J": W_ideal, "E_in_J": E_in, "Q_J": bal_c["Q_J"],
+              "process": compressor, "stages": z}
+
+    # 2. hold ----------------------------------------------------------------------------
+    p_h, T_h = st[0].p, st[0].T
+    hold_d: dict[str, Any] = {"duration_s": t_hold, "p_start_Pa": p_h, "T_start_K": T_h}
+    bal_h = None
+    if t_hold > 0:
+        links = [] if leak is None else [(0, 1, c.component(leak, "leak"), "leak")]
+        rawh, modelh, sth, _t = c.run_network([(V, p_h, T_h, "tank")], [(patm, Ta, "atmosphere")], links,
+                                              th_c, Ta, t_max=t_hold)
+        bal_h = c.balances(modelh, rawh)[0]
+        if sth[0].p <= pmin:
+            raise InputError(f"the tank falls below p_min during the hold ({sth[0].p / 1e5:.4g} bar(a)): "
+                             "shorten the hold or reduce the leak", param="hold")
+        p_h, T_h = sth[0].p, sth[0].T
+        hold_d.update({"m_leaked_kg": bal_h["m_out_kg"], "Q_J": bal_h["Q_J"]})
+    hold_d.update({"p_end_Pa": p_h, "T_end_K": T_h})
+
+    # 3. discharge -----------------------------------------------------------------------
+    tau = g.rho(p_h, T_h) * V / max(exp.qm(p_h, T_h, 0.0, Ta, g), 1e-30)
+    rawd, modeld, std, t_d = c.run_network([(V, p_h, T_h, "tank")], [(patm, Ta, "atmosphere")],
+                                           [(0, 1, exp, "expander")], th_d, Ta, stop=(0, pmin),
+                                           t_max=1e4 * tau + 10.0)
+    if not rawd.stopped:
+        raise InputError(f"the discharge did not reach p_min {pmin / 1e5:.4g} bar(a) (the tank stopped at "
+                         f"{std[0].p / 1e5:.4g} bar(a)): raise p_min", param="p_min")
+    bal_d = c.balances(modeld, rawd)[0]
+
+    def p_el(y: np.ndarray) -> float:
+        p, T, _, _ = modeld.tank_state(y, 0)
+        return eta_g * eta_e * exp.qm(p, T, patm, Ta, g) * _w_exp(p, T, patm, Ta, expander_process)
+
+    E_out = c.integrate(rawd, lambda t, y: p_el(y))
+    ts = np.linspace(0.0, t_d, max(int(points), 10))
+    Y = rawd.sol(ts)
+    P = [p_el(Y[:, k]) for k in range(ts.size)]
+    ps = [float(modeld.tank_state(Y[:, k], 0)[0]) for k in range(ts.size)]
+    Tser = [float(modeld.tank_state(Y[:, k], 0)[1]) for k in range(ts.size)]
+    X_used = float(usable_energy(V, p_h, pmin, patm, "isothermal", Ta)) if p_h > pmin else 0.0
+    discharge = {"time_s": t_d, "p_start_Pa": p_h, "p_end_Pa": std[0].p, "T_end_K": std[0].T,
+                 "m_out_kg": bal_d["m_out_kg"], "E_out_J": E_out, "P_mean_W": E_out / t_d,
+                 "P_max_W": float(max(P)), "process": expander_process,
+                 "exergy_used_J": X_used, "efficiency_vs_exergy": E_out / X_used if X_used > 0 else None,
+                 "Q_J": bal_d["Q_J"]}
+    eta_rt = E_out / E_in
+
+    # limits and density ---------------------------------------------------------------
+    W_iso = float(charge_work(V, pmin, pmax, patm, "isothermal"))
+    W_ad = float(charge_work(V, pmin, pmax, patm, "adiabatic"))
+    U_iso = float(usable_energy(V, pmax, pmin, patm, "isothermal", Ta))
+    U_ad = float(usable_energy(V, pmax, pmin, patm, "adiabatic", Ta))
+    limits = {"isothermal": U_iso / W_iso, "adiabatic": U_ad / W_ad,
+              "W_charge_isothermal_J": W_iso, "W_charge_adiabatic_J": W_ad,
+              "W_charge_staged_J": staged_charge_work(V, pmin, pmax, patm, z),
+              "E_usable_isothermal_J": U_iso, "E_usable_adiabatic_J": U_ad,
+              "note": "two reference cases with ideal machines between the same pressures: 'isothermal' "
+                      "(isothermal compression and expansion: the second-law bound of every configuration) "
+                      "and 'adiabatic' (single-stage adiabatic compressor whose heat is lost, tank at ambient "
+                      "after the charge, adiabatic discharge through an isentropic expander); a tank that "
+                      "takes heat from its walls while discharging can exceed the latter"}
+    M_tank = float(tank_mass(V, pmax, patm, material))
+    m_air = g.rho(pmax, Ta) * V
+    density = {"E_J_per_m3": E_out / V, "E_J_per_kg": E_out / (M_tank + m_air),
+               "E_kWh_per_m3": E_out / V / 3.6e6, "E_Wh_per_kg": E_out / (M_tank + m_air) / 3.6e3,
+               "tank_mass_kg": M_tank, "air_mass_kg": m_air, "material": material,
+               "note": "tank mass: thin-wall membrane lower bound (thermo.energy.tank_mass)"}
+    econ = _economics(economics, E_out, E_out / V)
+    mtot = max(bal_c["m_in_kg"], 1e-30)
+    balances = {"charge_mass_error_kg": bal_c["mass_error_kg"], "charge_energy_error_J": bal_c["energy_error_J"],
+                "discharge_mass_error_kg": bal_d["mass_error_kg"],
+                "discharge_energy_error_J": bal_d["energy_error_J"],
+                "hold_mass_error_kg": bal_h["mass_error_kg"] if bal_h else 0.0,
+                "max_mass_rel_error": max(abs(bal_c["mass_error_kg"]), abs(bal_d["mass_error_kg"]),
+                                          abs(bal_h["mass_error_kg"]) if bal_h else 0.0) / mtot}
+    inputs = {"V_m3": V, "p_max_Pa": pmax, "p_min_Pa": pmin, "p_atm_Pa": patm, "ambient_K": Ta,
+              "T_supply_K": Ts, "qm_kg_s": q, "compressor": compressor, "stages": z,
+              "compressor_efficiency": eta_c, "motor_efficiency": eta_m, "expander": exp.to_dict(),
+              "expander_process": expander_process, "expander_efficiency": eta_e,
+              "generator_efficiency": eta_g, "thermal": th_c, "thermal_discharge": th_d, "hold_s": t_hold}
+    return CaesResult(title=title or "", charge=charge, hold=hold_d, discharge=discharge,
+                      round_trip_efficiency=eta_rt, limits=limits, density=density, economics=econ,
+                      series={"t_s": ts.tolist(), "p_Pa": ps, "T_K": Tser, "P_W": P}, balances=balances,
+                      assumptions=assumptions, inputs=inputs, reference=dict(reference or {}))
+
+
+_CAES_KEYS = {"volume", "p_max", "p_min", "compressor", "stages", "compressor_efficiency", "motor_efficiency",
+              "flow", "T_supply", "thermal", "thermal_discharge", "hold", "leak", "expander", "expander_process",
+              "expander_efficiency", "generator_efficiency", "material", "economics", "ambient", "p_atm",
+              "points", "title", "reference"}
+
+
+def caes_case(path: Any, **overrides: Any) -> CaesResult:
+    """Run :func:`caes` from the ``[caes]`` table of a TOML case file."""
+    kw = c.load_case(path, "caes")
+    c.check_keys(kw, _CAES_KEYS, f"[caes] of {path}")
+    kw.update({k: v for k, v in overrides.items() if v is not None})
+    return caes(**kw)

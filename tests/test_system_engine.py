@@ -197,3 +197,23 @@ def test_start_stop_respects_start_limit():
     assert m.starts <= 4 * 4 + 1
     assert np.all(np.diff(m.load_times) >= 900.0 - 1e-9)
     assert m.t_state[3] == 0.0  # never idles unloaded
+
+
+def test_fast_uniform_path_equals_general_path():
+    # the whole-run precomputation for uniform 1 s demand (y + z split) must reproduce the
+    # general chunked integration: same events, energies and pressures to round-off
+    rng = np.random.default_rng(11)
+    n = 4 * 3600
+    dem = SeriesDemand(np.arange(n, dtype=float), np.abs(0.12 + 0.05 * rng.standard_normal(n)))
+    plant = _plant_two(dem)
+    fast = run(plant, float(n) + 0.5, 5.0, fast=True)
+    slow = run(plant, float(n) + 0.5, 5.0, fast=False)
+    assert fast.n_events == slow.n_events > 50
+    assert [m.loads for m in fast.machines] == [m.loads for m in slow.machines]
+    for a, b in zip(fast.machines, slow.machines, strict=True):
+        assert a.E_J == pytest.approx(b.E_J, rel=1e-11)
+        np.testing.assert_allclose(a.load_times, b.load_times, rtol=1e-11)
+    assert fast.below_s == pytest.approx(slow.below_s, rel=1e-9)
+    assert fast.int_p == pytest.approx(slow.int_p, rel=1e-11)
+    assert fast.demand_kg == pytest.approx(slow.demand_kg, rel=1e-12)
+    np.testing.assert_allclose(fast.samples["p_Pa"], slow.samples["p_Pa"], rtol=1e-11)

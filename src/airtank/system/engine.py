@@ -322,8 +322,183 @@ class _Samples:
         }
 
 
+class _FastGrid:
+    """Whole-run precomputation for a demand on a uniform grid (the 1 s year case).
+
+    With only constant-flow compressor states the decay rate ``beta = R T k_L / V`` is the
+    same in every control state, so the pressure is the sum of the response to the demand
+    alone, ``y`` (one linear filter over the whole run), and a state-dependent part
+    ``z_n = B + (z_m - B) w^(n-m)`` (``w = e^(-beta h)``, ``B = alpha_0 / beta``) that
+    restarts at each event: ``p_n = y_n + z_n``.  A chunk then costs a few array
+    operations; the demand mass comes from a prefix sum.
+    """
+
+    def __init__(self, demand: Demand, duration: float, cst: float, beta: float) -> None:
+        from scipy.signal import lfilter
+
+        series = getattr(demand, "_varying", [demand])[0]
+        const = float(getattr(demand, "_const", 0.0))
+        h = float(series.dt)
+        N = max(math.ceil(duration / h - 1e-9), 1) + 1
+        fl = np.asarray(series.flows, dtype=float)
+        if series.repeat:
+            d = np.resize(fl, N)
+        else:
+            d = np.concatenate((fl, np.full(max(N - fl.size, 0), fl[-1])))[:N]
+        if const:
+            d = d + const
+        self.h, self.N, self.d, self.beta, self.cst = h, N, d, beta, cst
+        self.w = math.exp(-beta * h)
+        self.hphi = h * _phis(beta * h)
+        x = -cst * self.hphi * d
+        y = np.empty(N + 1)
+        y[0] = 0.0
+        if beta > 0.0:
+            y[1:] = lfilter([1.0], [1.0, -self.w], x)
+        else:
+            np.cumsum(x, out=y[1:])
+        self.y = y
+        self.Dc = np.concatenate(([0.0], np.cumsum(d * h)))
+        self.wpow = np.empty(0)
+        self.ramp = np.empty(0)
+
+    def _pow(self, K: int) -> F64:
+        if self.wpow.size < K:
+            n = max(K, 2 * self.wpow.size, 1024)
+            k = np.arange(n, dtype=float)
+            self.wpow = np.exp(-self.beta * self.h * k)
+            self.ramp = k * self.h
+        return self.wpow[:K]
+
+    def demand_mass(self, t0: float, t1: float) -> float:
+        h = self.h
+
+        def D(x: float) -> float:
+            k = min(int(x // h), self.N - 1)
+            return float(self.Dc[k]) + float(self.d[k]) * (x - k * h)
+
+        return D(t1) - D(t0)
+
+    def chunk(self, t: float, p: float, t_end: float, a0: float, lo: float,
+              hi: float) -> tuple[float, float, bool, float, float, float, float,
+                                  Callable[[], tuple[F64, F64, F64, F64]]]:
+        """Advance from (t, p) to the first crossing of lo/hi or to t_end.
+
+        Returns t_new, p_new, event, p_min, p_max, int_p, demand mass and a builder of the step arrays
+        (grid, p at step starts, demand, alpha) for the rarely needed detail work.
+        """
+        h, d, beta, cst = self.h, self.d, self.beta, self.cst
+        i = int(t // h)
+        if (i + 1) * h <= t:
+            i += 1
+        tb1 = min((i + 1) * h, t_end)
+        tau1 = tb1 - t
+        al = a0 - cst * float(d[i])
+        p1 = p * math.exp(-beta * tau1) + al * tau1 * _phis(beta * tau1)
+        blk: F64 | None = None
+        m = i + 1
+        if p1 >= hi or p1 <= lo:
+            thr = hi if p1 >= hi else lo
+            tau = _cross_scalar(p, tau1, al, beta, thr)
+            t_new, p_new, event, q_end = t + tau, thr, True, -1
+        elif tb1 >= t_end:
+            t_new, p_new, event, q_end = t_end, p1, False, -1
+        else:
+            j_end = int(t_end // h)
+            if j_end * h > t_end:
+                j_end -= 1
+            K = j_end - m + 1
+            y = self.y
+            if beta > 0.0:
+                B = a0 / beta
+                blk = y[m: m + K] + (B + (p1 - y[m] - B) * self._pow(K))
+            else:
+                self._pow(K)
+                blk = y[m: m + K] + ((p1 - y[m]) + a0 * self.ramp[:K])
+            blk[0] = p1
+            bmax = float(blk.max())
+            bmin = float(blk.min())
+            q = 0
+            if bmax >= hi or bmin <= lo:
+                if bmax >= hi:
+                    hit = blk >= hi
+                    if bmin <= lo:
+                        hit |= blk <= lo
+                else:
+                    hit = blk <= lo
+                q = int(np.argmax(hit))
+            if q > 0:
+                s = m + q - 1
+                ps_ = float(blk[q - 1])
+                thr = hi if blk[q] >= hi else lo
+                al_s = a0 - cst * float(d[s])
+                tau = _cross_scalar(ps_, h, al_s, beta, thr)
+                t_new, p_new, event, q_end = s * h + tau, thr, True, q - 1
+            else:
+                pe = float(blk[-1])
+                tl = t_end - j_end * h
+                q_end = K - 1
+                if tl > 0.0:
+                    al_e = a0 - cst * float(d[j_end])
+                    p_e = pe * math.exp(-beta * tl) + al_e * tl * _phis(beta * tl)
+                    if p_e >= hi or p_e <= lo:
+                        thr = hi if p_e >= hi else lo
+                        tau = _cross_scalar(pe, tl, al_e, beta, thr)
+                        t_new, p_new, event = j_end * h + tau, thr, True
+                    else:
+                        t_new, p_new, event = t_end, p_e, False
+                else:
+                    t_new, p_new, event = t_end, pe, False
+
+        if blk is not None and q_end >= 0:
+            used = blk[: q_end + 1]
+            pmin = min(float(used.min()), p, p_new)
+            pmax = max(float(used.max()), p, p_new)
+        else:
+            used = None
+            pmin, pmax = min(p, p_new), max(p, p_new)
+        T_c = t_new - t
+        Dm = self.demand_mass(t, t_new)
+
+        def build() -> tuple[F64, F64, F64, F64]:
+            if used is None:
+                grid = np.array([t, t_new])
+                pk = np.array([p])
+                k0 = np.array([i])
+            else:
+                nb = used.size
+                grid = np.empty(nb + 2)
+                grid[0] = t
+                grid[1:-1] = (m + np.arange(nb)) * h
+                grid[-1] = t_new
+                pk = np.empty(nb + 1)
+                pk[0] = p
+                pk[1:] = used
+                k0 = np.arange(i, i + nb + 1)
+                if grid[-1] <= grid[-2]:  # the event sits on the last boundary
+                    grid, pk, k0 = grid[:-1], pk[:-1], k0[:-1]
+                    grid[-1] = t_new
+            dd = d[np.minimum(k0, self.N - 1)]
+            return grid, pk, dd, a0 - cst * dd
+
+        if beta * T_c > 1e-6:
+            Ip = (a0 * T_c - cst * Dm - (p_new - p)) / beta
+        else:
+            grid, pk, _dd, alpha = build()
+            Ip = float(np.sum(_int_p(pk, np.diff(grid), alpha, beta)))
+        return t_new, p_new, event, pmin, pmax, Ip, Dm, build
+
+
+def uniform_demand_of(demand: Demand) -> bool:
+    """True if the demand is one uniform time series (plus constants)."""
+    if getattr(demand, "uniform", False) and hasattr(demand, "flows"):
+        return True
+    varying = getattr(demand, "_varying", None)
+    return bool(varying is not None and len(varying) == 1 and getattr(varying[0], "uniform", False))
+
+
 def run(plant: Plant, duration: float, output_step: float,
-        progress: Callable[[float], None] | None = None) -> RawRun:
+        progress: Callable[[float], None] | None = None, *, fast: bool = True) -> RawRun:
     """Integrate ``plant`` over ``[0, duration]`` event to event (see module docstring)."""
     V, T, R = plant.volume, plant.temperature, plant.R
     cst = R * T / V  # Pa per kg
@@ -357,6 +532,9 @@ def run(plant: Plant, duration: float, output_step: float,
         # demand just after tq (the step that starts at or contains tq)
         return float(demand.values_at(np.array([tq + 1e-9 * max(1.0, abs(tq))]))[0])
 
+    fg: _FastGrid | None = None
+    if fast and uniform_demand_of(demand) and dp_pipe_coef == 0.0:
+        fg = _FastGrid(demand, duration, cst, cst * kL)
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)
     uscan = _UniformScan()
@@ -367,13 +545,15 @@ def run(plant: Plant, duration: float, output_step: float,
     while t < duration:
         # --- settle the controls at (t, p) ---
         d_now = rates(t) if (has_bps or p <= p_floor) else 0.0
+        sgn = 0.0
         for _ in range(4 * nm + 4):
-            q0s = q1s = 0.0
-            for m in machines:
-                c0, c1, _, _ = m.coeffs()
-                q0s += c0
-                q1s += c1
-            sgn = q0s + q1s * p - d_now - kL * p
+            if has_bps:
+                q0s = q1s = 0.0
+                for m in machines:
+                    c0, c1, _, _ = m.coeffs()
+                    q0s += c0
+                    q1s += c1
+                sgn = q0s + q1s * p - d_now - kL * p
             changed = False
             for m in machines:
                 if m.transition(p, t, sgn):
@@ -408,6 +588,49 @@ def run(plant: Plant, duration: float, output_step: float,
             t_end = min(t_end, t + hint * uscan.max_steps(beta, hint))
         if t_end <= t:
             t_end = min(duration, math.nextafter(t, _INF))
+        if fg is not None and not starved and q1s == 0.0 and all(cf[3] == 0.0 for cf in coeffs):
+            t_new, p_new, event, p_lo_c, p_hi_c, Ip, Dm, build = fg.chunk(t, p, t_end, a0, lo, hi)
+            event = event or t_new == t_timer
+            T_c = t_new - t
+            int_p += Ip
+            demand_kg += Dm
+            if p_lo_c < p_min:
+                p_min = p_lo_c
+            if p_hi_c > p_max:
+                p_max = p_hi_c
+            if p_lo_c < p_eu_min:
+                p_eu_min = p_lo_c
+            need_below = p_req > 0.0 and p_lo_c < p_req
+            need_samples = samples.j * output_step < t_new
+            if need_below or need_samples:
+                grid, pk, dn, an = build()
+                if need_below:
+                    pe = np.empty(pk.size)
+                    pe[:-1] = pk[1:]
+                    pe[-1] = p_new
+                    below_s += _time_below(pk, pe, np.diff(grid), an, beta, np.full(pk.size, p_req))
+                if need_samples:
+                    samples.take(t, grid[:-1], pk, an, beta, t_new, dn, machines, coeffs)
+            for m, (q0, _q1, w0, _w1) in zip(machines, coeffs, strict=True):
+                m.E_J += w0 * T_c
+                m.m_kg += q0 * T_c
+                m.t_state[m.state] += T_c
+            if event:
+                n_events += 1
+                gap = t_new - last_event_t
+                last_event_t = t_new
+                span = min(max(1.25 * max(gap, prev_gap), 4.0 * hint, 1.0), span_max)
+                prev_gap = gap
+                zero_steps = zero_steps + 1 if t_new == t else 0
+                if zero_steps > 1000:  # pragma: no cover - defensive
+                    raise ConvergenceError(f"events do not advance time at t = {t:g} s", param="compressor")
+            else:
+                span = min(2.0 * span, span_max)
+            t, p = t_new, p_new
+            if progress is not None and _time.perf_counter() > wall_next:
+                progress(min(t / duration, 1.0))
+                wall_next = _time.perf_counter() + 0.25
+            continue
         grid, d, uniform = demand.chunk(t, t_end)
         h = np.diff(grid)
         alpha = a0 - cst * d

@@ -1,0 +1,105 @@
+"""Speed of the system simulation (issue 6): event-to-event analytic vs fixed-step.
+
+One load/unload screw compressor (7.5 m³/min FAD, 45/12 kW, 6.5-7.5 bar(g), run-on
+timer 10 min, blow-down 40 s), one isothermal receiver, leaks of about 10 %, and a demand
+given every second for a year (31.5 million values: a two-shift weekly profile plus
+noise).  The event-analytic engine runs the whole year; the plain fixed-step reference
+(:func:`airtank.system.simulate_fixed_step`, Heun, controls checked every step) runs the
+first ``--ref-days`` days at the same 1 s resolution (and a finer step for accuracy),
+and the ratio is taken per simulated time in the same run.
+
+    .venv/bin/python benchmarks/bench_system.py            # a year (about a minute in all)
+    .venv/bin/python benchmarks/bench_system.py --days 7   # quick
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from airtank.constants import R_AIR
+from airtank.system import Compressor, Plant, SeriesDemand, simulate_fixed_step
+from airtank.system.engine import run
+
+T = 293.15
+P_ATM = 101325.0
+RHO = P_ATM / (R_AIR * T)
+
+
+def demand_series(days: int, seed: int = 1) -> SeriesDemand:
+    n = days * 86400
+    t = np.arange(n, dtype=np.float64)
+    hour = (t / 3600.0) % 168.0
+    day, hod = hour // 24, hour % 24
+    shift = np.where((day < 5) & (hod >= 6) & (hod < 22), 4.5, 1.0)  # m³/min FAD
+    rng = np.random.default_rng(seed)
+    q = shift * (1.0 + 0.25 * rng.standard_normal(n))
+    return SeriesDemand(t, np.abs(q) / 60.0 * RHO, repeat=True)
+
+
+def plant(demand: SeriesDemand, V: float) -> Plant:
+    c = Compressor("screw", fad=7.5 / 60 * RHO, power_loaded=45e3, power_unloaded=12e3,
+                   load_pressure=6.5e5 + P_ATM, unload_pressure=7.5e5 + P_ATM,
+                   run_on_time=600.0, blowdown_time=40.0)
+    leak = 0.3 / 60 * RHO / (7e5 + P_ATM)  # 0.3 m³/min FAD at 7 bar(g)
+    return Plant(V, T, [c], demand, leak_coefficient=leak, p0=7.5e5 + P_ATM,
+                 p_atm=P_ATM, min_pressure=6.3e5 + P_ATM)
+
+
+def timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
+    """Run fn; return (result, CPU seconds of this process, wall seconds).
+
+    The machine is shared: CPU time is the robust figure, wall time is printed too."""
+    c0, w0 = time.process_time(), time.perf_counter()
+    out = fn()
+    return out, time.process_time() - c0, time.perf_counter() - w0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--days", type=int, default=365)
+    ap.add_argument("--ref-days", type=float, default=1.0)
+    ap.add_argument("--volume", type=float, default=3.0, help="receiver volume [m³]")
+    a = ap.parse_args()
+
+    import scipy.signal  # noqa: F401  (import once, outside the timings)
+
+    dem, t_gen, _ = timed(lambda: demand_series(a.days))
+    pl = plant(dem, a.volume)
+    dur = a.days * 86400.0
+
+    raw, t_ev, w_ev = timed(lambda: run(pl, dur, max(1.0, dur / 1e5)))
+    m = raw.machines[0]
+    print(f"demand series: {dem.times.size:,} steps of 1 s ({t_gen:.2f} s CPU to generate)")
+    print(f"event-analytic, {a.days} d: {t_ev:.2f} s CPU ({w_ev:.2f} s wall), {raw.n_events:,} events, "
+          f"{m.loads / (dur / 3600):.1f} cycles/h, {m.E_J / 3.6e6:,.0f} kWh")
+
+    ref_dur = a.ref_days * 86400.0
+    raw_s, t_ev_s, _ = timed(lambda: run(pl, ref_dur, 60.0))
+    ref, t_ref, _ = timed(lambda: simulate_fixed_step(pl, ref_dur, 1.0))
+    e_ev = sum(x.E_J for x in raw_s.machines) / 3.6e6
+    print(f"same {a.ref_days:g} d (CPU): event-analytic {t_ev_s:.3f} s, fixed-step dt = 1 s {t_ref:.2f} s "
+          f"-> ratio fixed-step / event-analytic = {t_ref / t_ev_s:.1f}")
+    per_s_ref = t_ref / ref_dur
+    print(f"fixed-step for the {a.days} d extrapolated: {per_s_ref * dur:.0f} s "
+          f"-> ratio {per_s_ref * dur / t_ev:.1f} (year run vs extrapolated reference)")
+    print(f"accuracy over {a.ref_days:g} d: energy {e_ev:.3f} kWh (event) vs {ref['energy_kWh']:.3f} kWh "
+          f"(dt = 1 s, rel. diff {ref['energy_kWh'] / e_ev - 1:+.1e}); loads {raw_s.machines[0].loads} vs "
+          f"{ref['loads'][0]}")
+    short = min(ref_dur, 3600.0)
+    raw_h = run(pl, short, 60.0)
+    ref_f, t_f, _ = timed(lambda: simulate_fixed_step(pl, short, 0.01))
+    e_h = sum(x.E_J for x in raw_h.machines) / 3.6e6
+    print(f"fine reference dt = 0.01 s over {short / 3600:g} h ({t_f:.1f} s CPU): energy rel. diff "
+          f"{ref_f['energy_kWh'] / e_h - 1:+.1e}, loads {raw_h.machines[0].loads} vs {ref_f['loads'][0]}")
+    per_s_fine = t_f / short
+    print(f"fixed-step at the accuracy of dt = 0.01 s for the {a.days} d extrapolated: "
+          f"{per_s_fine * dur:,.0f} s CPU -> ratio {per_s_fine * dur / t_ev:,.0f}")
+
+
+if __name__ == "__main__":
+    main()

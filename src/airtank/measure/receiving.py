@@ -1,0 +1,175 @@
+r"""Flow through a valve from the pressure rise in a receiving tank (review eqs. 13–17)
+and the flow–control-signal characteristic q = f(u).
+
+Air from an expansion tank (or supply) at p₁, ϑ₁ = R T₁/p₁ flows through the valve
+into a closed receiving tank i of volume V_i.  The review takes the compression in the
+receiving tank as adiabatic from the upstream state (eq. 14, ϑ_i = ϑ₁ (p₁/p_i)^{1/κ})
+and obtains (eqs. 13, 15, 16, 17)
+
+.. math::
+
+    q_{mi} = \frac{1}{\vartheta_1}\,\frac{\dot p_i V_i}{\kappa\, p_i^{(\kappa-1)/\kappa}\, p_1^{1/\kappa}},
+    \qquad q_{vi} = \vartheta_1 q_{mi}
+
+(``method="review"``).  The energy balance of an adiabatic receiving tank filled with
+air of upstream temperature T₁ gives instead (d(mu)/dt = h₁ q_m)
+
+.. math::
+
+    q_{mi} = \frac{\dot p_i V_i}{\kappa R T_1}
+
+(``method="energy"``, the default).  The two differ by the factor
+(p₁/p_i)^{(κ−1)/κ} ≥ 1: eq. (16) uses the isentropic temperature of the gas expanded
+from p₁ to p_i where the entering *enthalpy* sets the temperature — eq. (16) therefore
+overstates the flow when p_i ≪ p₁ (documented in docs/seed-equations.md).  For an
+isothermal receiving tank (``method="isothermal"``) q_m = ṗ_i V_i/(R T_i).
+
+With a control-signal column u the samples are grouped by signal level (steps of a
+stepped test; samples whose derivative window crosses a step are left out) and each
+level gets its mean flow with a t-interval: the static characteristic q = f(u).
+
+>>> import numpy as np
+>>> from airtank.measure.log import Log
+>>> t = np.linspace(0, 2, 41); p = 1e5 + 1e5 * t             # 1 bar/s into 10 L
+>>> r = receiving_flow(Log(t, p, {"p": (t, p)}, {"p": "p"}), 0.01, p1=6e5, T1=293.15)
+>>> round(float(r.series["flow"]["qm_kg_s"][20]) * 1e3, 4)    # 1e5*0.01/(1.4*287.05*293.15) kg/s, in g/s
+8.4884
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..constants import KAPPA_AIR, R_AIR, RHO_ANR, T_AMB_DEFAULT
+from ..errors import InputError
+from ..units import pressure, quantity, temperature
+from .log import Log
+from .result import FitResult, Panel
+from .signal import default_window, local_poly
+
+__all__ = ["receiving_flow"]
+
+
+def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kappa: float = KAPPA_AIR,
+                   method: str = "energy", window: Any = None, level: float = 0.95,
+                   max_levels: int = 40) -> FitResult:
+    """Instantaneous mass and volume flow into a receiving tank from its pressure rise.
+
+    Parameters
+    ----------
+    log : record with the receiving-tank pressure ``p`` (and optionally ``p1``, the
+        expansion/supply pressure, and ``u``, the control signal)
+    volume : receiving tank volume V_i [m³] or text
+    p1 : upstream pressure [Pa abs] when the log has no ``p1`` column
+    T1 : upstream gas temperature [K] (default 293.15 K)
+    kappa : adiabatic index
+    method : "energy" (adiabatic tank, energy balance) | "review" (eq. 16) | "isothermal"
+    window : derivative window [s] (default 15 sample spacings)
+
+    Returns
+    -------
+    FitResult with series ``flow`` (time_s, qm_kg_s, qm_se_kg_s, qv1_m3_s (eq. 17, at the
+    upstream state), q_anr_m3_s) and, with a ``u`` column, ``characteristic`` (u, qm_kg_s,
+    qm_kg_s_ci_low/high, q_anr_m3_s, p_mean_Pa, samples).
+    """
+    V = quantity(volume, "m^3", "volume", what="receiving tank volume", positive=True)
+    meth = str(method).lower()
+    if meth not in ("energy", "review", "isothermal"):
+        raise InputError(f"unknown method {method!r}: use energy, review (eq. 16) or isothermal", param="method")
+    assumptions: list[str] = []
+    T1v = temperature(T1, "T1") if T1 is not None else T_AMB_DEFAULT
+    if T1 is None:
+        assumptions.append("upstream temperature not given: 293.15 K")
+    t, p = log.t, log.p
+    if log.has("p1"):
+        tp1, pp1 = log.channel("p1")
+        P1 = np.interp(t, tp1, pp1)
+        inside = (t >= tp1[0]) & (t <= tp1[-1])
+        t, p, P1 = t[inside], p[inside], P1[inside]
+    elif p1 is not None:
+        P1 = np.full_like(p, pressure(p1, "p1", p_atm=log.p_atm))
+    else:
+        raise InputError("the upstream pressure is needed: a 'p1' column in the log or --p1 '6 bar(g)'", param="p1")
+    if np.any(P1 <= p):
+        k = int(np.flatnonzero(P1 <= p)[0])
+        raise InputError(f"at t = {t[k]:g} s the upstream pressure {P1[k] / 1e5:.5g} bar(a) is not above the "
+                         f"receiving-tank pressure {p[k] / 1e5:.5g} bar(a): no flow into the tank", param="p1")
+    win = quantity(window, "s", "window", positive=True, default_unit="s") if window is not None else default_window(t)
+    lf = local_poly(t, p, window=win)
+    theta1 = R_AIR * T1v / P1  # specific volume upstream [m3/kg]
+    if meth == "review":
+        fac = V / (theta1 * kappa * p ** ((kappa - 1) / kappa) * P1 ** (1 / kappa))
+    elif meth == "energy":
+        fac = np.full_like(p, V / (kappa * R_AIR * T1v))
+    else:
+        if log.has("T"):
+            tT, TT = log.channel("T")
+            Ti = np.interp(t, tT, TT)
+        else:
+            Ti = np.full_like(p, T1v)
+        fac = V / (R_AIR * Ti)
+    qm = fac * lf.dy
+    qse = fac * lf.se_dy
+    ok = lf.valid
+    series: dict[str, dict[str, np.ndarray]] = {
+        "flow": {"time_s": t[ok], "qm_kg_s": qm[ok], "qm_se_kg_s": qse[ok], "qv1_m3_s": (theta1 * qm)[ok],
+                 "q_anr_m3_s": qm[ok] / RHO_ANR, "p_Pa": p[ok], "p1_Pa": P1[ok]}}
+    values: dict[str, Any] = {"method": {"energy": "energy balance of an adiabatic receiving tank",
+                                         "review": "review eq. (16)", "isothermal": "isothermal receiving tank"}[meth],
+                              "V_m3": V, "T1_K": T1v, "kappa": kappa, "window_s": win,
+                              "qm_mean_kg_s": float(np.mean(qm[ok])) if ok.any() else 0.0}
+    panels = [Panel("receiving tank pressure", "t [s]", "p [bar(a)]", [("p_i", t, p / 1e5, "markers"),
+                                                                        ("p_1", t, P1 / 1e5, "lines")]),
+              Panel("mass flow from the pressure rise", "t [s]", "q_m [g/s]",
+                    [("q_m", t[ok], qm[ok] * 1e3, "markers")])]
+    warnings: list[str] = []
+    if log.has("u"):
+        from scipy import stats
+
+        tu, uu = log.channel("u")
+        u = np.interp(t, tu, uu)
+        levels = np.unique(np.round(u, 6))
+        if levels.size > max_levels:
+            edges = np.linspace(u.min(), u.max(), max_levels + 1)
+            lab = np.clip(np.digitize(u, edges) - 1, 0, max_levels - 1)
+            levels = 0.5 * (edges[:-1] + edges[1:])
+            warnings.append(f"the signal takes more than {max_levels} values: grouped into {max_levels} bins")
+        else:
+            lab = np.searchsorted(levels, np.round(u, 6))
+        # exclude samples whose derivative window crosses a change of the signal
+        h = 0.5 * win
+        lo = np.searchsorted(t, t - h)
+        hi = np.searchsorted(t, t + h, side="right") - 1
+        steady = lab[lo] == lab[hi]
+        rows: dict[str, list[float]] = {k: [] for k in ("u", "qm_kg_s", "qm_kg_s_ci_low", "qm_kg_s_ci_high",
+                                                         "q_anr_m3_s", "p_mean_Pa", "samples")}
+        for j, lev in enumerate(levels):
+            sel = ok & steady & (lab == j)
+            if sel.sum() < 3:
+                continue
+            q = qm[sel]
+            mean = float(np.mean(q))
+            # samples of a smoothed derivative are correlated over one window: effective count
+            n_eff = max(min(sel.sum(), (t[sel][-1] - t[sel][0]) / win + 1), 2.0)
+            sd = float(np.std(q, ddof=1))
+            se = max(sd / np.sqrt(n_eff), float(np.sqrt(np.mean(qse[sel] ** 2)) / np.sqrt(n_eff)))
+            tq = float(stats.t.ppf(0.5 + level / 2, max(n_eff - 1, 1)))
+            rows["u"].append(float(lev))
+            rows["qm_kg_s"].append(mean)
+            rows["qm_kg_s_ci_low"].append(mean - tq * se)
+            rows["qm_kg_s_ci_high"].append(mean + tq * se)
+            rows["q_anr_m3_s"].append(mean / RHO_ANR)
+            rows["p_mean_Pa"].append(float(np.mean(p[sel])))
+            rows["samples"].append(float(sel.sum()))
+        if not rows["u"]:
+            raise InputError("no signal level holds enough steady samples for a flow value: log each level "
+                             "longer than the derivative window", param="u_col")
+        series["characteristic"] = {k: np.array(v) for k, v in rows.items()}
+        values["levels"] = len(rows["u"])
+        values["ci_method"] = (f"t-interval of the mean flow per signal level ({level:.0%}), samples counted "
+                               "once per derivative window")
+        panels.append(Panel("static characteristic q = f(u)", "u", "q [L/min ANR]",
+                            [("q(u)", np.array(rows["u"]), np.array(rows["q_anr_m3_s"]) * 6e4, "markers+lines")]))
+    return FitResult("receiving", values, series, warnings, assumptions + list(log.notes), panels)

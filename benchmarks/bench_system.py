@@ -10,6 +10,7 @@ and the ratio is taken per simulated time in the same run.
 
     .venv/bin/python benchmarks/bench_system.py            # a year (about a minute in all)
     .venv/bin/python benchmarks/bench_system.py --days 7   # quick
+    .venv/bin/python benchmarks/bench_system.py --eq1      # review eq. (1) comparison table
 """
 
 from __future__ import annotations
@@ -59,12 +60,58 @@ def timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
     return out, time.process_time() - c0, time.perf_counter() - w0
 
 
+def eq1_table() -> None:
+    """Simulated load/unload cycle rate against the review's eq. (1), as a markdown table."""
+    from airtank.system import ConstantDemand, cycle_frequency_eq1
+
+    q_c = 7.5 / 60  # m³/s FAD
+    dp = 1e5
+    lo, hi = 6.5e5 + P_ATM, 7.5e5 + P_ATM
+    rng = np.random.default_rng(5)
+
+    def comp(**kw: Any) -> Compressor:
+        return Compressor("c", fad=q_c * RHO, power_loaded=45e3, power_unloaded=12e3,
+                          load_pressure=lo, unload_pressure=hi, **kw)
+
+    print("| V [m³] | σ | eq. (1) [1/h] | ideal | 10 % leak | noisy 1 s demand | min load 60 s | receiver 40 °C |")
+    print("|---|---|---|---|---|---|---|---|")
+    for V in (0.5, 2.0, 8.0):
+        for sig in (0.1, 0.3, 0.5, 0.7, 0.9):
+            f1 = cycle_frequency_eq1(V, q_c, sig, dp, P_ATM) * 3600
+            qr = sig * q_c * RHO
+            dur = max(40 / f1, 2.0) * 3600
+
+            def rate(pl: Plant, dur: float = dur) -> float:
+                r = run(pl, dur, dur / 10)
+                lt = np.asarray(r.machines[0].load_times)
+                return 3600.0 / float(np.mean(np.diff(lt[1:]))) if lt.size > 3 else 0.0
+
+            ideal = rate(Plant(V, T, [comp()], ConstantDemand(qr), p0=hi))
+            # leak: 10 % of the demand at mid band, demand reduced so the total stays sigma q_c
+            p_mid = 0.5 * (lo + hi)
+            kL = 0.1 * qr / p_mid
+            leak = rate(Plant(V, T, [comp()], ConstantDemand(0.9 * qr), leak_coefficient=kL, p0=hi))
+            n = int(dur) + 1
+            noisy = SeriesDemand(np.arange(n, dtype=float), np.abs(qr * (1 + 0.5 * rng.standard_normal(n))))
+            r_noisy = run(Plant(V, T, [comp()], noisy, p0=hi), float(n - 1), 600.0)
+            noisy_rate = r_noisy.machines[0].loads / (n - 1) * 3600
+            minload = rate(Plant(V, T, [comp(min_load_time=60.0)], ConstantDemand(qr), p0=hi))
+            warm = rate(Plant(V, 313.15, [comp()], ConstantDemand(qr), p0=hi))
+            cells = [f"{x / f1:.3f}" for x in (ideal, leak, noisy_rate, minload, warm)]
+            print(f"| {V:g} | {sig:g} | {f1:.2f} | " + " | ".join(cells) + " |")
+    print("(columns after eq. (1): simulated rate / eq. (1) rate)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--days", type=int, default=365)
     ap.add_argument("--ref-days", type=float, default=1.0)
     ap.add_argument("--volume", type=float, default=3.0, help="receiver volume [m³]")
+    ap.add_argument("--eq1", action="store_true", help="print the eq. (1) comparison table and exit")
     a = ap.parse_args()
+    if a.eq1:
+        eq1_table()
+        return
 
     import scipy.signal  # noqa: F401  (import once, outside the timings)
 

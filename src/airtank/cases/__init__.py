@@ -146,6 +146,10 @@ def _infer_kind(data: dict[str, Any], notes: list[str]) -> str:
         if "compressor" in data:
             notes.append("kind not given: 'system' (the case has [[compressor]] tables)")
             return "system"
+        for k in KINDS:
+            if isinstance(data.get(k), dict):
+                notes.append(f"kind not given: {k!r} (the case has a [{k}] table)")
+                return k
         raise InputError("kind: say what the case runs, e.g. kind = \"discharge\" (one of "
                          f"{', '.join(KINDS)})", param="kind")
     if not isinstance(kind, str):
@@ -227,8 +231,7 @@ def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | N
             mod = _area_module(kind)
             body = {k: v for k, v in data.items() if k != "kind"}
             plan = _AreaPlan(kind, mod, body, base_dir)
-            if hasattr(mod, "check_case"):
-                plan.checked = mod.check_case(body, base_dir=base_dir)
+            plan.check()
     except AirtankError as exc:
         raise _located(exc, source, text) from None
     return Case(kind=kind, title=title or "", data=data, plan=plan, source=source, text=text,
@@ -249,8 +252,28 @@ class _AreaPlan:
             d["check"] = self.checked
         return d
 
+    def _call(self, fn: Any) -> Any:
+        import inspect
+
+        try:
+            params = inspect.signature(fn).parameters
+        except (TypeError, ValueError):
+            params = {}
+        if "base_dir" in params:
+            return fn(self.body, base_dir=self.base_dir)
+        return fn(self.body)
+
+    def check(self) -> None:
+        """Validate without running: the area's ``check_case``, else its ``parse_case``."""
+        for name in ("check_case", "parse_case"):
+            fn = getattr(self.module, name, None)
+            if fn is not None:
+                out = self._call(fn)
+                self.checked = out if isinstance(out, dict) else None
+                return
+
     def run(self) -> Any:
-        return self.module.run_case(self.body, base_dir=self.base_dir)
+        return self._call(self.module.run_case)
 
 
 def load_case(path: str | Path) -> Case:

@@ -406,6 +406,8 @@ def _remap(exc: AirtankError, step: Step) -> AirtankError:
     msg = exc.message
     if step.chained and exc.param in ("p0", "until", "back", "supply"):
         msg += f" (step {step.name!r} starts where the previous step ended)"
+    if not msg.startswith(key):
+        msg = f"{key}: {msg}"
     return type(exc)(msg, param=key)
 
 

@@ -106,10 +106,11 @@ def _engine_context(case_result: Any) -> dict[str, Any]:
         d = r.to_dict(series=False)
         fin = d["final"]
         e = r.energy
+        pa = float(s.arguments.get("p_atm", P_STD))
         rows = [
             ("time to target" if d["reached"] else "run time", f"{_num(d['time_s'])} s"
              + ("" if d["reached"] else " (target not set: end of run)")),
-            ("final pressure", f"{_num(fin['p_Pa'] / 1e5)} bar(a) = {_num((fin['p_Pa'] - P_STD) / 1e5)} bar(g)"),
+            ("final pressure", f"{_num(fin['p_Pa'] / 1e5)} bar(a) = {_num((fin['p_Pa'] - pa) / 1e5)} bar(g)"),
             ("final gas temperature", f"{_num(fin['T_K'] - 273.15, 4)} °C ({_num(fin['T_K'])} K)"),
             ("min / max gas temperature", f"{_num(d['T_min_K'] - 273.15, 4)} / {_num(d['T_max_K'] - 273.15, 4)} °C"),
             ("final mass of air", f"{_num(fin['m_kg'])} kg"),
@@ -144,7 +145,8 @@ def _engine_context(case_result: Any) -> dict[str, Any]:
 def _generic_context(case_result: Any) -> dict[str, Any]:
     d = case_result.result.to_dict()
     scalars = [(k, v) for k, v in _flatten(d) if not isinstance(v, list | dict)]
-    ctx: dict[str, Any] = {"scalars": scalars[:400], "tables": [], "warnings": d.get("warnings", [])}
+    ctx: dict[str, Any] = {"scalars": scalars[:400], "tables": [], "warnings": d.get("warnings", []),
+                           "result_assumptions": [str(a) for a in d.get("assumptions", []) if isinstance(a, str)]}
     for k, v in d.items():
         if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
             cols = list(dict.fromkeys(c for row in v for c in row))

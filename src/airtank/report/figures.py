@@ -96,4 +96,32 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
         return [("Receiver pressure and compressor power", system_figure(res))]
     if hasattr(res, "figure"):
         return [(kind, res.figure())]
-    return []
+    fig = series_figure(res)
+    return [(f"{kind}: time series", fig)] if fig is not None else []
+
+
+def series_figure(res: Any, max_panels: int = 8) -> Any:
+    """Generic figure of a result whose ``to_dict()`` has ``series`` with a time column."""
+    from plotly.subplots import make_subplots
+
+    try:
+        s = res.to_dict().get("series")
+    except Exception:
+        return None
+    if not isinstance(s, dict):
+        return None
+    tkey = next((k for k in ("t_s", "time_s") if k in s), None)
+    if tkey is None:
+        return None
+    cols = [k for k, v in s.items() if k != tkey and isinstance(v, list) and len(v) == len(s[tkey])
+            and all(isinstance(x, int | float) for x in v[:5])][:max_panels]
+    if not cols:
+        return None
+    fig = make_subplots(rows=len(cols), cols=1, shared_xaxes=True, vertical_spacing=0.02 + 0.1 / len(cols),
+                        subplot_titles=cols)
+    for i, k in enumerate(cols, start=1):
+        fig.add_scatter(x=s[tkey], y=s[k], name=k, row=i, col=1, showlegend=False)
+    fig.update_xaxes(title_text=tkey, row=len(cols), col=1)
+    fig.update_layout(height=180 * len(cols) + 80, template="plotly_white",
+                      margin={"l": 60, "r": 20, "t": 40, "b": 50})
+    return fig

@@ -86,6 +86,20 @@ _EXPORTS: dict[str, str] = {
     "energy_density": "airtank.thermo.energy",
     # --- measurement (issue 4) ---
     # --- vehicle (issue 5) ---
+    "AirMotor": "airtank.vehicle.motor",
+    "CorrectionTable": "airtank.vehicle.motor",
+    "Transmission": "airtank.vehicle.transmission",
+    "SpeedProfile": "airtank.vehicle.profile",
+    "VehicleBody": "airtank.vehicle.model",
+    "HighPressureTank": "airtank.vehicle.model",
+    "Regulator": "airtank.vehicle.model",
+    "BufferTank": "airtank.vehicle.model",
+    "VehicleResult": "airtank.vehicle.model",
+    "simulate_vehicle": "airtank.vehicle.model",
+    "range_vs_speed": "airtank.vehicle.model",
+    "ebike_comparison": "airtank.vehicle.model",
+    "VehicleCase": "airtank.vehicle.case",
+    "run_vehicle": "airtank.vehicle.case",
     # --- system simulation (issue 6) ---
     "simulate_system": "airtank.system.workflow",
     "volume_study": "airtank.system.workflow",

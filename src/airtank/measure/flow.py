@@ -390,6 +390,8 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
                         f"b is not identified; only b ≥ {r_max:.3f} is known")
         fit.identified["b"] = False
         fit.ci["b"] = (min(r_max, fit.x["b"]), 0.98)
+        warnings[:] = [w for w in warnings if not w.startswith("the data cannot identify b")
+                       and "collinear" not in w]
     # instantaneous mass flow from the record and the flow-rate characteristic
     if th == "measured":
         tq, pq, Tq = tt, pp, Tm

@@ -17,9 +17,9 @@ from airtank.sim import validation as v
 
 #: documented values (docs/validation.md, heat-transfer rows)
 DOCUMENTED = {
-    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.275, "p_rel_max": 0.434, "p_span_rms": 0.019,
-                                 "T_gas_rms_K": 17.6, "T_gas_max_K": 37.6, "T_wall_rms_K": 2.7,
-                                 "T_wall_max_K": 5.1},
+    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.268, "p_rel_max": 0.388, "p_span_rms": 0.024,
+                                 "T_gas_rms_K": 11.7, "T_gas_max_K": 21.5, "T_wall_rms_K": 3.2,
+                                 "T_wall_max_K": 5.9},
     "thorncroft2007-air-fill-vacuum": {"p_rel_rms": 0.585, "p_rel_max": 2.187, "p_span_rms": 0.024,
                                        "T_gas_rms_K": 10.9, "T_gas_max_K": 15.9},
 }
@@ -82,6 +82,22 @@ def test_heat_transfer_beats_isothermal_and_adiabatic_on_temperature(rows, name)
     ht = rows[(name, "heat-transfer")]["T_gas_rms_K"]
     for other in ("isothermal", "adiabatic", "polytropic"):
         assert ht < rows[(name, other)]["T_gas_rms_K"], other
+
+
+@pytest.mark.slow
+def test_heat_transfer_within_the_validation_bar(rows):
+    # the bar set for the heat-transfer model (docs/validation.md): gas-temperature RMS < 15 K
+    for name in DOCUMENTED:
+        assert rows[(name, "heat-transfer")]["T_gas_rms_K"] < 15.0, name
+
+
+def test_natural_convection_law():
+    # Churchill-Chu: conduction limit 0.825², Ra^(1/3) turbulent asymptote
+    from airtank.thermo.heat import nu_natural
+
+    assert nu_natural(0.0, 0.71) == pytest.approx(0.825**2, rel=1e-12)
+    r = nu_natural(1e18, 0.71) / nu_natural(1e15, 0.71)
+    assert r == pytest.approx(10.0, rel=0.02)  # the 0.825 term fades as Ra^(-1/6)
 
 
 @pytest.mark.slow

@@ -288,12 +288,16 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
             cf_p[0].append(float(ps_new))  # type: ignore[arg-type]
         for k in range(len(circuits)):
             cf_p[off + k].append(pr_new[k])
+    # the closed form is exact without a supply reservoir, or when every fed service circuit has
+    # the same chamber/reservoir ratio (then no check valve ever closes during an application)
+    ratios = {round(ci.Vc / ci.V, 12) for ci in circuits if ci.service and ci.fed}
+    exact = not has_supply or len(ratios) == 1
     out_c = []
     for k, ci in enumerate(circuits):
         i = off + k
         out_c.append({"name": ci.name, "service": ci.service, "vehicle": ci.vehicle,
                       "V_m3": ci.V, "V_chambers_m3": ci.Vc, "chambers": ci.n_chambers,
-                      "p_Pa": hist_p[i], "T_K": hist_T[i], "p_closed_form_Pa": cf_p[i],
+                      "p_Pa": hist_p[i], "T_K": hist_T[i], "p_closed_form_Pa": cf_p[i] if exact else None,
                       "p_secondary_Pa": ci.p_secondary})
     res: dict[str, Any] = {"n": n, "p_start_Pa": p0, "thermal": thermal, "rewarm": rewarm,
                            "circuits": out_c, "time_to_equalise_s": t_apps,
@@ -302,7 +306,11 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
                            "closed_form": "isothermal mass conservation (also the exact pressures of "
                                           "rigid adiabatic tanks without rewarm, by energy conservation)"}
     if has_supply:
-        res["supply"] = {"V_m3": Vs, "p_Pa": hist_p[0], "T_K": hist_T[0], "p_closed_form_Pa": cf_p[0]}
+        res["supply"] = {"V_m3": Vs, "p_Pa": hist_p[0], "T_K": hist_T[0],
+                         "p_closed_form_Pa": cf_p[0] if exact else None}
+    if not exact:
+        res["closed_form"] = ("none: circuits of different chamber/reservoir ratios behind check valves make "
+                              "the result depend on the filling dynamics (the engine resolves them)")
     return res
 
 

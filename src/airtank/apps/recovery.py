@@ -208,7 +208,8 @@ def recovery(bore: Any = None, rod: Any = None, stroke: Any = None, p_extend: An
     Ae = math.pi / 4 * D * D
     Ar = Ae - math.pi / 4 * d * d
     Vcap, Vrod = Ae * s + V0, Ar * s + V0
-    m_e = pe * Vcap / (R_AIR * T)
+    m_atm_cap = patm * Vcap / (R_AIR * T)  # stays in the chamber when it is vented
+    m_e = pe * Vcap / (R_AIR * T) - m_atm_cap  # air the supply gives the cap side = its exhaust
     # normal retract fill from the supply (regulated at p_retract) to the same fraction
     p_fill = patm + eq * (pr - patm)
     st_std, t_fill_std = _fill_from(pr * (1 + 1e-9), T, Vrod, patm, p_fill, comp, thermal_, T)
@@ -228,11 +229,11 @@ def recovery(bore: Any = None, rod: Any = None, stroke: Any = None, p_extend: An
     for k in range(n_max):
         m_rec = 0.0
         t_rec = 0.0
-        m_cap_res = m_e
+        m_cap_res = m_e  # vented above atmospheric
         if Vt > 0 and pe - pt > 1e-9 * pe:
             cap, tk, t_rec, err = _transfer(Vcap, pe, T, Vt, pt, Tt, comp, thermal_, T, eq)
             m_rec = tk.m - mt
-            m_cap_res = cap.m
+            m_cap_res = cap.m - m_atm_cap
             pt, Tt, mt = tk.p, tk.T, tk.m
             max_mass = max(max_mass, err["mass_total"] / m_e)
             max_energy = max(max_energy, err["energy_rel"])

@@ -152,3 +152,16 @@ def test_volume_study_api():
     rows = volume_study(case(), [1.0, 4.0])
     assert rows[1]["cycles_per_hour"] == pytest.approx(rows[0]["cycles_per_hour"] / 4, rel=0.05)
     assert rows[1]["cycles_per_hour_change"] == pytest.approx(-0.75, abs=0.05)
+
+
+def test_progress_callback_reaches_one():
+    seen = []
+    simulate(case(simulation={"duration": "2 d"}), progress=seen.append)
+    assert seen and seen[-1] == 1.0 and all(0 <= f <= 1 for f in seen)
+
+
+def test_simulate_rejects_wrong_types():
+    with pytest.raises(InputError, match="TOML path, a case dict or a SystemCase"):
+        simulate(42)
+    with pytest.raises(InputError, match=r"receiver\.initial_pressure"):
+        simulate(case(receiver={"volume": "2 m3", "initial_pressure": "0.5 bar(a)"}))

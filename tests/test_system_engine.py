@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from airtank.constants import R_AIR
 from airtank.system import (
@@ -217,3 +219,26 @@ def test_fast_uniform_path_equals_general_path():
     assert fast.int_p == pytest.approx(slow.int_p, rel=1e-11)
     assert fast.demand_kg == pytest.approx(slow.demand_kg, rel=1e-12)
     np.testing.assert_allclose(fast.samples["p_Pa"], slow.samples["p_Pa"], rtol=1e-11)
+
+
+@settings(max_examples=25, deadline=None)
+@given(V=st.floats(0.05, 5.0), sigma=st.floats(0.05, 0.95), band=st.floats(0.2e5, 2e5),
+       p_lo_g=st.floats(2e5, 12e5), leak=st.one_of(st.just(0.0), st.floats(0.0, 0.2)))
+def test_property_balance_bounds_and_eq1(V, sigma, band, p_lo_g, leak):
+    # receivers 50 L - 5 m³, bands 0.2-2 bar, cut-in 2-12 bar(g), leaks 0-20 % of capacity
+    lo = p_lo_g + P_ATM
+    hi = lo + band
+    c = _lu(lo=lo, hi=hi)
+    kL = leak * c.fad / hi
+    dem = ConstantDemand(max(sigma * c.fad - kL * 0.5 * (lo + hi), 0.0))
+    t_l, t_u = load_unload_times(V, 7.5 / 60, sigma, band, P_ATM)
+    dur = 8 * (t_l + t_u)
+    raw = run(Plant(V, T, [c], dem, leak_coefficient=kL, p0=hi, p_atm=P_ATM), dur, dur / 50)
+    m = raw.machines[0]
+    dm = V / (R_AIR * T) * (raw.p_end - hi)
+    assert m.m_kg - raw.leak_kg - raw.demand_kg - dm == pytest.approx(0.0, abs=1e-9 * max(m.m_kg, 1.0))
+    # the pressure stays in the band (no overshoot without timers)
+    assert lo * (1 - 1e-12) <= raw.p_min and raw.p_max <= hi * (1 + 1e-12)
+    lt = np.asarray(m.load_times)
+    if kL == 0.0 and lt.size > 3:
+        assert np.mean(np.diff(lt[1:])) == pytest.approx(t_l + t_u, rel=1e-8)

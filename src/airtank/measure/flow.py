@@ -108,15 +108,15 @@ def tank_pressure(t: Any, p0: float, *, V: float, C: float, b: float, m: float =
 
 
 def _onset(t: np.ndarray, p: np.ndarray, direction: float) -> int:
-    """Index of the last sample before the pressure starts to move (valve opening)."""
-    n0 = min(8, p.size // 4)
+    """Index of the last sample before the pressure starts to move (valve opening); 0
+    when it moves from the first samples on."""
     sig = noise_sigma(p)
-    base = float(np.median(p[: max(n0, 1)]))
+    base = float(p[0])
     thr = max(6.0 * sig, 2e-4 * base)
     moved = np.flatnonzero(direction * (p - base) > thr)
-    if moved.size == 0:
+    if moved.size == 0 or moved[0] <= 3:
         return 0
-    return max(int(moved[0]) - 1, 0)
+    return int(moved[0]) - 1
 
 
 def _thermal_name(thermal: Any) -> str:
@@ -222,8 +222,10 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         T0v = temperature(T0, "T0")
     elif has_T:
         tT, TT = log.channel("T")
-        T0v = float(np.interp(t_off, tT, TT))
-        assumptions.append(f"initial gas temperature from the log: {T0v:.2f} K")
+        near = np.argsort(np.abs(tT - t_off))[:5]
+        T0v = float(np.median(TT[near]))
+        assumptions.append(f"initial gas temperature from the log (median of the 5 samples nearest the start): "
+                           f"{T0v:.2f} K")
     else:
         T0v = T_AMB_DEFAULT
         assumptions.append("initial gas temperature not given: 293.15 K")
@@ -392,6 +394,11 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         fit.ci["b"] = (min(r_max, fit.x["b"]), 0.98)
         warnings[:] = [w for w in warnings if not w.startswith("the data cannot identify b")
                        and "collinear" not in w]
+    noise = noise_sigma(pp)
+    if noise > 0 and pp.size >= 30 and fit.rmse > 3.0 * noise:
+        warnings.append(f"the residuals ({fit.rmse:.3g} Pa rms) are {fit.rmse / noise:.1f} times the noise of the "
+                        f"log ({noise:.3g} Pa): the '{th}' model does not describe this record"
+                        + (" — try --thermal measured (T column) or heat-transfer" if th != "measured" else ""))
     # instantaneous mass flow from the record and the flow-rate characteristic
     if th == "measured":
         tq, pq, Tq = tt, pp, Tm

@@ -362,6 +362,21 @@ class _FastGrid:
         self.wpow = np.empty(0)
         self.ramp = np.empty(0)
 
+    def y_at(self, t: F64) -> F64:
+        """Zero-state demand response y at arbitrary times [Pa]."""
+        h = self.h
+        k = np.minimum((t // h).astype(np.int64), self.N - 1)
+        tau = t - k * h
+        x = self.beta * tau
+        return self.y[k] * np.exp(-x) - self.cst * self.d[k] * tau * _phi(x)
+
+    def y_scalar(self, t: float) -> float:
+        h = self.h
+        k = min(int(t // h), self.N - 1)
+        tau = t - k * h
+        x = self.beta * tau
+        return float(self.y[k]) * math.exp(-x) - self.cst * float(self.d[k]) * tau * _phis(x)
+
     def _pow(self, K: int) -> F64:
         if self.wpow.size < K:
             n = max(K, 2 * self.wpow.size, 1024)
@@ -489,6 +504,75 @@ class _FastGrid:
         return t_new, p_new, event, pmin, pmax, Ip, Dm, build
 
 
+class _LazySamples:
+    """Sample records of fast-path chunks, evaluated in one vectorised pass at flush."""
+
+    def __init__(self, fg: _FastGrid, nm: int) -> None:
+        self.fg = fg
+        self.nm = nm
+        self._clear()
+
+    def _clear(self) -> None:
+        self.t0: list[float] = []
+        self.z0: list[float] = []
+        self.a0: list[float] = []
+        self.j0: list[int] = []
+        self.j1: list[int] = []
+        self.mach: list[list[tuple[float, float, float, float, float, float]]] = [[] for _ in range(self.nm)]
+
+    def add(self, samples: _Samples, t: float, p: float, t_new: float, a0: float,
+            machines: list[Machine], coeffs: list[tuple[float, float, float, float]]) -> None:
+        step = samples.step
+        j0 = samples.j
+        j1 = math.floor(t_new / step)
+        if j1 * step >= t_new:
+            j1 -= 1
+        if j1 < j0:
+            return
+        samples.j = j1 + 1
+        self.t0.append(t)
+        self.z0.append(p - self.fg.y_scalar(t))
+        self.a0.append(a0)
+        self.j0.append(j0)
+        self.j1.append(j1)
+        for i, (m, (q0, _q1, w0, _w1)) in enumerate(zip(machines, coeffs, strict=True)):
+            bd = m.c.blowdown_time
+            dP = m.p_at_unload_W - m.c.power_unloaded if (m.state == UNLOADED and bd > 0) else 0.0
+            self.mach[i].append((float(m.state), q0, w0, m.t_unl, dP, bd if bd > 0 else 1.0))
+
+    def flush(self, samples: _Samples) -> None:
+        if not self.t0:
+            return
+        j0 = np.asarray(self.j0)
+        cnt = np.asarray(self.j1) - j0 + 1
+        R = j0.size
+        rec = np.repeat(np.arange(R), cnt)
+        starts = np.cumsum(cnt) - cnt
+        jj = j0[rec] + (np.arange(int(cnt.sum())) - starts[rec])
+        ts = jj.astype(float) * samples.step
+        fg = self.fg
+        dt = ts - np.asarray(self.t0)[rec]
+        a0 = np.asarray(self.a0)[rec]
+        z0 = np.asarray(self.z0)[rec]
+        if fg.beta > 0.0:
+            B = a0 / fg.beta
+            z = B + (z0 - B) * np.exp(-fg.beta * dt)
+        else:
+            z = z0 + a0 * dt
+        ps = fg.y_at(ts) + z
+        k = np.minimum((ts // fg.h).astype(np.int64), fg.N - 1)
+        samples.t.append(ts)
+        samples.p.append(ps)
+        samples.d.append(fg.d[k])
+        for i in range(self.nm):
+            arr = np.asarray(self.mach[i])[rec]
+            samples.states[i].append(arr[:, 0])
+            samples.flow[i].append(arr[:, 1])
+            ramp = np.clip(1.0 - (ts - arr[:, 3]) / arr[:, 5], 0.0, 1.0)
+            samples.power[i].append(arr[:, 2] + arr[:, 4] * ramp)
+        self._clear()
+
+
 def uniform_demand_of(demand: Demand) -> bool:
     """True if the demand is one uniform time series (plus constants)."""
     if getattr(demand, "uniform", False) and hasattr(demand, "flows"):
@@ -535,6 +619,7 @@ def run(plant: Plant, duration: float, output_step: float,
     fg: _FastGrid | None = None
     if fast and uniform_demand_of(demand) and dp_pipe_coef == 0.0:
         fg = _FastGrid(demand, duration, cst, cst * kL)
+    lazy = _LazySamples(fg, len(machines)) if fg is not None else None
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)
     uscan = _UniformScan()
@@ -601,16 +686,14 @@ def run(plant: Plant, duration: float, output_step: float,
             if p_lo_c < p_eu_min:
                 p_eu_min = p_lo_c
             need_below = p_req > 0.0 and p_lo_c < p_req
-            need_samples = samples.j * output_step < t_new
-            if need_below or need_samples:
+            if samples.j * output_step < t_new and lazy is not None:
+                lazy.add(samples, t, p, t_new, a0, machines, coeffs)
+            if need_below:
                 grid, pk, dn, an = build()
-                if need_below:
-                    pe = np.empty(pk.size)
-                    pe[:-1] = pk[1:]
-                    pe[-1] = p_new
-                    below_s += _time_below(pk, pe, np.diff(grid), an, beta, np.full(pk.size, p_req))
-                if need_samples:
-                    samples.take(t, grid[:-1], pk, an, beta, t_new, dn, machines, coeffs)
+                pe = np.empty(pk.size)
+                pe[:-1] = pk[1:]
+                pe[-1] = p_new
+                below_s += _time_below(pk, pe, np.diff(grid), an, beta, np.full(pk.size, p_req))
             for m, (q0, _q1, w0, _w1) in zip(machines, coeffs, strict=True):
                 m.E_J += w0 * T_c
                 m.m_kg += q0 * T_c
@@ -631,6 +714,8 @@ def run(plant: Plant, duration: float, output_step: float,
                 progress(min(t / duration, 1.0))
                 wall_next = _time.perf_counter() + 0.25
             continue
+        if lazy is not None:
+            lazy.flush(samples)
         grid, d, uniform = demand.chunk(t, t_end)
         h = np.diff(grid)
         alpha = a0 - cst * d
@@ -748,6 +833,8 @@ def run(plant: Plant, duration: float, output_step: float,
     for m in machines:
         m.finish(duration)
         m.E_J += m.blow_extra_J
+    if lazy is not None:
+        lazy.flush(samples)
     # final sample at t = duration
     if samples.j * output_step <= duration + 1e-9 * max(1.0, duration):
         d_end = demand.values_at(np.array([duration - 1e-9 * max(1.0, duration)]))

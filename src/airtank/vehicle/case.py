@@ -143,6 +143,7 @@ class SimulationIn(_M):
 
 
 class CaseIn(_M):
+    kind: str | None = None
     title: str | None = None
     site: SiteIn = SiteIn()
     vehicle: VehicleIn
@@ -263,6 +264,9 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
         c = CaseIn.model_validate(data)
     except ValidationError as exc:
         raise _validation_message(exc) from None
+    if c.kind is not None and c.kind != "vehicle":
+        raise InputError(f"kind: this is a vehicle case reader; kind = {c.kind!r} belongs elsewhere "
+                         "(write kind = \"vehicle\" or leave it out)", param="kind")
     notes: list[str] = []
     p_atm = P_ATM_DEFAULT
     if c.site.atmospheric_pressure is not None:

@@ -190,8 +190,8 @@ class BufferTank:
 
 
 # --- state vector -------------------------------------------------------------------
-IM, IT, ITW, IMB, IX, IEW, IES, IEC, IMO, IHO, IQ = range(11)
-NSTATE = 11
+IM, IT, ITW, IMB, IX, IEW, IES, IEC, IMO, IHO, IQ, IMM = range(12)
+NSTATE = 12
 
 
 @dataclass
@@ -351,6 +351,7 @@ class _Model:
         dy[IMO] = q_reg
         dy[IHO] = q_reg * h
         dy[IQ] = Q
+        dy[IMM] = o.qm
         return dy
 
 
@@ -524,7 +525,7 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
     y[IM], y[IT], y[ITW], y[IMB] = rho0 * tank.V, md.T0, T_amb, md.mb_full
     m0 = y[IM]
     _, u0, *_ = g.props(rho0, md.T0)
-    U0 = m0 * u0 + (md.mb_full * g.props(md.mb_full / md.Vb, T_amb)[1] if buffer is not None else 0.0)
+    U0 = m0 * u0
     m_stop_iso = g.rho(regulator.p_stop, md.T0) * tank.V
 
     def p_of(yy: np.ndarray) -> float:
@@ -584,7 +585,7 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
         ev_margin.direction = -1  # type: ignore[attr-defined]
         ev_tank.direction = -1  # type: ignore[attr-defined]
         atol = np.full(NSTATE, 1e-9)
-        atol[IM], atol[IMO] = m0 * 1e-12, m0 * 1e-12
+        atol[IM], atol[IMO], atol[IMM] = m0 * 1e-12, m0 * 1e-12, m0 * 1e-12
         atol[IMB] = max(md.mb_full, 1e-9) * 1e-12
         atol[IT] = atol[ITW] = 1e-9
         atol[IEW] = atol[IES] = atol[IEC] = atol[IHO] = atol[IQ] = 1e-6
@@ -643,7 +644,7 @@ def _exergy(md: _Model, m: float) -> float:
 
 
 def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.ndarray, stop: str,
-            m0: float, U0: float, m_stop_iso: float, points: int) -> VehicleResult:
+            m0: float, U0_tank: float, m_stop_iso: float, points: int) -> VehicleResult:
     t_end = pieces[-1][1]
     ts = np.linspace(0.0, t_end, points)
     Y = np.empty((NSTATE, points))
@@ -685,13 +686,9 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
     T_e = md.T0 if iso else float(y_end[IT])
     p_e, u_e, *_ = g.props(rho_e, T_e)
     mb_e = float(y_end[IMB])
-    Ub_e = mb_e * g.props(mb_e / md.Vb, md.T_amb)[1] if md.buffer is not None else 0.0
-    # conservation: U0 - U_end + Q_in - H_out_to_motor; buffer exchanges at ambient T so its
-    # energy change is accounted with the flow leaving it to the motor (isothermal buffer)
+    # conservation of the tank: U0 - U_end + Q_in = H_out (enthalpy carried out by the air)
     H_out, Q_in, m_out = float(y_end[IHO]), float(y_end[IQ]), float(y_end[IMO])
-    tank_energy_residual = (U0 - (m_end * u_e + (Ub_e if md.buffer is None else 0.0))
-                            - (md.mb_full * g.props(md.mb_full / md.Vb, md.T_amb)[1] if md.buffer is not None else 0.0)
-                            + Q_in - H_out)
+    tank_energy_residual = U0_tank - m_end * u_e + Q_in - H_out
     summary: dict[str, Any] = {
         "travel_time_s": t_end,
         "range_m": dist,
@@ -721,9 +718,10 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
                                    p_atm=md.p_atm, T_amb=md.T_amb),
         "gas": md.gas.name,
         "thermal": tk.thermal,
-        "conservation": {"mass_residual_kg": m0 + md.mb_full - m_end - mb_e - (m_out - (md.mb_full - mb_e))
-                         if md.buffer is not None else m0 - m_end - m_out,
-                         "energy_residual_J": tank_energy_residual if md.buffer is None else None,
+        "air_to_motor_kg": float(y_end[IMM]),
+        "conservation": {"tank_mass_residual_kg": m0 - m_end - m_out,
+                         "buffer_mass_residual_kg": (mb_e - md.mb_full) - (m_out - float(y_end[IMM])),
+                         "tank_energy_residual_J": tank_energy_residual,
                          "rhs_calls": md.calls},
     }
     params = {"vehicle": md.body.to_dict(), "motor": md.motor.to_dict(), "transmission": md.trans.to_dict(),

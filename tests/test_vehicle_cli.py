@@ -1,0 +1,135 @@
+"""``airtank vehicle`` through the CLI entry point, and the review's examples (issue 5)."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from airtank.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[1]
+HTB = ROOT / "examples" / "vehicle-htb.toml"
+AIRPOD = ROOT / "examples" / "vehicle-airpod.toml"
+
+
+def _json(capsys, args):
+    rc = main(args)
+    out = capsys.readouterr()
+    assert rc == 0, out.err
+    return json.loads(out.out)
+
+
+def _err(capsys, args):
+    rc = main(args)
+    out = capsys.readouterr()
+    assert rc == 2
+    assert "Traceback" not in out.err and out.err.count("\n") == 1, out.err
+    return out.err
+
+
+@pytest.fixture(scope="module")
+def htb_json():
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        rc = main(["vehicle", str(HTB), "--json"])
+    assert rc == 0
+    return json.loads(buf.getvalue())
+
+
+def test_htb_json_keys_and_consistency(htb_json):
+    d = htb_json
+    for k in ("travel_time_s", "range_m", "energy_used_J", "energy_stored_J", "efficiency", "stop_reason",
+              "average_speed_m_s", "air_used_kg", "max_speed_m_s"):
+        assert k in d and (isinstance(d[k], str) or math.isfinite(d[k])), k
+    s = d["series"]
+    n = len(s["t_s"])
+    assert n == 300 and all(len(s[k]) == n for k in ("p_tank_Pa", "speed_m_s", "soc", "qm_kg_s"))
+    assert d["range_m"] == pytest.approx(d["average_speed_m_s"] * d["travel_time_s"], rel=1e-12)
+    assert d["average_speed_m_s"] == pytest.approx(15 / 3.6, rel=1e-9)
+    # energy chain: wheel ≤ shaft ≤ air at the motor ≤ used ≤ stored
+    e = [d[k] for k in ("energy_wheel_J", "energy_shaft_J", "energy_air_at_motor_J", "energy_used_J",
+                        "energy_stored_J")]
+    assert all(a < b for a, b in itertools.pairwise(e))
+    assert d["energy_wheel_J"] == pytest.approx(0.97 * d["energy_shaft_J"], rel=1e-9)
+
+
+def test_htb_reads_the_review_figures_correctly(htb_json):
+    d = htb_json
+    # "2 x 9 m3" means 2 x 9 L at 25 MPa: about 5 kg of air.  Outside reference: REFERENCE.md
+    # §3 Z(200 bar) = 1.026, Z(300 bar) = 1.104 → Z(251 bar(a)) ≈ 1.066 by interpolation
+    p = 25e6 + 101325
+    Z = 1.026 + (p / 1e5 - 200) / 100 * (1.104 - 1.026)
+    m = p * 0.018 / (Z * 287.05 * 293.15)
+    assert d["air_start_kg"] == pytest.approx(m, rel=0.01)     # linear Z interpolation: 1 %
+    assert d["parameters"]["tank"]["V_total_m3"] == pytest.approx(0.018)
+    # the review's 30 min / 7.5 km is S = v t: airtank's travel matches its own S = v t, and
+    # the review's claim is longer than the air allows on the level (see the example's notes)
+    assert d["travel_time_s"] < 1800.0 and d["range_m"] < 7500.0
+    # the review's e-tricycle: 500 Wh at 25 km/h
+    assert d["ebike"]["speed_m_s"] == pytest.approx(25 / 3.6)
+    assert d["ebike"]["range_m"] > 10 * d["range_m"]
+    assert d["stop_reason"] == "tank_below_set_pressure"
+    assert d["p_tank_end_Pa"] == pytest.approx(d["p_stop_Pa"], rel=1e-6)
+
+
+def test_airpod_runs_and_explains_the_review_range(capsys):
+    d = _json(capsys, ["vehicle", str(AIRPOD), "--json"])
+    assert d["stop_reason"] == "tank_below_set_pressure"
+    # the review's 220 km would need more wheel energy than the tank's whole exergy
+    v = 45 / 3.6
+    F = 370 * 9.80665 * 0.012 + 0.5 * d["parameters"]["vehicle"]["rho_air_kg_m3"] * 0.6 * 2.1 * v * v
+    assert F * 220e3 > d["energy_stored_J"]
+    assert d["range_m"] < 220e3
+    assert d["average_speed_m_s"] < 45 / 3.6
+    assert d["series"]["speed_m_s"][0] == 0.0 and max(d["series"]["speed_m_s"]) == pytest.approx(v, rel=1e-2)
+
+
+def test_speed_override_csv_plot_and_table(capsys, tmp_path):
+    csv, html = tmp_path / "run.csv", tmp_path / "run.html"
+    d = _json(capsys, ["vehicle", str(HTB), "--speed", "9 km/h", "--json", "--csv", str(csv), "--plot", str(html)])
+    assert d["average_speed_m_s"] == pytest.approx(2.5, rel=1e-9)
+    head = csv.read_text().splitlines()
+    assert head[0].startswith("t_s,p_tank_Pa,") and len(head) == 301
+    assert "plotly" in html.read_text()[:5000].lower()
+    rc = main(["vehicle", str(HTB), "--sweep", "6 km/h, 20 km/h"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "range against speed" in out and "6 km/h" in out and "20 km/h" in out
+
+
+def test_sweep_json(capsys):
+    d = _json(capsys, ["vehicle", str(HTB), "--json", "--sweep", "6 km/h, 12 km/h, 30 km/h"])
+    sw = d["sweep"]
+    assert [("error" in e) for e in sw] == [False, False, True]
+    assert sw[0]["range_m"] > sw[1]["range_m"]     # slower goes further with this motor
+
+
+def _case(tmp_path, old, new):
+    text = HTB.read_text().replace(old, new)
+    assert text != HTB.read_text()
+    p = tmp_path / "case.toml"
+    p.write_text(text)
+    return str(p)
+
+
+def test_bad_input_one_line_exit_2(capsys, tmp_path):
+    err = _err(capsys, ["vehicle", _case(tmp_path, 'mass = "120 kg"', 'mass = "120"'), "--json"])
+    assert "vehicle.mass" in err and "has no unit" in err
+    err = _err(capsys, ["vehicle", _case(tmp_path, 'pressure = "25 MPa(g)"', 'pressure = "25 MPa"')])
+    assert "tank.pressure" in err and "gauge or absolute" in err
+    err = _err(capsys, ["vehicle", _case(tmp_path, "count = 2", "count = 2\ncolour = \"red\"")])
+    assert "tank.colour" in err and "unknown key" in err
+    err = _err(capsys, ["vehicle", str(HTB), "--speed", "30 km/h"])
+    assert "free speed" in err
+    err = _err(capsys, ["vehicle", _case(tmp_path, 'speed = "15 km/h"', 'speed = "15 km/h"\ngrade = "30 %"')])
+    assert "grade" in err
+    err = _err(capsys, ["vehicle", str(tmp_path / "missing.toml")])
+    assert "not found" in err
+    err = _err(capsys, ["vehicle", _case(tmp_path, 'set_pressure = "6.3 bar(g)"', 'set_pressure = "12 bar(g)"')])
+    assert "regulator.set_pressure" in err or "set-pressure" in err

@@ -149,22 +149,20 @@ def _call(ds: Dataset, kw: dict[str, Any], **extra: Any) -> Any:
 
 
 def _run_to(ds: Dataset, kw: dict[str, Any], t_end: float) -> Any:
-    """Run the workflow over [0, t_end].
+    """Run the workflow over [0, t_end] (or to equilibrium, if the run gets there first).
 
-    The direct call is ``t_max=t_end`` without a stop pressure.  When the engine stops
-    such a run early (its equilibrium event fired at t ≈ 0, see docs/validation.md), stop
-    instead at a pressure within 1e-6 of the boundary pressure, which the run reaches
-    after the last measured point or, if not, at a state where the pressure no longer
-    changes (the remaining points are then compared with the final state).
+    The direct call is ``t_max=t_end`` without a stop pressure; the engine ends it early
+    only at equilibrium (the remaining measured points are then compared with the final,
+    equilibrium state).  Guard: engine versions before adaa5d6 fired the equilibrium event
+    at t ≈ 0; if the run ends early away from equilibrium, stop instead at a pressure
+    within 1e-6 of the boundary pressure.
     """
-    r = _call(ds, kw, t_max=t_end)
-    if r.time_s >= t_end * (1.0 - 1e-9):
-        return r
     c = ds.conditions
-    if ds.scenario == "charge":
-        until = c["supply_pressure_Pa_abs"] * (1.0 - 1e-6)
-    else:
-        until = c["back_pressure_Pa_abs"] * (1.0 + 1e-6)
+    p_bound = c["supply_pressure_Pa_abs"] if ds.scenario == "charge" else c["back_pressure_Pa_abs"]
+    r = _call(ds, kw, t_max=t_end)
+    if r.time_s >= t_end * (1.0 - 1e-9) or abs(r.final["p_Pa"] - p_bound) <= 1e-5 * p_bound:
+        return r
+    until = p_bound * (1.0 - 1e-6) if ds.scenario == "charge" else p_bound * (1.0 + 1e-6)
     return _call(ds, kw, until=until)
 
 

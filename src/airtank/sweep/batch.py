@@ -1,0 +1,543 @@
+"""Evaluate a block of sweep cases: closed forms as one NumPy batch, the rest through
+the engine one case at a time.
+
+A block of cases is *closed-form* when the engine itself would solve an ideal-gas
+isothermal, adiabatic or polytropic charge or discharge through one ISO 6358 (m = ½, no
+cracking pressure) component to a target pressure: :mod:`airtank.sim.closed` then gives
+the same time as :func:`airtank.discharge` / :func:`airtank.charge` (agreement 1e-9,
+the engine's tolerance), for the whole block in one call.  The closed form is split into
+a dimensionless shape (pressures, b, n) and a time scale (V, C, T):
+the shape is evaluated once per distinct grid combination of the parameters it depends
+on and gathered, so grid sweeps cost a few array operations per case.
+
+Every case gives a row: the swept parameters (SI, unit in the column name), the outputs
+``time_s, p_end_Pa, T_end_K, m_end_kg, T_min_K, T_max_K``, ``closed_form`` and
+``error`` (the one-line message when the case is invalid, e.g. ``until`` above ``p0`` in
+one corner of the grid; its outputs are then null — never NaN).
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..constants import T_AMB_DEFAULT
+from ..errors import AirtankError, InputError
+from .spec import Sweep, column_name, to_si
+
+__all__ = ["OUTPUTS", "boxes", "case_kwargs", "evaluate_block", "is_closed_form", "run_case", "word_values"]
+
+OUTPUTS = ("time_s", "p_end_Pa", "T_end_K", "m_end_kg", "T_min_K", "T_max_K")
+_THERMAL_ALIASES = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
+                    "iso": "isothermal"}
+
+
+def _thermal_name(t: str | None) -> str:
+    if t is None:
+        return "heat-transfer"
+    return _THERMAL_ALIASES.get(t, t)
+
+
+def _port(scenario: str) -> str | None:
+    return {"discharge": "outlet", "charge": "inlet"}.get(scenario)
+
+
+def is_closed_form(sw: Sweep, thermal: str | None, gas: str | None) -> bool:
+    """Whether cases with this thermal model and gas choice have a closed form."""
+    port = _port(sw.scenario)
+    if port is None or _thermal_name(thermal) not in ("isothermal", "adiabatic", "polytropic"):
+        return False
+    if gas not in (None, "auto", "ideal"):
+        return False
+    if sw.params.get("until") is None and "until" not in {a.name for a in sw.axes} | {d.name for d in sw.dists}:
+        return False
+    if sw.params.get("vessel") is not None or sw.params.get("t_max") is not None:
+        return False
+    try:
+        comp = _base_component(sw, port)
+    except AirtankError:
+        return False
+    from ..flow.components import ISO6358
+
+    varied = {a.name for a in sw.axes} | {d.name for d in sw.dists}
+    if f"{port}.m" in varied:
+        return False
+    return isinstance(comp, ISO6358) and comp.m == 0.5 and comp.dp_crack == 0.0
+
+
+def _base_component(sw: Sweep, port: str) -> Any:
+    from ..flow.spec import component
+
+    spec = sw.params.get(port)
+    if spec is None:
+        raise InputError(f"the {sw.scenario} needs an {port} component: e.g. {port} = 'C=1.2 dm3/(s*bar), b=0.45'",
+                         param=port)
+    return component(spec, port)
+
+
+def _spec_pairs(spec: str) -> list[tuple[str, str]]:
+    out = []
+    for part in spec.split(","):
+        part = part.strip()
+        if part:
+            k, _, v = part.partition("=")
+            out.append((k.strip(), v.strip()))
+    return out
+
+
+def _spec_with(spec: str, key: str, value: float) -> str:
+    """The SPEC with ``key`` set to an SI value (inserted if absent)."""
+    unit = {"C": " m^3/(s*Pa)", "d": " m", "S": " m^2"}.get(key, "")
+    pairs = _spec_pairs(spec)
+    text = f"{value!r}{unit}"
+    for i, (k, _) in enumerate(pairs):
+        if k.lower() == key.lower():
+            pairs[i] = (k, text)
+            break
+    else:
+        pairs.append((key, text))
+    return ", ".join(f"{k}={v}" if v else k for k, v in pairs)
+
+
+def _const(sw: Sweep, name: str, p_atm: float) -> float | None:
+    v = sw.params.get(name)
+    return None if v is None else to_si(name, v, p_atm=p_atm, param=name)
+
+
+
+# ------------------------------------------------------------------------ index boxes
+def boxes(a: int, b: int, dims: tuple[int, ...]) -> list[tuple[tuple[int, ...], int, int, int]]:
+    """Split the flat (C-order) case range [a, b) of an index space ``dims`` into boxes
+    ``(prefix, j, lo, hi)``: axes < j fixed at ``prefix``, axis j in [lo, hi), later axes
+    whole.  The boxes follow each other in case order.
+
+    >>> boxes(3, 11, (3, 4))
+    [((0,), 1, 3, 4), ((), 0, 1, 2), ((2,), 1, 0, 3)]
+    """
+    K = len(dims)
+    strides = [int(np.prod(dims[k + 1:], dtype=np.int64)) for k in range(K)]
+    out: list[tuple[tuple[int, ...], int, int, int]] = []
+
+    def rec(a: int, b: int, j: int, prefix: tuple[int, ...]) -> None:
+        if a >= b:
+            return
+        if j == K - 1:
+            out.append((prefix, j, a, b))
+            return
+        st = strides[j]
+        ia, ra = divmod(a, st)
+        ib, rb = divmod(b, st)
+        if ia == ib:
+            rec(ra, rb, j + 1, (*prefix, ia))
+            return
+        if ra:
+            rec(ra, st, j + 1, (*prefix, ia))
+            ia += 1
+        if ib > ia:
+            out.append((prefix, j, ia, ib))
+        if rb:
+            rec(0, rb, j + 1, (*prefix, ib))
+
+    rec(a, b, 0, ())
+    return out
+
+
+class _Box:
+    """One box of cases: every parameter as an array that broadcasts to the box shape,
+    with size-1 dimensions along the axes it does not depend on."""
+
+    def __init__(self, sw: Sweep, prefix: tuple[int, ...], j: int, lo: int, hi: int) -> None:
+        self.sw, self.prefix, self.j, self.lo, self.hi = sw, prefix, j, lo, hi
+        dims = sw.dims
+        K = len(dims)
+        self.shape = (hi - lo, *dims[j + 1:])
+        strides = [int(np.prod(dims[k + 1:], dtype=np.int64)) for k in range(K)]
+        self.offset = sum(p * strides[k] for k, p in enumerate(prefix)) + lo * strides[j]
+        self.size = int(np.prod(self.shape, dtype=np.int64))
+        self.vals: dict[str, Any] = {}
+        for m, ax in enumerate(sw.axes):
+            self.vals[ax.name] = self._along(m, ax.values)
+        if sw.dists:
+            m = K - 1
+            s0, s1 = (lo, hi) if j == m else (0, dims[m])
+            for name, v in sw.draws(s0, s1).items():
+                self.vals[name] = self._shape_at(m, v)
+
+    def _shape_at(self, m: int, v: np.ndarray) -> np.ndarray:
+        shp = [1] * len(self.shape)
+        shp[m - self.j] = -1
+        return v.reshape(shp)
+
+    def _along(self, m: int, values: Any) -> Any:
+        arr = values if isinstance(values, np.ndarray) else np.array(values, dtype=object)
+        if m < self.j:
+            return arr[self.prefix[m]]
+        if m == self.j:
+            return self._shape_at(m, arr[self.lo:self.hi])
+        return self._shape_at(m, arr)
+
+    def varied(self, name: str) -> bool:
+        return name in self.vals
+
+    def cases(self) -> np.ndarray:
+        return np.arange(self.offset, self.offset + self.size, dtype=np.int64).reshape(self.shape)
+
+
+def _sub(v: Any, sl: tuple[slice, ...]) -> Any:
+    """Slice a broadcastable array to a sub-box (dimensions of size 1 stay whole)."""
+    if not isinstance(v, np.ndarray) or v.ndim == 0:
+        return v
+    return v[tuple(s if v.shape[d] != 1 else slice(None) for d, s in enumerate(sl))]
+
+
+# ------------------------------------------------------------------------ closed form
+class _Closed:
+    """Closed-form evaluation of a (sub-)box: every intermediate keeps the broadcast shape
+    of the parameters it depends on, so the shape part costs once per distinct pressure /
+    b / n combination and only the final products are per case."""
+
+    def __init__(self, sw: Sweep, thermal: str, fluid: str | None) -> None:
+        from ..gas import get_gas
+
+        self.sw, self.thermal = sw, thermal
+        self.scen = sw.scenario
+        port = _port(self.scen)
+        assert port is not None
+        self.port = port
+        self.pa = sw.p_atm
+        fl = "air" if fluid is None else fluid
+        self.fluid = "nitrogen" if fl == "n2" else fl
+        g = get_gas(self.fluid, "ideal")
+        self.R = float(g.R)
+        self.kappa = float(g.kappa(1e5, 293.15))
+        self.comp = _base_component(sw, port)
+        self.keys = {k.lower() for k, _ in _spec_pairs(str(sw.params[port]))}
+        self.consts: dict[str, float | None] = {
+            nm: _const(sw, nm, self.pa)
+            for nm in ("p0", "until", "back", "supply", "T0", "ambient", "T_supply", "volume")}
+        n = sw.params.get("n")
+        self.consts["n"] = None if n is None else to_si("n", n)
+
+    def _get(self, vals: dict[str, Any], name: str, default: float | None = None) -> Any:
+        if name in vals:
+            return np.asarray(vals[name], dtype=float)
+        c = self.consts.get(name)
+        c = default if c is None else c
+        if c is None:
+            raise InputError(f"the {self.scen} needs {name}: add {name} = ... to the case or --vary it",
+                             param=name)
+        return np.float64(c)
+
+    def inputs(self, vals: dict[str, Any]) -> dict[str, Any]:
+        """The closed form's SI inputs (broadcastable arrays) from the box's parameters."""
+        sc, port = self.scen, self.port
+        has = {nm: nm in vals or self.consts.get(nm) is not None for nm in ("T0", "ambient", "T_supply")}
+        if has["T0"]:
+            T0 = self._get(vals, "T0")
+        elif has["ambient"]:
+            T0 = self._get(vals, "ambient")
+        else:
+            T0 = np.float64(T_AMB_DEFAULT)
+        amb = self._get(vals, "ambient") if has["ambient"] else T0
+        Cb = float(self.comp.C)
+        C: Any = np.float64(Cb)
+        src = getattr(self.comp, "source", {}) or {}
+        for key in ("C", "d", "cd", "S", "cv", "kv"):
+            nm = f"{port}.{key}"
+            if nm not in vals:
+                continue
+            if key.lower() not in self.keys and not (key == "cd" and "d" in self.keys):
+                raise InputError(f"cannot vary {nm}: the {port} SPEC {self.sw.params[port]!r} has no {key}=",
+                                 param="vary")
+            v = np.asarray(vals[nm], dtype=float)
+            if key == "C":
+                C = v * (C / Cb)
+            elif key == "d":
+                C = C * (v / src["d_m"]) ** 2
+            elif key == "cd":
+                C = C * (v / src["cd"])
+            else:
+                C = C * (v / src.get(f"{key}_m2" if key == "S" else key, 1.0))
+        b = self._get(vals, f"{port}.b", float(self.comp.b))
+        if self.thermal == "isothermal":
+            n: Any = np.float64(1.0)
+        elif self.thermal == "adiabatic":
+            n = np.float64(self.kappa)
+        else:
+            if "n" not in vals and self.consts["n"] is None:
+                raise InputError("thermal model 'polytropic' needs the polytropic index: add n = 1.3 to the case",
+                                 param="n")
+            n = self._get(vals, "n")
+        d = {"V": self._get(vals, "volume"), "C": C, "b": b, "n": n, "T0": T0, "ambient": amb,
+             "p0": self._get(vals, "p0"), "until": self._get(vals, "until")}
+        if sc == "discharge":
+            d["back"] = self._get(vals, "back", self.pa)
+        else:
+            d["supply"] = self._get(vals, "supply")
+            d["T_supply"] = self._get(vals, "T_supply") if has["T_supply"] else amb
+        return d
+
+    def checks(self) -> list[tuple[tuple[str, ...], Callable[..., Any], Callable[..., str]]]:
+        """(inputs, valid(...), message(...)) — the API's validations, in its words."""
+        from ..gas.base import P_MAX, P_MIN, T_MAX, T_MIN
+
+        def rng_p(nm: str) -> tuple[tuple[str, ...], Callable[..., Any], Callable[..., str]]:
+            return ((nm,), lambda p: (p >= P_MIN) & (p <= P_MAX),
+                    lambda p: f"{nm} {p / 1e5:.6g} bar(a) is outside the ideal gas model's range "
+                              f"{P_MIN / 1e5:g}–{P_MAX / 1e5:g} bar(a)")
+
+        def rng_T(nm: str) -> tuple[tuple[str, ...], Callable[..., Any], Callable[..., str]]:
+            return ((nm,), lambda T: (T >= T_MIN) & (T <= T_MAX),
+                    lambda T: f"{nm} {T:.6g} K is outside the ideal gas model's range {T_MIN:g}–{T_MAX:g} K")
+
+        out: list[tuple[tuple[str, ...], Callable[..., Any], Callable[..., str]]] = [
+            (("V",), lambda V: np.isfinite(V) & (V > 0), lambda V: f"tank volume must be positive, got {V:g} m3"),
+            (("C",), lambda C: np.isfinite(C) & (C > 0),
+             lambda C: f"sonic conductance C must be positive, got {C:g} m3/(s*Pa)"),
+            (("b",), lambda b: (b > 0) & (b < 1), lambda b: f"critical pressure ratio b = {b:g} is outside (0, 1)"),
+            (("n",), lambda n: (n >= 1.0) & (n <= 2.0),
+             lambda n: f"polytropic index n = {n:g} is outside [1, 2] (1 isothermal, 1.4 adiabatic air)"),
+            rng_T("T0"), rng_T("ambient"), rng_p("p0"), rng_p("until"),
+        ]
+        if self.scen == "discharge":
+            out += [rng_p("back"),
+                    (("back", "p0"), lambda pb, p0: pb < p0,
+                     lambda pb, p0: f"back pressure {pb / 1e5:.6g} bar(a) is not below the tank pressure p0 "
+                                    f"{p0 / 1e5:.6g} bar(a): nothing would flow out"),
+                    (("back", "until", "p0"), lambda pb, pu, p0: (pb < pu) & (pu < p0),
+                     lambda pb, pu, p0: f"until {pu / 1e5:.6g} bar(a) is not between the back pressure "
+                                        f"{pb / 1e5:.6g} and p0 {p0 / 1e5:.6g} bar(a): the discharge never reaches it")]
+        else:
+            out += [rng_p("supply"), rng_T("T_supply"),
+                    (("supply", "p0"), lambda ps, p0: ps > p0,
+                     lambda ps, p0: f"supply pressure {ps / 1e5:.6g} bar(a) is not above the tank pressure p0 "
+                                    f"{p0 / 1e5:.6g} bar(a): nothing would flow in"),
+                    (("p0", "until", "supply"), lambda p0, pu, ps: (p0 < pu) & (pu < ps),
+                     lambda p0, pu, ps: f"until {pu / 1e5:.6g} bar(a) is not between p0 {p0 / 1e5:.6g} and the "
+                                        f"supply {ps / 1e5:.6g} bar(a): the charge never reaches it")]
+        return out
+
+    def evaluate(self, d: dict[str, Any], gas_word: str | None, dest: dict[str, np.ndarray]) -> tuple[Any, Any, list[Any]]:
+        """Write the outputs into ``dest`` (views of the sub-box); return the valid mask,
+        the to-engine mask and the failed checks."""
+        from ..gas.select import AUTO_TOLERANCE, virial_Z
+        from ..sim import closed
+
+        failed = []
+        ok: Any = np.True_
+        with np.errstate(all="ignore"):
+            for names, valid, msg in self.checks():
+                good = valid(*(d[nm] for nm in names))
+                if not np.all(good):
+                    failed.append((names, good, msg))
+                ok = ok & good
+            to_engine: Any = np.False_
+            sc = self.scen
+            p_other = d["back"] if sc == "discharge" else d["supply"]
+            if gas_word in (None, "auto"):
+                pmax = np.maximum(np.maximum(d["p0"], p_other), d["until"])
+                Ts_all = [d["T0"], d["ambient"]] + ([] if sc == "discharge" else [d["T_supply"]])
+                tlo = 0.9 * functools.reduce(np.minimum, Ts_all)
+                thi = 1.2 * functools.reduce(np.maximum, Ts_all)
+                worst: Any = 0.0
+                for T in (tlo, 0.5 * (tlo + thi), thi):
+                    worst = np.maximum(worst, np.abs(virial_Z(self.fluid, pmax, T) - 1.0))
+                to_engine = worst > AUTO_TOLERANCE
+            # shape part: pressures, b, n only — evaluated on their own broadcast shape
+            p0, pu, b, n = d["p0"], d["until"], d["b"], d["n"]
+            if sc == "discharge":
+                good = (p_other < pu) & (pu < p0) & (p_other > 0) & (b > 0) & (b < 1) & (n >= 1)
+            else:
+                good = (p0 < pu) & (pu < p_other) & (p0 > 0) & (b > 0) & (b < 1) & (n >= 1)
+            fix = not np.all(good)
+            if fix:  # harmless values where invalid (masked out afterwards)
+                shp = np.broadcast_shapes(*(np.shape(x) for x in (p0, pu, p_other, b, n)))
+                good = np.broadcast_to(good, shp)
+                if sc == "discharge":
+                    p0, pu, p_other = (np.where(good, x, y) for x, y in ((p0, 2e5), (pu, 1.5e5), (p_other, 1e5)))
+                else:
+                    p0, pu, p_other = (np.where(good, x, y) for x, y in ((p0, 1e5), (pu, 2e5), (p_other, 3e5)))
+                b, n = np.where(good, b, 0.5), np.where(good, n, 1.0)
+            rlam = float(self.comp.r_lam)
+            adi = sc == "charge" and self.thermal == "adiabatic"
+            model = "adiabatic" if adi else "polytropic"
+            if sc == "discharge":
+                shape = closed.discharge_shape(p0, pu, p_other, b, n, r_lam=rlam)
+                tau = closed.discharge_tau(d["V"], d["C"], d["T0"], R=self.R)
+            else:
+                shape = closed.charge_shape(p0, pu, p_other, b, n, model=model, r_lam=rlam)
+                tau = closed.charge_tau(d["V"], d["C"], d["T0"], d["T_supply"], model=model, R=self.R)
+            V, R, T0, pu = d["V"], self.R, d["T0"], d["until"]
+            # per-case products, written straight into the output views
+            np.multiply(shape, tau, out=dest["time_s"])
+            np.copyto(dest["p_end_Pa"], pu)
+            T_end, m_end = dest["T_end_K"], dest["m_end_kg"]
+            if adi:
+                # m = p0 V/(R T0) + (p − p0) V/(κ R Ts);  T = p V/(R m)
+                k = (d["p0"] / (R * T0) + (pu - d["p0"]) / (self.kappa * R * d["T_supply"]))
+                np.multiply(V, k, out=m_end)
+                np.divide(pu / (R * k), 1.0, out=T_end)
+            else:
+                tr = T0 if self.thermal == "isothermal" else T0 * (pu / d["p0"]) ** ((d["n"] - 1.0) / d["n"])
+                np.copyto(T_end, tr)
+                np.multiply(V, pu / (R * tr), out=m_end)
+            np.minimum(T0, T_end, out=dest["T_min_K"])
+            np.maximum(T0, T_end, out=dest["T_max_K"])
+        return ok, to_engine, failed
+
+
+# ------------------------------------------------------------------------ engine
+def case_kwargs(sw: Sweep, case: int) -> dict[str, Any]:
+    """API keyword arguments of one case (SI floats for the swept parameters)."""
+    idx = np.unravel_index(case, sw.dims)
+    kw: dict[str, Any] = dict(sw.params)
+    vals: dict[str, Any] = {ax.name: ax.values[int(idx[k])] for k, ax in enumerate(sw.axes)}
+    if sw.dists:
+        s = int(idx[-1])
+        vals.update({nm: v[0] for nm, v in sw.draws(s, s + 1).items()})
+    ports: dict[str, str] = {}
+    for name, v in vals.items():
+        if "." in name:
+            port, key = name.split(".", 1)
+            ports[port] = _spec_with(ports.get(port, str(sw.params[port])), key, float(v))
+        else:
+            kw[name] = v if isinstance(v, str) else float(v)
+    kw.update(ports)
+    return kw
+
+
+def run_case(sw: Sweep, case: int) -> tuple[tuple[float, ...] | None, str | None]:
+    """One case through the engine API: (outputs, None) or (None, error message)."""
+    from ..sim import api
+
+    fn = getattr(api, sw.scenario)
+    try:
+        r = fn(**case_kwargs(sw, case))
+    except AirtankError as exc:
+        return None, (f"--{exc.param}: " if exc.param else "") + exc.message
+    d = r.to_dict(series=False)
+    fin = d["final"]
+    return (float(r.time_s), fin["p_Pa"], fin["T_K"], fin["m_kg"], d["T_min_K"], d["T_max_K"]), None
+
+
+# ------------------------------------------------------------------------ a block of cases
+_MAX_MESSAGES = 1000
+
+
+def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = False) -> dict[str, Any]:
+    """Evaluate cases ``start..stop-1``; returns columns (NumPy arrays, lists for words).
+
+    ``engine_only`` forces the engine for every case (the single-run path, for checks).
+    """
+    n = stop - start
+    out = {name: np.empty(n) for name in OUTPUTS}
+    err: list[str | None] = [None] * n
+    closed_mask = np.zeros(n, dtype=bool)
+    names = [a.name for a in sw.axes] + [d.name for d in sw.dists]
+    params: dict[str, Any] = {}
+    for nm in names:
+        words = any(a.name == nm and not a.numeric for a in sw.axes)
+        params[nm] = np.empty(n, dtype=object if words else float)
+    engine_rows: list[np.ndarray] = []
+    n_msg = [0]
+    word_axes = [k for k, a in enumerate(sw.axes) if a.name in _WORDS]
+    for prefix, j, lo, hi in boxes(start, stop, sw.dims):
+        bx = _Box(sw, prefix, j, lo, hi)
+        o0 = bx.offset - start
+        flat = slice(o0, o0 + bx.size)
+        for nm in names:
+            params[nm][flat].reshape(bx.shape)[...] = bx.vals[nm]
+        box_out = {name: out[name][flat].reshape(bx.shape) for name in OUTPUTS}
+        box_closed = closed_mask[flat].reshape(bx.shape)
+        # sub-boxes in which the words (thermal, gas, fluid) are fixed
+        split = [k for k in word_axes if k >= j]
+        ranges = [range(lo, hi) if k == j else range(len(sw.axes[k])) for k in split]
+        for combo in itertools.product(*ranges):
+            sl = [slice(None)] * len(bx.shape)
+            for k, i in zip(split, combo, strict=True):
+                pos = k - j
+                ii = i - lo if k == j else i
+                sl[pos] = slice(ii, ii + 1)
+            slt = tuple(sl)
+            vals = {nm: _sub(v, slt) for nm, v in bx.vals.items()}
+            w: dict[str, str | None] = {}
+            for nm, default in (("thermal", None), ("gas", "auto"), ("fluid", "air")):
+                if nm in vals:
+                    w[nm] = str(np.asarray(vals[nm]).reshape(-1)[0])
+                else:
+                    v = sw.params.get(nm, default)
+                    w[nm] = None if v is None else str(v).strip().lower()
+            sub_cases = bx.cases()[slt]
+            thermal = _thermal_name(w["thermal"])
+            if engine_only or not is_closed_form(sw, thermal, w["gas"]):
+                engine_rows.append(sub_cases.reshape(-1))
+                continue
+            cf = _closed_for(sw, thermal, w["fluid"])
+            d = cf.inputs(vals)
+            shp = sub_cases.shape
+            ok, to_eng, failed = cf.evaluate(d, w["gas"], {name: box_out[name][slt] for name in OUTPUTS})
+            okb = np.broadcast_to(ok, shp)
+            teb = np.broadcast_to(to_eng, shp) & okb
+            box_closed[slt] = okb & ~teb
+            if not okb.all():
+                for name in OUTPUTS:
+                    box_out[name][slt][~okb] = np.nan
+                bad_left = ~okb
+                for cnames, good, msg in failed:
+                    hit = bad_left & ~np.broadcast_to(good, shp)
+                    if not hit.any():
+                        continue
+                    bad_left = bad_left & ~hit
+                    cases_hit = sub_cases[hit]
+                    args = [np.broadcast_to(d[c], shp)[hit] for c in cnames]
+                    for r, case in enumerate(cases_hit.tolist()):
+                        if n_msg[0] < _MAX_MESSAGES:
+                            err[case - start] = msg(*(float(a[r]) for a in args))
+                            n_msg[0] += 1
+                        else:
+                            err[case - start] = f"invalid case ({_MAX_MESSAGES} messages shown in this chunk)"
+            if teb.any():
+                engine_rows.append(sub_cases[teb])
+    if engine_rows:
+        for case in np.concatenate(engine_rows).tolist():
+            res, msg = run_case(sw, int(case))
+            i = case - start
+            if res is None:
+                err[i] = msg
+                for name in OUTPUTS:
+                    out[name][i] = np.nan
+            else:
+                for name, v in zip(OUTPUTS, res, strict=True):
+                    out[name][i] = v
+    cols: dict[str, Any] = {"case": np.arange(start, stop, dtype=np.int64)}
+    for nm, v in params.items():
+        cols[column_name(nm)] = v if v.dtype != object else [str(x) for x in v]
+    cols.update(out)
+    cols["closed_form"] = closed_mask
+    cols["error"] = err
+    return cols
+
+
+_WORDS = ("thermal", "gas", "fluid")
+
+
+def _closed_for(sw: Sweep, thermal: str, fluid: str | None) -> _Closed:
+    cache = sw.__dict__.setdefault("_closed_cache", {})
+    key = (thermal, fluid)
+    if key not in cache:
+        cache[key] = _Closed(sw, thermal, fluid)
+    c: _Closed = cache[key]
+    return c
+
+
+def word_values(sw: Sweep, name: str, default: str | None) -> list[str | None]:
+    """The values a word parameter (thermal, gas, fluid) takes in the sweep."""
+    for ax in sw.axes:
+        if ax.name == name:
+            return list(ax.values)
+    v = sw.params.get(name, default)
+    return [None if v is None else str(v).strip().lower()]

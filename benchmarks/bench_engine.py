@@ -6,7 +6,7 @@ horizontal, air at 10 bar(a) and 20 °C discharged to 1 atm through a 3 mm orifi
 
 Both codes run a real-gas (CoolProp HEOS air) mass and energy balance with a lumped wall:
 
-* ``heat-transfer``: airtank's natural convection inside (Woodfield, 0.104 Ra^0.352,
+* ``heat-transfer``: airtank's natural convection inside (Churchill–Chu, Ra^(1/3) asymptote,
   dilute transport properties) vs HydDown's "energybalance" / "specified_h" with
   ``h_inner: calc`` (Geankoplis free convection, 0.13 Ra^(1/3) for Ra > 1e9, CoolProp
   transport properties).  The correlations differ, so the traces differ a little.

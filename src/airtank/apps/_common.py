@@ -329,7 +329,7 @@ def integrate(raw: Any, f: Any) -> float:
 
 # ------------------------------------------------------------------ case files ------
 def load_case(path: Any, section: str) -> dict[str, Any]:
-    """Read a TOML case file and return its ``[section]`` table (plus sub-tables)."""
+    """Read a TOML case file and return the keyword arguments of its ``[section]`` table."""
     p = Path(path)
     try:
         text = p.read_text()
@@ -339,20 +339,46 @@ def load_case(path: Any, section: str) -> dict[str, Any]:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"case file {str(p)!r} is not valid TOML: {exc}", param="case") from None
+    return case_table(data, section, repr(str(p)))
+
+
+_APPS = ("brake", "recovery", "caes")
+
+
+def case_kind(data: dict[str, Any]) -> str:
+    """Which application a case dict runs: its ``kind``, else its one [brake|recovery|caes] table."""
+    kind = data.get("kind")
+    if kind is not None:
+        if kind not in _APPS:
+            raise InputError(f"kind {kind!r} is not an application: use {', '.join(_APPS)}", param="kind")
+        return str(kind)
+    found = [k for k in _APPS if isinstance(data.get(k), dict)]
+    if len(found) != 1:
+        raise InputError("an application case needs exactly one table [brake], [recovery] or [caes] "
+                         f"(found: {', '.join(found) or 'none'})", param="kind")
+    return found[0]
+
+
+def case_table(data: dict[str, Any], section: str, where: str = "the case") -> dict[str, Any]:
+    """The keyword arguments of ``[section]`` plus the top-level ``title`` and ``[reference]``."""
+    if data.get("kind", section) != section:
+        raise InputError(f"{where} has kind = {data['kind']!r}, not {section!r}", param="kind")
     if section not in data:
-        raise InputError(f"case file {str(p)!r} has no [{section}] table (it has: "
-                         f"{', '.join(data) or 'nothing'})", param="case")
+        raise InputError(f"{where} has no [{section}] table (it has: {', '.join(data) or 'nothing'})",
+                         param=section)
     tab = data[section]
     if not isinstance(tab, dict):
-        raise InputError(f"[{section}] in {str(p)!r} must be a table", param="case")
-    extra = {k: v for k, v in data.items() if k not in (section, "title", "reference", "notes")}
+        raise InputError(f"[{section}] in {where} must be a table", param=section)
+    extra = [k for k in data if k not in (section, "kind", "title", "reference", "notes")]
     if extra:
-        raise InputError(f"case file {str(p)!r}: unknown top-level key(s) {', '.join(extra)}: "
-                         f"put the parameters under [{section}]", param="case")
+        raise InputError(f"{where}: unknown top-level key(s) {', '.join(extra)}: put the parameters "
+                         f"under [{section}] (top level: kind, title, [reference], notes)", param=extra[0])
     out = dict(tab)
     if "title" in data:
         out.setdefault("title", data["title"])
     if "reference" in data:
+        if not isinstance(data["reference"], dict):
+            raise InputError("[reference] must be a table of the published figures", param="reference")
         out.setdefault("reference", data["reference"])
     return out
 

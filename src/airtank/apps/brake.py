@@ -479,7 +479,7 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
                                      T_amb)
         if thermal_ == "heat-transfer":
             assumptions.append("charging time computed with isothermal reservoirs (minutes-long charge)")
-    else:
+    elif Vc_motor > 0:
         checks.append(_check("compressor build-up 85→100 psi", "FMVSS 121 S5.1.1",
                              "≤ 25 s × (actual / required reservoir volume)", None, None, "s", upper=True,
                              note="not evaluated: give compressor = {fad = ...} or a delivery curve"))

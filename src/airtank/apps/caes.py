@@ -209,6 +209,12 @@ def caes(volume: Any = None, p_max: Any = None, p_min: Any = None, *, compressor
                          param="p_min")
     if pmin < patm:
         raise InputError("p_min must not be below atmospheric pressure", param="p_min")
+    from airtank.gas.select import choose_model, virial_Z
+
+    if choose_model("air", pmax, Ta - 30.0, Ta + 60.0) == "real":
+        Z = virial_Z("air", pmax, Ta)
+        assumptions.append(f"ideal gas throughout: at p_max Z ≈ {Z:.4f}, so the ideal-gas mass and energy "
+                           f"are off by about {100 * abs(1 / Z - 1):.1f} %")
     if compressor not in _COMPRESSORS:
         raise InputError(f"compressor {compressor!r}: use {', '.join(_COMPRESSORS)}", param="compressor")
     if compressor == "staged":

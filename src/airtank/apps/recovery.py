@@ -318,6 +318,7 @@ def recovery(bore: Any = None, rod: Any = None, stroke: Any = None, p_extend: An
         "saved_fraction": saved / m_std,
         "m_exhaust_cap_kg": m_e, "m_recovered_kg": last["m_recovered_kg"],
         "recovered_fraction_of_exhaust": last["m_recovered_kg"] / m_e,
+        "saved_fraction_of_exhaust": saved / m_e,
         "free_air_saved_normal_m3": saved / RHO_NORMAL,
         "E_saved_spc_J": saved * e_spc, "E_saved_isothermal_ideal_J": ideal_work(saved),
         "p_tank_Pa": last["p_tank_Pa"], "p_tank_after_recovery_Pa": last["p_tank_after_recovery_Pa"],

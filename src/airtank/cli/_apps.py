@@ -158,7 +158,8 @@ def register(app: typer.Typer) -> None:
                 ("cycles run", f"{r.cycles['n']} ({'steady' if pc['steady'] else 'not settled'})"),
                 ("tank pressure", _bar_g(pc["p_tank_Pa"], patm)),
                 ("air saved per cycle", f"{pc['m_saved_kg'] * 1e3:.4g} g = {100 * pc['saved_fraction']:.1f} %"),
-                ("exhaust recovered", f"{100 * pc['recovered_fraction_of_exhaust']:.1f} %"),
+                ("exhaust into the tank", f"{100 * pc['recovered_fraction_of_exhaust']:.1f} %"),
+                ("exhaust reused (saved)", f"{100 * pc['saved_fraction_of_exhaust']:.1f} %"),
                 ("cycle-time penalty", f"{tm['penalty_s'] * 1e3:.1f} ms"),
                 ("saved per year", f"{py['free_air_saved_normal_m3']:.4g} Nm3, {py['E_saved_kWh']:.4g} kWh"
                                    + (f", {py['cost_saved']:.4g} {py['currency']}" if py["currency"] else ""))]
@@ -203,7 +204,7 @@ def register(app: typer.Typer) -> None:
             emit_json(r.to_dict())
             return
         d, ch = r.discharge, r.charge
-        rows = [("round-trip efficiency", f"{100 * r.round_trip_efficiency:.1f} % (ideal limits: adiabatic "
+        rows = [("round-trip efficiency", f"{100 * r.round_trip_efficiency:.1f} % (ideal references: adiabatic "
                                           f"{100 * r.limits['adiabatic']:.1f} %, isothermal 100 %)"),
                 ("energy in / out", f"{ch['E_in_J'] / 1e3:.4g} kJ / {d['E_out_J'] / 1e3:.4g} kJ"),
                 ("charge / discharge time", f"{ch['time_s']:.4g} s / {d['time_s']:.4g} s"),

@@ -89,6 +89,11 @@ def test_airpod_runs_and_explains_the_review_range(capsys):
     assert d["range_m"] < 220e3
     assert d["average_speed_m_s"] < 45 / 3.6
     assert d["series"]["speed_m_s"][0] == 0.0 and max(d["series"]["speed_m_s"]) == pytest.approx(v, rel=1e-2)
+    # the figures quoted in the example's comments (documentation check)
+    assert d["air_start_kg"] == pytest.approx(63.3, rel=0.01)
+    assert d["energy_stored_J"] / 1e6 == pytest.approx(25.1, rel=0.01)
+    assert d["range_m"] / 1e3 == pytest.approx(7.0, rel=0.05)
+    assert d["energy_lost_before_motor_J"] / d["energy_used_J"] == pytest.approx(0.74, abs=0.02)
 
 
 def test_speed_override_csv_plot_and_table(capsys, tmp_path):
@@ -133,3 +138,17 @@ def test_bad_input_one_line_exit_2(capsys, tmp_path):
     assert "not found" in err
     err = _err(capsys, ["vehicle", _case(tmp_path, 'set_pressure = "6.3 bar(g)"', 'set_pressure = "12 bar(g)"')])
     assert "regulator.set_pressure" in err or "set-pressure" in err
+
+
+def test_example_notes_match_what_airtank_predicts(htb_json, capsys):
+    """The figures quoted in the examples' comments (documentation check; 5 % allows for
+    changes of the heat-transfer correlation)."""
+    d = htb_json
+    assert d["travel_time_s"] / 60 == pytest.approx(7.6, rel=0.05)
+    assert d["range_m"] / 1e3 == pytest.approx(1.9, rel=0.05)
+    assert d["energy_lost_before_motor_J"] / d["energy_used_J"] == pytest.approx(0.69, abs=0.02)
+    assert d["efficiency_motor"] == pytest.approx(0.06, abs=0.005)
+    assert d["max_speed_m_s"] * 3.6 == pytest.approx(15.6, rel=0.01)
+    assert d["ebike"]["range_m"] / 1e3 == pytest.approx(49.3, rel=0.01)
+    sw = _json(capsys, ["vehicle", str(HTB), "--json", "--sweep", "8 km/h"])["sweep"][0]
+    assert sw["range_m"] / 1e3 == pytest.approx(7.4, rel=0.05)

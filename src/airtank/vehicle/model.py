@@ -467,8 +467,9 @@ def _check_feasible(md: _Model) -> None:
                     f"steady speed on this grade is {vmax * 3.6:.4g} km/h; lower the speed or change the "
                     "transmission ratio", param="speed")
             param = "grade" if o.grade > 0 and o.a <= 0 else ("cycle" if o.a > 0 else "speed")
+            acc = f" with acceleration {o.a:.3g} m/s²" if o.a > 0 else ""
             raise InputError(
-                f"{v_kmh:.4g} km/h on a {o.grade * 100:.3g} % grade{at} with acceleration {o.a:.3g} m/s² "
+                f"{v_kmh:.4g} km/h on a {o.grade * 100:.3g} % grade{at}{acc} "
                 f"needs {o.T_req:.4g} N*m from the motor at {o.n_M:.4g} rpm; it gives at most "
                 f"{o.T_req + o.margin:.4g} N*m there at {(o.p_in_max - md.p_atm) / 1e5:.4g} bar(g): lower "
                 "the grade, the speed or the acceleration, or raise the set pressure or the ratio",
@@ -631,16 +632,17 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
     return _result(md, pieces, y, stop, m0, U0, m_stop_iso, points)
 
 
-def _exergy(md: _Model, m: float) -> float:
-    """Exergy of mass m in the tank at ambient temperature [J] (thermo.energy.tank_exergy)."""
+def _exergy(md: _Model, m: Any) -> Any:
+    """Exergy of mass m [kg] (scalar or array) in the tank, taken at ambient temperature [J]
+    (:func:`airtank.thermo.energy.tank_exergy`, isothermal reference)."""
     from ..thermo.energy import tank_exergy
 
-    if m <= 0:
-        return 0.0
-    p = float(md.gas.pressure(m / md.tank.V, md.T_amb))
-    if p <= md.p_atm:
-        return 0.0
-    return float(tank_exergy(md.tank.V, p, md.T_amb, md.p_atm, "ideal" if md.gas.name == "ideal" else "real"))
+    mm = np.atleast_1d(np.asarray(m, dtype=float))
+    p = np.array([md.gas.pressure(x / md.tank.V, md.T_amb) if x > 0 else md.p_atm for x in mm])
+    p = np.maximum(p, md.p_atm)
+    X = np.asarray(tank_exergy(md.tank.V, p, md.T_amb, md.p_atm, "ideal" if md.gas.name == "ideal" else "real"),
+                   dtype=float)
+    return float(X.ravel()[0]) if np.ndim(m) == 0 else X
 
 
 def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.ndarray, stop: str,
@@ -675,7 +677,7 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
     X0 = _exergy(md, m0)
     m_end = float(y_end[IM])
     X_end = _exergy(md, m_end)
-    X_soc = np.array([_exergy(md, float(m)) for m in Y[IM]])
+    X_soc = np.asarray(_exergy(md, Y[IM]))
     soc = np.clip((X_soc - X_end) / max(X0 - X_end, 1e-30), 0.0, 1.0)
     E_used = X0 - X_end
     E_wheel, E_shaft, E_air = float(y_end[IEW]), float(y_end[IES]), float(y_end[IEC])
@@ -689,6 +691,11 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
     # conservation of the tank: U0 - U_end + Q_in = H_out (enthalpy carried out by the air)
     H_out, Q_in, m_out = float(y_end[IHO]), float(y_end[IQ]), float(y_end[IMO])
     tank_energy_residual = U0_tank - m_end * u_e + Q_in - H_out
+    if float(np.min(T_t)) < 150.0:
+        md.assumptions.append(
+            f"the tank gas falls to {float(np.min(T_t)):.0f} K ({tk.thermal}), near where air condenses "
+            "(about 80-100 K at these pressures): the result is a lower bound; a heat-transfer run "
+            "with the vessel's wall is more realistic")
     summary: dict[str, Any] = {
         "travel_time_s": t_end,
         "range_m": dist,
@@ -701,11 +708,12 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
         "energy_air_at_motor_J": E_air,
         "energy_shaft_J": E_shaft,
         "energy_wheel_J": E_wheel,
+        "energy_lost_before_motor_J": E_used - E_air,
         "efficiency": E_wheel / E_used if E_used > 0 else 0.0,
         "efficiency_motor": E_shaft / E_air if E_air > 0 else 0.0,
         "efficiency_stored": E_wheel / X0 if X0 > 0 else 0.0,
-        "air_used_kg": air_used,
-        "air_start_kg": m0,
+        "air_used_kg": float(air_used),
+        "air_start_kg": float(m0),
         "air_end_kg": m_end,
         "p_tank_start_Pa": float(p_t[0]),
         "p_tank_end_Pa": float(p_e),

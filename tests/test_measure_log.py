@@ -46,7 +46,7 @@ def test_time_and_temperature_units_and_gaps():
     assert log.T is None                            # no T at every pressure sample
     assert any("empty cell" in n for n in log.notes)
     t, p, T = log.joint("p", "T")
-    assert t.tolist() == [0.0, 1.0, 1.5] and p[1] == pytest.approx(4.8e5)
+    assert t.tolist() == [0.0, 1.0, 1.5] and p[1] == pytest.approx(4.8e5) and T[2] == pytest.approx(292.15)
 
 
 def test_underscore_headers_like_the_validation_data():

@@ -222,10 +222,12 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         T0v = temperature(T0, "T0")
     elif has_T:
         tT, TT = log.channel("T")
-        near = np.argsort(np.abs(tT - t_off))[:5]
-        T0v = float(np.median(TT[near]))
-        assumptions.append(f"initial gas temperature from the log (median of the 5 samples nearest the start): "
-                           f"{T0v:.2f} K")
+        before = np.flatnonzero(tT <= t_off + 1e-12)
+        if before.size >= 3:   # samples before the valve opened: their median
+            T0v = float(np.median(TT[before[-5:]]))
+        else:                  # the gas starts to cool/heat at once: the sample at the start
+            T0v = float(TT[int(np.argmin(np.abs(tT - t_off)))])
+        assumptions.append(f"initial gas temperature from the log: {T0v:.2f} K (give --T0 to override)")
     else:
         T0v = T_AMB_DEFAULT
         assumptions.append("initial gas temperature not given: 293.15 K")
@@ -387,11 +389,38 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     else:
         r_data = pp / p_ref
     r_max = float(np.max(r_data))
-    if "b" in names and r_max <= fit.x["b"] * 1.02:
-        warnings.append(f"the record never leaves the choked regime (largest pressure ratio {r_max:.3f} ≤ b): "
-                        f"b is not identified; only b ≥ {r_max:.3f} is known")
+    choked_only = "b" in names and r_max <= fit.x["b"] * 1.02
+    if "b" in names and not choked_only and th != "heat-transfer" and r_max < 0.97:
+        # profile check: does a model that is choked over the whole record (any b > r_max)
+        # fit as well?  Then the data cannot bound b from above (the Jacobian interval,
+        # being local, would not show it).
+        from scipy import stats
+
+        xb = [fit.x[k] for k in names]
+        jb = names.index("b")
+        others = [k for k in names if k != "b"]
+        b_ch = min(r_max + 0.01, 0.98)
+
+        def resid_ch(z: np.ndarray) -> np.ndarray:
+            full = list(z)
+            full.insert(jb, b_ch)
+            return resid(np.array(full))
+
+        fch = least_squares_ci(resid_ch, [xb[names.index(k)] for k in others], names=others,
+                               lower=[lo[names.index(k)] for k in others], upper=[hi[names.index(k)] for k in others],
+                               log=[logs[names.index(k)] for k in others], level=level)
+        n_ = pp.size
+        ssr_best = fit.rmse**2 * n_
+        ssr_ch = fch.rmse**2 * n_
+        s2 = ssr_best / max(n_ - len(names), 1) * (1 + fit.rho1) / (1 - fit.rho1)
+        if ssr_ch - ssr_best < float(stats.chi2.ppf(level, 1)) * s2:
+            choked_only = True
+    if choked_only:
+        warnings.append(f"the record hardly leaves the choked regime (largest pressure ratio {r_max:.3f}): "
+                        f"a model choked throughout fits as well, so b is not identified; only "
+                        f"b ≥ {min(fit.ci['b'][0], r_max):.3f} is consistent with the data")
         fit.identified["b"] = False
-        fit.ci["b"] = (min(r_max, fit.x["b"]), 0.98)
+        fit.ci["b"] = (min(r_max, fit.ci["b"][0]), 0.98)
         warnings[:] = [w for w in warnings if not w.startswith("the data cannot identify b")
                        and "collinear" not in w]
     noise = noise_sigma(pp)
@@ -404,7 +433,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         tq, pq, Tq = tt, pp, Tm
         rho = pq / (R * Tq)
         lr = local_poly(tq, rho)
-        qm = -direction * V * lr.dy
+        qm = direction * V * lr.dy
         qse = V * lr.se_dy
         Tup = Tq if scenario == "discharge" else np.full_like(Tq, Ts)
         ok = lr.valid
@@ -418,7 +447,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             qm = lp.dy * V / (kappa * R * Ts)
             qse = lp.se_dy * V / (kappa * R * Ts)
         else:
-            qm = -direction * lp.dy * V / (ne * R * Tq)
+            qm = direction * lp.dy * V / (ne * R * Tq)
             qse = lp.se_dy * V / (ne * R * Tq)
         Tup = Tq if scenario == "discharge" else np.full_like(Tq, Ts)
         ok = lp.valid

@@ -1,0 +1,145 @@
+"""The web app in a real headless Chromium (Debian's /usr/bin/chromium through Playwright):
+fill the form, run a discharge, see the plot and the numbers, see the validation message of
+a bare '7 bar', download the CSV, load a case file."""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import pytest
+
+from airtank import discharge
+from airtank.web._testing import CHROMIUM, chromium, serve
+
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(not Path(CHROMIUM).exists(),
+                       reason=f"{CHROMIUM} is not installed (apt-get install chromium; .ci/run does it)"),
+]
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def app_url():
+    with serve() as url:
+        yield url
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with chromium() as b:
+        yield b
+
+
+@pytest.fixture(scope="module")
+def context(browser):
+    ctx = browser.new_context(viewport={"width": 1280, "height": 900}, accept_downloads=True)
+    yield ctx          # one context: plotly.js is loaded once and cached
+    ctx.close()
+
+
+@pytest.fixture
+def page(context, app_url):
+    pg = context.new_page()
+    errors: list[str] = []
+    outside: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+
+    def only_local(route):
+        if route.request.url.startswith(app_url):
+            route.continue_()
+        else:
+            outside.append(route.request.url)
+            route.abort()
+
+    pg.route("**/*", only_local)
+    pg.goto(app_url + "/")
+    yield pg
+    assert not errors, errors
+    assert not outside, outside          # offline: nothing but the app itself
+    pg.close()
+
+
+def fill_discharge(pg):
+    pg.select_option("#f-kind", "discharge")
+    pg.fill("#f-tank-volume", "50 L")
+    pg.fill("#f-tank-p0", "10 bar(a)")
+    pg.fill("#f-outlet", "C=1 dm3/(s*bar), b=0.5")
+    pg.fill("#f-back", "1 bar(a)")
+    pg.fill("#f-until", "2 bar(a)")
+    pg.select_option("#f-thermal", "isothermal")
+    pg.select_option("#f-gas", "ideal")
+
+
+def test_run_a_discharge_and_see_plot_and_numbers(page):
+    fill_discharge(page)
+    page.click("#run")
+    page.wait_for_selector("#plot .main-svg", timeout=30000)
+    direct = discharge(p0="10 bar(a)", until="2 bar(a)", back="1 bar(a)", outlet="C=1 dm3/(s*bar), b=0.5",
+                       volume="50 L", thermal="isothermal", gas="ideal")
+    assert page.text_content("#r-time") == f"{direct.time_s:.5g} s"      # 80.701 s
+    assert page.text_content("#r-p").startswith("2 bar(a)")
+    assert "choked" in page.text_content("#r-phases")
+    assert page.text_content("#r-model") == "isothermal, ideal gas (air)"
+    # the plot shows the pressure falling from 10 to 2 bar(a)
+    y = page.evaluate("() => { const g = document.getElementById('plot'); "
+                      "const y = Array.from(g._fullData[0].y); return [y[0], y[y.length - 1], g.data.length]; }")
+    assert y[0] == pytest.approx(10.0) and y[1] == pytest.approx(2.0) and y[2] >= 3
+    assert page.locator("#plot .scatterlayer .trace").count() >= 3
+    assert page.text_content('[data-error="tank.p0"]') == ""
+
+
+def test_bare_bar_is_refused_next_to_the_field(page):
+    fill_discharge(page)
+    page.fill("#f-tank-p0", "7 bar")
+    err = page.locator('[data-error="tank.p0"]')
+    err.wait_for(state="visible", timeout=10000)
+    page.wait_for_function("() => document.querySelector('[data-error=\"tank.p0\"]').textContent.length > 0")
+    msg = err.text_content()
+    assert "does not say gauge or absolute" in msg and "7 bar(g)" in msg and "7 bar(a)" in msg
+    assert page.get_attribute("#f-tank-p0", "aria-invalid") == "true"
+    # pressing Run anyway: the server refuses it with the same field named, nothing runs
+    page.click("#run")
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('not run')")
+    assert page.is_hidden("#results")
+    assert "does not say gauge or absolute" in page.text_content('[data-error="tank.p0"]')
+    # fixing it clears the message
+    page.fill("#f-tank-p0", "7 bar(g)")
+    page.wait_for_function("() => document.querySelector('[data-error=\"tank.p0\"]').textContent === ''")
+
+
+def test_relational_error_from_the_engine_is_shown_at_its_field(page):
+    fill_discharge(page)
+    page.fill("#f-back", "12 bar(a)")     # a valid pressure, but above p0: the engine refuses it
+    page.click("#run")
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('not run')")
+    assert "not below the tank pressure" in page.text_content('[data-error="@.back"]')
+
+
+def test_download_csv_after_a_run(page):
+    fill_discharge(page)
+    page.click("#run")
+    page.wait_for_selector("#plot .main-svg", timeout=30000)
+    with page.expect_download() as dl:
+        page.click("#dl-csv")
+    path = dl.value.path()
+    rows = list(csv.DictReader(io.StringIO(Path(path).read_text())))
+    assert float(rows[0]["p_Pa"]) == pytest.approx(10e5) and float(rows[-1]["p_Pa"]) == pytest.approx(2e5)
+    assert dl.value.suggested_filename == "series.csv"
+
+
+def test_load_a_case_file_fills_the_form(page, tmp_path):
+    src = (ROOT / "examples" / "case-charge.toml")
+    page.set_input_files("#load-case", str(src))
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('loaded')")
+    assert page.input_value("#f-kind") == "charge"
+    assert page.input_value("#f-supply") == "10 bar(g)"
+    assert page.input_value("#f-inlet") == "d=6 mm, cd=0.8"
+    assert page.input_value("#f-thermal") == "adiabatic"
+    assert page.is_hidden("#f-outlet")
+    page.click("#run")
+    page.wait_for_selector("#plot .main-svg", timeout=30000)
+    assert page.text_content("#r-p").endswith("= 9 bar(g)")

@@ -193,7 +193,7 @@ def register(app: typer.Typer) -> None:
         r = fit_polytropic(lg, volume=volume, component=component, back=back, supply=supply, T0=T0,
                            t_start=t_start, t_end=t_end)
         v = r.values
-        rows = [("n", _fmt_ci(v["n"], v["n_ci"], 1, "", 4)), ("K = n/(n−1)", f"{v['K']:.4g}"),
+        rows = [("n", _fmt_ci(v["n"], v["n_ci"], 1, "", 5)), ("K = n/(n−1)", f"{v['K']:.4g}"),
                 ("method", v["method"]), ("interval", v["ci_method"])]
         _finish(r, json_out, plot, series, "polytropic index (95 % interval)", rows)
 

@@ -35,6 +35,9 @@ def _circuit(text: str) -> dict[str, Any]:
             raise InputError(f"cannot read {part!r} in --circuit {text!r}: write key=value pairs, e.g. "
                              "'name=primary, reservoir=30 L, chambers=2 x 1.2 L'", param="circuit")
         k, v = (x.strip() for x in part.split("=", 1))
+        if "=" in v:
+            raise InputError(f"--circuit {text!r}: separate the key=value pairs with commas, e.g. "
+                             "'name=primary, reservoir=30 L, chambers=2 x 1.2 L'", param="circuit")
         if k == "service":
             out[k] = v.lower() in ("1", "true", "yes")
         else:

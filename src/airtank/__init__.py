@@ -108,6 +108,12 @@ _EXPORTS: dict[str, str] = {
     "Compressor": "airtank.system.compressors",
     "Plant": "airtank.system.engine",
     # --- applications (issue 7) ---
+    "brake": "airtank.apps.brake",
+    "BrakeResult": "airtank.apps.brake",
+    "recovery": "airtank.apps.recovery",
+    "RecoveryResult": "airtank.apps.recovery",
+    "caes": "airtank.apps.caes",
+    "CaesResult": "airtank.apps.caes",
     # --- sweeps (issue 8) ---
     # --- cases / report / web (issue 9) ---
 }

@@ -220,9 +220,17 @@ class Nozzle:
     def _kz(self, p1: float, T1: float, gas: Any) -> tuple[float, float, float]:
         if gas is None:
             return KAPPA_AIR, 1.0, R_AIR
+        if gas.name == "ideal":
+            return gas.kappa(p1, T1), 1.0, gas.R
+        # the engine caches (κ, Z) of the states it has just evaluated (``gas.kz_cache``)
+        cache = getattr(gas, "kz_cache", None)
+        if cache is not None:
+            hit = cache.get((p1, T1))
+            if hit is not None:
+                return hit[0], hit[1], gas.R
         k = gas.kappa(p1, T1)
-        Z = 1.0 if gas.name == "ideal" else gas.pressure(gas.rho(p1, T1), T1) / (gas.rho(p1, T1) * gas.R * T1)
-        return k, Z, gas.R
+        rho = gas.rho(p1, T1)
+        return k, p1 / (rho * gas.R * T1), gas.R
 
     def _q(self, p1: float, T1: float, p2: float, gas: Any) -> float:
         k, Z, R = self._kz(p1, T1, gas)
@@ -243,7 +251,7 @@ class Nozzle:
         return self._q(p1, T1, 0.0, gas)
 
     def critical(self, p1: float, T1: float, gas: Any = None) -> float:
-        k = KAPPA_AIR if gas is None else gas.kappa(p1, T1)
+        k = KAPPA_AIR if gas is None else self._kz(p1, T1, gas)[0]
         return critical_ratio(k)
 
     @property

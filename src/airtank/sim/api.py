@@ -164,15 +164,19 @@ def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.n
     Qin = np.zeros_like(P)
     Qout = np.zeros_like(P)
     Y = raw.sol(ts)
+    links = model.net.links
     for k in range(ts.size):
         y = Y[:, k]
-        dy = model.rhs(float(ts[k]), y)
         for i in range(nt):
             p, Ti, _, twi = model.tank_state(y, i)
             P[i, k], T[i, k], M[i, k] = p, Ti, y[3 * i]
             Tw[i, k] = twi if model.net.thermal == "heat-transfer" else Ti
-            c = 3 * nt + Model.NC * i
-            Qin[i, k], Qout[i, k] = dy[c + 3], dy[c + 4]
+        for lk, q in zip(links, model.link_flows(float(ts[k]), y), strict=True):
+            src, dst = (lk.a, lk.b) if q > 0 else (lk.b, lk.a)
+            if src < nt:
+                Qout[src, k] += abs(q)
+            if dst < nt:
+                Qin[dst, k] += abs(q)
     return {"t": ts, "p": P, "T": T, "Tw": Tw, "m": M, "qin": Qin, "qout": Qout, "Y": Y}
 
 

@@ -132,6 +132,13 @@ class Model:
         self.nt = len(net.tanks)
         self.res_h = [g.h_pT(r.p, r.T) for r in net.reservoirs]
         self.res_pv = [r.p / g.rho(r.p, r.T) for r in net.reservoirs]
+        self.real = g.name != "ideal"
+        self.res_kz: dict[tuple[float, float], tuple[float, float]] = {}
+        if self.real:
+            for r in net.reservoirs:
+                rho_r = g.rho(r.p, r.T)
+                self.res_kz[(r.p, r.T)] = (g.kappa(r.p, r.T), r.p / (rho_r * g.R * r.T))
+            g.kz_cache = dict(self.res_kz)
         self.rho_ref = [t_.p0 / 1.0 for t_ in net.tanks]
         self.rho0 = [g.rho(t_.p0, t_.T0) for t_ in net.tanks]
         self.calls = 0
@@ -141,6 +148,17 @@ class Model:
             ves.append(tk.vessel)
         self.vessels = ves
         self.d_in = list(net.d_in) + [0.0] * (self.nt - len(net.d_in))
+        # wall data per tank (heat-transfer): characteristic length, inner/outer area, m c
+        self.wall: list[tuple[float, float, float, float]] = []
+        if net.thermal == "heat-transfer":
+            from ..thermo.heat import h_inner
+
+            self._h_inner = h_inner
+            for i, v in enumerate(ves):
+                if v is None:
+                    raise InputError(f"tank '{net.tanks[i].name}' needs a vessel geometry for the heat-transfer model",
+                                     param="vessel")
+                self.wall.append((v.L_char, v.A_inner, v.A_outer, v.wall_mass * v.wall_cp))
 
     # -- state helpers ------------------------------------------------------------------
     def y0(self) -> np.ndarray:
@@ -175,7 +193,17 @@ class Model:
         return r.p, r.T
 
     def link_flows(self, t: float, y: np.ndarray) -> list[float]:
+        """Signed mass flow of every link at state y [kg/s]."""
         g = self.net.gas
+        if self.real:
+            cache = dict(self.res_kz)
+            for i in range(self.nt):
+                tk = self.net.tanks[i]
+                rho = y[3 * i] / tk.V
+                _, T, _, _ = self.tank_state(y, i)
+                p, _u, _h, cv, _d, cp = g.props_cp(rho, T)
+                cache[(p, T)] = (cp / cv, p / (rho * g.R * T))
+            g.kz_cache = cache
         out = []
         for lk in self.net.links:
             pa, Ta = self.node_pT(y, lk.a)
@@ -205,7 +233,7 @@ class Model:
                 self.bad_trials += 1
                 return np.full_like(y, np.nan)
             try:
-                if ht:
+                if ht or self.real:
                     p, u, h, cv, dudrho, cp = g.props_cp(rho, T)
                 else:
                     p, u, h, cv, dudrho = g.props(rho, T)
@@ -214,6 +242,11 @@ class Model:
                 self.bad_trials += 1
                 return np.full_like(y, np.nan)
             st.append((p, T, rho, Tw, u, h, cv, dudrho, m, cp))
+        if self.real:
+            cache = dict(self.res_kz)
+            for s_ in st:
+                cache[(s_[0], s_[1])] = (s_[9] / s_[6], s_[0] / (s_[2] * g.R * s_[1]))
+            g.kz_cache = cache
         dm = [0.0] * nt
         dH = [0.0] * nt
         Hin = [0.0] * nt
@@ -269,14 +302,11 @@ class Model:
                 dT = (T2 - T) / eps * drho
                 Q = dm[i] * u + m * (cv * dT + dudrho * drho) - dH[i]
             else:
-                if net.thermal == "heat-transfer":
-                    from ..thermo.heat import h_inner
-
-                    ves = self.vessels[i]
-                    assert ves is not None
-                    hi = h_inner(T, Tw, rho, cp, ves.L_char, g.fluid, qin[i], self.d_in[i])
-                    Q = hi * ves.A_inner * (Tw - T)
-                    dy[3 * i + 2] = (net.h_out * ves.A_outer * (net.T_amb - Tw) - Q) / (ves.wall_mass * ves.wall_cp)
+                if ht:
+                    L_char, A_in, A_out, mc_wall = self.wall[i]
+                    hi = self._h_inner(T, Tw, rho, cp, L_char, g.fluid, qin[i], self.d_in[i])
+                    Q = hi * A_in * (Tw - T)
+                    dy[3 * i + 2] = (net.h_out * A_out * (net.T_amb - Tw) - Q) / mc_wall
                 dy[3 * i + 1] = (dH[i] + Q - dm[i] * u - m * dudrho * drho) / (m * cv)
             k = c0 + self.NC * i
             dy[k] = Hin[i]

@@ -52,7 +52,8 @@ def chunk_table(sw: Sweep, k: int, chunk: int) -> Any:
             mask = ~np.isfinite(arr)
             arrays[name] = pa.array(arr, mask=mask if mask.any() else None, type=pa.float64())
         elif name == "error":
-            arrays[name] = pa.array(v, type=pa.string())
+            arrays[name] = (pa.array(v, type=pa.string()) if any(x is not None for x in v)
+                            else pa.nulls(len(v), pa.string()))
         else:
             arrays[name] = pa.array(v)
     return pa.table(arrays)
@@ -186,7 +187,7 @@ def _dask_results(sw: Sweep, todo: list[int], chunk: int, workers: int, schedule
         [swf] = client.scatter([sw], broadcast=True)
         futs = {client.submit(chunk_table, swf, k, chunk, key=f"airtank-sweep-{sw.fingerprint()}-{k}", pure=False): k
                 for k in todo}
-        for f in as_completed(list(futs)):
+        for f in as_completed(list(futs), loop=client.loop):
             k = futs[f]
             yield k, f.result()
             f.release()

@@ -16,6 +16,7 @@ from airtank.system import (
     Plant,
     ScheduleDemand,
     SeriesDemand,
+    TotalDemand,
     cycle_frequency_eq1,
     load_unload_times,
     simulate_fixed_step,
@@ -201,16 +202,20 @@ def test_start_stop_respects_start_limit():
     assert m.t_state[3] == 0.0  # never idles unloaded
 
 
-def test_fast_uniform_path_equals_general_path():
-    # the whole-run precomputation for uniform 1 s demand (y + z split) must reproduce the
+@pytest.mark.parametrize("kind", ["series", "schedule", "constant", "total"])
+def test_fast_uniform_path_equals_general_path(kind):
+    # the whole-run precomputation on a uniform grid (y + z split) must reproduce the
     # general chunked integration: same events, energies and pressures to round-off
     rng = np.random.default_rng(11)
     n = 4 * 3600
-    dem = SeriesDemand(np.arange(n, dtype=float), np.abs(0.12 + 0.05 * rng.standard_normal(n)))
+    ser = SeriesDemand(np.arange(n, dtype=float), np.abs(0.12 + 0.05 * rng.standard_normal(n)))
+    sch = ScheduleDemand(3600.0, [0.0, 600.0, 1500.0, 2400.0], [0.05, 0.13, 0.19, 0.08])
+    dem = {"series": ser, "schedule": sch, "constant": ConstantDemand(0.15),
+           "total": TotalDemand([sch, ConstantDemand(0.02)])}[kind]
     plant = _plant_two(dem)
     fast = run(plant, float(n) + 0.5, 5.0, fast=True)
     slow = run(plant, float(n) + 0.5, 5.0, fast=False)
-    assert fast.n_events == slow.n_events > 50
+    assert fast.n_events == slow.n_events > 10
     assert [m.loads for m in fast.machines] == [m.loads for m in slow.machines]
     for a, b in zip(fast.machines, slow.machines, strict=True):
         assert a.E_J == pytest.approx(b.E_J, rel=1e-11)

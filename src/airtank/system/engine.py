@@ -333,20 +333,16 @@ class _FastGrid:
     operations; the demand mass comes from a prefix sum.
     """
 
-    def __init__(self, demand: Demand, duration: float, cst: float, beta: float) -> None:
+    def __init__(self, grid_src: tuple[float, F64, bool], duration: float, cst: float,
+                 beta: float) -> None:
         from scipy.signal import lfilter
 
-        series = getattr(demand, "_varying", [demand])[0]
-        const = float(getattr(demand, "_const", 0.0))
-        h = float(series.dt)
+        h, fl, repeat = grid_src
         N = max(math.ceil(duration / h - 1e-9), 1) + 1
-        fl = np.asarray(series.flows, dtype=float)
-        if series.repeat:
+        if repeat:
             d = np.resize(fl, N)
         else:
             d = np.concatenate((fl, np.full(max(N - fl.size, 0), fl[-1])))[:N]
-        if const:
-            d = d + const
         self.h, self.N, self.d, self.beta, self.cst = h, N, d, beta, cst
         self.w = math.exp(-beta * h)
         self.hphi = h * _phis(beta * h)
@@ -573,12 +569,42 @@ class _LazySamples:
         self._clear()
 
 
-def uniform_demand_of(demand: Demand) -> bool:
-    """True if the demand is one uniform time series (plus constants)."""
-    if getattr(demand, "uniform", False) and hasattr(demand, "flows"):
-        return True
-    varying = getattr(demand, "_varying", None)
-    return bool(varying is not None and len(varying) == 1 and getattr(varying[0], "uniform", False))
+def uniform_grid_of(demand: Demand, duration: float) -> tuple[float, F64, bool] | None:
+    """The demand as (step h [s], flows per step, repeat) on a uniform grid, if it is one.
+
+    A uniform time series is one already; a schedule whose step starts and period are whole
+    seconds becomes a grid of their greatest common divisor; a constant is a single step.
+    Sums are supported with one varying part plus constants.
+    """
+    from .demand import ConstantDemand, ScheduleDemand, SeriesDemand, TotalDemand
+
+    const = 0.0
+    if isinstance(demand, TotalDemand):
+        if len(demand._varying) > 1:
+            return None
+        const = demand._const
+        if not demand._varying:
+            return (max(min(duration, 3600.0), 1e-3), np.array([const]), True)
+        demand = demand._varying[0]
+    if isinstance(demand, ConstantDemand):
+        return (max(min(duration, 3600.0), 1e-3), np.array([demand.flow + const]), True)
+    if isinstance(demand, SeriesDemand):
+        if not demand.uniform:
+            return None
+        return (demand.dt, np.asarray(demand.flows, dtype=float) + const, demand.repeat)
+    if isinstance(demand, ScheduleDemand):
+        vals = [*demand.starts.tolist(), demand.period]
+        if any(v != round(v) for v in vals):
+            return None
+        g = 0
+        for v in vals:
+            g = math.gcd(g, round(v))
+        if g <= 0:
+            return None
+        n = round(demand.period) // g
+        tt = (np.arange(n) + 0.5) * g
+        return (float(g), demand.values_at(tt) + const, True)
+    return None
 
 
 def run(plant: Plant, duration: float, output_step: float,
@@ -617,8 +643,9 @@ def run(plant: Plant, duration: float, output_step: float,
         return float(demand.values_at(np.array([tq + 1e-9 * max(1.0, abs(tq))]))[0])
 
     fg: _FastGrid | None = None
-    if fast and uniform_demand_of(demand) and dp_pipe_coef == 0.0:
-        fg = _FastGrid(demand, duration, cst, cst * kL)
+    src = uniform_grid_of(demand, duration) if (fast and dp_pipe_coef == 0.0) else None
+    if src is not None:
+        fg = _FastGrid(src, duration, cst, cst * kL)
     lazy = _LazySamples(fg, len(machines)) if fg is not None else None
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)

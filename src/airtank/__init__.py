@@ -115,6 +115,9 @@ _EXPORTS: dict[str, str] = {
     "caes": "airtank.apps.caes",
     "CaesResult": "airtank.apps.caes",
     # --- sweeps (issue 8) ---
+    "Sweep": "airtank.sweep.spec",
+    "sweep_case": "airtank.sweep",
+    "run_sweep": "airtank.sweep.run",
     # --- cases / report / web (issue 9) ---
 }
 

@@ -256,6 +256,12 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
 
         bar = tqdm(total=sw.n_cases, initial=sum(min(ch, sw.n_cases - k * ch) for k in done), unit="case",
                    unit_scale=True, desc="sweep", file=sys.stderr, dynamic_ncols=True)
+    import pyarrow.parquet  # noqa: F401  (imports outside the timed loop)
+
+    from ..sim import closed  # noqa: F401
+
+    if sw.dists:
+        import scipy.special  # noqa: F401
     t0 = time.perf_counter()
     computed = 0
     n_before = len(done)

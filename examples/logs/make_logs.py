@@ -219,7 +219,8 @@ def make_leak(seed: int = 6) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     p = _dense(raw, V, ts, T0)[0] + rng.normal(0, 500.0, ts.size)
     qm0 = comp.qm(p0, T0, PATM, T0)
     cols = {"time_s": ts, "pressure_bar_g": np.round((p - PATM) / 1e5, 4)}
-    truth = {"V_m3": V, "qm_start_kg_s": qm0, "p0_Pa": p0, "T_K": T0, "leak": "d=1.5 mm, cd=0.65"}
+    tau = V / (R_AIR * T0 * comp.C * RHO_ANR * math.sqrt(T_ANR / T0))   # choked: p = p0 exp(-t/tau)
+    truth = {"V_m3": V, "qm_start_kg_s": qm0, "p0_Pa": p0, "T_K": T0, "leak": "d=1.5 mm, cd=0.65", "tau_s": tau}
     return cols, truth
 
 

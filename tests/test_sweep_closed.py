@@ -160,3 +160,25 @@ def test_scalar_inverse_pressure_round_trip():
 def test_unknown_charge_model_is_an_input_error():
     with pytest.raises(InputError, match="unknown closed-form charge model"):
         closed.charge_time(1e5, 6e5, 7e5, 0.05, 1e-8, 0.5, 293.15, 293.15, model="isentropic")
+
+
+@pytest.mark.parametrize(("args", "param"), [
+    ((10e5, 0.9e5, 1e5, 0.05, 1e-8, 0.5, 293.15), "p_end"),     # below the back pressure
+    ((10e5, 11e5, 1e5, 0.05, 1e-8, 0.5, 293.15), "p_end"),      # above p0
+    ((10e5, 2e5, 1e5, -0.05, 1e-8, 0.5, 293.15), "V"),
+    ((10e5, 2e5, 1e5, 0.05, 1e-8, 1.5, 293.15), "b"),
+])
+def test_discharge_time_refuses_outside_its_domain(args, param):
+    with pytest.raises(InputError) as e:
+        closed.discharge_time(*args)
+    assert e.value.param == param
+    with pytest.raises(InputError):  # the array path refuses too, instead of a NaN
+        closed.discharge_time(*(np.array([x, x]) for x in args))
+
+
+def test_charge_time_refuses_outside_its_domain():
+    with pytest.raises(InputError, match="supply pressure") as e:
+        closed.charge_time(1e5, 8e5, 7e5, 0.05, 1e-8, 0.5, 293.15, 293.15)
+    assert e.value.param == "p_end"
+    with pytest.raises(InputError, match="n must be at least 1"):
+        closed.charge_time(1e5, np.array([5e5, 6e5]), 7e5, 0.05, 1e-8, 0.5, 293.15, 293.15, 0.9)

@@ -440,6 +440,32 @@ def f_D(b: Any, r1: Any = None, r2: Any = 1.0) -> Any:
     return float(out) if np.ndim(out) == 0 else out
 
 
+def _check(kind: str, p0: Any, p_end: Any, p_other: Any, V: Any, C: Any, b: Any, T0: Any, n: Any,
+           Ts: Any = 293.15) -> None:
+    """InputError (never NaN) for inputs outside the closed forms' domain."""
+    from ..errors import InputError
+
+    def bad(x: Any) -> bool:
+        return not bool(np.all(x)) if isinstance(x, np.ndarray) else not x
+
+    if kind == "discharge" and bad((p_other < p_end) & (p_end <= p0) if isinstance(p0 + p_end + p_other, np.ndarray)
+                                   else p_other < p_end <= p0):
+        raise InputError("the discharge needs back pressure < p_end <= p0 [Pa abs] (the tank never falls to or "
+                         "below the back pressure)", param="p_end")
+    if kind == "charge" and bad((p0 <= p_end) & (p_end < p_other) if isinstance(p0 + p_end + p_other, np.ndarray)
+                                else p0 <= p_end < p_other):
+        raise InputError("the charge needs p0 <= p_end < supply pressure [Pa abs] (the tank never reaches the "
+                         "supply pressure)", param="p_end")
+    for name, x in (("V", V), ("C", C), ("T0", T0), ("Ts", Ts), ("pb" if kind == "discharge" else "p0",
+                                                                  p_other if kind == "discharge" else p0)):
+        if bad(np.asarray(x) > 0) if isinstance(x, np.ndarray) else not x > 0:
+            raise InputError(f"{name} must be positive", param=name)
+    if bad((np.asarray(b) > 0) & (np.asarray(b) < 1)) if isinstance(b, np.ndarray) else not 0 < b < 1:
+        raise InputError("critical pressure ratio b must be in (0, 1)", param="b")
+    if bad(np.asarray(n) >= 1.0) if isinstance(n, np.ndarray) else not n >= 1.0:
+        raise InputError("polytropic index n must be at least 1", param="n")
+
+
 def discharge_tau(V: Any, C: Any, T0: Any, *, R: float = R_AIR) -> Any:
     """Time scale [s] of the discharge: t = τ · :func:`discharge_shape`.
 
@@ -488,9 +514,11 @@ def discharge_time(p0: Any, p_end: Any, pb: Any, V: Any, C: Any, b: Any, T0: Any
     64.809
     """
     if _is_scalar(p0, p_end, pb, V, C, b, T0, n):
+        _check("discharge", p0, p_end, pb, V, C, b, T0, n)
         tau = float(V) / (R * float(C) * math.sqrt(R_AIR / R) * RHO_ANR * math.sqrt(T_ANR * float(T0)))
         return float(discharge_shape(p0, p_end, pb, b, n, r_lam=r_lam)) * tau
     p0, p_end, pb, V, C, b, T0, n = _arr(p0, p_end, pb, V, C, b, T0, n)
+    _check("discharge", p0, p_end, pb, V, C, b, T0, n)
     out = discharge_shape(p0, p_end, pb, b, n, r_lam=r_lam) * discharge_tau(V, C, T0, R=R)
     return float(out) if np.ndim(out) == 0 else out
 
@@ -549,10 +577,12 @@ def charge_time(p0: Any, p_end: Any, ps: Any, V: Any, C: Any, b: Any, T0: Any, T
     """
     if _is_scalar(p0, p_end, ps, V, C, b, T0, Ts, n):
         adi = _charge_model(model)
+        _check("charge", p0, p_end, ps, V, C, b, T0, n, Ts)
         Tx = float(Ts) if adi else float(T0)
         tau = float(V) / (R * Tx * float(C) * math.sqrt(R_AIR / R) * RHO_ANR * math.sqrt(T_ANR / float(Ts)))
         return float(charge_shape(p0, p_end, ps, b, n, model=model, r_lam=r_lam)) * tau
     p0, p_end, ps, V, C, b, T0, Ts, n = _arr(p0, p_end, ps, V, C, b, T0, Ts, n)
+    _check("charge", p0, p_end, ps, V, C, b, T0, n, Ts)
     out = charge_shape(p0, p_end, ps, b, n, model=model, r_lam=r_lam) * charge_tau(V, C, T0, Ts, model=model, R=R)
     return float(out) if np.ndim(out) == 0 else out
 
@@ -562,7 +592,7 @@ def discharge_pressure(t: Any, p0: float, pb: float, V: float, C: float, b: floa
     """Pressure p(t) [Pa abs] of the closed-form discharge (inverse of
     :func:`discharge_time` by vectorised bisection in log pressure, 60 halvings)."""
     t = np.asarray(t, dtype=float)
-    lo = np.full(t.shape, math.log(pb * (1 + 1e-15)))
+    lo = np.full(t.shape, math.log(pb) + 1e-13)  # strictly above pb (discharge_time refuses p_end <= pb)
     hi = np.full(t.shape, math.log(p0))
     for _ in range(64):
         mid = 0.5 * (lo + hi)

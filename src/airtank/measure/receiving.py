@@ -126,8 +126,6 @@ def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kap
                     [("q_m", t[ok], qm[ok] * 1e3, "markers")])]
     warnings: list[str] = []
     if log.has("u"):
-        from scipy import stats
-
         tu, uu = log.channel("u")
         u = np.interp(t, tu, uu)
         levels = np.unique(np.round(u, 6))
@@ -145,21 +143,22 @@ def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kap
         steady = lab[lo] == lab[hi]
         rows: dict[str, list[float]] = {k: [] for k in ("u", "qm_kg_s", "qm_kg_s_ci_low", "qm_kg_s_ci_high",
                                                          "q_anr_m3_s", "p_mean_Pa", "samples")}
+        from .fitting import linear_ci
+
         for j, lev in enumerate(levels):
-            sel = ok & steady & (lab == j)
-            if sel.sum() < 3:
+            sel = steady & (lab == j)
+            if sel.sum() < 5:
                 continue
-            q = qm[sel]
-            mean = float(np.mean(q))
-            # samples of a smoothed derivative are correlated over one window: effective count
-            n_eff = max(min(sel.sum(), (t[sel][-1] - t[sel][0]) / win + 1), 2.0)
-            sd = float(np.std(q, ddof=1))
-            se = max(sd / np.sqrt(n_eff), float(np.sqrt(np.mean(qse[sel] ** 2)) / np.sqrt(n_eff)))
-            tq = float(stats.t.ppf(0.5 + level / 2, max(n_eff - 1, 1)))
+            # mean flow of the level: the slope of a straight line through its pressures
+            # (t-interval, AR(1)-inflated), times the mean factor of the method
+            lin = linear_ci(t[sel], p[sel], level)
+            f_mean = float(np.mean(fac[sel]))
+            mean = f_mean * lin["slope"]
+            lo_, hi_ = (f_mean * c for c in lin["slope_ci"])
             rows["u"].append(float(lev))
             rows["qm_kg_s"].append(mean)
-            rows["qm_kg_s_ci_low"].append(mean - tq * se)
-            rows["qm_kg_s_ci_high"].append(mean + tq * se)
+            rows["qm_kg_s_ci_low"].append(lo_)
+            rows["qm_kg_s_ci_high"].append(hi_)
             rows["q_anr_m3_s"].append(mean / RHO_ANR)
             rows["p_mean_Pa"].append(float(np.mean(p[sel])))
             rows["samples"].append(float(sel.sum()))
@@ -168,8 +167,8 @@ def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kap
                              "longer than the derivative window", param="u_col")
         series["characteristic"] = {k: np.array(v) for k, v in rows.items()}
         values["levels"] = len(rows["u"])
-        values["ci_method"] = (f"t-interval of the mean flow per signal level ({level:.0%}), samples counted "
-                               "once per derivative window")
+        values["ci_method"] = (f"t-interval ({level:.0%}, AR(1)-inflated) of the slope of p over each signal "
+                               "level, samples within half a derivative window of a step left out")
         panels.append(Panel("static characteristic q = f(u)", "u", "q [L/min ANR]",
                             [("q(u)", np.array(rows["u"]), np.array(rows["q_anr_m3_s"]) * 6e4, "markers+lines")]))
     return FitResult("receiving", values, series, warnings, assumptions + list(log.notes), panels)

@@ -69,6 +69,8 @@ def test_adiabatic_application_isothermal_recovery():
         peq = (Vr * p + Vc * PA) / (Vr + Vc)
         p = p ** ((KAPPA_AIR - 1) / KAPPA_AIR) * peq ** (1 / KAPPA_AIR)
         assert ps[N] == pytest.approx(p, rel=1e-7)
+    # the reported closed form is this recursion too
+    assert r.applications["circuits"][0]["p_closed_form_Pa"] == pytest.approx(ps, rel=1e-7)
     # less air is used per application than isothermally (the chamber air is hot)
     assert ps[8] - PA > 8e5 * (40 / 43) ** 8 * 1.05
 

@@ -82,6 +82,7 @@ def test_heat_transfer_hold_loses_pressure_and_energy():
     for r in (now, later):
         assert 0 < r.round_trip_efficiency < 1.0
         assert r.balances["max_mass_rel_error"] < 1e-12
+        assert r.balances["max_energy_rel_error"] < 1e-8   # U_end - U_start = H_in - H_out + Q
 
 
 def test_leak_during_hold():

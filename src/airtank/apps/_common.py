@@ -255,7 +255,7 @@ def run_network(tanks: list[tuple[float, float, float, str]], reservoirs: list[t
                 links: list[tuple[int, int, Any, str]], thermal: str, T_amb: float, *,
                 stop: tuple[int, float] | None = None, t_max: float, equilibrium: bool = False,
                 rtol: float = 1e-9, gas: Any = None,
-                max_step: float = math.inf) -> tuple[Any, Any, list[TankState], float]:
+                max_step: float = math.inf, bound_steps: bool = True) -> tuple[Any, Any, list[TankState], float]:
     """Integrate a small network; returns (raw run, model, final tank states, end time).
 
     ``tanks`` are (V [m³], p0 [Pa abs], T0 [K], name); heat-transfer tanks get the
@@ -268,7 +268,7 @@ def run_network(tanks: list[tuple[float, float, float, str]], reservoirs: list[t
     from airtank.sim.tank import vessel_for_volume
 
     g = gas if gas is not None else ideal_air()
-    if max_step == math.inf:
+    if max_step == math.inf and bound_steps:
         p_hi = max([t[1] for t in tanks] + [r[0] for r in reservoirs])
         taus = []
         for a, b, comp, _nm in links:
@@ -309,7 +309,7 @@ def balances(model: Any, raw: Any) -> list[dict[str, float]]:
         Hin, Hout, Q, mi, mo = (float(y1[c + k]) for k in range(5))
         out.append({"mass_error_kg": float(y1[3 * i] - y0[3 * i] - (mi - mo)),
                     "energy_error_J": float(U1 - U0 - (Hin - Hout + Q)),
-                    "m_in_kg": mi, "m_out_kg": mo, "Q_J": Q})
+                    "m_in_kg": mi, "m_out_kg": mo, "Q_J": Q, "H_in_J": Hin, "H_out_J": Hout})
     return out
 
 
@@ -388,3 +388,29 @@ def check_keys(kwargs: dict[str, Any], allowed: set[str], where: str) -> None:
     if bad:
         raise InputError(f"unknown key(s) {', '.join(bad)} in {where}: use {', '.join(sorted(allowed))}",
                          param=bad[0])
+
+
+# ------------------------------------------------------------------ output ----------
+def write_csv(path: Any, columns: dict[str, list[Any]]) -> None:
+    """Write equal-length columns as CSV (units in the header names)."""
+    import csv
+
+    names = list(columns)
+    n = len(columns[names[0]]) if names else 0
+    if any(len(columns[k]) != n for k in names):  # pragma: no cover - internal misuse
+        raise ValueError("columns of different lengths")
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(names)
+        for i in range(n):
+            w.writerow(["" if columns[k][i] is None else
+                        (f"{columns[k][i]:.10g}" if isinstance(columns[k][i], float) else columns[k][i])
+                        for k in names])
+
+
+def write_plot(fig: Any, path: Any) -> None:
+    """Write a plotly figure as a self-contained-ish HTML file (plotly.js from the CDN)."""
+    p = Path(path)
+    if p.suffix.lower() not in (".html", ".htm"):
+        raise InputError(f"plot file {str(p)!r} must end in .html", param="plot")
+    fig.write_html(str(p), include_plotlyjs="cdn")

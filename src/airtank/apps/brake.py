@@ -91,6 +91,46 @@ class BrakeResult:
     def passed(self) -> bool:
         return all(ch["pass"] for ch in self.checks if ch["pass"] is not None)
 
+    def _columns(self) -> dict[str, list[Any]]:
+        a = self.applications
+        cols: dict[str, list[Any]] = {"application": list(range(a["n"] + 1))}
+        tanks = ([("supply", a["supply"])] if "supply" in a else []) + [(cr["name"], cr) for cr in a["circuits"]]
+        for name, tk in tanks:
+            cols[f"p_Pa_{name}"] = list(tk["p_Pa"])
+            cols[f"T_K_{name}"] = list(tk["T_K"])
+            if tk["p_closed_form_Pa"] is not None:
+                cols[f"p_closed_form_Pa_{name}"] = list(tk["p_closed_form_Pa"])
+        return cols
+
+    def to_csv(self, path: Any) -> None:
+        """Pressure and temperature of every reservoir after each application."""
+        c.write_csv(path, self._columns())
+
+    def figure(self) -> Any:
+        """Plotly figure: reservoir pressure [bar(g)] against the application number."""
+        import plotly.graph_objects as go
+
+        patm = self.inputs["p_atm_Pa"]
+        cols = self._columns()
+        fig = go.Figure()
+        for k, v in cols.items():
+            if k.startswith("p_Pa_"):
+                fig.add_scatter(x=cols["application"], y=[(p - patm) / 1e5 for p in v], name=k[5:],
+                                mode="lines+markers")
+            elif k.startswith("p_closed_form_Pa_"):
+                fig.add_scatter(x=cols["application"], y=[(p - patm) / 1e5 for p in v],
+                                name=f"closed form {k[17:]}", mode="lines", line={"dash": "dot"})
+        for cr in self.applications["circuits"]:
+            if cr["p_secondary_Pa"] is not None:
+                fig.add_hline(y=(cr["p_secondary_Pa"] - patm) / 1e5, line_dash="dash",
+                              annotation_text=f"secondary performance ({cr['name']})")
+        fig.update_layout(title=self.title or "brake applications", xaxis_title="full applications",
+                          yaxis_title="reservoir pressure [bar(g)]", template="plotly_white")
+        return fig
+
+    def plot(self, path: Any) -> None:
+        c.write_plot(self.figure(), path)
+
     def to_dict(self) -> dict[str, Any]:
         return {"title": self.title, "passed": self.passed, "checks": self.checks,
                 "volumes": self.volumes, "applications": self.applications,
@@ -247,6 +287,7 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
     max_energy_err = 0.0
     t_apps = []
     g = c.ideal_air()
+    rewarm_cf = rewarm and thermal == "adiabatic"
     for _ in range(n):
         tanks = [(V, p, T, nm) for V, p, T, nm in zip(tanks_V, state_p, state_T, names, strict=True)]
         links: list[tuple[int, int, Any, str]] = []
@@ -284,14 +325,21 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
         ps_cf = cf_p[0][-1] if has_supply else None
         pr_cf = [cf_p[off + k][-1] for k in range(len(circuits))]
         ps_new, pr_new = _iso_application(ps_cf, Vs, circuits, pr_cf, p_atm)
+        if rewarm_cf:
+            # adiabatic application (isentrope of the reservoir gas), then back to ambient at
+            # constant mass: p_{k+1} = p_k^((κ-1)/κ) p_eq^(1/κ)
+            pr_new = [pk ** ((KAPPA_AIR - 1.0) / KAPPA_AIR) * pq ** (1.0 / KAPPA_AIR) if ci.service else pk
+                      for ci, pk, pq in zip(circuits, pr_cf, pr_new, strict=True)]
         if has_supply:
             cf_p[0].append(float(ps_new))  # type: ignore[arg-type]
         for k in range(len(circuits)):
             cf_p[off + k].append(pr_new[k])
     # the closed form is exact without a supply reservoir, or when every fed service circuit has
-    # the same chamber/reservoir ratio (then no check valve ever closes during an application)
+    # the same chamber/reservoir ratio (then no check valve ever closes during an application);
+    # with rewarming only without a supply reservoir; never for heat transfer
     ratios = {round(ci.Vc / ci.V, 12) for ci in circuits if ci.service and ci.fed}
-    exact = not has_supply or len(ratios) == 1
+    exact = (not has_supply or len(ratios) == 1) and thermal != "heat-transfer" and \
+        not (has_supply and rewarm_cf)
     out_c = []
     for k, ci in enumerate(circuits):
         i = off + k
@@ -303,12 +351,18 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
                            "circuits": out_c, "time_to_equalise_s": t_apps,
                            "mass_balance_rel_error": max_mass_err,
                            "energy_balance_rel_error": max_energy_err,
-                           "closed_form": "isothermal mass conservation (also the exact pressures of "
-                                          "rigid adiabatic tanks without rewarm, by energy conservation)"}
+                           "closed_form": ("adiabatic applications with rewarming at constant mass"
+                                           if rewarm_cf else
+                                           "isothermal mass conservation (also the exact pressures of "
+                                           "rigid adiabatic tanks without rewarm, by energy conservation)")}
     if has_supply:
         res["supply"] = {"V_m3": Vs, "p_Pa": hist_p[0], "T_K": hist_T[0],
                          "p_closed_form_Pa": cf_p[0] if exact else None}
-    if not exact:
+    if not exact and thermal == "heat-transfer":
+        res["closed_form"] = "none for the heat-transfer model"
+    elif not exact and rewarm_cf:
+        res["closed_form"] = "none: rewarming behind the check valves of a supply reservoir"
+    elif not exact:
         res["closed_form"] = ("none: circuits of different chamber/reservoir ratios behind check valves make "
                               "the result depend on the filling dynamics (the engine resolves them)")
     return res

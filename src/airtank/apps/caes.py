@@ -96,6 +96,27 @@ class CaesResult:
     inputs: dict[str, Any]
     reference: dict[str, Any] = field(default_factory=dict)
 
+    def to_csv(self, path: Any) -> None:
+        """The discharge as a time series: t, tank pressure and temperature, electrical power."""
+        c.write_csv(path, dict(self.series))
+
+    def figure(self) -> Any:
+        """Plotly figure of the discharge: tank pressure and electrical power against time."""
+        from plotly.subplots import make_subplots
+
+        patm = self.inputs["p_atm_Pa"]
+        s = self.series
+        fig = make_subplots(rows=2, cols=1, shared_xaxes=True, subplot_titles=(
+            "tank pressure [bar(g)]", "electrical power [W]"))
+        fig.add_scatter(x=s["t_s"], y=[(p - patm) / 1e5 for p in s["p_Pa"]], name="p", row=1, col=1)
+        fig.add_scatter(x=s["t_s"], y=s["P_W"], name="P", row=2, col=1)
+        fig.update_xaxes(title_text="time of the discharge [s]", row=2, col=1)
+        fig.update_layout(title=self.title or "CAES discharge", template="plotly_white", showlegend=False)
+        return fig
+
+    def plot(self, path: Any) -> None:
+        c.write_plot(self.figure(), path)
+
     def to_dict(self, series: bool = True) -> dict[str, Any]:
         d = {"title": self.title, "round_trip_efficiency": self.round_trip_efficiency,
              "charge": self.charge, "hold": self.hold, "discharge": self.discharge,
@@ -331,8 +352,13 @@ def caes(volume: Any = None, p_max: Any = None, p_min: Any = None, *, compressor
                 "discharge_mass_error_kg": bal_d["mass_error_kg"],
                 "discharge_energy_error_J": bal_d["energy_error_J"],
                 "hold_mass_error_kg": bal_h["mass_error_kg"] if bal_h else 0.0,
+                "hold_energy_error_J": bal_h["energy_error_J"] if bal_h else 0.0,
                 "max_mass_rel_error": max(abs(bal_c["mass_error_kg"]), abs(bal_d["mass_error_kg"]),
-                                          abs(bal_h["mass_error_kg"]) if bal_h else 0.0) / mtot}
+                                          abs(bal_h["mass_error_kg"]) if bal_h else 0.0) / mtot,
+                # relative to the enthalpy that entered the tank while charging
+                "max_energy_rel_error": max(abs(bal_c["energy_error_J"]), abs(bal_d["energy_error_J"]),
+                                            abs(bal_h["energy_error_J"]) if bal_h else 0.0)
+                / max(bal_c["H_in_J"], 1e-30)}
     inputs = {"V_m3": V, "p_max_Pa": pmax, "p_min_Pa": pmin, "p_atm_Pa": patm, "ambient_K": Ta,
               "T_supply_K": Ts, "qm_kg_s": q, "compressor": compressor, "stages": z,
               "compressor_efficiency": eta_c, "motor_efficiency": eta_m, "expander": exp.to_dict(),

@@ -67,6 +67,32 @@ class RecoveryResult:
     inputs: dict[str, Any]
     reference: dict[str, Any] = field(default_factory=dict)
 
+    def to_csv(self, path: Any) -> None:
+        """One row per cycle: tank pressure and temperature, recovered, supplied and saved air."""
+        cols: dict[str, list[Any]] = {"cycle": list(range(1, self.cycles["n"] + 1))}
+        cols.update({k: list(v) for k, v in self.cycles.items() if isinstance(v, list)})
+        c.write_csv(path, cols)
+
+    def figure(self) -> Any:
+        """Plotly figure: tank pressure per cycle (the review's Fig. 11 shape) and air saved."""
+        from plotly.subplots import make_subplots
+
+        patm = self.inputs["p_atm_Pa"]
+        n = list(range(1, self.cycles["n"] + 1))
+        fig = make_subplots(rows=2, cols=1, shared_xaxes=True, subplot_titles=(
+            "recovery tank pressure [bar(g)]", "air saved per cycle [g]"))
+        fig.add_bar(x=n, y=[(p - patm) / 1e5 for p in self.cycles["p_tank_after_recovery_Pa"]],
+                    name="after recovery", row=1, col=1)
+        fig.add_scatter(x=n, y=[(p - patm) / 1e5 for p in self.cycles["p_tank_Pa"]], name="end of cycle",
+                        mode="lines+markers", row=1, col=1)
+        fig.add_scatter(x=n, y=[m * 1e3 for m in self.cycles["m_saved_kg"]], name="saved", row=2, col=1)
+        fig.update_xaxes(title_text="cycle", row=2, col=1)
+        fig.update_layout(title=self.title or f"exhaust-air recovery ({self.mode})", template="plotly_white")
+        return fig
+
+    def plot(self, path: Any) -> None:
+        c.write_plot(self.figure(), path)
+
     def to_dict(self) -> dict[str, Any]:
         return {"title": self.title, "mode": self.mode, "per_cycle": self.per_cycle,
                 "per_year": self.per_year, "timing": self.timing, "cycles": self.cycles,

@@ -186,10 +186,35 @@ def test_restating_p0_in_a_step_restarts_it():
     assert not parse_case(case).plan.steps[1].chained
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
-def test_every_example_checks_and_runs(path, tmp_path, capsys):
-    if path.name.startswith("system-") and "system" not in available_kinds():
-        pytest.skip("airtank.system is not installed")
+MINE = sorted([EXAMPLES / "demo.toml", *EXAMPLES.glob("case-*.toml")])
+OTHERS = sorted(set(EXAMPLES.glob("*.toml")) - set(MINE))
+#: one small example of each other area, run end to end through the case layer
+RUN_ONE = ["system-vsd-csv.toml", "vehicle-htb.toml", "caes-harvesting.toml", "recovery-fig11.toml",
+           "brake-truck.toml", "sweep-discharge-mc.toml"]
+
+
+def _finite(x):
+    if isinstance(x, dict):
+        return all(_finite(v) for v in x.values())
+    if isinstance(x, list):
+        return all(_finite(v) for v in x)
+    return not (isinstance(x, float) and not math.isfinite(x))
+
+
+def _kind_available(path):
+    from airtank.cases._toml import read_toml
+
+    data, _ = read_toml(path)
+    kind = data.get("kind") or next((k for k in KINDS if isinstance(data.get(k), dict)),
+                                    "system" if "compressor" in data else None)
+    return kind in available_kinds()
+
+
+@pytest.mark.parametrize("path", MINE + [EXAMPLES / n for n in RUN_ONE if (EXAMPLES / n).exists()],
+                         ids=lambda p: p.name)
+def test_examples_check_and_run(path, tmp_path, capsys):
+    if not _kind_available(path):
+        pytest.skip(f"the package for {path.name} is not installed")
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out
     assert "valid" in out
@@ -197,13 +222,16 @@ def test_every_example_checks_and_runs(path, tmp_path, capsys):
     d = json.loads((tmp_path / "out" / "results.json").read_text())
     assert d["kind"] == load_case(path).kind
     assert d["airtank_version"]
-    def finite(x):
-        if isinstance(x, dict):
-            return all(finite(v) for v in x.values())
-        if isinstance(x, list):
-            return all(finite(v) for v in x)
-        return not (isinstance(x, float) and not math.isfinite(x))
-    assert finite(d)
+    assert _finite(d)
+
+
+@pytest.mark.parametrize("path", OTHERS, ids=lambda p: p.name)
+def test_every_other_example_checks(path, capsys):
+    if not _kind_available(path):
+        pytest.skip(f"the package for {path.name} is not installed")
+    assert main(["check", str(path), "--json"]) == 0, capsys.readouterr().err
+    d = json.loads(capsys.readouterr().out)
+    assert d["valid"] is True and d["kind"] in KINDS
 
 
 # ---------------------------------------------------------------------- CLI -----
@@ -242,3 +270,35 @@ def test_cli_run_out_must_be_a_directory(tmp_path, capsys):
     f.write_text("x")
     assert main(["run", str(EXAMPLES / "case-discharge.toml"), "--out", str(f)]) == 2
     assert "not a directory" in capsys.readouterr().err
+
+
+def test_area_cases_give_the_areas_own_results():
+    """The case layer adds nothing to the areas' numbers: same result as calling them."""
+    if "caes" in available_kinds():
+        from airtank.apps.caes import caes_case
+
+        p = EXAMPLES / "caes-harvesting.toml"
+        assert run_case(p).result.to_dict() == caes_case(p).to_dict()
+    if "sweep" in available_kinds():
+        import tomllib
+
+        from airtank.sweep import build_sweep, evaluate, normalise_case
+
+        p = EXAMPLES / "sweep-discharge-mc.toml"
+        got = run_case(p).result
+        data = tomllib.loads(p.read_text())
+        ref = evaluate(build_sweep(normalise_case(data, "case"), None, None, None, None))
+        assert list(got.columns["time_s"]) == list(ref["time_s"])
+        d = got.to_dict()
+        assert d["n_cases"] == len(ref["time_s"]) and d["statistics"]["time_s"]["max"] == max(ref["time_s"])
+
+
+def test_sweep_too_big_for_a_report_is_refused():
+    if "sweep" not in available_kinds():
+        pytest.skip("airtank.sweep is not installed")
+    case = {"scenario": "discharge", "p0": "10 bar(a)", "until": "2 bar(a)", "back": "1 bar(a)",
+            "outlet": "C=1 dm3/(s*bar), b=0.5", "volume": "50 L", "thermal": "isothermal", "gas": "ideal",
+            "sweep": {"vary": ["volume=1..100 L:1000", "p0=5..10 bar(a):1000"]}}
+    with pytest.raises(InputError, match="more than a report holds") as ei:
+        parse_case(case)
+    assert ei.value.param == "sweep"

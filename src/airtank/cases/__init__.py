@@ -9,8 +9,9 @@ A case says what it runs with a top-level ``kind``:
 * ``system``: a compressed-air plant simulated by :mod:`airtank.system` (its own schema,
   see ``examples/system-*.toml``; a file without ``kind`` that has ``[[compressor]]`` is a
   system case);
-* the other areas (``vehicle``, ``fit``, ``sweep``, ``brake``, ``recovery``, ``caes``,
-  ``calc``) are dispatched lazily to their package, which provides
+* ``brake``, ``caes``, ``recovery`` (:mod:`airtank.apps`) and ``sweep`` (:mod:`airtank.sweep`,
+  a file with a ``[sweep]`` table) are adapted in :mod:`airtank.cases._areas`;
+* the other areas (``vehicle``, ``fit``, ``calc``) are dispatched lazily to their package, which provides
   ``run_case(data, base_dir=...)`` (and optionally ``check_case``) in ``airtank.<area>.case``
   or ``airtank.<area>``.  A kind whose package is not installed gives a clear error.
 
@@ -187,8 +188,9 @@ def available_kinds() -> list[str]:
         if pkg == "engine":
             out.append(kind)
             continue
-        if pkg == "airtank.system":
-            if importlib.util.find_spec("airtank.system") is not None:
+        if pkg == "airtank.system" or kind in ("brake", "caes", "recovery", "sweep"):
+            if importlib.util.find_spec(pkg if kind not in ("brake", "caes", "recovery")
+                                        else f"airtank.apps.{kind}") is not None:
                 out.append(kind)
             continue
         for name in (f"{pkg}.case", pkg):
@@ -226,6 +228,16 @@ def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | N
             from ._system import SystemPlan
 
             plan = SystemPlan.build(data, base_dir)
+            title = plan.title
+        elif kind in ("brake", "caes", "recovery"):
+            from ._areas import AppPlan
+
+            plan = AppPlan.build(kind, data, source)
+            title = plan.title
+        elif kind == "sweep":
+            from ._areas import SweepPlan
+
+            plan = SweepPlan.build(data)
             title = plan.title
         else:
             mod = _area_module(kind)

@@ -85,6 +85,15 @@ _EXPORTS: dict[str, str] = {
     "tank_mass": "airtank.thermo.energy",
     "energy_density": "airtank.thermo.energy",
     # --- measurement (issue 4) ---
+    "read_log": "airtank.measure.log",
+    "Log": "airtank.measure.log",
+    "fit_flow": "airtank.measure.flow",
+    "jis_effective_area": "airtank.measure.flow",
+    "receiving_flow": "airtank.measure.receiving",
+    "fit_polytropic": "airtank.measure.thermo",
+    "fit_heat": "airtank.measure.thermo",
+    "fit_leak": "airtank.measure.leak",
+    "FitResult": "airtank.measure.result",
     # --- vehicle (issue 5) ---
     "AirMotor": "airtank.vehicle.motor",
     "CorrectionTable": "airtank.vehicle.motor",

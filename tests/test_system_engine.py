@@ -213,6 +213,8 @@ def test_fast_uniform_path_equals_general_path(kind):
     dem = {"series": ser, "schedule": sch, "constant": ConstantDemand(0.15),
            "total": TotalDemand([sch, ConstantDemand(0.02)])}[kind]
     plant = _plant_two(dem)
+    if kind == "total":  # with a pipe drop to the end use
+        plant.pipe_dp, plant.pipe_flow = 0.4e5, 0.2
     fast = run(plant, float(n) + 0.5, 5.0, fast=True)
     slow = run(plant, float(n) + 0.5, 5.0, fast=False)
     assert fast.n_events == slow.n_events > 10
@@ -221,6 +223,7 @@ def test_fast_uniform_path_equals_general_path(kind):
         assert a.E_J == pytest.approx(b.E_J, rel=1e-11)
         np.testing.assert_allclose(a.load_times, b.load_times, rtol=1e-11)
     assert fast.below_s == pytest.approx(slow.below_s, rel=1e-9)
+    assert fast.p_enduse_min == pytest.approx(slow.p_enduse_min, rel=1e-12)
     assert fast.int_p == pytest.approx(slow.int_p, rel=1e-11)
     assert fast.demand_kg == pytest.approx(slow.demand_kg, rel=1e-12)
     np.testing.assert_allclose(fast.samples["p_Pa"], slow.samples["p_Pa"], rtol=1e-11)

@@ -643,9 +643,11 @@ def run(plant: Plant, duration: float, output_step: float,
         return float(demand.values_at(np.array([tq + 1e-9 * max(1.0, abs(tq))]))[0])
 
     fg: _FastGrid | None = None
-    src = uniform_grid_of(demand, duration) if (fast and dp_pipe_coef == 0.0) else None
+    src = uniform_grid_of(demand, duration) if fast else None
+    dp_pipe_max = 0.0
     if src is not None:
         fg = _FastGrid(src, duration, cst, cst * kL)
+        dp_pipe_max = dp_pipe_coef * float(np.max(fg.d)) ** 2
     lazy = _LazySamples(fg, len(machines)) if fg is not None else None
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)
@@ -710,17 +712,26 @@ def run(plant: Plant, duration: float, output_step: float,
                 p_min = p_lo_c
             if p_hi_c > p_max:
                 p_max = p_hi_c
-            if p_lo_c < p_eu_min:
-                p_eu_min = p_lo_c
-            need_below = p_req > 0.0 and p_lo_c < p_req
+            need_below = p_req > 0.0 and p_lo_c < p_req + dp_pipe_max
+            need_eu = p_lo_c - dp_pipe_max < p_eu_min
             if samples.j * output_step < t_new and lazy is not None:
                 lazy.add(samples, t, p, t_new, a0, machines, coeffs)
-            if need_below:
-                grid, pk, dn, an = build()
-                pe = np.empty(pk.size)
-                pe[:-1] = pk[1:]
-                pe[-1] = p_new
-                below_s += _time_below(pk, pe, np.diff(grid), an, beta, np.full(pk.size, p_req))
+            if need_below or need_eu:
+                if dp_pipe_coef == 0.0:
+                    p_eu_min = min(p_eu_min, p_lo_c)
+                if need_below or dp_pipe_coef > 0.0:
+                    grid, pk, dn, an = build()
+                    pe = np.empty(pk.size)
+                    pe[:-1] = pk[1:]
+                    pe[-1] = p_new
+                    if dp_pipe_coef > 0.0:
+                        dpp = dp_pipe_coef * dn * dn
+                        p_eu_min = min(p_eu_min, float(np.min(np.minimum(pk, pe) - dpp)))
+                        thr_arr = p_req + dpp
+                    else:
+                        thr_arr = np.full(pk.size, p_req)
+                    if need_below:
+                        below_s += _time_below(pk, pe, np.diff(grid), an, beta, thr_arr)
             for m, (q0, _q1, w0, _w1) in zip(machines, coeffs, strict=True):
                 m.E_J += w0 * T_c
                 m.m_kg += q0 * T_c

@@ -150,5 +150,40 @@ def test_example_notes_match_what_airtank_predicts(htb_json, capsys):
     assert d["efficiency_motor"] == pytest.approx(0.06, abs=0.005)
     assert d["max_speed_m_s"] * 3.6 == pytest.approx(15.6, rel=0.01)
     assert d["ebike"]["range_m"] / 1e3 == pytest.approx(49.3, rel=0.01)
-    sw = _json(capsys, ["vehicle", str(HTB), "--json", "--sweep", "8 km/h"])["sweep"][0]
-    assert sw["range_m"] / 1e3 == pytest.approx(7.4, rel=0.05)
+    sw = _json(capsys, ["vehicle", str(HTB), "--json", "--sweep", "5 km/h, 8 km/h"])["sweep"]
+    assert [e["range_m"] / 1e3 for e in sw] == pytest.approx([5.2, 4.4], rel=0.05)
+    assert max(e["range_m"] for e in sw) < 7500.0     # the review's 7.5 km is not reached
+
+
+def test_error_lines_name_the_file_key_or_option(capsys, tmp_path):
+    err = _err(capsys, ["vehicle", _case(tmp_path, 'mass = "120 kg"', 'mass = "120"')])
+    assert err.startswith(f"error: {tmp_path / 'case.toml'}: vehicle.mass: ")
+    assert _err(capsys, ["vehicle", str(HTB), "--speed", "30"]).startswith("error: --speed: '30' has no unit")
+    assert _err(capsys, ["vehicle", str(HTB), "--sweep", "x"]).startswith("error: --sweep:")
+
+
+def test_displacement_motor_custom_table_and_one_shot_cycle(capsys, tmp_path):
+    """A motor from its displacement (eq. 98), its own correction rows, a non-repeating table."""
+    text = HTB.read_text()
+    text = text.replace('consumption = "6 L/s ANR"', 'displacement = "200 cm3"\nfilling = 0.6\nflow_efficiency = 0.9\n'
+                        'reference_pressure = "6 bar(g)"\n'
+                        '[[motor.correction]]\npressure = "2 bar(g)"\nspeed = 0.8\ntorque = 0.35\nair = 0.4\n'
+                        '[[motor.correction]]\npressure = "6 bar(g)"\nspeed = 1.0\ntorque = 1.0\nair = 1.0\n'
+                        '[[motor.correction]]\npressure = "8 bar(g)"\nspeed = 1.05\ntorque = 1.3\nair = 1.3\n')
+    text = text.replace('speed = "15 km/h"            # review: maximum speed 15 km/h',
+                        'cycle = [["0 s", "0 km/h"], ["10 s", "10 km/h"], ["70 s", "10 km/h"], ["80 s", "0 km/h"]]\n'
+                        'repeat = false')
+    p = tmp_path / "disp.toml"
+    p.write_text(text)
+    d = _json(capsys, ["vehicle", str(p), "--json"])
+    assert d["stop_reason"] == "profile_end"
+    assert d["travel_time_s"] == pytest.approx(80.0, rel=1e-9)
+    # distance of the table: ½·10 s·v + 60 s·v + ½·10 s·v with v = 10 km/h
+    assert d["range_m"] == pytest.approx(70.0 * 10 / 3.6, rel=1e-6)
+    assert d["parameters"]["motor"]["displacement_m3"] == pytest.approx(200e-6)
+    assert d["parameters"]["motor"]["correction"] == "case file table"
+    # eq. 98 at the cruise point: ṁ = δ/η_q V_g n/60 ρ(p_motor) (ideal-gas ρ within 0.3 % at 6 bar)
+    s = d["series"]
+    i = next(k for k, t in enumerate(s["t_s"]) if 30 < t < 50)
+    rho = s["p_motor_Pa"][i] / (287.05 * 293.15)
+    assert s["qm_kg_s"][i] == pytest.approx(0.6 / 0.9 * 200e-6 * s["motor_speed_rpm"][i] / 60 * rho, rel=3e-3)

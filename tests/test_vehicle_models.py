@@ -117,8 +117,15 @@ def test_pressure_correction_reproduces_reference_table(row):
 
 
 def test_correction_below_and_above_table():
-    f_lo = ATLAS_COPCO.factors(1.5 * BAR)          # below the table: torque, air ∝ gauge pressure
-    assert f_lo == pytest.approx((0.73, 0.48 / 2, 0.44 / 2), rel=1e-12)
+    # below the table: torque ∝ gauge pressure, speed held, air keeps the efficiency of the
+    # 3 bar(g) row (efficiency ∝ torque/(air × adiabatic work factor w))
+    f_lo = ATLAS_COPCO.factors(1.5 * BAR, PA)
+    w = lambda pg: 1 - (PA / (PA + pg)) ** (0.4 / 1.4)  # noqa: E731
+    assert f_lo == pytest.approx((0.73, 0.48 / 2, 0.44 / 2 * w(3 * BAR) / w(1.5 * BAR)), rel=1e-12)
+    m = _motor()
+    eta = lambda p: m.max_power(p) / mo.compressed_air_power(m.mass_flow(m.free_speed(p) / 2, p), p)  # noqa: E731
+    for pg in (0.3, 1.0, 2.0):
+        assert eta(PA + pg * BAR) == pytest.approx(eta(PA + 3 * BAR), rel=1e-9)
     f_hi = ATLAS_COPCO.factors(7.5 * BAR)          # last segment extrapolated
     assert f_hi[1] == pytest.approx(1.09 + 0.5 * (1.09 - 1.0) / 0.7, rel=1e-12)
     with pytest.raises(ModelRangeError, match="above the correction table"):

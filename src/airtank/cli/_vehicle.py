@@ -56,10 +56,18 @@ def register(app: typer.Typer) -> None:
         plot: Path | None = typer.Option(None, "--plot", help="Write an interactive plot (HTML) to this file."),
     ) -> None:
         """Air-powered vehicle: tank → regulator → valve → air motor → chain → wheel (review eqs. 94-103)."""
-        from airtank.errors import InputError
+        from airtank.errors import AirtankError, InputError
         from airtank.vehicle.case import load_case, run_case
 
-        res = run_case(load_case(case, speed=speed))
+        try:
+            res = run_case(load_case(case, speed=speed))
+        except AirtankError as exc:
+            # case-file errors name their TOML key in the message: print "CASE: key: ..."
+            if exc.param == "speed" and speed is not None:
+                raise type(exc)(exc.message.removeprefix("speed: "), param="speed") from None
+            if exc.param and exc.message.startswith(exc.param + ":"):
+                raise type(exc)(f"{case}: {exc.message}") from None
+            raise
         out = res.to_dict()
         if sweep is not None:
             from airtank.units import quantity

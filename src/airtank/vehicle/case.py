@@ -177,6 +177,7 @@ class VehicleCase:
     t_max: float = 86400.0
     points: int = 400
     notes: list[str] = field(default_factory=list)
+    speed_override: bool = False
 
 
 # --- helpers --------------------------------------------------------------------------
@@ -421,7 +422,13 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     if c.simulation.points < 2:
         raise InputError("simulation.points must be at least 2", param="simulation.points")
     return VehicleCase(c.title or "vehicle", body, tr, motor, tank, reg, profile, valve, buffer, eb, T_amb,
-                       p_atm, t_max, c.simulation.points, notes)
+                       p_atm, t_max, c.simulation.points, notes, speed_override=speed is not None)
+
+
+#: simulation parameter names → the TOML keys they come from (for error messages)
+_RUN_KEYS = {"pressure": "tank.pressure", "set_pressure": "regulator.set_pressure", "speed": "profile.speed",
+             "grade": "profile.grade", "cycle": "profile.cycle", "points": "simulation.points",
+             "thermal": "tank.thermal", "gas": "tank.gas"}
 
 
 def load_case(path: str | Path, *, speed: Any = None) -> VehicleCase:
@@ -447,9 +454,15 @@ def run_case(case: VehicleCase | dict[str, Any] | str | Path, *, speed: Any = No
         case = load_case(case, speed=speed)
     elif speed is not None:
         raise InputError("speed override needs a case dictionary or file", param="speed")
-    res = simulate(case.body, case.motor, case.transmission, case.tank, case.regulator, case.profile,
-                   valve=case.valve, buffer=case.buffer, T_amb=case.T_amb, p_atm=case.p_atm,
-                   t_max=case.t_max, points=case.points)
+    try:
+        res = simulate(case.body, case.motor, case.transmission, case.tank, case.regulator, case.profile,
+                       valve=case.valve, buffer=case.buffer, T_amb=case.T_amb, p_atm=case.p_atm,
+                       t_max=case.t_max, points=case.points)
+    except AirtankError as exc:
+        key = _RUN_KEYS.get(exc.param or "")
+        if key is None or (case.speed_override and exc.param == "speed"):
+            raise
+        raise type(exc)(f"{key}: {exc.message}", param=key) from None
     res.assumptions = list(dict.fromkeys(case.notes + res.assumptions))
     res.summary["title"] = case.title
     if case.ebike is not None:

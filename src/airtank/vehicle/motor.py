@@ -15,11 +15,13 @@ with explicit efficiencies is :func:`shaft_power`.
 *Pressure* (REFERENCE.md §6).  :math:`T_s(p) = T_{s,ref} f_T(p)`, :math:`n_0(p) = n_{0,ref}
 f_n(p)`, consumption × :math:`f_q(p)`, factors relative to the reference pressure
 (Atlas Copco: 6.3 bar(g)), interpolated linearly in gauge pressure.  Below the lowest
-row torque and consumption are taken proportional to gauge pressure and the free speed
-is held (positive-displacement motor, torque ∝ Δp); above the highest row the last
-segment is extrapolated by at most 1 bar.  Both are reported as assumptions.  The table's
-own power column is not used: :math:`f_T f_n` reproduces it within 6 % (the table is not
-exactly self-consistent, see the tests).
+row (a throttled motor at light load) the torque is taken proportional to gauge pressure
+(positive displacement: torque ∝ Δp), the free speed is held, and the consumption is the
+one that keeps the efficiency of the lowest row (the table itself keeps the efficiency at
+maximum power within 6 % from 3 to 7 bar(g)); above the highest row the last segment is
+extrapolated by at most 1 bar.  Both are reported as assumptions.  The table's own power
+column is not used: :math:`f_T f_n` reproduces it within 6 % (the table is not exactly
+self-consistent, see the tests).
 
 *Air consumption* (eq. 98).  From the displacement :math:`V_g`, filling coefficient δ
 (0.45–0.7) and flow efficiency :math:`\eta_q` (0.85–0.95), as free air at :math:`p_N`:
@@ -228,8 +230,14 @@ class CorrectionTable:
         """Highest gauge pressure the table is used at (1 bar beyond its last row) [Pa]."""
         return self.p_gauge[-1] + 1.0 * BAR
 
-    def factors(self, pg: float) -> tuple[float, float, float]:
-        """(speed, torque, air) factors at gauge pressure ``pg`` [Pa]."""
+    def factors(self, pg: float, p_atm: float = P_ATM_DEFAULT) -> tuple[float, float, float]:
+        r"""(speed, torque, air) factors at gauge pressure ``pg`` [Pa].
+
+        Below the lowest row the torque factor falls in proportion to gauge pressure, the
+        speed factor is held and the air factor keeps the efficiency (eq. 101) of the
+        lowest row: :math:`f_q = f_{q,lo}\,(p_g/p_{lo})\,w(p_{lo})/w(p)`, with
+        :math:`w(p) = 1 - (p_a/p)^{(\kappa-1)/\kappa}` the adiabatic work factor of eq. (99).
+        """
         p = self.p_gauge
         if pg > self.p_max + 1e-6:
             raise ModelRangeError(
@@ -241,7 +249,10 @@ class CorrectionTable:
             return (self.speed[0], 0.0, 0.0)
         if pg < p[0]:
             r = pg / p[0]
-            return (self.speed[0], self.torque[0] * r, self.air[0] * r)
+            e = (KAPPA_AIR - 1.0) / KAPPA_AIR
+            w = 1.0 - (p_atm / (p_atm + pg)) ** e
+            w_lo = 1.0 - (p_atm / (p_atm + p[0])) ** e
+            return (self.speed[0], self.torque[0] * r, self.air[0] * r * w_lo / w)
         if pg <= p[-1]:
             k = min(bisect.bisect_right(p, pg) - 1, len(p) - 2)
         else:
@@ -358,7 +369,7 @@ class AirMotor:
         return self.table.p_max + self.p_atm
 
     def _f(self, p: float) -> tuple[float, float, float]:
-        return self.table.factors(p - self.p_atm)
+        return self.table.factors(p - self.p_atm, self.p_atm)
 
     def stall(self, p: float) -> float:
         """Stall torque at supply pressure p [N·m]."""

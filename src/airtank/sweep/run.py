@@ -52,8 +52,8 @@ def chunk_table(sw: Sweep, k: int, chunk: int) -> Any:
             mask = ~np.isfinite(arr)
             arrays[name] = pa.array(arr, mask=mask if mask.any() else None, type=pa.float64())
         elif name == "error":
-            arrays[name] = (pa.array(v, type=pa.string()) if any(x is not None for x in v)
-                            else pa.nulls(len(v), pa.string()))
+            arrays[name] = (pa.nulls(len(v), pa.string()) if v.count(None) == len(v)
+                            else pa.array(v, type=pa.string()))
         else:
             arrays[name] = pa.array(v)
     return pa.table(arrays)
@@ -126,7 +126,10 @@ def _write(parts: Path, k: int, table: Any) -> None:
 
     final = parts / f"part-{k:06d}.parquet"
     tmp = parts / f".part-{k:06d}.parquet.tmp"
-    pq.write_table(table, tmp, compression="snappy")
+    # dictionary encoding only where it pays (words, messages): on float columns it costs
+    # ten times the rest of the write
+    strings = [f.name for f in table.schema if f.type == "string"]
+    pq.write_table(table, tmp, compression="snappy", use_dictionary=strings)
     os.replace(tmp, final)
 
 
@@ -197,8 +200,8 @@ def _dask_results(sw: Sweep, todo: list[int], chunk: int, workers: int, schedule
             cluster.close()
 
 
-def read_table(out: str | Path) -> Any:
-    """The sweep's result as one pyarrow Table sorted by case."""
+def read_table(out: str | Path, columns: list[str] | None = None) -> Any:
+    """The sweep's result as one pyarrow Table in case order (the parts are in case order)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -206,8 +209,7 @@ def read_table(out: str | Path) -> Any:
     files = sorted(parts.glob("part-*.parquet"))
     if not files:
         raise InputError(f"{str(parts)!r} holds no sweep results", param="out")
-    t = pa.concat_tables([pq.read_table(f) for f in files])
-    return t.sort_by("case")
+    return pa.concat_tables([pq.read_table(f, columns=columns) for f in files])
 
 
 def _stats(tab: Any) -> dict[str, Any]:
@@ -287,9 +289,10 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
         "backend": ("dask " + scheduler) if scheduler else (f"processes x{workers}" if workers > 1 else "in-process"),
     }
     if complete:
-        tab = read_table(out)
         import pyarrow.compute as pc
 
+        tab = read_table(out) if csv is not None else \
+            read_table(out, columns=["case", *OUTPUTS, "closed_form", "error"])
         n_err = int(pc.sum(pc.is_valid(tab.column("error"))).as_py() or 0)
         n_closed = int(pc.sum(tab.column("closed_form")).as_py() or 0)
         summary["counts"] = {"cases": tab.num_rows, "ok": tab.num_rows - n_err, "failed": n_err,

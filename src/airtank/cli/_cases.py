@@ -37,7 +37,7 @@ def register(app: typer.Typer) -> None:
         case: str = typer.Argument(..., help="TOML case file, e.g. examples/demo.toml."),
         json_: bool = _JSON,
     ) -> None:
-        """Validate a case file and print what would run and the defaults it would fill in.
+        """Validate a case file: print what would run and the defaults it would fill in.
 
         Every quantity is checked (units, gauge/absolute, component SPECs) without running;
         errors name the file, line and key.  Example: airtank check examples/demo.toml
@@ -70,8 +70,11 @@ def register(app: typer.Typer) -> None:
         json_: bool = _JSON,
         no_report: bool = typer.Option(False, "--no-report", help="Write results.json and series.csv only."),
     ) -> None:
-        """Run a case file and write DIR/report.html (self-contained, offline), DIR/results.json
-        and DIR/series.csv.  Example: airtank run examples/demo.toml --out demo-out
+        """Run a case file and write the HTML report, results.json and series.csv.
+
+        DIR/report.html is self-contained (plotly.js inlined: it opens offline) and states
+        the inputs, the defaults filled in, the model and gas backend, the results, plots,
+        phases and the energy balance.  Example: airtank run examples/demo.toml --out demo-out
         """
         from pathlib import Path
 
@@ -111,3 +114,21 @@ def register(app: typer.Typer) -> None:
                            f"T = {fin['T_K'] - 273.15:.4g} degC ({st['gas']['backend']}, {st['thermal']})")
         for k, v in paths.items():
             typer.echo(f"wrote {k}: {v}")
+
+    @app.command("cli-reference", hidden=True)
+    def cli_reference(
+        out: str = typer.Option("docs/cli.md", "--out", help="Markdown file to write."),
+        no_run: bool = typer.Option(False, "--no-run", help="Do not run the examples."),
+    ) -> None:
+        """Write the CLI reference (docs/cli.md) from this app, running every example."""
+        from pathlib import Path
+
+        from airtank.report.clidoc import generate
+
+        text, problems = generate(Path(out).resolve().parent.parent, run_examples=not no_run)
+        Path(out).write_text(text, encoding="utf-8")
+        typer.echo(f"wrote {out}")
+        for p in problems:
+            typer.echo(f"warning: {p}", err=True)
+        if problems:
+            raise typer.Exit(1)

@@ -12,9 +12,13 @@ def register(app: typer.Typer) -> None:
                                  "machine only (use 0.0.0.0 to serve the network)."),
         port: int = typer.Option(8000, "--port", min=0, max=65535, help="TCP port (0: any free port)."),
     ) -> None:
-        """Start the local web app: a form for discharge/charge/transfer with live validation,
-        the plot, the numbers and downloads; JSON API under /api/ (OpenAPI at /docs).
-        Example: airtank serve --port 8000, then open http://127.0.0.1:8000/
+        """Start the local web app (form, plot, downloads, JSON API) in your browser.
+
+        A form for discharge, charge, charge-discharge and transfer with live validation, the
+        plot, the numbers and JSON/CSV/report downloads; loads and saves TOML case files.  The
+        JSON API is under /api/ (OpenAPI at /openapi.json, docs at /docs).  It binds to this
+        machine only unless --host says otherwise.  Example: airtank serve --port 8000, then
+        open http://127.0.0.1:8000/
         """
         import uvicorn
 

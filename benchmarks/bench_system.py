@@ -143,6 +143,15 @@ def main() -> None:
     e_h = sum(x.E_J for x in raw_h.machines) / 3.6e6
     print(f"fine reference dt = 0.01 s over {short / 3600:g} h ({t_f:.1f} s CPU): energy rel. diff "
           f"{ref_f['energy_kWh'] / e_h - 1:+.1e}, loads {raw_h.machines[0].loads} vs {ref_f['loads'][0]}")
+    from pathlib import Path
+
+    from airtank.system import simulate
+
+    ex = Path(__file__).resolve().parents[1] / "examples" / "system-plant.toml"
+    res, t_pl, w_pl = timed(lambda: simulate(ex, duration=f"{a.days} d", study=False))
+    print(f"example plant (2 compressors, weekly schedule, leaks, pipe drop), {a.days} d: "
+          f"{t_pl:.2f} s CPU ({w_pl:.2f} s wall), {res['n_events']:,} events, "
+          f"{res['energy_kWh']:,.0f} kWh, SPC {res['spc_kWh_per_m3']:.4f} kWh/m3")
     per_s_fine = t_f / short
     print(f"fixed-step at the accuracy of dt = 0.01 s for the {a.days} d extrapolated: "
           f"{per_s_fine * dur:,.0f} s CPU -> ratio {per_s_fine * dur / t_ev:,.0f}")

@@ -5,6 +5,30 @@ Every quantity is a string with its unit; pressures say gauge or absolute
 ``"450 Nm3/h"``, ``"265 scfm"``).  Unknown keys are refused (typos do not pass silently)
 and every error names the TOML key.  See ``examples/system-*.toml``.
 
+Tables and keys (optional ones in brackets):
+
+* ``[site]`` [atmospheric_pressure = "1.01325 bar(a)"], [ambient_temperature = "20 degC"]
+  (intake = FAD reference state).
+* ``[receiver]`` volume; [temperature] (isothermal receiver, default ambient);
+  [initial_pressure] (default the highest cut-out pressure).
+* ``[[compressor]]`` name, control (load_unload | start_stop | modulation | vsd), fad,
+  power_loaded, [power_unloaded] (default 25 % of loaded), load_pressure, unload_pressure,
+  [run_on_time] ("inf" = never stops), [blowdown_time], [min_load_time], [start_time],
+  [max_starts_per_hour] (a number), [min_flow], [full_flow_pressure], [min_flow_pressure],
+  [power_at_min_flow], [power_curve = [["flow", "power"], ...]], [initial_state].
+* ``[sequencer]`` order = [names], load_pressure, unload_pressure, [step = "0.2 bar"]: the
+  n-th machine in ``order`` gets the band lowered by n x step (a cascade set by priority).
+* ``[[demand]]`` one of flow | schedule = [["start", "flow"], ...] with period | csv with
+  flow_unit, [time_column], [flow_column], [time_unit = "s"], [repeat = true]; [scale].
+  Several tables add up.
+* ``[leaks]`` one of fraction (of demand + leaks) | flow, at [reference_pressure], or
+  hole_diameter with [holes], [discharge_coefficient = 0.61].
+* ``[network]`` [min_pressure] (end-use requirement, default the lowest cut-in),
+  [pipe_pressure_drop] at [pipe_design_flow].
+* ``[simulation]`` [duration = "1 d"], [output_step].
+* ``[economics]`` [energy_price = "0.15 EUR/kWh"], [co2_intensity = "0.2958 kg/kWh"].
+* ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison).
+
 >>> case = parse_case({
 ...     "receiver": {"volume": "2 m3"},
 ...     "compressor": [{"name": "A", "fad": "7.5 m3/min FAD", "power_loaded": "45 kW",

@@ -62,6 +62,14 @@ def test_semicolon_decimal_comma_comments_and_option_units():
     assert log.channel("T")[1][1] == pytest.approx(292.65)
 
 
+def test_second_header_row_of_units():
+    log = _csv("time,pressure,temperature\ns,bar(g),degC\n0,6,20\n1,5.5,19\n2,5.1,18\n")
+    assert log.p[0] == pytest.approx(6e5 + 101325.0)
+    assert log.channel("T")[1][2] == pytest.approx(291.15)
+    with pytest.raises(InputError, match=r"row 2 \(line 4\)"):
+        _csv("time,pressure\ns,bar(g)\n0,6\n1,x\n")
+
+
 def test_clock_time_stamps():
     log = _csv("timestamp,p [bar(g)]\n2024-05-01 10:00:00.000,6\n2024-05-01 10:00:00.250,5.9\n"
                "2024-05-01 10:00:01.000,5.8\n")

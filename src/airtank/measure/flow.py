@@ -312,7 +312,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             return model(x) - pp
         resid_scale = 1.0
     else:  # heat-transfer: the engine
-        from ..flow.components import ISO6358
+        from ..flow.components import ISO6358, orifice_K
         from ..sim.engine import Link, Network, Reservoir, TankNode, run
         from ..sim.tank import parse_vessel, vessel_for_volume
 
@@ -336,7 +336,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             else:
                 net = Network([TankNode(V, p0, T0v, ves, "tank")], [Reservoir(p_ref, Ts, "supply")],
                               [Link(1, 0, comp, "inlet")], gas, "heat-transfer", None, T_amb, h_out,
-                              d_in=[math.sqrt(4 * C / (math.pi * 1.99e-3))])
+                              d_in=[math.sqrt(4 * C / (math.pi * orifice_K()))])
             raw = run(net, float(tt[-1]) * 1.0001 + 1e-9, None, rtol=1e-7)
             Y = raw.sol(tt)
             return Y[0] * R * Y[1] / V
@@ -423,6 +423,10 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         fit.ci["b"] = (min(r_max, fit.ci["b"][0]), 0.98)
         warnings[:] = [w for w in warnings if not w.startswith("the data cannot identify b")
                        and "collinear" not in w]
+    if float(np.max(pp)) > 5e6:
+        warnings.append(f"the record reaches {np.max(pp) / 1e5:.4g} bar(a): the fit uses the ideal gas, whose density "
+                        "is off by |1 − Z| there (Z of air 0.988 at 100 bar, 1.10 at 300 bar, 1.32 at 500 bar, "
+                        "REFERENCE.md §3); C is biased by about as much")
     noise = noise_sigma(pp)
     if noise > 0 and pp.size >= 30 and fit.rmse > 3.0 * noise:
         warnings.append(f"the residuals ({fit.rmse:.3g} Pa rms) are {fit.rmse / noise:.1f} times the noise of the "

@@ -284,6 +284,12 @@ def read_log(
     headers, rows, name, line0, sep = _read_table(src, sheet)
     if not rows:
         raise InputError(f"the log {name} has a header but no data rows", param="log")
+    # a second header row of units ("t,p" then "s,bar(g)"): fold it into the headers
+    if len(rows) > 1 and _is_unit_row(rows[0]) and not _is_unit_row(rows[1]):
+        headers = [f"{h} [{u.strip()}]" if u.strip() and "[" not in h else h
+                   for h, u in zip(headers, list(rows[0]) + [""] * (len(headers) - len(rows[0])), strict=False)]
+        rows = rows[1:]
+        line0 += 1
     explicit = {"t": time_col, "p": p_col, "T": T_col, "p1": p1_col, "u": u_col, "mark": mark_col}
     roles: dict[str, int] = {}
     extra_T: list[int] = []
@@ -426,6 +432,22 @@ def read_log(
     if tp.size < 3:
         raise InputError(f"the log {name} has only {tp.size} pressure values: a fit needs more", param="log")
     return Log(tp, pp, channels, columns, name, notes, p_atm)
+
+
+def _is_unit_row(row: list[str]) -> bool:
+    """True for a row of unit names (no cell reads as a number)."""
+    cells = [c.strip() for c in row if c.strip()]
+    if not cells:
+        return False
+    for c in cells:
+        try:
+            float(c.replace(",", "."))
+            return False
+        except ValueError:
+            pass
+        if re.match(r"^\d{4}-\d\d-\d\d", c):
+            return False
+    return all(len(c) <= 12 for c in cells)
 
 
 def _is_time(cell: str) -> bool:

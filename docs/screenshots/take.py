@@ -1,0 +1,61 @@
+"""Take the screenshots in docs/screenshots/ with the browser tests' Playwright setup.
+
+    .venv/bin/python docs/screenshots/take.py
+
+Starts the web app on a free port, fills the form, runs a discharge and saves
+``app.png`` (form, numbers and plot) and ``app-validation.png`` (a bare '7 bar' refused);
+runs ``examples/demo.toml`` into a temporary directory and saves ``report.png`` (the top
+of the HTML report with its plot).  Needs Debian's /usr/bin/chromium.
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+
+
+def main() -> int:
+    from airtank.cases import run_case
+    from airtank.report import write_report
+    from airtank.web._testing import CHROMIUM, chromium, serve
+
+    if not Path(CHROMIUM).exists():
+        print(f"{CHROMIUM} is not installed: apt-get install chromium", file=sys.stderr)
+        return 2
+    with serve() as url, chromium() as browser:
+        page = browser.new_page(viewport={"width": 1280, "height": 900}, device_scale_factor=1)
+        page.goto(url + "/")
+        page.select_option("#f-kind", "discharge")
+        page.fill("#f-title", "50 L receiver blown down through a 3 mm orifice")
+        page.fill("#f-tank-volume", "50 L")
+        page.fill("#f-tank-p0", "7 bar")
+        page.wait_for_function("() => document.querySelector('[data-error=\"tank.p0\"]').textContent.length > 0")
+        page.screenshot(path=str(HERE / "app-validation.png"), clip={"x": 0, "y": 0, "width": 1280, "height": 520})
+        page.fill("#f-tank-p0", "7 bar(g)")
+        page.fill("#f-outlet", "d=3 mm, cd=0.8")
+        page.fill("#f-until", "0.5 bar(g)")
+        page.fill("#f-ambient", "20 degC")
+        page.select_option("#f-thermal", "heat-transfer")
+        page.click("#run")
+        page.wait_for_selector("#plot .main-svg", timeout=60000)
+        page.wait_for_timeout(500)
+        page.screenshot(path=str(HERE / "app.png"), full_page=True)
+
+        with tempfile.TemporaryDirectory() as d:
+            paths = write_report(run_case(ROOT / "examples" / "demo.toml"), d)
+            rp = browser.new_page(viewport={"width": 1200, "height": 1500}, device_scale_factor=1)
+            rp.goto(paths["report"].as_uri())
+            rp.wait_for_selector("#plot-0 .main-svg", timeout=60000)
+            rp.wait_for_timeout(500)
+            rp.screenshot(path=str(HERE / "report.png"))
+    for n in ("app.png", "app-validation.png", "report.png"):
+        print(f"wrote {HERE / n}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

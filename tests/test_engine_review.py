@@ -8,6 +8,7 @@ Rule under test for every user error (issue 2 item 9, DESIGN.md): ONE line
 
 from __future__ import annotations
 
+import atexit
 import json
 import math
 import os
@@ -29,7 +30,9 @@ AIRTANK = [sys.executable, "-m", "airtank"]
 
 
 # Two checks need a subprocess with a deadline (a hang cannot be interrupted in-process).
-# They are started when this module is imported, so they run alongside the other tests.
+# They are started by an autouse module fixture (only when a test of this module runs), so
+# they run alongside the other tests; they start only if their test is selected, and the
+# fixture's finaliser (plus atexit) kills any child still running, so none outlives the session.
 _BG_LIMIT = 8.0
 _BG_ARGS = {
     "h_out_nan": ["discharge", "--p0", "10 bar(a)", "--until", "2 bar(a)", "--outlet", C1,
@@ -38,13 +41,34 @@ _BG_ARGS = {
                     "--volume", "50 L", "--volume-2", "20 L", "--thermal", "heat-transfer", "--gas", "ideal",
                     "--json"],
 }
+_BG_TEST = {"h_out_nan": "test_defect_h_out_nan_hangs",
+            "ht_transfer": "test_defect_heat_transfer_equilibrium_run_is_slow"}
 _BG: dict[str, tuple[float, subprocess.Popen]] = {}
 
 
-def _start_bg() -> None:
+def _kill(proc: subprocess.Popen) -> None:
+    """Kill a child started here (and its own process group) by its id."""
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, 9)
+        except (ProcessLookupError, PermissionError):
+            proc.kill()
+    proc.communicate()
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _background_runs(request):
+    wanted = {it.name for it in request.session.items}
     for name, args in _BG_ARGS.items():
-        _BG[name] = (time.perf_counter(), subprocess.Popen([*AIRTANK, *args], stdout=subprocess.DEVNULL,
-                                                           stderr=subprocess.PIPE, text=True))
+        if _BG_TEST[name] in wanted:
+            _BG[name] = (time.perf_counter(), subprocess.Popen([*AIRTANK, *args], stdout=subprocess.DEVNULL,
+                                                               stderr=subprocess.PIPE, text=True,
+                                                               start_new_session=True))
+    atexit.register(lambda: [_kill(p) for _, p in list(_BG.values())])
+    yield
+    for _, proc in _BG.values():
+        _kill(proc)
+    _BG.clear()
 
 
 def _finish_bg(name: str) -> tuple[int | None, str]:
@@ -52,13 +76,9 @@ def _finish_bg(name: str) -> tuple[int | None, str]:
     try:
         _, err = proc.communicate(timeout=max(0.1, t0 + _BG_LIMIT - time.perf_counter()))
     except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
+        _kill(proc)
         return None, ""
     return proc.returncode, err
-
-
-_start_bg()
 
 
 def cli(args, capsys):

@@ -114,6 +114,8 @@ def test_measured_temperature_and_heat_transfer_models(tmp_path):
     (5.0, 0.1, 8.0, 30.0),          # 5 m3, 100 mm
     (0.05, 0.01, 300.0, 8.0),       # 50 L, 10 mm, 300 bar (ideal gas in generator and fit)
     (1.0, 0.02, 50.0, 60.0),        # 1 m3, 20 mm, 50 bar
+    (0.5, 0.05, 2.0, 10.0),         # 500 L, 50 mm, 2 bar: mostly subsonic
+    (0.005, 0.003, 500.0, 20.0),    # 5 L, 3 mm, 500 bar (ideal gas; the fit warns about Z)
 ])
 def test_round_trip_over_the_review_ranges(V, d, p0_bar, t_end):
     rng = np.random.default_rng(int(V * 1000 + d * 1e4))
@@ -131,6 +133,13 @@ def test_round_trip_over_the_review_ranges(V, d, p0_bar, t_end):
     assert _inside(comp.C, r["C_m3_s_Pa_ci"]), (r["C_m3_s_Pa"], comp.C)
     if r["identified"].get("b", False):
         assert _inside(comp.b, r["b_ci"])
+
+
+def test_polytropic_thermal_model_round_trip(tmp_path):
+    log, truth = _log(tmp_path, "polytropic")
+    r = fit_flow(log, "5 L", thermal="polytropic", n=truth["n"], T0="293.15 K")
+    assert _inside(truth["C_m3_s_Pa"], r["C_m3_s_Pa_ci"])
+    assert _inside(truth["b"], r["b_ci"])
 
 
 def test_choked_only_record_warns_that_b_is_not_identified():

@@ -229,8 +229,11 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
                         f"exceed the total capacity ({cap / rho_fad * 60:.4g} m3/min FAD): the receiver "
                         "is being drained and the averages describe a transient")
     if raw.below_s > 0:
-        warnings.append(f"end-use pressure below the minimum {plant.min_pressure / 1e5:.4g} bar(a) "
-                        f"for {raw.below_s:.4g} s")
+        from airtank.units import format_pressure
+
+        warnings.append(f"end-use pressure below the minimum "
+                        f"{format_pressure(plant.min_pressure, gauge=True, p_atm=plant.p_atm)} "
+                        f"for {raw.below_s:.4g} s ({raw.below_s / dur:.2%} of the time)")
     comps = []
     for m in raw.machines:
         c = m.c

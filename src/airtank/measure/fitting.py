@@ -164,18 +164,18 @@ def least_squares_ci(
         warnings.append("the fitted parameters are (nearly) collinear on this record")
     if bootstrap > 0:
         rng = np.random.default_rng(seed)
-        f0 = r.copy()
-        yhat_minus = -f0  # residual = model - data  => data = model - r
+        f0 = r.copy()  # model - data at the optimum
         L = max(int(np.ceil(n ** (1 / 3))), 1)
         L = max(L, int(np.ceil(1 / (1 - rho))) if rho > 0 else L)
         samples = []
         for _ in range(bootstrap):
             starts = rng.integers(0, max(n - L, 1), size=int(np.ceil(n / L)))
-            rb = np.concatenate([f0[s:s + L] for s in starts])[:n]
-            rb = rb - rb.mean()
+            eb = -np.concatenate([f0[s:s + L] for s in starts])[:n]  # resampled data - model
+            eb = eb - eb.mean()
 
-            def fb(zz: np.ndarray, rb: np.ndarray = rb) -> np.ndarray:
-                return fz(zz) - f0 - rb + 0.0 * yhat_minus
+            # data* = model(x̂) + e*  ⇒  model(z) − data* = fz(z) − f0 − e*
+            def fb(zz: np.ndarray, eb: np.ndarray = eb) -> np.ndarray:
+                return fz(zz) - f0 - eb
 
             try:
                 sb = optimize.least_squares(fb, z, bounds=(zlo, zhi), x_scale="jac", method="trf",

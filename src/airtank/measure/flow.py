@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, RHO_ANR, T_AMB_DEFAULT, T_ANR
+from ..constants import KAPPA_AIR, R_AIR, RHO_ANR, T_AMB_DEFAULT, T_ANR
 from ..errors import InputError
 from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow, phi
 from ..units import pressure, quantity, temperature
@@ -280,7 +280,6 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             return tank_pressure(t, p0, V=V, C=C, b=bb, m=mm, p_ref=p_ref, T0=T0v, scenario=scenario,
                                  thermal=th, n=nn, Ts=Ts, R=R, kappa=kappa)
         tt, pp = t, p
-        resid_scale = 1.0
 
         def resid(x: np.ndarray) -> np.ndarray:
             return model(x) - pp
@@ -292,8 +291,6 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         tt, pp, Tm = tj[sel] - t_off, pj[sel], Tj[sel]
         if tt.size < 8:
             raise InputError("fewer than 8 rows have both pressure and temperature", param="log")
-        ps_ = local_poly(tt, pp).y
-        Ts_ = local_poly(tt, Tm).y
         lpv, ltv = local_poly(tt, pp), local_poly(tt, Tm)
         ps_ = np.where(lpv.valid, lpv.y, pp)
         Ts_ = np.where(ltv.valid, ltv.y, Tm)
@@ -310,7 +307,6 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
 
         def resid(x: np.ndarray) -> np.ndarray:
             return model(x) - pp
-        resid_scale = 1.0
     else:  # heat-transfer: the engine
         from ..flow.components import ISO6358, orifice_K
         from ..sim.engine import Link, Network, Reservoir, TankNode, run
@@ -343,7 +339,6 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
 
         def resid(x: np.ndarray) -> np.ndarray:
             return model(x) - pp
-        resid_scale = 1.0
 
     x0: list[float] = [C0]
     lo: list[float] = [C0 * 1e-3]
@@ -379,7 +374,6 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         x0 = [best.x[k] for k in names]
     fit = least_squares_ci(resid, x0, names=names, lower=lo, upper=hi, log=logs, level=level,
                            bootstrap=bootstrap)
-    _ = resid_scale
     C, bb, mm, p0f = unpack(np.array([fit.x[k] for k in names]))
     warnings.extend(fit.warnings)
     pfit = model(np.array([fit.x[k] for k in names]))
@@ -580,5 +574,3 @@ def jis_effective_area(log: Log, volume: Any, *, p_start: Any = None, p_end: Any
                                                                   else ["initial temperature not given: 293.15 K"]),
                      panels)
 
-
-_ = P_ATM_DEFAULT

@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import KWH, P_NORMAL, RHO_NORMAL, T_AMB_DEFAULT, YEAR_HOURS
+from ..constants import KWH, RHO_NORMAL, T_AMB_DEFAULT, YEAR_HOURS
 from ..errors import InputError
 from ..units import mass_flow, quantity, temperature
 from .fitting import least_squares_ci, linear_ci
@@ -144,9 +144,6 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
     R = R_AIR
     rho_free = p_atm / (R * Tg)
     t, p = log.t, log.p
-    tq = float(stats.t.ppf(0.5 + level / 2, 10 ** 6))
-    _ = tq
-
     def rng(text: Any, param: str) -> tuple[float, float]:
         try:
             a, b = (float(quantity(x.strip(), "s", param, default_unit="s")) for x in str(text).split(".."))
@@ -308,7 +305,6 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
     values["spc_J_per_Nm3"] = s_J
     values["spc_kWh_per_Nm3"] = s_J / KWH
     values["hours_per_year"] = float(hours)
-    _ = P_NORMAL
     series = {"residuals": {"time_s": np.concatenate([f["tt"] + f["t0"] for f in fits]),
                             "p_Pa": np.concatenate([f["p"] for f in fits]),
                             "p_fit_Pa": np.concatenate([f["fit"] for f in fits]),

@@ -163,25 +163,34 @@ def _underscore_unit(name: str, role: str) -> tuple[str, str]:
     return name, ""
 
 
+_TEMP_UNITS = ("k", "°c", "degc", "c", "°f", "degf", "f", "℃")
+_TIME_UNITS = ("s", "ms", "min", "h", "sec")
+
+
 def _role_of(name: str, unit: str) -> str | None:
-    n = name.strip().lower().replace(" ", "_").replace("-", "_")
-    # temperature headers: "T", "T1", "T_gas", "temperature"; time headers: "t", "time"
-    if name.strip() in ("T",) or (re.match(r"^T(_?\w+)?$", name.strip()) and not re.match(r"^t(ime)?", name.strip())):
-        if unit.lower() not in ("s", "ms", "min", "h"):
+    """Role of a column from its name (and unit): t, p, T, p1, u, mark or None.
+
+    >>> [_role_of(n, u) for n, u in [("Time", ""), ("t", "s"), ("T", "°C"), ("t", "K"), ("T_gas", ""),
+    ...                              ("Temp", ""), ("P", "bar(g)"), ("p_supply", ""), ("u", "V"), ("mark", "")]]
+    ['t', 't', 'T', 'T', 'T', 'T', 'p', 'p1', 'u', 'mark']
+    """
+    raw = name.strip()
+    n = raw.lower().replace(" ", "_").replace("-", "_")
+    un = unit.strip().lower()
+    if n in _ROLE_WORDS["t"] or n.startswith(("time", "timestamp", "zeit")):
+        if n == "t" and un in _TEMP_UNITS:
             return "T"
-    for role, words in _ROLE_WORDS.items():
-        if n in words:
-            if role == "t" and n == "t" and unit and unit.lower() in ("k", "°c", "degc", "c", "°f", "degf"):
-                return "T"
+        if raw == "T" and un not in _TIME_UNITS:
+            return "T"
+        return "t"
+    if re.match(r"^T(\d+|_\w+|gas|tank)?$", raw) or n.startswith(("temp", "tgas")) or n in _ROLE_WORDS["T"]:
+        return "T"
+    for role in ("p1", "p", "u", "mark"):
+        if n in _ROLE_WORDS[role]:
             return role
-    for role in ("p1", "T", "t", "p", "u", "mark"):
-        base = n.split("_")[0]
-        if role == "T" and (base.startswith("temp") or base in ("tgas",)):
-            return "T"
-        if role == "t" and base in ("time", "zeit", "timestamp"):
-            return "t"
-        if role == "p" and base in ("pressure", "druck"):
-            return "p"
+    base = n.split("_")[0]
+    if base in ("pressure", "druck"):
+        return "p"
     return None
 
 

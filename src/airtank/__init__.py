@@ -128,6 +128,13 @@ _EXPORTS: dict[str, str] = {
     "sweep_case": "airtank.sweep",
     "run_sweep": "airtank.sweep.run",
     # --- cases / report / web (issue 9) ---
+    "Case": "airtank.cases",
+    "CaseResult": "airtank.cases",
+    "load_case": "airtank.cases",
+    "parse_case": "airtank.cases",
+    "run_case": "airtank.cases",
+    "write_report": "airtank.report",
+    "create_app": "airtank.web.app",
 }
 
 __all__ = [*sorted(_EXPORTS), "__version__"]

@@ -268,10 +268,10 @@ class _AreaPlan:
         import inspect
 
         try:
-            params = inspect.signature(fn).parameters
+            names = set(inspect.signature(fn).parameters)
         except (TypeError, ValueError):
-            params = {}
-        if "base_dir" in params:
+            names = set()
+        if "base_dir" in names:
             return fn(self.body, base_dir=self.base_dir)
         return fn(self.body)
 

@@ -175,7 +175,7 @@ class EnginePlan:
     case: EngineCaseIn | None = None
 
 
-def _loc_of(err: dict[str, Any]) -> tuple[Any, ...]:
+def _loc_of(err: Any) -> tuple[Any, ...]:
     loc = tuple(err["loc"])
     return loc
 

@@ -62,28 +62,28 @@ class _M(BaseModel):
 class SiteIn(_M):
     """``[site]``: the surroundings."""
 
-    atmospheric_pressure: Q | None = Field(None, description="absolute, e.g. '1.01325 bar(a)' or '14.7 psia'")
-    ambient: Q | None = Field(None, description="ambient temperature, e.g. '20 degC'")
+    atmospheric_pressure: Q | None = Field(default=None, description="absolute, e.g. '1.01325 bar(a)' or '14.7 psia'")
+    ambient: Q | None = Field(default=None, description="ambient temperature, e.g. '20 degC'")
 
 
 class ModelIn(_M):
     """``[model]``: thermal model and gas backend."""
 
     thermal: Literal["isothermal", "adiabatic", "polytropic", "heat-transfer"] | None = None
-    n: float | None = Field(None, ge=1.0, le=2.0, description="polytropic index (polytropic only)")
+    n: float | None = Field(default=None, ge=1.0, le=2.0, description="polytropic index (polytropic only)")
     gas: Literal["auto", "ideal", "real"] = "auto"
     fluid: Literal["air", "nitrogen"] = "air"
-    h_out: Q | None = Field(None, description="outer heat-transfer coefficient, e.g. '5 W/(m^2*K)'")
-    points: int = Field(400, ge=20, le=5000, description="number of output samples per step")
+    h_out: Q | None = Field(default=None, description="outer heat-transfer coefficient, e.g. '5 W/(m^2*K)'")
+    points: int = Field(default=400, ge=20, le=5000, description="number of output samples per step")
 
 
 class TankIn(_M):
     """``[tank]`` (and ``[tank2]`` for a transfer): size and initial state."""
 
-    volume: Q | None = Field(None, description="e.g. '50 L'")
-    vessel: Spec | None = Field(None, description="'D=0.3 m, L=0.7 m, wall=5 mm[, orientation=vertical]'")
-    p0: Q | None = Field(None, description="initial pressure, e.g. '0 bar(g)'")
-    T0: Q | None = Field(None, description="initial gas temperature, e.g. '20 degC'")
+    volume: Q | None = Field(default=None, description="e.g. '50 L'")
+    vessel: Spec | None = Field(default=None, description="'D=0.3 m, L=0.7 m, wall=5 mm[, orientation=vertical]'")
+    p0: Q | None = Field(default=None, description="initial pressure, e.g. '0 bar(g)'")
+    T0: Q | None = Field(default=None, description="initial gas temperature, e.g. '20 degC'")
 
 
 class ScenarioIn(_M):
@@ -91,15 +91,15 @@ class ScenarioIn(_M):
 
     p0: Q | None = None
     T0: Q | None = None
-    outlet: Spec | None = Field(None, description="outlet component SPEC, e.g. 'd=3 mm, cd=0.8'")
-    inlet: Spec | None = Field(None, description="inlet component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45'")
-    component: Spec | None = Field(None, description="transfer component SPEC")
-    supply: Q | None = Field(None, description="supply pressure, e.g. '8 bar(g)'")
-    back: Q | None = Field(None, description="back pressure (default: the atmosphere)")
+    outlet: Spec | None = Field(default=None, description="outlet component SPEC, e.g. 'd=3 mm, cd=0.8'")
+    inlet: Spec | None = Field(default=None, description="inlet component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45'")
+    component: Spec | None = Field(default=None, description="transfer component SPEC")
+    supply: Q | None = Field(default=None, description="supply pressure, e.g. '8 bar(g)'")
+    back: Q | None = Field(default=None, description="back pressure (default: the atmosphere)")
     T_supply: Q | None = None
-    until: Q | None = Field(None, description="stop pressure")
-    t_max: Q | None = Field(None, description="longest simulated time, e.g. '10 min'")
-    duration: Q | None = Field(None, description="charge-discharge: run time")
+    until: Q | None = Field(default=None, description="stop pressure")
+    t_max: Q | None = Field(default=None, description="longest simulated time, e.g. '10 min'")
+    duration: Q | None = Field(default=None, description="charge-discharge: run time")
 
 
 class StepIn(ScenarioIn):
@@ -115,13 +115,13 @@ class EngineCaseIn(_M):
     kind: Literal["discharge", "charge", "charge-discharge", "transfer", "sequence"]
     title: Text | None = None
     description: Text | None = None
-    site: SiteIn = SiteIn()
-    model: ModelIn = ModelIn()
+    site: SiteIn = Field(default_factory=SiteIn)
+    model: ModelIn = Field(default_factory=ModelIn)
     tank: TankIn
     tank2: TankIn | None = None
     discharge: ScenarioIn | None = None
     charge: ScenarioIn | None = None
-    charge_discharge: ScenarioIn | None = Field(None, alias="charge-discharge")
+    charge_discharge: ScenarioIn | None = Field(default=None, alias="charge-discharge")
     transfer: ScenarioIn | None = None
     step: Annotated[list[StepIn], Field(max_length=20)] | None = None
 

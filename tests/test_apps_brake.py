@@ -75,6 +75,26 @@ def test_adiabatic_application_isothermal_recovery():
     assert ps[8] - PA > 8e5 * (40 / 43) ** 8 * 1.05
 
 
+def test_heat_transfer_applications_between_the_limits():
+    # 5 s applications with wall heat transfer: the reservoir gas takes heat from its wall, so it
+    # lies above the isentrope through its start state (and below ambient)
+    ht = one(thermal="heat-transfer", n=3)
+    c = ht.applications["circuits"][0]
+    e = (KAPPA_AIR - 1) / KAPPA_AIR
+    for k in range(1, 4):
+        assert T * (c["p_Pa"][k] / c["p_Pa"][0]) ** e < c["T_K"][k] < T
+    assert ht.applications["application_time_s"] == 5.0
+    assert ht.applications["circuits"][0]["p_closed_form_Pa"] is None
+    assert ht.applications["mass_balance_rel_error"] < 1e-10
+    assert ht.applications["energy_balance_rel_error"] < 1e-8
+
+
+def test_short_applications_leave_more_air():
+    full = one(n=1)
+    short = one(n=1, application_time="0.1 s")
+    assert short.applications["circuits"][0]["p_Pa"][1] > full.applications["circuits"][0]["p_Pa"][1]
+
+
 def test_supply_and_identical_circuits_share_through_check_valves():
     r = brake(circuits=[{"name": "primary", "reservoir": "30 L", "chambers": "2 x 1 L"},
                         {"name": "secondary", "reservoir": "30 L", "chambers": "2 x 1 L"}],

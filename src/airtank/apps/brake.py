@@ -271,7 +271,7 @@ def _iso_application(ps: float | None, Vs: float, circuits: list[Circuit], pr: l
 
 
 def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal: str, rewarm: bool,
-                  T_amb: float, p_atm: float, feed_valve: Any) -> dict[str, Any]:
+                  T_amb: float, p_atm: float, feed_valve: Any, t_app: float | None = None) -> dict[str, Any]:
     """N full applications with the engine; per-application pressures and balances."""
     has_supply = Vs > 0
     tanks_V = ([Vs] if has_supply else []) + [ci.V for ci in circuits]
@@ -305,7 +305,8 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
             tau_feed = g.rho(p0, T_amb) * max(ci.V for ci in circuits) / max(
                 feed_valve.qm(p0, T_amb, 0.0, T_amb, g), 1e-30)
         raw, model, st, t_end = c.run_network(tanks, [], links, thermal, T_amb,
-                                              t_max=2000.0 * max(tau, tau_feed) + 1.0, equilibrium=True)
+                                              t_max=t_app if t_app is not None else 2000.0 * max(tau, tau_feed) + 1.0,
+                                              equilibrium=t_app is None)
         bal = c.balances(model, raw)
         mtot = sum(s.m for s in st)
         max_mass_err = max(max_mass_err, abs(sum(b["mass_error_kg"] for b in bal)) / mtot,
@@ -426,7 +427,8 @@ def _check(name: str, standard: str, requirement: str, value: float | None, limi
 def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, compressor: Any = None,
           cut_in: Any = None, applications: int = 8, p_start: Any = None, p_secondary: Any = None,
           brake_valve: Any = _DEFAULT_BRAKE_VALVE, feed_valve: Any = _DEFAULT_FEED_VALVE,
-          thermal: Any = "isothermal", rewarm: bool = False, charge_from: Any = None,
+          thermal: Any = "isothermal", rewarm: bool = False, application_time: Any = None,
+          charge_from: Any = None,
           charge_to: Any = None, leak: Any = None, leak_flow: Any = None, leak_time: Any = "5 min",
           leak_limit: Any = "0.2 bar", ambient: Any = None, p_atm: Any = None, title: str = "",
           reference: Any = None) -> BrakeResult:
@@ -449,6 +451,8 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
     brake_valve, feed_valve : component SPECs of the brake valve and the protection valve
     thermal : 'isothermal' (default) | 'adiabatic' | 'heat-transfer' during an application
     rewarm : reservoirs return to ambient temperature at constant mass between applications
+    application_time : duration of each application [s] (default: to equalisation; 5 s with
+        heat transfer)
     charge_from, charge_to : charging interval (default 0 bar(g) → cut-out)
     leak / leak_flow : leak component SPEC, or leak flow at cut-out; leak_time (5 min) and
         leak_limit (0.2 bar) of the idle leak-down check
@@ -489,7 +493,13 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
         assumptions.append("rewarm has no effect with the isothermal model")
 
     n_apps = max(applications, 8)
-    apps = _applications(circ, Vs, p0, n_apps, thermal_, bool(rewarm), T_amb, patm, fv)
+    t_app = None if application_time is None else c.duration(application_time, "application_time")
+    if t_app is None and thermal_ == "heat-transfer":
+        t_app = 5.0
+        assumptions.append("heat-transfer: each application lasts application_time = 5 s (the walls keep "
+                           "exchanging heat, so there is no equalisation to wait for)")
+    apps = _applications(circ, Vs, p0, n_apps, thermal_, bool(rewarm), T_amb, patm, fv, t_app)
+    apps["application_time_s"] = t_app
 
     # volumes
     motor = [ci for ci in circ if ci.vehicle != "trailer"]
@@ -577,7 +587,8 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
 
 
 _BRAKE_KEYS = {"circuits", "cut_out", "supply", "compressor", "cut_in", "applications", "p_start",
-               "p_secondary", "brake_valve", "feed_valve", "thermal", "rewarm", "charge_from", "charge_to",
+               "p_secondary", "brake_valve", "feed_valve", "thermal", "rewarm", "application_time", "charge_from",
+               "charge_to",
                "leak", "leak_flow", "leak_time", "leak_limit", "ambient", "p_atm", "title", "reference"}
 
 

@@ -67,6 +67,8 @@ def register(app: typer.Typer) -> None:
         feed_valve: str = typer.Option(None, "--feed-valve", help="Protection valve SPEC (a check valve)."),
         thermal: str = typer.Option(None, "--thermal", help="isothermal (default) | adiabatic | heat-transfer."),
         rewarm: bool = typer.Option(None, "--rewarm/--no-rewarm", help="Reservoirs back to ambient between applications."),
+        application_time: str = typer.Option(None, "--application-time", help="Duration of each application "
+                                             "(default: to equalisation; 5 s with heat transfer)."),
         charge_from: str = typer.Option(None, "--charge-from", help="Charging from (default 0 bar(g))."),
         charge_to: str = typer.Option(None, "--charge-to", help="Charging to (default cut-out)."),
         leak: str = typer.Option(None, "--leak", help="Leak as a component SPEC, e.g. 'd=0.3 mm, cd=0.6'."),
@@ -85,7 +87,7 @@ def register(app: typer.Typer) -> None:
         kw = _kw(circuits=[_circuit(t) for t in circuit] if circuit else None, supply=supply, cut_out=cut_out,
                  cut_in=cut_in, compressor=comp, applications=applications, p_start=p_start,
                  p_secondary=p_secondary, brake_valve=brake_valve, feed_valve=feed_valve, thermal=thermal,
-                 rewarm=rewarm, charge_from=charge_from, charge_to=charge_to, leak=leak, leak_flow=leak_flow,
+                 rewarm=rewarm, application_time=application_time, charge_from=charge_from, charge_to=charge_to, leak=leak, leak_flow=leak_flow,
                  leak_time=leak_time, leak_limit=leak_limit, ambient=ambient, p_atm=p_atm)
         if case is not None:
             r = brake_case(case, **kw)

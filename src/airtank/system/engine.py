@@ -591,7 +591,11 @@ def uniform_grid_of(demand: Demand, duration: float) -> tuple[float, F64, bool] 
     if isinstance(demand, SeriesDemand):
         if not demand.uniform:
             return None
-        return (demand.dt, np.asarray(demand.flows, dtype=float) + const, demand.repeat)
+        fl = demand.flows
+        n_need = math.ceil(duration / demand.dt) + 2
+        if fl.size > n_need:  # a long series and a short run: use only what is needed
+            fl = fl[:n_need]
+        return (demand.dt, fl + const if const else fl, demand.repeat)
     if isinstance(demand, ScheduleDemand):
         vals = [*demand.starts.tolist(), demand.period]
         if any(v != round(v) for v in vals):

@@ -168,3 +168,16 @@ def test_cli_bad_input_one_line_exit_2(tmp_path, capsys, args, opt):
 def test_cli_missing_case_file(tmp_path, capsys):
     rc = main(["sweep", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "o.parquet")])
     assert rc == 2 and "does not exist" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["sweep-charge-grid.toml", "sweep-discharge-mc.toml", "sweep-discharge-heat.toml"])
+def test_examples_load_and_run(name):
+    from pathlib import Path
+
+    from airtank.sweep import build_sweep, evaluate, load_case
+
+    path = Path(__file__).resolve().parents[1] / "examples" / name
+    sw = build_sweep(load_case(path))
+    cols = evaluate(sw, 0, 2)
+    assert all(e is None for e in cols["error"]) and np.isfinite(cols["time_s"]).all()
+    assert cols["closed_form"].all() == ("heat" not in name)

@@ -165,7 +165,7 @@ def test_error_lines_name_the_file_key_or_option(capsys, tmp_path):
 def test_displacement_motor_custom_table_and_one_shot_cycle(capsys, tmp_path):
     """A motor from its displacement (eq. 98), its own correction rows, a non-repeating table."""
     text = HTB.read_text()
-    text = text.replace('consumption = "6 L/s ANR"', 'displacement = "200 cm3"\nfilling = 0.6\nflow_efficiency = 0.9\n'
+    text = text.replace('consumption = "6 L/s ANR"', 'displacement = "400 cm3"\nfilling = 0.6\nflow_efficiency = 0.9\n'
                         'reference_pressure = "6 bar(g)"\n'
                         '[[motor.correction]]\npressure = "2 bar(g)"\nspeed = 0.8\ntorque = 0.35\nair = 0.4\n'
                         '[[motor.correction]]\npressure = "6 bar(g)"\nspeed = 1.0\ntorque = 1.0\nair = 1.0\n'
@@ -180,10 +180,10 @@ def test_displacement_motor_custom_table_and_one_shot_cycle(capsys, tmp_path):
     assert d["travel_time_s"] == pytest.approx(80.0, rel=1e-9)
     # distance of the table: ½·10 s·v + 60 s·v + ½·10 s·v with v = 10 km/h
     assert d["range_m"] == pytest.approx(70.0 * 10 / 3.6, rel=1e-6)
-    assert d["parameters"]["motor"]["displacement_m3"] == pytest.approx(200e-6)
+    assert d["parameters"]["motor"]["displacement_m3"] == pytest.approx(400e-6)
     assert d["parameters"]["motor"]["correction"] == "case file table"
     # eq. 98 at the cruise point: ṁ = δ/η_q V_g n/60 ρ(p_motor) (ideal-gas ρ within 0.3 % at 6 bar)
     s = d["series"]
     i = next(k for k, t in enumerate(s["t_s"]) if 30 < t < 50)
     rho = s["p_motor_Pa"][i] / (287.05 * 293.15)
-    assert s["qm_kg_s"][i] == pytest.approx(0.6 / 0.9 * 200e-6 * s["motor_speed_rpm"][i] / 60 * rho, rel=3e-3)
+    assert s["qm_kg_s"][i] == pytest.approx(0.6 / 0.9 * 400e-6 * s["motor_speed_rpm"][i] / 60 * rho, rel=3e-3)

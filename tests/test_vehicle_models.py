@@ -135,7 +135,7 @@ def test_correction_below_and_above_table():
 
 
 def test_eq98_displacement_consumption_matches_mass_form():
-    Vg, n, pM, pN = 80e-6, 900.0, 7.3e5, 1.0e5
+    Vg, n, pM, pN = 200e-6, 900.0, 7.3e5, 1.0e5
     qv = mo.air_consumption(Vg, n, pM, pN, 0.6, 0.9)
     assert qv == pytest.approx(0.6 / 0.9 * Vg * n / 60 * pM / pN, rel=1e-12)
     m = AirMotor(10.0, 2000.0, displacement=Vg, filling=0.6, flow_efficiency=0.9, p_atm=pN)
@@ -170,6 +170,19 @@ def test_eq100_101():
     assert mo.motor_efficiency(200.0, 800.0) == 0.25
 
 
+def test_efficiency_map_is_bounded_and_highest_at_low_speed():
+    m = _motor()
+    p = m.p_ref
+    n0 = m.free_speed(p)
+    e_half = m.efficiency(n0 / 2, p)
+    # linear law with consumption ∝ speed: η ∝ (1 - n/n0), twice at n → 0 what it is at n0/2
+    assert m.efficiency(1e-6 * n0, p) == pytest.approx(2 * e_half, rel=1e-5)
+    assert 0.2 < e_half < 0.4      # catalogue vane motors: 0.2-0.4 against the adiabatic reference
+    for pg in (0.2, 1.0, 3.0, 5.0, 7.0, 7.9):
+        pp = PA + pg * BAR
+        assert 0 < m.efficiency(0.01 * m.free_speed(pp), pp) < 1
+
+
 def test_throttled_operating_point():
     m = _motor()
     n = 300.0
@@ -182,6 +195,8 @@ def test_throttled_operating_point():
 def test_motor_errors():
     with pytest.raises(InputError, match="efficiency of"):      # more shaft power than the air has
         AirMotor.from_power(250.0, stall_torque=17.2, consumption=1e-4)
+    with pytest.raises(InputError, match="at low speed"):      # fine at maximum power, not near stall
+        AirMotor.from_power(250.0, stall_torque=17.2, consumption=3e-3)
     with pytest.raises(InputError, match="not both or neither"):
         AirMotor(10.0, 500.0)
     with pytest.raises(InputError, match="exactly one of"):

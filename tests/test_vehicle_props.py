@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from airtank.vehicle import (
@@ -25,6 +25,8 @@ PA = 101325.0
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(V=st.floats(5e-3, 0.2), p0=st.floats(50e5, 500e5), frac=st.floats(0.2, 0.95),
        c=st.floats(0.004, 0.015), cda=st.floats(0.0, 1.0))
+# found by this test: a small stop mass let a trial step overshoot the tank mass below zero
+@example(V=0.1048, p0=47.77e6, frac=0.308, c=0.0144, cda=0.312)
 def test_range_time_energy_relations_hold(V, p0, frac, c, cda):
     body = VehicleBody(150.0, 0.6, c, cda)
     motor = AirMotor.from_power(500.0, free_speed=900.0, consumption=0.014)

@@ -36,7 +36,7 @@ LINEAR = CorrectionTable((1 * BAR, 6.3 * BAR, 7.3 * BAR), (1.0, 1.0, 1.0), (0.2,
                          (0.2, 1.0, 1.0 + 0.8 / 5.3), 6.3 * BAR, name="linear test table")
 
 
-def _parts(c=0.05, cda=0.0, q_ref=0.01, table=LINEAR):
+def _parts(c=0.05, cda=0.0, q_ref=0.03, table=LINEAR):
     body = VehicleBody(100.0, 0.5, c, cda)
     motor = AirMotor(20.0, 600.0, consumption=q_ref, table=table)
     trans = Transmission(3.0, 0.95)
@@ -50,7 +50,7 @@ def _closed_form_qm(body, motor, trans, v):
     n = 60 * v / (math.pi * body.wheel_diameter) * trans.ratio
     T_req = F * body.wheel_diameter / 2 / (trans.ratio * trans.efficiency)
     f = T_req / (20.0 * (1 - n / 600.0))
-    return F, 0.01 * f * n / 300.0
+    return F, motor.consumption * f * n / 300.0
 
 
 def test_constant_speed_isothermal_matches_closed_form():

@@ -237,6 +237,7 @@ class _Model:
         self.mb_full = self.gas.rho(reg.set_pressure, T_amb) * self.Vb if buffer is not None else 0.0
         self.calls = 0
         self._cache: dict[tuple[float, float, float, float], _Op] = {}
+        self.m_ref = self.gas.rho(tank.p0, self.T0) * tank.V
 
     # -- pieces ---------------------------------------------------------------------
     def tank_p(self, m: float, T: float) -> float:
@@ -314,8 +315,11 @@ class _Model:
         m, T, Tw, mb = y[IM], y[IT], y[ITW], y[IMB]
         if self.tank.thermal == "isothermal":
             T = self.T0
-        if not (m > 0 and T > 1.0):
+        if not T > 1.0:
             raise ModelRangeError(f"tank state left the physical range (m = {m:g} kg, T = {T:g} K)")
+        # a trial stage of the integrator beyond the stop event may overshoot the mass: keep the
+        # property call valid (the event ends the run before such states are accepted)
+        m = max(m, 1e-9 * self.m_ref)
         rho = m / tk.V
         p, u, h, cv, dudrho = g.props(rho, T)
         p_s = self.reg.set_pressure if mode == "hold" else self.buffer_p(mb)
@@ -553,7 +557,7 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
     # a step size that cannot jump past the end of the air (the rhs is smooth at constant speed)
     times = [0.0] if profile.kind == "constant" else list(profile.t[:-1])
     q_peak = max([md.op(t + 1e-9, regulator.set_pressure).qm for t in times] + [1e-12])
-    max_step = max((m0 - m_stop_iso) / q_peak / 40.0, 1e-3)
+    max_step = max(min((m0 - m_stop_iso) / 40.0, 0.5 * m_stop_iso) / q_peak, 1e-3)
     pieces: list[tuple[float, float, Any, str]] = []
     stop = "t_max"
     mode = "hold"

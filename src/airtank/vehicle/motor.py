@@ -336,6 +336,28 @@ class AirMotor:
                 f"{self.max_power(p):.4g} W from air whose adiabatic expansion power is "
                 f"{self.max_power(p) / eta:.4g} W): raise the air consumption or lower torque/speed",
                 param="consumption")
+        # ... anywhere on its map (the efficiency is highest at low speed)
+        worst, at = 0.0, p
+        for pg in (*self.table.p_gauge, 0.5 * self.table.p_lo, self.table.p_max):
+            pp = pg + self.p_atm
+            n = 1e-3 * self.free_speed(pp)
+            e = self.power(n, pp) / float(compressed_air_power(self.mass_flow(n, pp), pp, T_AMB_DEFAULT,
+                                                               self.p_atm))
+            if e > worst:
+                worst, at = e, pp
+        if worst >= 1.0:
+            raise InputError(
+                f"the motor data give an efficiency of {worst:.2f} at low speed and "
+                f"{(at - self.p_atm) / 1e5:.3g} bar(g) (eq. 101; {eta:.2f} at maximum power): more shaft "
+                "power than the air's adiabatic expansion power; raise the air consumption",
+                param="consumption")
+
+    def efficiency(self, n: float, p: float, T: float = T_AMB_DEFAULT) -> float:
+        """Motor efficiency at speed n [rpm] and supply pressure p [Pa abs], eq. (101) [-]."""
+        q = self.mass_flow(n, p, T)
+        if q <= 0.0:
+            return 0.0
+        return self.power(n, p) / float(compressed_air_power(q, p, T, self.p_atm))
 
     @classmethod
     def from_power(cls, max_power: float, stall_torque: float | None = None,

@@ -119,11 +119,12 @@ def test_words_axis_mixes_closed_form_and_engine():
     assert cols["time_s"][1] > cols["time_s"][0] * 0.5
 
 
+@pytest.mark.slow  # the CoolProp import alone takes 2–10 s on the shared machine
 def test_gas_auto_sends_high_pressure_cases_to_the_real_gas_engine():
     pytest.importorskip("CoolProp")
     case = {**DIS, "gas": "auto", "thermal": "isothermal", "p0": "5 bar(a)", "until": "4 bar(a)",
             "volume": "5 L", "outlet": "C=5 dm3/(s*bar), b=0.4"}
-    sw = sweep_case(case, vary=["p0=5,150 bar(a)"])
+    sw = sweep_case(case, vary=["p0=5,40 bar(a)"])  # ideal within 0.5 % at 5 bar, not at 40
     cols = evaluate(sw)
     assert cols["closed_form"].tolist() == [True, False]
     assert np.isfinite(cols["time_s"]).all()

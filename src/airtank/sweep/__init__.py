@@ -9,6 +9,8 @@ processes or Dask distributed.
 >>> cols = evaluate(sw)
 >>> [round(float(t), 3) for t in cols["time_s"]], bool(cols["closed_form"].all())
 ([80.701, 161.402], True)
+>>> table(sw).column_names[:3]
+['case', 'volume_m3', 'time_s']
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from .spec import (
 __all__ = [
     "OUTPUTS", "Axis", "Dist", "Sweep", "SweepSummary", "build_sweep", "evaluate", "evaluate_block",
     "is_closed_form", "load_case", "parse_dist", "parse_sample", "parse_vary", "read_table", "run_sweep",
-    "sweep", "sweep_case",
+    "sweep", "sweep_case", "table",
 ]
 
 
@@ -45,6 +47,16 @@ def sweep_case(case: dict[str, Any], vary: list[str] | None = None, sample: str 
 def evaluate(sw: Sweep, start: int = 0, stop: int | None = None, *, engine_only: bool = False) -> dict[str, Any]:
     """All (or a range of) cases of a sweep in memory: columns as NumPy arrays / lists."""
     return evaluate_block(sw, start, sw.n_cases if stop is None else stop, engine_only=engine_only)
+
+
+def table(sw: Sweep, start: int = 0, stop: int | None = None) -> Any:
+    """Cases ``start..stop-1`` (default all) as a :class:`pyarrow.Table` (``.to_pandas()``
+    for a DataFrame) — the same table a run writes."""
+    import pyarrow as pa
+
+    from .run import _arrow
+
+    return pa.table(_arrow(evaluate(sw, start, stop)))
 
 
 def sweep(case: Any, out: Any, vary: list[str] | None = None, sample: str | None = None,

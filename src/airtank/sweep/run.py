@@ -44,7 +44,13 @@ def chunk_table(sw: Sweep, k: int, chunk: int) -> Any:
 
     start = k * chunk
     stop = min(sw.n_cases, start + chunk)
-    cols = evaluate_block(sw, start, stop)
+    return pa.table(_arrow(evaluate_block(sw, start, stop)))
+
+
+def _arrow(cols: dict[str, Any]) -> dict[str, Any]:
+    """Arrow arrays of a block's columns (outputs of failed cases are nulls)."""
+    import pyarrow as pa
+
     arrays = {}
     for name, v in cols.items():
         if name in OUTPUTS:
@@ -56,7 +62,7 @@ def chunk_table(sw: Sweep, k: int, chunk: int) -> Any:
                             else pa.array(v, type=pa.string()))
         else:
             arrays[name] = pa.array(v)
-    return pa.table(arrays)
+    return arrays
 
 
 def default_chunk(sw: Sweep) -> int:

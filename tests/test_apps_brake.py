@@ -89,6 +89,18 @@ def test_heat_transfer_applications_between_the_limits():
     assert ht.applications["energy_balance_rel_error"] < 1e-8
 
 
+def test_t90_of_a_chamber_fed_by_a_large_reservoir():
+    # a 1 m3 reservoir hardly drops (0.2 %): the chamber fills like a tank from a constant supply,
+    # sim.closed.charge_time (isothermal); 0.5 % covers the reservoir's drop and the sampling
+    from airtank.sim.closed import charge_time
+
+    r = brake(circuits=[{"name": "s", "reservoir": "1 m3", "chambers": "2 L"}], cut_out="8 bar(g)",
+              applications=1)
+    p_end = r.applications["circuits"][0]["p_Pa"][1]
+    t = charge_time(PA, PA + 0.9 * (p_end - PA), p_end, 2e-3, 2e-8, 0.3, T, T, 1.0)
+    assert r.applications["t90_s"][0] == pytest.approx(t, rel=5e-3)
+
+
 def test_short_applications_leave_more_air():
     full = one(n=1)
     short = one(n=1, application_time="0.1 s")

@@ -270,6 +270,25 @@ def _iso_application(ps: float | None, Vs: float, circuits: list[Circuit], pr: l
     return pg, res
 
 
+def _t90(raw: Any, model: Any, chambers: list[int], p_atm: float, st: list[c.TankState]) -> float:
+    """Time [s] at which every chamber has 90 % of its final gauge pressure (dense output)."""
+    import numpy as np
+
+    ts = np.linspace(0.0, float(raw.t[-1]), 2001)
+    Y = raw.sol(ts)
+    frac = np.full(ts.size, np.inf)
+    for j in chambers:
+        pf = st[j].p - p_atm
+        pj = np.array([model.tank_state(Y[:, k], j)[0] for k in range(ts.size)]) - p_atm
+        frac = np.minimum(frac, pj / pf)
+    k = int(np.argmax(frac >= 0.9))
+    if k == 0:
+        return float(ts[0])
+    # linear interpolation between the bracketing samples
+    f0, f1 = frac[k - 1], frac[k]
+    return float(ts[k - 1] + (0.9 - f0) / (f1 - f0) * (ts[k] - ts[k - 1]))
+
+
 def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal: str, rewarm: bool,
                   T_amb: float, p_atm: float, feed_valve: Any, t_app: float | None = None) -> dict[str, Any]:
     """N full applications with the engine; per-application pressures and balances."""
@@ -285,7 +304,8 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
     service = [k for k, ci in enumerate(circuits) if ci.service]
     max_mass_err = 0.0
     max_energy_err = 0.0
-    t_apps = []
+    t_apps: list[float] = []
+    t90: list[float] = []
     g = c.ideal_air()
     rewarm_cf = rewarm and thermal == "adiabatic"
     for _ in range(n):
@@ -314,6 +334,7 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
         etot = sum(s.m * g.props(s.m / V, s.T)[1] for s, (V, *_r) in zip(st, tanks, strict=True))
         max_energy_err = max(max_energy_err, *(abs(b["energy_error_J"]) / etot for b in bal))
         t_apps.append(t_end)
+        t90.append(_t90(raw, model, list(range(len(tanks_V), len(tanks))), p_atm, st))
         for i in range(len(tanks_V)):
             p, T, m = st[i].p, st[i].T, st[i].m
             if rewarm and thermal != "isothermal":
@@ -349,7 +370,7 @@ def _applications(circuits: list[Circuit], Vs: float, p0: float, n: int, thermal
                       "p_Pa": hist_p[i], "T_K": hist_T[i], "p_closed_form_Pa": cf_p[i] if exact else None,
                       "p_secondary_Pa": ci.p_secondary})
     res: dict[str, Any] = {"n": n, "p_start_Pa": p0, "thermal": thermal, "rewarm": rewarm,
-                           "circuits": out_c, "time_to_equalise_s": t_apps,
+                           "circuits": out_c, "time_to_equalise_s": t_apps, "t90_s": t90,
                            "mass_balance_rel_error": max_mass_err,
                            "energy_balance_rel_error": max_energy_err,
                            "closed_form": ("adiabatic applications with rewarming at constant mass"

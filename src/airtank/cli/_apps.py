@@ -116,6 +116,7 @@ def register(app: typer.Typer) -> None:
             ps = cr["p_Pa"]
             rows.append((f"{cr['name']} after 1/8 applications",
                          f"{_bar_g(ps[1], patm)} / {_bar_g(ps[8], patm)}"))
+        rows.append(("first application: chambers at 90 %", f"{r.applications['t90_s'][0]:.3g} s"))
         if "charge" in r.charging:
             chg = r.charging["charge"]
             rows.append(("charging time", f"{chg['time_s']:.1f} s ({_bar_g(chg['p_from_Pa'], patm)} → "

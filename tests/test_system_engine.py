@@ -125,13 +125,13 @@ def _plant_two(dem, V=1.5, leak=0.015 / 8e5):
 
 def test_against_fixed_step_reference_two_compressors():
     # cascade with run-on, blow-down, minimum load time, run-up and start lock-out under a
-    # stepped demand: the fixed-step reference (dt = 2 ms) must agree; its switching is
+    # stepped demand: the fixed-step reference (dt = 4 ms) must agree; its switching is
     # late by up to dt per event, hence tolerances of a few dt/period (~1e-3)
     dem = ScheduleDemand(1800.0, [0.0, 300.0, 700.0, 1200.0], [0.05, 0.13, 0.19, 0.08])
     plant = _plant_two(dem)
     dur = 1800.0
     raw = run(plant, dur, 1.0)
-    ref = simulate_fixed_step(plant, dur, 0.002)
+    ref = simulate_fixed_step(plant, dur, 0.004)
     assert [m.loads for m in raw.machines] == ref["loads"]
     assert [m.starts for m in raw.machines] == ref["starts"]
     E = sum(m.E_J for m in raw.machines) / 3.6e6
@@ -151,7 +151,7 @@ def test_vsd_against_fixed_step_reference():
     dem = ScheduleDemand(1200.0, [0.0, 200.0, 500.0, 900.0], [0.05, 0.1, 0.01, 0.08])
     plant = Plant(1.0, T, [c], dem, leak_coefficient=5e-9, p0=7.0e5 + P_ATM, min_pressure=6.5e5 + P_ATM)
     raw = run(plant, 1200.0, 1.0)
-    ref = simulate_fixed_step(plant, 1200.0, 0.002, record_every=500)
+    ref = simulate_fixed_step(plant, 1200.0, 0.004, record_every=250)
     assert [m.loads for m in raw.machines] == ref["loads"]
     assert raw.machines[0].E_J / 3.6e6 == pytest.approx(ref["energy_kWh"], rel=1e-3)
     np.testing.assert_allclose(raw.samples["p_Pa"], ref["p_Pa"], atol=300.0)

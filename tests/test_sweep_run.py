@@ -181,3 +181,12 @@ def test_examples_load_and_run(name):
     cols = evaluate(sw, 0, 2)
     assert all(e is None for e in cols["error"]) and np.isfinite(cols["time_s"]).all()
     assert cols["closed_form"].all() == ("heat" not in name)
+
+
+def test_summary_counts_failed_cases_apart(tmp_path):
+    sw = sweep_case(CASE, vary=["until=3..9 bar(g):4"])  # the last two are above the supply
+    s = run_sweep(sw, tmp_path / "r.parquet", progress=False)
+    assert s["counts"] == {"cases": 4, "ok": 2, "failed": 2, "closed_form": 2, "engine": 0}
+    assert s["first_error"]["case"] == 2 and "never reaches it" in s["first_error"]["error"]
+    t = read_table(tmp_path / "r.parquet")
+    assert t.column("time_s").null_count == 2  # nulls, not NaN

@@ -302,7 +302,7 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
         n_err = int(pc.sum(pc.is_valid(tab.column("error"))).as_py() or 0)
         n_closed = int(pc.sum(tab.column("closed_form")).as_py() or 0)
         summary["counts"] = {"cases": tab.num_rows, "ok": tab.num_rows - n_err, "failed": n_err,
-                             "closed_form": n_closed, "engine": tab.num_rows - n_closed}
+                             "closed_form": n_closed, "engine": tab.num_rows - n_err - n_closed}
         if n_err:
             first = tab.filter(pc.is_valid(tab.column("error"))).slice(0, 1)
             summary["first_error"] = {"case": int(first.column("case")[0].as_py()),

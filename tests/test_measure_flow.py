@@ -204,3 +204,32 @@ def test_flow_error_paths(tmp_path):
     with pytest.raises(InputError, match="needs the supply pressure"):
         fit_flow(clog, "20 L")
     _ = DM3_S_BAR
+
+
+def test_jacobian_intervals_have_their_nominal_coverage():
+    """150 noise realisations of one engine discharge fitted with the model and interval
+    machinery of fit_flow (tank_pressure + least_squares_ci; fit_flow gives the same numbers,
+    see the round trips): the 95 % intervals of C and b must cover the truth in at least
+    135 of 150 (binomial mean 142.5, sd 2.7: a correct interval fails this with P ≈ 0.3 %,
+    an interval 1.4 times too narrow (coverage ≈ 85 %) passes it with P < 1e-4)."""
+    from airtank.measure.fitting import least_squares_ci
+
+    V, C, b = 0.01, 1e-8, 0.4
+    net = Network([TankNode(V, 7e5, 293.15)], [Reservoir(1e5, 293.15)], [Link(0, 1, ISO6358(C, b))], GAS,
+                  "isothermal")
+    raw = run(net, 25.0, None, rtol=1e-11)
+    t = np.linspace(0, 25, 150)
+    p_true = raw.sol(t)[0] * GAS.R * 293.15 / V
+    hits_C = hits_b = 0
+    for seed in range(150):
+        rng = np.random.default_rng(1000 + seed)
+        p = p_true + rng.normal(0, 700.0, t.size)
+
+        def resid(x, p=p):
+            return tank_pressure(t, x[2], V=V, C=x[0], b=x[1], p_ref=1e5, R=GAS.R) - p
+
+        r = least_squares_ci(resid, [1.2e-8, 0.3, 7e5], names=["C", "b", "p0"], lower=[1e-10, 0.02, 6e5],
+                             upper=[1e-6, 0.98, 8e5], log=[True, False, False])
+        hits_C += _inside(C, r.ci["C"])
+        hits_b += _inside(b, r.ci["b"])
+    assert hits_C >= 135 and hits_b >= 135, (hits_C, hits_b)

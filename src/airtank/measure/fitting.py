@@ -218,3 +218,4 @@ def linear_ci(x: np.ndarray, y: np.ndarray, level: float = 0.95) -> dict[str, An
             "intercept_ci": (float(coef[0] - tq * se[0]), float(coef[0] + tq * se[0])),
             "slope_ci": (float(coef[1] - tq * se[1]), float(coef[1] + tq * se[1])),
             "slope_se": float(se[1]), "residuals": r, "rho1": rho, "dof": dof, "cov": cov}
+

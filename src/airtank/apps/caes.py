@@ -256,7 +256,9 @@ def caes(volume: Any = None, p_max: Any = None, p_min: Any = None, *, compressor
         raise InputError("flow must be positive", param="flow")
     th_c = c.thermal_model(thermal)
     th_d = th_c if thermal_discharge is None else c.thermal_model(thermal_discharge, "thermal_discharge")
-    t_hold = 0.0 if hold in (None, 0, 0.0) else c.duration(hold, "hold")
+    from airtank.units import quantity
+
+    t_hold = 0.0 if hold is None else quantity(hold, "s", "hold", what="hold time", nonnegative=True)
     exp = c.component(expander, "expander")
     if th_c == "heat-transfer" or th_d == "heat-transfer":
         assumptions.append("heat-transfer: the engine's default steel vessel for the volume; the wall starts "

@@ -94,6 +94,8 @@ def test_airpod_runs_and_explains_the_review_range(capsys):
     assert d["energy_stored_J"] / 1e6 == pytest.approx(25.1, rel=0.01)
     assert d["range_m"] / 1e3 == pytest.approx(7.0, rel=0.05)
     assert d["energy_lost_before_motor_J"] / d["energy_used_J"] == pytest.approx(0.74, abs=0.02)
+    # near the end the regulator cannot pass the acceleration peaks: the buffer carries them
+    assert min(d["series"]["p_buffer_Pa"]) < d["set_pressure_Pa"] * 0.99
 
 
 def test_speed_override_csv_plot_and_table(capsys, tmp_path):

@@ -519,8 +519,6 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
         raise InputError("the motor's atmospheric pressure differs from the run's", param="p_atm")
     md = _Model(body, motor, transmission, tank, regulator, profile, valve, buffer, T_amb, p_atm)
     _check_feasible(md)
-    if md.motor.p_ref != regulator.set_pressure:
-        pass
     if regulator.set_pressure - p_atm < motor.table.p_lo or regulator.set_pressure - p_atm > motor.table.p_hi:
         md.assumptions.append("the set pressure is outside the rows of the motor correction table: "
                               "factors extrapolated (see airtank.vehicle.motor)")

@@ -143,3 +143,9 @@ def test_load_a_case_file_fills_the_form(page, tmp_path):
     page.click("#run")
     page.wait_for_selector("#plot .main-svg", timeout=30000)
     assert page.text_content("#r-p").endswith("= 9 bar(g)")
+
+
+def test_loading_a_sequence_says_the_form_holds_one_scenario(page):
+    page.set_input_files("#load-case", str(ROOT / "examples" / "demo.toml"))
+    page.wait_for_function("() => document.getElementById('status').textContent.startsWith('cannot load')")
+    assert "sequence of steps" in page.text_content("#general-error")

@@ -152,6 +152,13 @@ def _generic_context(case_result: Any) -> dict[str, Any]:
             cols = list(dict.fromkeys(c for row in v for c in row))
             ctx["tables"].append({"name": k, "cols": cols, "rows": [[row.get(c) for c in cols] for row in v]})
     ctx["scalars"] = [(k, v) for k, v in scalars if not any(k.startswith(t["name"] + "[") for t in ctx["tables"])]
+    groups: dict[str, list[tuple[str, Any]]] = {}
+    for k, v in ctx["scalars"]:
+        top, _, rest = k.partition(".")
+        if not rest:
+            top, rest = "", k
+        groups.setdefault(top, []).append((rest, v))
+    ctx["groups"] = list(groups.items())
     ctx["model"] = d.get("model", "")
     return ctx
 

@@ -67,7 +67,7 @@
       if (!slot && key.startsWith(k + ".")) {
         slot = form.querySelector('[data-error="' + CSS.escape("@" + key.slice(k.length)) + '"]');
       }
-      if (slot && visible(slot)) {
+      if (slot && slot.id !== "general-error" && visible(slot)) {
         slot.textContent = e.msg;
         const input = slot.parentElement.querySelector("input, select");
         if (input) input.setAttribute("aria-invalid", "true");
@@ -176,7 +176,7 @@
     }
   });
 
-  form.addEventListener("input", schedule);
+  form.addEventListener("input", function (ev) { if (ev.target.type !== "file") schedule(); });
   kindSel.addEventListener("change", function () { updateVisibility(); schedule(); });
   thermalSel.addEventListener("change", function () { updateVisibility(); schedule(); });
 
@@ -213,7 +213,13 @@
     if (!file) return;
     const text = await file.text();
     const r = await post("/api/case/parse", { toml: text });
-    if (r.status === 200) { fill(r.data.case); statusEl.textContent = "loaded " + file.name; }
+    seq++;  // a validation still in flight must not overwrite these messages
+    clearTimeout(timer);
+    if (r.status === 200 && r.data.case.kind === "sequence") {
+      showErrors([{ param: "case", msg: file.name + " is a sequence of steps: the form holds one scenario; " +
+                   "run it with 'airtank run " + file.name + " --out DIR' (or POST it to /api/run)" }]);
+      statusEl.textContent = "cannot load " + file.name;
+    } else if (r.status === 200) { fill(r.data.case); statusEl.textContent = "loaded " + file.name; }
     else { showErrors(detailErrors(r.data)); statusEl.textContent = "cannot load " + file.name; }
     ev.target.value = "";
   });

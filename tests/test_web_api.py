@@ -159,3 +159,40 @@ def test_openapi_schema_documents_the_api(client):
     assert "422" in spec["paths"]["/api/run"]["post"]["responses"]
     assert client.get("/api/version").json()["kinds"][:5] == ["discharge", "charge", "charge-discharge",
                                                               "transfer", "sequence"]
+
+
+def test_airtank_serve_starts_the_app_on_loopback():
+    import subprocess
+    import sys
+    import time
+
+    import httpx
+
+    from airtank.web._testing import free_port
+
+    port = free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "airtank", "serve", "--port", str(port)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        t0 = time.monotonic()
+        while True:
+            try:
+                r = httpx.get(f"http://127.0.0.1:{port}/api/version", timeout=1.0)
+                break
+            except httpx.TransportError:
+                assert proc.poll() is None, proc.stdout.read() if proc.stdout else ""
+                assert time.monotonic() - t0 < 30, "airtank serve did not start"
+                time.sleep(0.2)
+        assert r.status_code == 200 and "discharge" in r.json()["kinds"]
+        assert httpx.get(f"http://127.0.0.1:{port}/").status_code == 200
+    finally:
+        proc.terminate()
+        proc.wait(10)
+
+
+def test_serve_refuses_a_bad_port(capsys):
+    from airtank.cli.main import main
+
+    assert main(["serve", "--port", "70000"]) == 2
+    err = capsys.readouterr().err
+    assert "--port" in err and "65535" in err and err.count("\n") == 1

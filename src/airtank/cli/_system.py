@@ -24,9 +24,9 @@ def register(app: typer.Typer) -> None:
     @app.command("system")
     def system(
         case: Path = typer.Argument(..., help="TOML case file of the plant (see examples/system-plant.toml)."),
-        duration: str | None = typer.Option(None, "--duration", help="Simulated time, e.g. '8 h', '7 d', '365 d' (overrides [simulation] duration)."),
+        duration: str | None = typer.Option(None, "--duration", help="Simulated time, e.g. '8 h', '7 d', '365 d' (overrides simulation.duration of the case)."),
         output_step: str | None = typer.Option(None, "--output-step", help="Sampling step of the time series in --csv/--plot, e.g. '10 s' (does not change the figures)."),
-        volumes: str | None = typer.Option(None, "--volumes", help="Receiver-upsizing study: comma-separated volumes, e.g. '1 m3,2 m3,4 m3' (overrides [study])."),
+        volumes: str | None = typer.Option(None, "--volumes", help="Receiver-upsizing study: comma-separated volumes, e.g. '1 m3,2 m3,4 m3' (overrides study.receiver_volumes)."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key)."),
         csv: Path | None = typer.Option(None, "--csv", help="Write the pressure/compressor time series to this CSV file."),
         plot: Path | None = typer.Option(None, "--plot", help="Write an interactive HTML plot to this file."),

@@ -219,3 +219,25 @@ def test_range_vs_speed_reports_unreachable_speeds():
     assert [("error" in e) for e in out] == [False, False, True]
     assert "free speed" in out[2]["error"]
     assert out[0]["range_m"] > 0 and out[1]["range_m"] > 0
+
+
+def test_valve_limits_the_motor_pressure_where_its_flow_meets_the_consumption():
+    from airtank.gas import get_gas
+    from airtank.vehicle.model import _Model
+
+    body, motor, trans = _parts()
+    valve = ISO6358(0.3e-8, 0.3)
+    reg = Regulator(PA + 6.3 * BAR, 1 * BAR)
+    v_open = max_speed(body, motor, trans, reg.set_pressure)
+    v_valve = max_speed(body, motor, trans, reg.set_pressure, valve=valve)
+    assert v_valve < 0.99 * v_open
+    md = _Model(body, motor, trans, HighPressureTank(1e-2, 100 * BAR, gas="ideal"), reg,
+                SpeedProfile.constant(v_valve), valve, None, T0, PA)
+    n = trans.motor_speed(60 * v_valve / (math.pi * body.wheel_diameter))
+    p_in = md.p_in_max(reg.set_pressure, n)
+    g = get_gas("air", "ideal")
+    # fully open valve passes exactly what the motor takes at that inlet pressure (ISO 6358)
+    assert valve.qm(reg.set_pressure, T0, p_in, T0, g) == pytest.approx(motor.mass_flow(n, p_in, T0, g), rel=1e-6)
+    # and at the highest speed the motor's torque there equals the load (eq. 102 meets eq. 94-97)
+    T_L = body.force(v_valve, 0, 0) * body.wheel_diameter / 2 / (trans.ratio * trans.efficiency)
+    assert motor.torque(n, p_in) == pytest.approx(T_L, rel=1e-6)

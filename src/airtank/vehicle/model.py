@@ -224,11 +224,14 @@ class _Model:
         self.gas = get_gas("air", tank.gas, p_max=tank.p0, T_min=min(self.T0, T_amb) - 60.0,
                            T_max=max(self.T0, T_amb) + 10.0)
         self.gas.check(tank.p0, self.T0, "pressure")
+        self.assumptions: list[str] = ["air reaches the motor at ambient temperature (regulator and "
+                                       "lines exchange heat)"]
         self.valve = valve
         if valve is not None and hasattr(valve, "equivalent") and not hasattr(valve, "C"):
             self.valve = valve.equivalent()
-        self.assumptions: list[str] = ["air reaches the motor at ambient temperature (regulator and "
-                                       "lines exchange heat)"]
+            self.assumptions.append(
+                f"valves in series replaced by their fitted ISO 6358 equivalent C = "
+                f"{self.valve.C / 1e-8:.4g} dm3/(s*bar), b = {self.valve.b:.3g} (flow.network.Series.equivalent)")
         self.vessel: Vessel | None = tank.vessel
         if tank.thermal == "heat-transfer" and self.vessel is None:
             self.vessel = vessel_for_volume(tank.volume)

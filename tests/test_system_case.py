@@ -165,3 +165,12 @@ def test_simulate_rejects_wrong_types():
         simulate(42)
     with pytest.raises(InputError, match=r"receiver\.initial_pressure"):
         simulate(case(receiver={"volume": "2 m3", "initial_pressure": "0.5 bar(a)"}))
+
+
+def test_review_upsizing_claim_idle_period():
+    # review §1: "a tank upsizing from 2.5 m3 to 4.2 m3 should increase the compressor idle
+    # time by 62 %".  Under eq. (1)'s assumptions each idle period grows as V (+68 %), the
+    # total idle time does not change (it is set by the demand).
+    rows = volume_study(case(simulation={"duration": "20 h"}), [2.5, 4.2])
+    assert rows[1]["mean_idle_period_s_change"] == pytest.approx(4.2 / 2.5 - 1, abs=0.01)
+    assert rows[1]["idle_time_s_change"] == pytest.approx(0.0, abs=0.01)

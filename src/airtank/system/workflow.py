@@ -169,7 +169,10 @@ simulate_system = simulate  #: the name under which :func:`simulate` is exported
 def volume_study(case_or_path: Any, volumes: list[float]) -> list[dict[str, Any]]:
     """Run the case for each receiver volume [m³]; the review's "bigger tank, fewer cycles".
 
-    Returns one row per volume with the main figures and their change against the first.
+    Returns one row per volume with the main figures and their change against the first
+    (``*_change``, a fraction).  ``mean_idle_period_s`` is the idle (unloaded or stopped)
+    time per load cycle: the length of one idle period, which grows with V, while the total
+    idle time is set by the demand.
     """
     case = _as_case(case_or_path)
     rows: list[dict[str, Any]] = []
@@ -179,15 +182,17 @@ def volume_study(case_or_path: Any, volumes: list[float]) -> list[dict[str, Any]
         r = _run_case(c, None)
         s = r.summary
         idle = sum(x["unloaded_time_s"] + x["off_time_s"] for x in r.compressors)
+        n_loads = sum(x["loads"] for x in r.compressors)
         rows.append({"receiver_volume_m3": float(V), "cycles_per_hour": s["cycles_per_hour"],
                      "starts_per_hour": s["starts_per_hour"], "energy_kWh": s["energy_kWh"],
                      "spc_kWh_per_m3": s["spc_kWh_per_m3"], "cost": s["cost"], "co2_kg": s["co2_kg"],
                      "p_min_Pa": s["p_min_Pa"], "time_below_min_s": s["time_below_min_s"],
-                     "idle_time_s": idle})
+                     "idle_time_s": idle,
+                     "mean_idle_period_s": idle / n_loads if n_loads else c.duration})
     if rows:
         base = rows[0]
         for r_ in rows:
-            for key in ("cycles_per_hour", "energy_kWh", "idle_time_s"):
+            for key in ("cycles_per_hour", "energy_kWh", "idle_time_s", "mean_idle_period_s"):
                 b = base[key]
                 r_[f"{key}_change"] = (r_[key] / b - 1.0) if b else 0.0
     return rows

@@ -233,3 +233,10 @@ def test_jacobian_intervals_have_their_nominal_coverage():
         hits_C += _inside(C, r.ci["C"])
         hits_b += _inside(b, r.ci["b"])
     assert hits_C >= 135 and hits_b >= 135, (hits_C, hits_b)
+
+
+def test_constant_pressure_is_refused():
+    t = np.linspace(0, 10, 50)
+    p = np.full(t.size, 7e5)
+    with pytest.raises(InputError, match="does not change over the record"):
+        fit_flow(Log(t, p, {"p": (t, p)}, {"p": "p"}), "10 L")

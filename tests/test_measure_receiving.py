@@ -100,3 +100,11 @@ def test_receiving_errors():
         receiving_flow(lg, "10 L", p1="1.5 bar(a)")
     with pytest.raises(InputError, match="unknown method"):
         receiving_flow(lg, "10 L", p1="6 bar(g)", method="magic")
+
+
+def test_receiving_needs_enough_samples_per_window():
+    t = np.array([0.0, 1.0, 2.0])
+    p = np.array([1e5, 1.1e5, 1.2e5])
+    with pytest.raises(InputError, match="derivative window") as e:
+        receiving_flow(Log(t, p, {"p": (t, p)}, {"p": "p"}), "10 L", p1="6 bar(g)")
+    assert e.value.param == "window"

@@ -118,3 +118,10 @@ def test_heat_errors():
         fit_heat(Log(t, p, {"p": (t, p)}, {"p": "p"}))
     with pytest.raises(InputError, match="unknown recovery law"):
         fit_heat(Log(t, p + t, {"p": (t, p + t)}, {"p": "p"}), "50 L", law="cubic")
+
+
+def test_heat_refuses_a_record_with_the_valve_open(tmp_path):
+    log, _ = _log(tmp_path, "polytropic")
+    with pytest.raises(InputError, match="the valve seems to be open") as e:
+        fit_heat(log, "5 L")
+    assert e.value.param == "t_start"

@@ -181,6 +181,9 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     ps = _p_opt(supply, "supply", p_atm)
     if pb is not None and ps is not None:
         raise InputError("give --back (discharge) or --supply (charge), not both", param="supply")
+    if abs(float(p_all[-1] - p_all[0])) < 6 * noise_sigma(p_all) + 1e-4 * float(p_all[0]):
+        raise InputError(f"the pressure does not change over the record ({p_all[0] / 1e5:.5g} → "
+                         f"{p_all[-1] / 1e5:.5g} bar(a)): there is no charge or discharge to fit", param="log")
     falling = p_all[-1] < p_all[0]
     if ps is not None:
         scenario = "charge"

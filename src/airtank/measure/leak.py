@@ -203,7 +203,13 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
     else:
         ranges = [(0, t.size)]
     fits = [_fit_decay(t[a:b], p[a:b], level) for a, b in ranges]
+    from .signal import noise_sigma
+
     for f in fits:
+        drop = float(f["p"][0] - f["p"][-1])
+        if drop < 3 * noise_sigma(f["p"]) + 1e-9 * float(f["p"][0]):
+            warnings.append(f"interval {f['t0']:g}–{f['t1']:g} s: the pressure falls by {drop:.3g} Pa, not more than "
+                            "the noise: no leak measurable there (the interval gives an upper bound)")
         if float(np.min(f["p"])) < p_atm / 0.528:
             warnings.append(f"interval {f['t0']:g}–{f['t1']:g} s goes below {p_atm / 0.528 / 1e5:.3g} bar(a): "
                             "the leak is no longer choked there and the exponential law overstates the decay")

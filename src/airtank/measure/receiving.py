@@ -110,6 +110,9 @@ def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kap
         else:
             Ti = np.full_like(p, T1v)
         fac = V / (R_AIR * Ti)
+    if not lf.valid.any():
+        raise InputError(f"no sample has enough neighbours within the derivative window ({win:g} s) for a "
+                         "flow value: give a wider --window or a longer log", param="window")
     qm = fac * lf.dy
     qse = fac * lf.se_dy
     ok = lf.valid

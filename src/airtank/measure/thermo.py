@@ -268,6 +268,12 @@ def fit_heat(log: Log, volume: Any = None, *, vessel: Any = None, T_wall: Any = 
         raise InputError(f"unknown recovery law {law!r}: use natural (h ∝ ΔT^β) or exponential (constant h)",
                          param="law")
 
+    rel = abs(float(p[-1] - p[0])) / float(min(p[0], p[-1]))
+    if rel > 0.5:
+        raise InputError(f"after t = {ts0:g} s the pressure changes by {100 * rel:.0f} %: more than a temperature "
+                         "recovery of a closed tank can cause (Δp/p = ΔT/T); the valve seems to be open — give "
+                         "--t-start at the valve closing", param="t_start")
+
     def shape(tt: np.ndarray, tau: float, beta: float) -> np.ndarray:
         """Δ(t)/Δ0: exponential (β = 0) or (1 + β t/τ)^(-1/β) for h ∝ ΔT^β."""
         if beta < 1e-6:

@@ -154,6 +154,15 @@ def test_limits_give_clear_errors():
         simulate(body, motor, trans, tank, Regulator(PA + 9 * BAR), SpeedProfile.constant(1.0))
     with pytest.raises(InputError, match="acceleration"):
         simulate(body, motor, trans, tank, reg, SpeedProfile.cycle([0, 1, 10], [0, 2, 0], repeat=False))
+    # an acceleration the motor manages at standstill but not at the end of the ramp, where
+    # its torque has fallen along eq. 102: refused at the end of that segment
+    vmax = max_speed(body, motor, trans, reg.set_pressure)
+    ramp = SpeedProfile.cycle([0, 20, 40, 50], [0, 0.95 * vmax, 0.95 * vmax, 0], repeat=False)
+    a = 0.95 * vmax / 20
+    T_start = (body.force(0.0, a, 0.0) * 0.25) / (3 * 0.95)
+    assert T_start < motor.stall(reg.set_pressure)               # fine at standstill
+    with pytest.raises(InputError, match="at t = 20 s of the speed table with acceleration"):
+        simulate(body, motor, trans, tank, reg, ramp)
 
 
 def test_regulator_capacity_ends_the_run_where_capacity_meets_demand():

@@ -445,7 +445,7 @@ class VehicleResult:
 STOP_TEXT = {
     "tank_below_set_pressure": "the tank pressure fell to the regulator set pressure plus its minimum drop",
     "regulator_capacity": "the regulator, fully open, could no longer pass the motor's flow at its set pressure",
-    "motor_limit": "the motor could no longer follow the speed profile (buffer drained)",
+    "motor_limit": "the motor could no longer follow the speed profile (its supply pressure fell)",
     "profile_end": "the speed profile ended",
     "t_max": "the time limit t_max was reached",
 }
@@ -456,9 +456,12 @@ def _check_feasible(md: _Model) -> None:
     prof, mo = md.profile, md.motor
     times = [0.0] if prof.kind == "constant" else list(prof.t)
     p_set = md.reg.set_pressure
+    eps = 1e-9 * max(prof.period if prof.kind == "cycle" else 1.0, 1.0)
     for i, t in enumerate(times):
-        for side in (0.0, 1.0):
-            tt = t if prof.kind == "constant" else (t + side * 1e-9 if i < len(times) - 1 else t - 1e-9)
+        # both sides of each breakpoint: the end of one segment and the start of the next
+        sides = [t] if prof.kind == "constant" else (
+            ([t - eps] if i > 0 else []) + ([t + eps] if i < len(times) - 1 else []))
+        for tt in sides:
             o = md.op(tt, p_set)
             if o.T_req <= 0.0 or o.margin >= -1e-9 * max(1.0, o.T_req):
                 continue
@@ -552,7 +555,7 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
         return yy[IMB] - md.mb_full
 
     def ev_margin(t: float, yy: np.ndarray, mode: str) -> float:
-        o = md.op(t, md.buffer_p(yy[IMB]))
+        o = md.op(t, regulator.set_pressure if mode == "hold" else md.buffer_p(yy[IMB]))
         return o.margin if o.T_req > 0 else 1.0
 
     # a step size that cannot jump past the end of the air (the rhs is smooth at constant speed)
@@ -579,11 +582,11 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
                 stop = "regulator_capacity"
                 break
             mode = "refill"
-        evs: list[Any] = [ev_tank]
+        evs: list[Any] = [ev_tank, ev_margin]
         if mode == "hold":
             evs.append(ev_cap)
         else:
-            evs += [ev_full, ev_margin]
+            evs.append(ev_full)
         for e in evs:
             e.terminal = True  # type: ignore[attr-defined]
         ev_cap.direction = -1  # type: ignore[attr-defined]

@@ -140,6 +140,7 @@ def _finite(value: float, param: str | None, what: str) -> float:
 _FAST = {
     ("Pa", "Pa"): 1.0, ("kPa", "Pa"): 1e3, ("MPa", "Pa"): 1e6, ("hPa", "Pa"): 100.0,
     ("bar", "Pa"): 1e5, ("mbar", "Pa"): 100.0, ("psi", "Pa"): PSI, ("atm", "Pa"): 101325.0,
+    ("kgf/cm^2", "Pa"): 98066.5, ("at", "Pa"): 98066.5,
     ("m", "m"): 1.0, ("mm", "m"): 1e-3, ("cm", "m"): 1e-2, ("in", "m"): 0.0254, ("ft", "m"): 0.3048,
     ("m^3", "m^3"): 1.0, ("L", "m^3"): 1e-3, ("dm^3", "m^3"): 1e-3, ("ft^3", "m^3"): 0.3048**3,
     ("s", "s"): 1.0, ("min", "s"): 60.0, ("h", "s"): 3600.0, ("ms", "s"): 1e-3,
@@ -295,8 +296,6 @@ def pressure(
             else:
                 hint = f"'{num:g} {b}(g)' (gauge) or '{num:g} {b}(a)' (absolute)"
             raise InputError(f"{name} {text!r} does not say gauge or absolute: write {hint}", param=param)
-        if base == "kgf/cm^2" or base == "kgf/cm2":
-            base = "kgf_cm2"
         p = _convert(num, base, "Pa", param, what)
         if mark == "g":
             p += p_atm
@@ -403,10 +402,16 @@ def _split_reference(text: str, param: str | None) -> tuple[float, str, str | No
     # Nm3/h, Nm^3/min, Nl/min, NL/min
     m2 = re.match(r"^N(m3|m\^3|l|L|dm3|dm\^3)(.*)$", u)
     if m2:
+        if tag is not None:
+            raise InputError(f"{text!r} names two reference states (N… is normal and {tag}): keep one",
+                             param=param)
         tag = "normal"
         u = m2.group(1) + m2.group(2)
     m3 = re.match(r"^s(cfm|cfh|cf|cfs)$", u)
     if m3:
+        if tag is not None:
+            raise InputError(f"{text!r} names two reference states (s… is US standard and {tag}): keep one",
+                             param=param)
         tag = "scf"
         u = {"cfm": "ft^3/min", "cfh": "ft^3/hour", "cf": "ft^3", "cfs": "ft^3/s"}[m3.group(1)]
     if u in ("sL/min", "slpm", "SLPM"):

@@ -54,7 +54,7 @@ class Series:
 
     def __post_init__(self) -> None:
         if len(self.elements) < 1:
-            raise InputError("a series needs at least one component", param="components")
+            raise InputError("a series needs at least one component", param="component")
 
     def _downstream(self, el: Any, p_up: float, T: float, q: float, gas: Any) -> float:
         """Pressure downstream of ``el`` that passes mass flow q from p_up (≥ 0)."""
@@ -77,6 +77,8 @@ class Series:
         if pa == pb:
             return 0.0
         if pa < pb:
+            if not self.reverse:
+                return 0.0
             return -Series(self.elements[::-1]).qm(pb, Tb, pa, Ta, gas)
         qhi = min(el.qm(pa, Ta, 0.0, Ta, gas) for el in self.elements)
         if self._end_pressure(qhi * (1 - 1e-12), pa, Ta, gas) >= pb:
@@ -89,6 +91,11 @@ class Series:
 
     def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
         return self.qm(p1, T1, 1e-6 * p1, T1, gas)
+
+    @property
+    def reverse(self) -> bool:
+        """Reverse flow is possible only if every element lets it through."""
+        return all(getattr(e, "reverse", True) for e in self.elements)
 
     @property
     def b(self) -> float:
@@ -117,7 +124,7 @@ class Parallel:
 
     def __post_init__(self) -> None:
         if len(self.elements) < 1:
-            raise InputError("a parallel group needs at least one component", param="components")
+            raise InputError("a parallel group needs at least one component", param="component")
 
     def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
         return float(sum(el.qm(pa, Ta, pb, Tb, gas) for el in self.elements))

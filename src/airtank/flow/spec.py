@@ -78,6 +78,10 @@ def _single(text: str, param: str) -> Any:
         if "nozzle" in kv:
             if kind != "d":
                 raise InputError(f"a nozzle needs d= and cd=, got {spec!r}", param=param)
+            extra = [k for k in ("b", "m", "dpc") if k in kv]
+            if extra:
+                raise InputError(f"a nozzle takes its critical ratio from κ of the gas: remove {extra[0]}= from {spec!r} "
+                                 "(or drop 'nozzle' to use an ISO 6358 orifice with that b)", param=param)
             d = quantity(kv["d"], "m", param, what="nozzle diameter", positive=True)
             cd = _num(kv.get("cd", "0.84"), "cd", spec, param)
             return Nozzle(d, cd, reverse=rev)
@@ -123,12 +127,15 @@ def component(spec: Any, param: str = "outlet") -> Any:
     if not isinstance(spec, str) or not spec.strip():
         raise InputError("missing component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45' or 'd=3 mm, cd=0.8'",
                          param=param)
-    series = [s for s in spec.split(";") if s.strip()]
+    series = [s for s in spec.split(";") if s.strip(" |\t")]
     parts = []
     for s in series:
         par = [p for p in s.split("|") if p.strip()]
         els = [_single(p, param) for p in par]
         parts.append(els[0] if len(els) == 1 else Parallel(els))
+    if not parts:
+        raise InputError(f"component SPEC {spec!r} has no component, e.g. 'C=1.2 dm3/(s*bar), b=0.45'",
+                         param=param)
     return parts[0] if len(parts) == 1 else Series(parts)
 
 

@@ -24,7 +24,15 @@ second-virial correlation so that CoolProp is imported only when needed).
 from __future__ import annotations
 
 from .base import FLUIDS, P_MAX, P_MIN, T_MAX, T_MIN, GasModel, IdealGas
-from .select import choose_model, get_gas, virial_Z
+from .select import (
+           check_gas_phase,
+           choose_model,
+           choose_model_path,
+           dew_temperature,
+           get_gas,
+           virial_Z,
+)
 
 __all__ = ["FLUIDS", "P_MAX", "P_MIN", "T_MAX", "T_MIN", "GasModel", "IdealGas",
-           "choose_model", "get_gas", "virial_Z"]
+           "check_gas_phase", "choose_model", "choose_model_path", "dew_temperature", "get_gas",
+           "virial_Z"]

@@ -38,6 +38,54 @@ def choose_model(fluid: str, p_max: float, T_min: float, T_max: float) -> str:
     return "real" if worst > AUTO_TOLERANCE else "ideal"
 
 
+def choose_model_path(fluid: str, points: list[tuple[float, float]]) -> tuple[str, float]:
+    """``("ideal" | "real", worst |Z − 1|)`` over (p [Pa], T [K]) points of a run's path."""
+    worst = max(abs(virial_Z(fluid, p, T) - 1.0) for p, T in points)
+    return ("real" if worst > AUTO_TOLERANCE else "ideal"), worst
+
+
+def dew_temperature(fluid: str, p: float) -> float | None:
+    """Dew-point temperature [K] of air / nitrogen at p [Pa abs] (None above the critical
+    pressure).  Uses CoolProp (imported only when a state is cold enough to need it)."""
+    from .base import FLUIDS
+
+    name, _R, _k, _Tc, pc, _w = FLUIDS[check_fluid(fluid)]
+    if p >= pc:
+        return None
+    import CoolProp.CoolProp as CP
+
+    st = CP.AbstractState("HEOS", name)
+    st.update(CP.PQ_INPUTS, p, 1.0)
+    return float(st.T())
+
+
+#: below this temperature a state is checked against the dew line [K]
+COLD_CHECK_K = 140.0
+
+
+def check_gas_phase(fluid: str, p: float, T: float, param: str | None = None, when: str = "") -> None:
+    """Raise ModelRangeError if (p, T) is liquid or two-phase (the engine models a gas).
+
+    >>> check_gas_phase("air", 10e5, 293.15)   # fine
+    >>> check_gas_phase("air", 10e5, 100.0)
+    Traceback (most recent call last):
+    ...
+    airtank.errors.ModelRangeError: air at 10 bar(a) and 100 K is liquid or condensing (dew point 108.1 K): the gas models do not cover it
+    """
+    if T >= COLD_CHECK_K:
+        return
+    from ..errors import ModelRangeError
+    from .base import FLUIDS
+
+    Tc, _pc = FLUIDS[check_fluid(fluid)][3:5]
+    Td = dew_temperature(fluid, p)
+    limit = Td if Td is not None else Tc
+    if T <= limit:
+        what = f"dew point {limit:.4g} K" if Td is not None else f"below the critical temperature {Tc:.4g} K"
+        raise ModelRangeError(f"{fluid} at {p / 1e5:.4g} bar(a) and {T:.4g} K {when}is liquid or condensing "
+                              f"({what}): the gas models do not cover it", param=param)
+
+
 _CACHE: dict[tuple[str, str], Any] = {}
 
 

@@ -24,7 +24,6 @@ from ..constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.spec import component as parse_component
 from ..gas import get_gas
-from ..gas.select import choose_model
 from ..units import pressure, quantity, temperature
 from .engine import THERMAL, Link, Model, Network, Reservoir, Stop, TankNode, run
 from .result import TankResult
@@ -49,10 +48,11 @@ def _thermal(thermal: str | None, assumptions: list[str]) -> str:
 
 def _tank_geometry(volume: Any, vessel: Any, thermal: str, assumptions: list[str],
                    pv: str = "volume", pg: str = "vessel") -> tuple[float, Vessel | None]:
+    ov, og = pv.replace("_", "-"), pg.replace("_", "-")
     if volume is not None and vessel is not None:
-        raise InputError(f"give either --{pv} or --{pg}, not both", param=pv)
+        raise InputError(f"give either --{ov} or --{og}, not both", param=pv)
     if volume is None and vessel is None:
-        raise InputError(f"the tank needs a size: --{pv} (e.g. '50 L') or --{pg} ('D=0.3 m, L=0.7 m, wall=5 mm')",
+        raise InputError(f"the tank needs a size: --{ov} (e.g. '50 L') or --{og} ('D=0.3 m, L=0.7 m, wall=5 mm')",
                          param=pv)
     if vessel is not None:
         ves = parse_vessel(vessel, pg)
@@ -72,7 +72,21 @@ def _pressures_ok(gas: Any, ps: dict[str, float], temps: list[float]) -> None:
             gas.check(p, T, name)
 
 
-def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumptions: list[str]) -> Any:
+def _path(p_hi: float, p_lo: float, T_start: float, thermal: str, n: float | None,
+          kappa: float = KAPPA_AIR) -> list[tuple[float, float]]:
+    """(p, T) points a tank may pass through while its pressure goes from p_hi to p_lo:
+    the adiabat (the coldest path) unless isothermal; used for the gas-model choice."""
+    import numpy as np
+
+    ps = np.geomspace(p_hi, p_lo, 12)
+    if thermal == "isothermal":
+        return [(float(p), T_start) for p in ps]
+    e = ((n - 1.0) / n) if (thermal == "polytropic" and n) else (kappa - 1.0) / kappa
+    return [(float(p), T_start * (float(p) / p_hi) ** e) for p in ps]
+
+
+def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumptions: list[str],
+                path: list[tuple[float, float]] | None = None) -> Any:
     if isinstance(p_named, dict):
         names = list(p_named)
         p_all = [p_named[k] for k in names]
@@ -87,23 +101,24 @@ def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumpti
     f = "air" if fluid is None else str(fluid).lower().strip()
     if fluid is None:
         assumptions.append("fluid not given: air")
-    if g == "auto":
-        pmax = max(p_all)
-        m = choose_model(f if f != "n2" else "nitrogen", pmax, min(T_all), max(T_all))
-        if gas is None:
-            assumptions.append(f"gas model not given: auto chose {m} (ideal-gas density error "
-                               f"{'above' if m == 'real' else 'below'} 0.5 % up to {pmax / 1e5:.4g} bar(a))")
-        else:
-            assumptions.append(f"gas=auto chose {m} (ideal-gas density error "
-                               f"{'above' if m == 'real' else 'below'} 0.5 % up to {pmax / 1e5:.4g} bar(a))")
-        g = m
-    backend = get_gas(f, g)
-    from ..gas.base import range_check
+    from ..gas.base import check_fluid, range_check
+    from ..gas.select import check_gas_phase, choose_model_path
 
+    f = check_fluid(f)
+    pts = [(p, T) for p in p_all for T in T_all] + list(path or [])
     for p, name in zip(p_all, names, strict=True):
         for T in T_all:
-            range_check(p, T, name, backend.name)
-    return backend
+            range_check(p, T, name, "ideal" if g == "ideal" else "real")
+            check_gas_phase(f, p, T, name)
+    if g == "auto":
+        m, worst = choose_model_path(f, pts)
+        pmax = max(p_all)
+        word = "above" if m == "real" else "below"
+        assumptions.append(f"gas={'auto' if gas is not None else 'not given, auto'}: chose {m} (ideal-gas density "
+                           f"error up to {100 * worst:.2g} % over the run's pressures and temperatures, {word} 0.5 %; "
+                           f"p up to {pmax / 1e5:.4g} bar(a))")
+        g = m
+    return get_gas(f, g)
 
 
 def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]:
@@ -200,6 +215,8 @@ def _phases(raw: Any, model: Model, port_links: dict[str, int], t_end: float) ->
             pb, _ = model.node_pT(y, lk.b)
             hi, lo = max(pa, pb), min(pa, pb)
             reg = lk.component.regime(hi, lo) if hasattr(lk.component, "regime") else "subsonic"
+            if reg != "none" and model.link_flows(tm, y)[li] == 0.0:
+                reg = "none"
             if segs and segs[-1][0] == reg:
                 segs[-1] = (reg, segs[-1][1], b)
             else:
@@ -249,6 +266,12 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
             points: int, extra: dict[str, Any] | None = None) -> TankResult:
     model = Model(net)
     s = _sample(raw, model, t_end, points)
+    from ..gas.select import COLD_CHECK_K, check_gas_phase
+
+    for i in range(model.nt):
+        for k in np.nonzero(s["T"][i] < COLD_CHECK_K)[0]:
+            check_gas_phase(net.gas.fluid, float(s["p"][i, k]), float(s["T"][i, k]), "T0",
+                            when=f"(tank '{net.tanks[i].name}' at t = {s['t'][k]:.4g} s) ")
     phases, events = _phases(raw, model, port_links, t_end)
     y_end = raw.sol(t_end)
     energy = _energy(raw, model, y_end)
@@ -319,12 +342,13 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     comp = parse_component(outlet, "outlet")
     V, ves = _tank_geometry(volume, vessel, thermal_, assumptions)
     t0, tamb = _temps(T0, ambient, assumptions)
-    g = _select_gas(gas, fluid, {"p0": P0, "back": pb, **({"until": pu} if pu else {})}, [t0, tamb], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P0, "back": pb, **({"until": pu} if pu else {})}, [t0, tamb], assumptions,
+                    path=_path(P0, pu or pb, t0, thermal_, nn))
     _note_component(comp, assumptions, "outlet")
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(pb, tamb, "back")],
                   [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, P0, t0, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None,
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium="pressure" if pu is None else False,
               tau=_tau(g, V, P0, t0, comp))
     reached = bool(pu is not None and raw.stopped)
     if pu is not None and not reached:
@@ -391,7 +415,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
                   [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out, d_in=[_d_eff(comp)])
     tm = _tmax(t_max, g, V, ps, ts, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None,
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium="pressure" if pu is None else False,
               tau=_tau(g, V, ps, ts, comp))
     reached = bool(pu is not None and raw.stopped)
     if pu is not None and not reached:
@@ -437,7 +461,8 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     ts = tamb if T_supply is None else temperature(T_supply, "T_supply")
     if T_supply is None:
         assumptions.append("T_supply not given: equal to ambient")
-    g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, "back": pb}, [t0, tamb, ts], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, "back": pb}, [t0, tamb, ts], assumptions,
+                    path=_path(ps, pb, min(t0, ts), thermal_, nn))
     # isothermal steady state: q_in(ps -> p) = q_out(p -> pb)
     from scipy.optimize import brentq
 
@@ -446,7 +471,14 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     def bal(p: float) -> float:
         return cin.qm(ps, ts, p, Tss, g) - cout.qm(p, Tss, pb, tamb, g)
 
-    p_ss = float(brentq(bal, pb * (1 + 1e-12), ps * (1 - 1e-12), xtol=1e-9, rtol=1e-13))
+    lo, hi = pb * (1 + 1e-12), ps * (1 - 1e-12)
+    f_lo, f_hi = bal(lo), bal(hi)
+    if f_hi >= 0.0:  # the outlet passes nothing below the supply pressure (e.g. cracking)
+        p_ss = ps
+    elif f_lo <= 0.0:  # the inlet passes nothing above the back pressure
+        p_ss = pb
+    else:
+        p_ss = float(brentq(bal, lo, hi, xtol=1e-9, rtol=1e-13))
     q_ss = cout.qm(p_ss, Tss, pb, tamb, g)
     pu = None if until is None else pressure(until, "until", p_atm=patm)
     if pu is not None and not (min(P0, p_ss) < pu < max(P0, p_ss)):
@@ -497,7 +529,8 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     V2, ves2 = _tank_geometry(volume_2, vessel_2, thermal_, assumptions, "volume_2", "vessel_2")
     t1, tamb = _temps(T0, ambient, assumptions)
     t2 = t1 if T0_2 is None else temperature(T0_2, "T0_2")
-    g = _select_gas(gas, fluid, {"p0": P1, "p0_2": P2}, [t1, t2, tamb], assumptions)
+    g = _select_gas(gas, fluid, {"p0": P1, "p0_2": P2}, [t1, t2, tamb], assumptions,
+                    path=_path(P1, P2, t1, thermal_, nn))
     p_eq_iso = (P1 * V1 / t1 + P2 * V2 / t2) / (V1 / t1 + V2 / t2)
     pu = None if until is None else pressure(until, "until", p_atm=patm)
     if pu is not None and not (p_eq_iso < pu < P1):
@@ -507,7 +540,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     net = Network([TankNode(V1, P1, t1, ves1, "tank1"), TankNode(V2, P2, t2, ves2, "tank2")], [],
                   [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out, d_in=[0.0, _d_eff(comp)])
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium=pu is None,
+    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium="pressure" if pu is None else False,
               tau=_tau(g, min(V1, V2), P1, t1, comp))
     reached = bool(pu is not None and raw.stopped)
     t_end = float(raw.t[-1])
@@ -539,6 +572,8 @@ def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = 
     q = comp.qm(P1, t1, P2, t1, g)
     hi, lo = max(P1, P2), min(P1, P2)
     reg = comp.regime(hi, lo) if hasattr(comp, "regime") else "subsonic"
+    if q == 0.0:
+        reg = "none"
     assumptions: list[str] = []
     _note_component(comp, assumptions, "component")
     if T1 is None:

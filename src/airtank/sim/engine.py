@@ -37,6 +37,13 @@ from .tank import Vessel
 
 THERMAL = ("isothermal", "adiabatic", "polytropic", "heat-transfer")
 
+#: right-hand-side evaluations after which DOP853 hands a (stiff) run to LSODA
+STIFF_CALLS = 20_000
+
+
+class _TooStiff(Exception):
+    pass
+
 
 @dataclass
 class TankNode:
@@ -126,6 +133,11 @@ class Model:
                 raise InputError("thermal model 'polytropic' needs the polytropic index n (e.g. --n 1.3)", param="n")
             if not (0.5 <= net.n <= 2.0):
                 raise InputError(f"polytropic index n = {net.n:g} is outside [0.5, 2]", param="n")
+        if not (math.isfinite(net.h_out) and net.h_out >= 0.0):
+            raise InputError(f"outer heat-transfer coefficient h_out = {net.h_out!r} W/(m2 K) must be a finite "
+                             "number >= 0", param="h_out")
+        if not (math.isfinite(net.T_amb) and net.T_amb > 0.0):
+            raise InputError(f"ambient temperature {net.T_amb!r} K must be positive", param="ambient")
         self.net = net
         self.n_poly = float(net.n) if net.n is not None else 1.0
         g = net.gas
@@ -344,7 +356,7 @@ class Model:
 
 
 def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
-        atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool = False,
+        atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool | str = False,
         tau: float = 1.0) -> RawRun:
     """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
     rate below 1e-9 per time scale ``tau`` [s])."""
@@ -373,7 +385,21 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
 
         ev_stop.terminal = True  # type: ignore[attr-defined]
         events.append(ev_stop)
-    if equilibrium:
+    if equilibrium == "pressure":
+        # mechanical equilibrium: every component sees |Δp| < 1e-9·p (the wall may still be
+        # warming the gas, which would take hours of simulated time and change nothing else)
+        def ev_eq(t: float, y: np.ndarray) -> float:
+            worst = 0.0
+            for lk in net.links:
+                pa, _ = model.node_pT(y, lk.a)
+                pb, _ = model.node_pT(y, lk.b)
+                worst = max(worst, abs(pa - pb) / max(pa, pb))
+            return worst - 1e-9
+
+        ev_eq.terminal = True  # type: ignore[attr-defined]
+        ev_eq.direction = -1  # type: ignore[attr-defined]
+        events.append(ev_eq)
+    elif equilibrium:
         def ev_eq(t: float, y: np.ndarray) -> float:
             d = model.rhs(t, y)
             rate = max(abs(d[3 * i]) / max(y[3 * i], 1e-30) for i in range(nt))
@@ -383,21 +409,36 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
         ev_eq.direction = -1  # type: ignore[attr-defined]
         events.append(ev_eq)
     sol = None
-    for method in ("DOP853", "LSODA", "Radau"):
-        # DOP853 (explicit, 8th order) for the usual non-stiff runs; an implicit method if
-        # it fails (small volumes behind large valves make the problem stiff)
+    # DOP853 (explicit, 8th order) for the usual non-stiff runs; LSODA (switches to BDF when
+    # stiff) first for runs to equilibrium, where the fast flow near Δp → 0 meets the slow
+    # thermal relaxation of the wall, and as the fallback when DOP853 fails or needs more
+    # than STIFF_CALLS right-hand-side evaluations (small volumes behind large valves).
+    methods = ("LSODA", "DOP853", "Radau") if equilibrium else ("DOP853", "LSODA", "Radau")
+    for method in methods:
+        budget = STIFF_CALLS if method == "DOP853" else None
+
+        def fun(t: float, y: np.ndarray, budget: int | None = budget) -> np.ndarray:
+            if budget is not None and model.calls > budget:
+                raise _TooStiff
+            return model.rhs(t, y)
+
+        model.calls = 0
         try:
-            sol = solve_ivp(model.rhs, (0.0, t_max), y0, method=method, rtol=max(rtol, 1e-12),
+            sol = solve_ivp(fun, (0.0, t_max), y0, method=method, rtol=max(rtol, 1e-12),
                             atol=atol, dense_output=True, events=events, max_step=max_step)
+        except _TooStiff:
+            sol = None
+            continue
         except (ModelRangeError, InputError):
             raise
         except (ValueError, ZeroDivisionError, FloatingPointError) as exc:
             raise ModelRangeError(f"gas state left the backend's range during the run: {exc}") from None
         if sol.status >= 0 and np.all(np.isfinite(sol.y[:, -1])):
             break
-    assert sol is not None
+    if sol is None:
+        raise ConvergenceError("the integration failed with every method (the problem is too stiff)")
     if sol.status < 0 or not np.all(np.isfinite(sol.y[:, -1])):
         raise ConvergenceError(f"the integration failed: {sol.message} (a state may have left the gas "
                                "model's range: check temperatures and pressures)")
     stopped = sol.status == 1
-    return RawRun(sol.t, sol.y, sol.sol, list(sol.t_events), stopped, sol.message, net, model.calls)
+    return RawRun(sol.t, sol.y, sol.sol, list(sol.t_events), stopped, f"{method}: {sol.message}", net, model.calls)

@@ -112,7 +112,13 @@ class TankResult:
             suf = "" if i == 0 else f"_{nm}"
             cols += [f"p_Pa{suf}", f"T_K{suf}", f"Tw_K{suf}", f"m_kg{suf}", f"qm_in_kg_s{suf}", f"qm_out_kg_s{suf}"]
             data += [self.p[i], self.T[i], self.Tw[i], self.m[i], self.qm_in[i], self.qm_out[i]]
-        with open(path, "w", newline="") as fh:
+        try:
+            fh = open(path, "w", newline="")
+        except OSError as exc:
+            from ..errors import InputError
+
+            raise InputError(f"cannot write {str(path)!r}: {exc.strerror or exc}", param="csv") from None
+        with fh:
             w = csv.writer(fh)
             w.writerow(cols)
             for row in zip(*data, strict=True):
@@ -155,7 +161,10 @@ class TankResult:
         path = Path(path)
         fig = self.figure()
         if path.suffix.lower() in (".html", ".htm"):
-            fig.write_html(str(path), include_plotlyjs="cdn")
+            try:
+                fig.write_html(str(path), include_plotlyjs=True)
+            except OSError as exc:
+                raise InputError(f"cannot write {str(path)!r}: {exc.strerror or exc}", param="plot") from None
             return
         if path.suffix.lower() in (".png", ".svg", ".pdf"):
             try:

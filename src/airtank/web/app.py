@@ -81,6 +81,26 @@ def _plotly_js() -> Path:
     return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
 
 
+_ESC = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+
+
+def _toml_str(s: str) -> str:
+    r"""A TOML basic string: quotes, backslashes and control characters escaped.
+
+    >>> print(_toml_str('say "hi"\tC:\\tmp' + chr(127)))
+    "say \"hi\"\tC:\\tmp\u007F"
+    """
+    out = []
+    for ch in s:
+        if ch in _ESC:
+            out.append(_ESC[ch])
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
 def case_to_toml(data: dict[str, Any]) -> str:
     """Write a case dict (strings, numbers, tables, a list of step tables) as TOML text.
 
@@ -101,12 +121,12 @@ def case_to_toml(data: dict[str, Any]) -> str:
             return repr(v)
         if isinstance(v, list):
             return "[" + ", ".join(val(x) for x in v) + "]"
-        return json.dumps(str(v), ensure_ascii=False)
+        return _toml_str(str(v))
 
     def key(k: str) -> str:
         import re
 
-        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else json.dumps(k)
+        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else _toml_str(k)
 
     lines: list[str] = []
     tables: list[tuple[str, Any]] = []

@@ -240,3 +240,12 @@ def test_constant_pressure_is_refused():
     p = np.full(t.size, 7e5)
     with pytest.raises(InputError, match="does not change over the record"):
         fit_flow(Log(t, p, {"p": (t, p)}, {"p": "p"}), "10 L")
+
+
+def test_fit_stops_where_the_valve_closed(tmp_path):
+    log, truth = _log(tmp_path, "recovery")
+    # discharge 8 → 3 bar(a) (choked throughout: b fixed), then the valve closes and p recovers
+    r = fit_flow(log, truth["V_m3"], thermal="heat-transfer", vessel=truth["vessel"], b=0.4)
+    assert any("valve closed" in a for a in r.assumptions)
+    assert max(r.series["residuals"]["time_s"]) <= truth["t_close_s"]
+    assert _inside(2e-8, r["C_m3_s_Pa_ci"])

@@ -119,6 +119,20 @@ def _onset(t: np.ndarray, p: np.ndarray, direction: float) -> int:
     return int(moved[0]) - 1
 
 
+def _closing(t: np.ndarray, p: np.ndarray, direction: float, i0: int) -> int:
+    """End index (exclusive) of the flow: where the smoothed pressure turns back by more
+    than the noise (the valve closed and the gas temperature recovers); else the end."""
+    pts = 15  # the smoothing window (samples): the kink is blurred over half of it
+    lf = local_poly(t, p)
+    ps = np.where(lf.valid, lf.y, p)
+    k = int(np.argmax(ps[i0:]) if direction > 0 else np.argmin(ps[i0:])) + i0
+    back = direction * (ps[k] - ps[-1])
+    thr = 6.0 * noise_sigma(p) + 1e-3 * float(abs(ps[k]))
+    if k < t.size - 5 and back > thr:
+        return max(k + 1 - pts // 2, i0 + 8)
+    return t.size
+
+
 def _thermal_name(thermal: Any) -> str:
     if thermal is None:
         return "isothermal"
@@ -214,9 +228,15 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             assumptions.append(f"fit starts at the valve opening detected at t = {t_all[i0]:g} s")
     else:
         i0 = 0
-    t = t_all[i0:] - t_all[i0]
-    p = p_all[i0:]
+    i1 = t_all.size
+    if t_end is None:
+        i1 = _closing(t_all, p_all, direction, i0)
+        if i1 < t_all.size:
+            assumptions.append(f"fit ends where the valve closed (the pressure turns back) at t = {t_all[i1 - 1]:g} s")
+    t = t_all[i0:i1] - t_all[i0]
+    p = p_all[i0:i1]
     t_off = float(t_all[i0])
+    t_last = float(t_all[i1 - 1])
     if t.size < 8:
         raise InputError(f"only {t.size} samples after the valve opening: a fit needs at least 8", param="log")
     # temperatures
@@ -288,9 +308,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             return model(x) - pp
     elif th == "measured":
         tj, pj, Tj = log.joint("p", "T")
-        sel = tj >= t_off
-        if _t_opt(t_end, "t_end") is not None:
-            sel &= tj <= float(_t_opt(t_end, "t_end"))  # type: ignore[arg-type]
+        sel = (tj >= t_off) & (tj <= t_last)
         tt, pp, Tm = tj[sel] - t_off, pj[sel], Tj[sel]
         if tt.size < 8:
             raise InputError("fewer than 8 rows have both pressure and temperature", param="log")

@@ -198,6 +198,8 @@ def test_flow_error_paths(tmp_path):
         fit_flow(log, "10 L", thermal="magic")
     with pytest.raises(InputError, match="must be positive"):
         fit_flow(log, "-1 L")
+    with pytest.raises(InputError, match="ideal-gas quadrature"):
+        fit_flow(log, "10 L", gas="real")
     with pytest.raises(InputError, match=r"b = 1\.2 is outside"):
         fit_flow(log, "10 L", b=1.2)
     clog, _ = _log(tmp_path, "charge_m")

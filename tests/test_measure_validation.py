@@ -59,6 +59,12 @@ def test_haque_effective_conductance_of_the_orifice():
     # ideal gas at 150 bar (Z of N2 ≈ 1.0 at 288 K) and the engine's heat transfer: C within
     # 3.0 % of the nominal orifice when written; fail if the error exceeds 5 %
     assert r["C_m3_s_Pa"] / C_nom == pytest.approx(1.0, abs=0.05)
+    # real gas (CoolProp): the residuals fall from 2.8 to 1.1 bar rms; C is then 5.1 % below
+    # the nominal cd = 0.8 (a value "commonly used to match this run", not measured)
+    rr = fit_flow(log, V, back="101300 Pa(a)", thermal="heat-transfer", fluid="nitrogen", b=0.528, t_start=0,
+                  vessel="D=0.273 m, L=1.524 m, wall=25 mm, vertical", gas="real")
+    assert rr["rmse_Pa"] < 0.5 * r["rmse_Pa"]
+    assert rr["C_m3_s_Pa"] / C_nom == pytest.approx(1.0, abs=0.08)
 
 
 def test_thorncroft_effective_conductance_and_n():

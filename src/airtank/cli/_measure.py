@@ -89,6 +89,7 @@ def register(app: typer.Typer) -> None:
         t_end: str = typer.Option(None, "--t-end", help="Fit up to this time [s]."),
         bootstrap: int = typer.Option(0, "--bootstrap", help="Block-bootstrap refits for the intervals (0: Jacobian)."),
         fluid: str = typer.Option("air", "--fluid", help="air or nitrogen."),
+        gas: str = typer.Option("ideal", "--gas", help="ideal, or real (CoolProp; with --thermal measured/heat-transfer)."),
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
         p_unit: str = typer.Option(None, "--p-unit", help="Pressure unit when the header has none, e.g. 'bar(g)'."),
@@ -105,7 +106,7 @@ def register(app: typer.Typer) -> None:
         lg = _read(log, time_col, p_col, T_col, None, None, None, t_unit, p_unit, T_unit, p_atm, sheet)
         r = fit_flow(lg, volume, back=back, supply=supply, T_supply=T_supply, thermal=thermal, n=n, b=b, m=m,
                      fit_m=fit_m, T0=T0, vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
-                     fluid=fluid)
+                     fluid=fluid, gas=gas)
         v = r.values
         rows = [("C", _fmt_ci(v["C_m3_s_Pa"], v["C_m3_s_Pa_ci"], 1e8, "dm³/(s·bar)")),
                 ("b", _fmt_ci(v["b"], None if v["b_fixed"] else v["b_ci"]) + (" (fixed)" if v["b_fixed"] else "")),

@@ -152,7 +152,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
              thermal: Any = "isothermal", n: Any = None, b: Any = None, m: Any = None,
              fit_m: bool = False, T0: Any = None, vessel: Any = None, t_start: Any = None,
              t_end: Any = None, level: float = 0.95, bootstrap: int = 0, fluid: str = "air",
-             h_out: float = 5.0) -> FitResult:
+             h_out: float = 5.0, gas: str = "ideal") -> FitResult:
     """Identify C, b (and m) of a component from a tank discharge or charge record.
 
     Parameters
@@ -171,6 +171,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     t_start, t_end : part of the log to fit [s] (default: from the valve opening on)
     level : confidence level of the intervals
     bootstrap : number of block-bootstrap refits instead of the Jacobian interval
+    gas : "ideal" or "real" (CoolProp HEOS; with thermal "measured" or "heat-transfer")
 
     Returns
     -------
@@ -186,9 +187,15 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     assumptions: list[str] = []
     warnings: list[str] = []
     V = quantity(volume, "m^3", "volume", what="tank volume", positive=True)
-    gas = get_gas(fluid, "ideal")
-    R = float(gas.R)
-    kappa = float(getattr(gas, "kappa0", KAPPA_AIR)) if hasattr(gas, "kappa0") else KAPPA_AIR
+    gmodel = str(gas).lower().strip()
+    if gmodel not in ("ideal", "real"):
+        raise InputError(f"unknown gas model {gas!r}: use ideal or real (CoolProp)", param="gas")
+    if gmodel == "real" and th not in ("measured", "heat-transfer"):
+        raise InputError(f"the '{th}' tank model is an ideal-gas quadrature: with --gas real use --thermal "
+                         "measured or heat-transfer", param="gas")
+    gas_ = get_gas(fluid, gmodel)
+    R = float(gas_.R)
+    kappa = KAPPA_AIR
     lg = log.window(_t_opt(t_start, "t_start"), _t_opt(t_end, "t_end"))
     t_all, p_all = lg.t, lg.p
     pb = _p_opt(back, "back", p_atm)
@@ -315,6 +322,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         lpv, ltv = local_poly(tt, pp), local_poly(tt, Tm)
         ps_ = np.where(lpv.valid, lpv.y, pp)
         Ts_ = np.where(ltv.valid, ltv.y, Tm)
+        rho_meas = np.array([gas_.rho(float(a), float(b_)) for a, b_ in zip(pp, Tm, strict=True)])
 
         def model(x: np.ndarray) -> np.ndarray:
             C, bb, mm, p0 = unpack(x)
@@ -323,8 +331,9 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             else:
                 q = mass_flow(C, bb, mm, p_ref, ps_, Ts, R=R)
             mint = np.concatenate([[0.0], np.cumsum(0.5 * (q[1:] + q[:-1]) * np.diff(tt))])
-            m0 = p0 * V / (R * Tm[0])
-            return (m0 + mint) * R * Tm / V
+            m0 = V * gas_.rho(float(p0), float(Tm[0]))
+            # the model's mass as a pressure: p_i · m/m_meas,i (= m R T_i/V for the ideal gas)
+            return (m0 + mint) / (rho_meas * V) * pp
 
         def resid(x: np.ndarray) -> np.ndarray:
             return model(x) - pp
@@ -349,14 +358,16 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
             comp = ISO6358(float(C), float(bb), float(mm))
             if scenario == "discharge":
                 net = Network([TankNode(V, p0, T0v, ves, "tank")], [Reservoir(p_ref, T_amb, "back")],
-                              [Link(0, 1, comp, "outlet")], gas, "heat-transfer", None, T_amb, h_out)
+                              [Link(0, 1, comp, "outlet")], gas_, "heat-transfer", None, T_amb, h_out)
             else:
                 net = Network([TankNode(V, p0, T0v, ves, "tank")], [Reservoir(p_ref, Ts, "supply")],
-                              [Link(1, 0, comp, "inlet")], gas, "heat-transfer", None, T_amb, h_out,
+                              [Link(1, 0, comp, "inlet")], gas_, "heat-transfer", None, T_amb, h_out,
                               d_in=[math.sqrt(4 * C / (math.pi * orifice_K()))])
             raw = run(net, float(tt[-1]) * 1.0001 + 1e-9, None, rtol=1e-7)
             Y = raw.sol(tt)
-            return Y[0] * R * Y[1] / V
+            if gmodel == "ideal":
+                return Y[0] * R * Y[1] / V
+            return np.array([gas_.pressure(float(mk) / V, float(Tk)) for mk, Tk in zip(Y[0], Y[1], strict=True)])
 
         def resid(x: np.ndarray) -> np.ndarray:
             return model(x) - pp
@@ -438,7 +449,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         fit.ci["b"] = (min(r_max, fit.ci["b"][0]), 0.98)
         warnings[:] = [w for w in warnings if not w.startswith("the data cannot identify b")
                        and "collinear" not in w]
-    if float(np.max(pp)) > 5e6:
+    if float(np.max(pp)) > 5e6 and gmodel == "ideal":
         warnings.append(f"the record reaches {np.max(pp) / 1e5:.4g} bar(a): the fit uses the ideal gas, whose density "
                         "is off by |1 − Z| there (Z of air 0.988 at 100 bar, 1.10 at 300 bar, 1.32 at 500 bar, "
                         "REFERENCE.md §3); C is biased by about as much")
@@ -450,7 +461,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     # instantaneous mass flow from the record and the flow-rate characteristic
     if th == "measured":
         tq, pq, Tq = tt, pp, Tm
-        rho = pq / (R * Tq)
+        rho = rho_meas if gmodel == "real" else pq / (R * Tq)
         lr = local_poly(tq, rho)
         qm = direction * V * lr.dy
         qse = V * lr.se_dy
@@ -477,6 +488,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     values: dict[str, Any] = {
         "scenario": scenario,
         "thermal": th,
+        "gas": gmodel,
         "C_m3_s_Pa": C,
         "C_m3_s_Pa_ci": list(fit.ci["C"]),
         "C_dm3_s_bar": C / 1e-8,

@@ -180,13 +180,15 @@ def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.n
     Qout = np.zeros_like(P)
     Y = raw.sol(ts)
     links = model.net.links
+    ht = model.net.thermal == "heat-transfer"
     for k in range(ts.size):
         y = Y[:, k]
+        st = model.states(y)
         for i in range(nt):
-            p, Ti, _, twi = model.tank_state(y, i)
+            p, Ti, _, twi = st[i]
             P[i, k], T[i, k], M[i, k] = p, Ti, y[3 * i]
-            Tw[i, k] = twi if model.net.thermal == "heat-transfer" else Ti
-        for lk, q in zip(links, model.link_flows(float(ts[k]), y), strict=True):
+            Tw[i, k] = twi if ht else Ti
+        for lk, q in zip(links, model.link_flows(float(ts[k]), y, st), strict=True):
             src, dst = (lk.a, lk.b) if q > 0 else (lk.b, lk.a)
             if src < nt:
                 Qout[src, k] += abs(q)

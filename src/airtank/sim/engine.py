@@ -204,22 +204,47 @@ class Model:
         r = self.net.reservoirs[j - self.nt]
         return r.p, r.T
 
-    def link_flows(self, t: float, y: np.ndarray) -> list[float]:
-        """Signed mass flow of every link at state y [kg/s]."""
+    def states(self, y: np.ndarray) -> list[tuple[float, float, float, float]]:
+        """(p, T, rho, Tw) of every tank; for real gas also refreshes the (κ, Z) cache the
+        nozzles use (one CoolProp update per tank)."""
         g = self.net.gas
-        if self.real:
-            cache = dict(self.res_kz)
-            for i in range(self.nt):
+        out = []
+        cache = dict(self.res_kz) if self.real else None
+        for i in range(self.nt):
+            if self.real and self.net.thermal != "polytropic":
                 tk = self.net.tanks[i]
                 rho = y[3 * i] / tk.V
-                _, T, _, _ = self.tank_state(y, i)
+                T = tk.T0 if self.net.thermal == "isothermal" else y[3 * i + 1]
+                if not (rho > 0.0 and T > 0.0):
+                    raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {y[3 * i]:g} kg, T = {T:g} K)")
                 p, _u, _h, cv, _d, cp = g.props_cp(rho, T)
+                out.append((p, T, rho, y[3 * i + 2]))
+                assert cache is not None
                 cache[(p, T)] = (cp / cv, p / (rho * g.R * T))
+            else:
+                out.append(self.tank_state(y, i))
+        if cache is not None:
             g.kz_cache = cache
+        return out
+
+    def link_flows(self, t: float, y: np.ndarray,
+                   states: list[tuple[float, float, float, float]] | None = None) -> list[float]:
+        """Signed mass flow of every link at state y [kg/s]."""
+        g = self.net.gas
+        st = self.states(y) if states is None else states
+        nt = self.nt
         out = []
         for lk in self.net.links:
-            pa, Ta = self.node_pT(y, lk.a)
-            pb, Tb = self.node_pT(y, lk.b)
+            if lk.a < nt:
+                pa, Ta = st[lk.a][0], st[lk.a][1]
+            else:
+                r = self.net.reservoirs[lk.a - nt]
+                pa, Ta = r.p, r.T
+            if lk.b < nt:
+                pb, Tb = st[lk.b][0], st[lk.b][1]
+            else:
+                r = self.net.reservoirs[lk.b - nt]
+                pb, Tb = r.p, r.T
             out.append(lk.component.qm(pa, Ta, pb, Tb, g))
         return out
 

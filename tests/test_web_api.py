@@ -196,3 +196,46 @@ def test_serve_refuses_a_bad_port(capsys):
     assert main(["serve", "--port", "70000"]) == 2
     err = capsys.readouterr().err
     assert "--port" in err and "65535" in err and err.count("\n") == 1
+
+
+def test_fit_a_log_upload_equals_the_measure_workflow(client):
+    import io
+    import json as _json
+
+    from airtank.measure.flow import fit_flow
+    from airtank.measure.log import read_log
+
+    path = ROOT / "examples" / "logs" / "discharge_isothermal.csv"
+    r = client.post("/api/fit/flow", files={"log": ("d.csv", path.read_bytes(), "text/csv")},
+                    data={"volume": "10 L"})
+    assert r.status_code == 200, r.text
+    got = r.json()["result"]
+    ref = fit_flow(read_log(io.StringIO(path.read_text())), "10 L").to_dict(series=False)
+    assert got["C_m3_s_Pa"] == ref["C_m3_s_Pa"] and got["b"] == ref["b"]
+    truth = _json.loads((ROOT / "examples" / "logs" / "truth.json").read_text())["discharge_isothermal"]
+    lo, hi = got["C_m3_s_Pa_ci"]
+    assert lo < truth["C_m3_s_Pa"] < hi                    # the log was made with C = 1.2 dm3/(s bar)
+    assert r.json()["figure"]["data"]
+
+
+@pytest.mark.parametrize(("files", "data", "param"), [
+    ({"log": ("x.csv", b"\xff\xfe\x00garbage", "text/csv")}, {"volume": "10 L"}, "log"),
+    ({"log": ("x.csv", b"t,p\n0,1\n1,2\n", "text/csv")}, {"volume": "10 L"}, "log"),
+    (None, {"volume": "10 L", "back": "7 bar"}, "back"),
+    (None, {"volume": "10"}, "volume"),
+    (None, {"volume": "10 L", "thermal": "cold"}, "thermal"),
+])
+def test_fit_bad_input_is_422_with_the_field(client, files, data, param):
+    path = ROOT / "examples" / "logs" / "discharge_isothermal.csv"
+    files = files or {"log": ("d.csv", path.read_bytes(), "text/csv")}
+    r = client.post("/api/fit/flow", files=files, data=data)
+    assert r.status_code == 422, r.text
+    assert r.json()["detail"][0]["param"] == param
+
+
+def test_fit_upload_size_limit(client):
+    from airtank.web.app import MAX_UPLOAD
+
+    big = b"t [s],p [bar(g)]\n" + b"0,1\n" * (MAX_UPLOAD // 4 + 10)
+    r = client.post("/api/fit/flow", files={"log": ("big.csv", big, "text/csv")}, data={"volume": "10 L"})
+    assert r.status_code == 413

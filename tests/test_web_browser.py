@@ -149,3 +149,24 @@ def test_loading_a_sequence_says_the_form_holds_one_scenario(page):
     page.set_input_files("#load-case", str(ROOT / "examples" / "demo.toml"))
     page.wait_for_function("() => document.getElementById('status').textContent.startsWith('cannot load')")
     assert "sequence of steps" in page.text_content("#general-error")
+
+
+def test_upload_a_log_and_see_the_fit(context, app_url):
+    pg = context.new_page()
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(app_url + "/fit")
+    pg.set_input_files("#f-log", str(ROOT / "examples" / "logs" / "discharge_isothermal.csv"))
+    pg.fill("#f-volume", "10 L")
+    pg.click("#fit")
+    pg.wait_for_selector("#plot .main-svg", timeout=30000)
+    c = pg.text_content("#r-C")
+    assert c.startswith("1.2 dm³/(s·bar)") or c.startswith("1.20"), c   # the log was made with C = 1.2
+    assert pg.locator("#plot .scatterlayer .trace").count() >= 2        # data, fit (and residuals)
+    # a bare pressure is refused next to its field
+    pg.fill("#f-back", "1 bar")
+    pg.click("#fit")
+    pg.wait_for_function("() => document.querySelector('[data-error=\"back\"]').textContent.length > 0")
+    assert "gauge or absolute" in pg.text_content('[data-error="back"]')
+    assert not errors, errors
+    pg.close()

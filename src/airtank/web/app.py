@@ -29,9 +29,9 @@ import threading
 import uuid
 from collections import OrderedDict
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
-from fastapi import FastAPI, Request
+from fastapi import FastAPI, File, Form, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse, Response
 from fastapi.staticfiles import StaticFiles
@@ -43,6 +43,7 @@ from ..errors import AirtankError, InputError
 __all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "RUN_TIMEOUT_S", "create_app"]
 
 MAX_BODY = 256_000
+MAX_UPLOAD = 4_000_000  #: measurement logs (POST /api/fit/...)
 RUN_TIMEOUT_S = 60.0
 MAX_CONCURRENT = 1  # the gas backends (CoolProp states) are shared
 KEEP_RUNS = 32
@@ -212,9 +213,10 @@ def create_app() -> FastAPI:
                 n = int(cl)
             except ValueError:
                 return JSONResponse(status_code=400, content={"detail": [_detail("body", "bad Content-Length")]})
-            if n > MAX_BODY:
+            limit = MAX_UPLOAD if request.url.path.startswith("/api/fit/") else MAX_BODY
+            if n > limit:
                 return JSONResponse(status_code=413, content={"detail": [_detail(
-                    "body", f"request body of {n} bytes is larger than the limit of {MAX_BODY} bytes")]})
+                    "body", f"request body of {n} bytes is larger than the limit of {limit} bytes")]})
         return await call_next(request)
 
     @app.exception_handler(RequestValidationError)
@@ -249,6 +251,13 @@ def create_app() -> FastAPI:
 
         env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
         return HTMLResponse(env.get_template("index.html").render(version=__version__))
+
+    @app.get("/fit", response_class=HTMLResponse, include_in_schema=False)
+    def fit_page() -> HTMLResponse:
+        import jinja2
+
+        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
+        return HTMLResponse(env.get_template("fit.html").render(version=__version__))
 
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js() -> FileResponse:
@@ -385,5 +394,62 @@ def create_app() -> FastAPI:
 
         loads_case(body.toml)  # validates, errors with the line
         return {"case": data}
+
+    @app.post("/api/fit/flow", summary="Fit C, b (and m) of a component from an uploaded tank log",
+              responses={422: _ERR_422, 413: _ERR_413})
+    async def fit_flow(
+        log: UploadFile = File(..., description="CSV (or .xlsx) log: time and tank pressure columns with "
+                                                "units in the headers, e.g. 't [s]', 'p [bar(g)]'"),
+        volume: str = Form(..., max_length=200, description="tank volume, e.g. '10 L'"),
+        back: str | None = Form(None, max_length=200, description="back pressure of a discharge"),
+        supply: str | None = Form(None, max_length=200, description="supply pressure of a charge"),
+        thermal: Literal["isothermal", "adiabatic", "polytropic", "measured", "heat-transfer"] = Form("isothermal"),
+        n: float | None = Form(None, ge=1.0, le=2.0, description="polytropic index (polytropic only)"),
+        vessel: str | None = Form(None, max_length=400, description="vessel SPEC (heat-transfer)"),
+        fit_m: bool = Form(False, description="also fit the subsonic index m"),
+    ) -> dict[str, Any]:
+        """The ISO 6358-2 tank method (airtank.measure.flow.fit_flow) on an uploaded record:
+        the identified values with confidence intervals, warnings, assumptions and the plot of
+        data, fit and residuals."""
+        import io
+
+        from starlette.concurrency import run_in_threadpool
+
+        data = await log.read(MAX_UPLOAD + 1)
+        if len(data) > MAX_UPLOAD:
+            raise InputError(f"log: the file is larger than {MAX_UPLOAD // 1_000_000} MB", param="log")
+        name = (log.filename or "log.csv").lower()
+
+        def work() -> Any:
+            from ..measure.flow import fit_flow as _fit
+            from ..measure.log import read_log
+
+            if name.endswith((".xlsx", ".xlsm")):
+                src: Any = io.BytesIO(data)
+            else:
+                try:
+                    src = io.StringIO(data.decode("utf-8-sig"))
+                except UnicodeDecodeError:
+                    raise InputError("log: the file is not UTF-8 text (CSV) or an .xlsx workbook",
+                                     param="log") from None
+            try:
+                lg = read_log(src)
+            except InputError as exc:
+                raise InputError(f"log: {exc.message}", param="log") from None
+            kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m}
+            for k, v in (("back", back), ("supply", supply), ("n", n), ("vessel", vessel)):
+                if v not in (None, ""):
+                    kw[k] = v
+            return _fit(lg, volume, **kw)
+
+        async with sem:
+            try:
+                res = await asyncio.wait_for(run_in_threadpool(work), RUN_TIMEOUT_S)
+            except TimeoutError:
+                raise InputError(f"the fit did not finish within {RUN_TIMEOUT_S:g} s: use "
+                                 "'airtank fit flow LOG' for long records", param="log") from None
+        from ..cli._common import to_jsonable
+
+        return {"result": to_jsonable(res.to_dict(series=False)), "figure": json.loads(res.figure().to_json())}
 
     return app

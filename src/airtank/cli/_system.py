@@ -89,6 +89,8 @@ def _print_human(d: dict[str, Any]) -> None:
         ("cost", f"{d['cost']:.5g} {cur}"),
         ("CO2", f"{d['co2_kg']:.5g} kg"),
         ("p min", format_pressure(d["p_min_Pa"], gauge=True)),
+        *([("p min secondary", format_pressure(d["secondary"]["p_min_Pa"], gauge=True))]
+          if "secondary" in d else []),
         ("time below min", f"{d['time_below_min_s']:.4g} s"),
         ("leaks", f"{d['leak_fraction']:.1%} of the air used"),
     ]

@@ -21,6 +21,9 @@ Tables and keys (optional ones in brackets):
 * ``[[demand]]`` one of flow | schedule = [["start", "flow"], ...] with period | csv with
   flow_unit, [time_column], [flow_column], [time_unit = "s"], [repeat = true]; [scale].
   Several tables add up.
+* ``[secondary]`` volume, pressure_drop at design_flow (pipe from the primary receiver,
+  linearised: G = design_flow / pressure_drop), [leak_flow] at [leak_reference_pressure];
+  demands with ``at = "secondary"`` draw from it and its pressure is the end-use pressure.
 * ``[leaks]`` one of fraction (of demand + leaks) | flow, at [reference_pressure], or
   hole_diameter with [holes], [discharge_coefficient = 0.61].
 * ``[network]`` [min_pressure] (end-use requirement, default the lowest cut-in),
@@ -69,6 +72,7 @@ from .demand import (
     choked_leak_coefficient,
 )
 from .engine import Plant
+from .network import Secondary
 
 __all__ = ["SystemCase", "load_case", "parse_case"]
 
@@ -130,6 +134,15 @@ class DemandIn(_M):
     flow_unit: str | None = None
     repeat: bool = True
     scale: float | int = 1.0
+    at: Literal["primary", "secondary"] = "primary"
+
+
+class SecondaryIn(_M):
+    volume: Q
+    pressure_drop: Q
+    design_flow: Q
+    leak_flow: Q | None = None
+    leak_reference_pressure: Q | None = None
 
 
 class LeaksIn(_M):
@@ -167,6 +180,7 @@ class CaseIn(_M):
     receiver: ReceiverIn
     compressor: list[CompressorIn]
     sequencer: SequencerIn | None = None
+    secondary: SecondaryIn | None = None
     demand: list[DemandIn]
     leaks: LeaksIn | None = None
     network: NetworkIn = NetworkIn()
@@ -190,6 +204,7 @@ class SystemCase:
     leak_note: str = ""
     base_dir: Path | None = None
     t_amb: float = T_AMB_DEFAULT  #: inlet (FAD) temperature [K]
+    secondary: Secondary | None = None  #: second receiver behind a pipe
 
 
 def _loc(loc: tuple[Any, ...]) -> str:
@@ -323,16 +338,44 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
 
     duration = Qty(ci.simulation.duration, "s", "simulation.duration", positive=True)
     parts: list[Demand] = []
+    parts2: list[Demand] = []
     for i, d in enumerate(ci.demand):
-        parts.append(_demand(d, f"demand[{i}]", F, Qty, base_dir, p_atm, T_amb))
+        (parts2 if d.at == "secondary" else parts).append(
+            _demand(d, f"demand[{i}]", F, Qty, base_dir, p_atm, T_amb))
+    if parts2 and ci.secondary is None:
+        raise InputError("demand: a demand is 'at = \"secondary\"' but there is no [secondary] receiver",
+                         param="secondary")
+    if not parts:
+        parts = [ConstantDemand(0.0)]
     demand = parts[0] if len(parts) == 1 else TotalDemand(parts)
+    demand2 = (parts2[0] if len(parts2) == 1 else TotalDemand(parts2)) if parts2 else ConstantDemand(0.0)
 
     p_top = max(c.unload_pressure for c in comps)
     p0 = P(ci.receiver.initial_pressure, "receiver.initial_pressure") if ci.receiver.initial_pressure else p_top
 
     kL, note = 0.0, ""
     if ci.leaks is not None:
-        kL, note = _leaks(ci.leaks, demand, duration, P, F, Qty, T_rec, p_top)
+        total = demand if not parts2 else TotalDemand([*parts, *parts2])
+        kL, note = _leaks(ci.leaks, total, duration, P, F, Qty, T_rec, p_top)
+    secondary = None
+    if ci.secondary is not None:
+        sc_ = ci.secondary
+        if ci.network.pipe_pressure_drop is not None:
+            raise InputError("network.pipe_pressure_drop: with a [secondary] receiver the pipe is "
+                             "described there (secondary.pressure_drop, secondary.design_flow)",
+                             param="network.pipe_pressure_drop")
+        V2 = Qty(sc_.volume, "m^3", "secondary.volume", positive=True)
+        dp2 = units.pressure_difference(sc_.pressure_drop, "secondary.pressure_drop",
+                                        what="secondary.pressure_drop")
+        q2 = F(sc_.design_flow, "secondary.design_flow")
+        if q2 <= 0:
+            raise InputError("secondary.design_flow must be positive", param="secondary.design_flow")
+        k2 = 0.0
+        if sc_.leak_flow is not None:
+            pr = (P(sc_.leak_reference_pressure, "secondary.leak_reference_pressure")
+                  if sc_.leak_reference_pressure else p_top)
+            k2 = F(sc_.leak_flow, "secondary.leak_flow") / pr
+        secondary = Secondary(volume=V2, conductance=q2 / dp2, demand=demand2, leak_coefficient=k2)
     net = ci.network
     p_min = P(net.min_pressure, "network.min_pressure") if net.min_pressure else min(c.load_pressure for c in comps)
     pipe_dp = pipe_q = 0.0
@@ -360,7 +403,8 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             for j, v in enumerate(ci.study.receiver_volumes)]
     return SystemCase(plant=plant, duration=duration, output_step=out_step, energy_price=price,
                       currency=currency, co2_intensity=co2, title=ci.title or "",
-                      study_volumes=vols, leak_note=note, base_dir=base_dir, t_amb=T_amb)
+                      study_volumes=vols, leak_note=note, base_dir=base_dir, t_amb=T_amb,
+                      secondary=secondary)
 
 
 def _price(text: str) -> tuple[float, str]:

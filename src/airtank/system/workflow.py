@@ -205,7 +205,13 @@ def _run_case(case: SystemCase, progress: Callable[[float], None] | None) -> Sys
     if plant.p0 <= plant.p_atm:
         raise InputError(f"receiver.initial_pressure {plant.p0:g} Pa(a) must be above atmospheric "
                          f"{plant.p_atm:g} Pa(a)", param="receiver.initial_pressure")
-    raw = run(plant, dur, step, progress)
+    raw: RawRun
+    if case.secondary is not None:
+        from .network import run_network
+
+        raw = run_network(plant, case.secondary, dur, step)
+    else:
+        raw = run(plant, dur, step, progress)
     return _summarise(case, raw)
 
 
@@ -220,6 +226,9 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
     cap = sum(m.c.fad for m in raw.machines)
     served = raw.demand_kg - raw.unserved_kg
     m_change = plant.volume / (plant.R * plant.temperature) * (raw.p_end - plant.p0)
+    sec = case.secondary
+    if sec is not None:
+        m_change += sec.volume / (plant.R * plant.temperature) * (getattr(raw, "p2_end", plant.p0) - plant.p0)
     balance = delivered - raw.leak_kg - served - m_change
     warnings: list[str] = []
     mean_dem = raw.demand_kg / dur
@@ -262,6 +271,8 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         p_eu = s["p_Pa"] - plant.pipe_dp / plant.pipe_flow**2 * s["demand_kg_s"] ** 2
     else:
         p_eu = s["p_Pa"]
+    if "p2_Pa" in s:
+        p_eu = s["p2_Pa"]
     s["p_enduse_Pa"] = p_eu
     summary: dict[str, Any] = {
         "title": case.title,
@@ -305,6 +316,16 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "n_events": raw.n_events,
         "output_step_s": case.output_step or _default_output_step(dur),
     }
+    if sec is not None:
+        summary["secondary"] = {
+            "receiver_volume_m3": sec.volume,
+            "pipe_conductance_kg_s_Pa": sec.conductance,
+            "p_min_Pa": getattr(raw, "p2_min", 0.0),
+            "p_end_Pa": getattr(raw, "p2_end", 0.0),
+            "p_mean_Pa": getattr(raw, "int_p2", 0.0) / dur,
+            "pipe_flow_kg": getattr(raw, "pipe_kg", 0.0),
+            "model": "second isothermal receiver behind a linearised pipe; its pressure is the end-use pressure",
+        }
     return SystemResult(summary=summary, compressors=comps, series=s,
                         load_times=[np.asarray(m.load_times) for m in raw.machines],
                         warnings=warnings)

@@ -239,3 +239,34 @@ def test_fit_upload_size_limit(client):
     big = b"t [s],p [bar(g)]\n" + b"0,1\n" * (MAX_UPLOAD // 4 + 10)
     r = client.post("/api/fit/flow", files={"log": ("big.csv", big, "text/csv")}, data={"volume": "10 L"})
     assert r.status_code == 413
+
+
+def test_run_any_case_file_through_the_api(client):
+    from airtank.cases import run_case
+
+    src = (ROOT / "examples" / "case-transfer.toml").read_text()
+    r = client.post("/api/case/run", json={"toml": src, "name": "case-transfer.toml"})
+    assert r.status_code == 200, r.text
+    d = r.json()
+    assert d["kind"] == "transfer"
+    got = client.get(d["links"]["json"]).json()["result"]["steps"][0]["time_s"]
+    assert got == run_case(ROOT / "examples" / "case-transfer.toml").result.steps[0].result.time_s
+    rep = client.get(d["links"]["report"] + "?inline=true")
+    assert rep.headers["content-disposition"].startswith("inline") and 'id="plot-0"' in rep.text
+    assert client.get(d["links"]["toml"]).text == src            # the file as written
+    bad = client.post("/api/case/run", json={"toml": src.replace('"10 L"', '"10"'), "name": "t.toml"})
+    assert bad.status_code == 422
+    assert bad.json()["detail"][0]["param"] == "tank.volume" and "t.toml:" in bad.json()["detail"][0]["msg"]
+
+
+def test_web_refuses_long_runs_before_starting_them(client):
+    sweep = (ROOT / "examples" / "sweep-charge-grid.toml").read_text()     # 40 000 cases
+    r = client.post("/api/case/run", json={"toml": sweep})
+    assert r.status_code == 422 and r.json()["detail"][0]["param"] == "sweep"
+    year = (ROOT / "examples" / "system-plant.toml").read_text()
+    import re
+
+    year = re.sub(r'duration = "[^"]*"', 'duration = "2 a"', year)
+    year = re.sub(r'output_step = "[^"]*"', 'output_step = "1 s"', year)
+    r = client.post("/api/case/run", json={"toml": year})
+    assert r.status_code == 422 and r.json()["detail"][0]["param"] == "simulation.duration", r.text

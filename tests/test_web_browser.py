@@ -170,3 +170,18 @@ def test_upload_a_log_and_see_the_fit(context, app_url):
     assert "gauge or absolute" in pg.text_content('[data-error="back"]')
     assert not errors, errors
     pg.close()
+
+
+def test_run_a_case_file_and_see_its_report(context, app_url):
+    pg = context.new_page()
+    pg.goto(app_url + "/case")
+    pg.set_input_files("#f-case", str(ROOT / "examples" / "case-charge-discharge.toml"))
+    pg.click("#run-case")
+    pg.wait_for_function("() => document.getElementById('status').textContent.startsWith('done')",
+                         timeout=60000)
+    assert "(charge-discharge)" in pg.text_content("#case-title")
+    frame = pg.frame_locator("#report")
+    frame.locator("#plot-0 .main-svg").first.wait_for(timeout=30000)
+    assert "Energy and mass balance" in frame.locator("#energy").text_content()
+    assert pg.get_attribute("#dl-csv", "href").endswith("/series.csv")
+    pg.close()

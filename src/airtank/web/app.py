@@ -40,7 +40,8 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..cases.schema import EngineCaseIn
 from ..errors import AirtankError, InputError
 
-__all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "RUN_TIMEOUT_S", "create_app"]
+__all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "MAX_UPLOAD", "MAX_WEB_SWEEP", "RUN_TIMEOUT_S",
+           "create_app"]
 
 MAX_BODY = 256_000
 MAX_UPLOAD = 4_000_000  #: measurement logs (POST /api/fit/...)
@@ -56,6 +57,31 @@ _ERR_422 = {"description": "Invalid input: detail[0].param names the case key, d
 _ERR_404 = {"description": "Unknown run id (runs are kept in memory, the last 32)",
             "content": {"application/json": {"schema": {"type": "object"}}}}
 _ERR_413 = {"description": "Request body too large", "content": {"application/json": {"schema": {"type": "object"}}}}
+
+
+MAX_WEB_SWEEP = 5_000  #: cases of a sweep run from the web app (bigger: airtank sweep)
+
+
+def _bound(case: Any) -> None:
+    """Refuse runs that would take long, before starting them."""
+    if case.kind == "sweep" and case.plan.sweep.n_cases > MAX_WEB_SWEEP:
+        raise InputError(f"sweep: {case.plan.sweep.n_cases:,} cases is more than the web app runs "
+                         f"({MAX_WEB_SWEEP:,}): use 'airtank sweep CASE --out FILE.parquet'", param="sweep")
+    if case.kind == "system":
+        sc = case.plan.case
+        step = sc.output_step or max(1.0, sc.duration / 100_000.0)
+        if sc.duration > 400 * 86400.0 or sc.duration / step > 2_000_000:
+            raise InputError(f"simulation.duration: {sc.duration / 86400:.4g} days at a {step:g} s output step "
+                             "is more than the web app runs (at most 400 days, 2 million samples): use "
+                             "'airtank system CASE'", param="simulation.duration")
+
+
+class CaseFileIn(BaseModel):
+    """A TOML case file of any kind, as text."""
+
+    model_config = ConfigDict(extra="forbid")
+    toml: str = Field(..., max_length=MAX_BODY)
+    name: str | None = Field(None, max_length=200, description="file name (for messages)")
 
 
 class TomlIn(BaseModel):
@@ -354,14 +380,57 @@ def create_app() -> FastAPI:
 
     @app.get("/api/runs/{run_id}/report.html", summary="Download the self-contained HTML report",
              responses={404: _ERR_404})
-    def report(run_id: str) -> Response:
+    def report(run_id: str, inline: bool = False) -> Response:
+        """The report; ``?inline=true`` shows it in the page instead of downloading it."""
         from ..report import render_html
 
         res = _get(run_id)
         if res is None:
             return _missing(run_id)
+        disp = "inline" if inline else "attachment"
         return HTMLResponse(render_html(res, links=False),
-                            headers={"Content-Disposition": 'attachment; filename="report.html"'})
+                            headers={"Content-Disposition": f'{disp}; filename="report.html"'})
+
+    @app.post("/api/case/run", summary="Run a TOML case file of any kind (engine, system, vehicle, apps, sweep)",
+              responses={422: _ERR_422, 413: _ERR_413})
+    async def run_toml_case(body: CaseFileIn) -> dict[str, Any]:
+        """Validates and runs the case like ``airtank run``; returns the summary (SI) and the
+        links to the report, results.json and series.csv.  Bounded: sweeps up to
+        :data:`MAX_WEB_SWEEP` cases, runs up to :data:`RUN_TIMEOUT_S` seconds."""
+        from starlette.concurrency import run_in_threadpool
+
+        from ..cases import loads_case, run_case
+
+        name = Path(body.name or "case.toml").name or "case.toml"
+        c = loads_case(body.toml, name)
+        _bound(c)
+        async with sem:
+            try:
+                res = await asyncio.wait_for(run_in_threadpool(run_case, c), RUN_TIMEOUT_S)
+            except TimeoutError:
+                raise InputError(f"the run did not finish within the web app's limit of {RUN_TIMEOUT_S:g} s: "
+                                 f"run it with 'airtank run {name} --out DIR'", param="case") from None
+        rid = uuid.uuid4().hex[:12]
+        with lock:
+            runs[rid] = res
+            while len(runs) > KEEP_RUNS:
+                runs.popitem(last=False)
+        from ..cli._common import to_jsonable
+        from ..report import series_csv
+
+        base = f"/api/runs/{rid}"
+        links = {"json": f"{base}/results.json", "report": f"{base}/report.html", "toml": f"{base}/case.toml"}
+        if series_csv(res) is not None:
+            links["csv"] = f"{base}/series.csv"
+        return {"run_id": rid, "kind": res.kind, "title": res.case.title, "elapsed_s": res.elapsed_s,
+                "assumptions": to_jsonable(res.case.describe()["assumptions"]), "links": links}
+
+    @app.get("/case", response_class=HTMLResponse, include_in_schema=False)
+    def case_page() -> HTMLResponse:
+        import jinja2
+
+        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
+        return HTMLResponse(env.get_template("case.html").render(version=__version__))
 
     @app.get("/api/runs/{run_id}/case.toml", summary="Download the case of a run as a TOML case file",
              responses={404: _ERR_404})
@@ -369,7 +438,7 @@ def create_app() -> FastAPI:
         res = _get(run_id)
         if res is None:
             return _missing(run_id)
-        return PlainTextResponse(case_to_toml(res.case.data),
+        return PlainTextResponse(res.case.text or case_to_toml(res.case.data),
                                  headers={"Content-Disposition": 'attachment; filename="case.toml"'})
 
     @app.post("/api/case/toml", summary="Write a case as a TOML case file (the page's 'save case')",

@@ -3,7 +3,8 @@
     .venv/bin/python docs/screenshots/take.py
 
 Starts the web app on a free port, fills the form, runs a discharge and saves
-``app.png`` (form, numbers and plot) and ``app-validation.png`` (a bare '7 bar' refused);
+``app.png`` (form, numbers and plot), ``app-validation.png`` (a bare '7 bar' refused) and
+``fit.png`` (a tank log uploaded and fitted);
 runs ``examples/demo.toml`` into a temporary directory and saves ``report.png`` (the top
 of the HTML report with its plot).  Needs Debian's /usr/bin/chromium.
 """
@@ -45,6 +46,15 @@ def main() -> int:
         page.wait_for_timeout(500)
         page.screenshot(path=str(HERE / "app.png"), full_page=True)
 
+        fp = browser.new_page(viewport={"width": 1280, "height": 900}, device_scale_factor=1)
+        fp.goto(url + "/fit")
+        fp.set_input_files("#f-log", str(ROOT / "examples" / "logs" / "discharge_isothermal.csv"))
+        fp.fill("#f-volume", "10 L")
+        fp.click("#fit")
+        fp.wait_for_selector("#plot .main-svg", timeout=60000)
+        fp.wait_for_timeout(500)
+        fp.screenshot(path=str(HERE / "fit.png"), full_page=True)
+
         with tempfile.TemporaryDirectory() as d:
             paths = write_report(run_case(ROOT / "examples" / "demo.toml"), d)
             rp = browser.new_page(viewport={"width": 1200, "height": 1500}, device_scale_factor=1)
@@ -52,7 +62,7 @@ def main() -> int:
             rp.wait_for_selector("#plot-0 .main-svg", timeout=60000)
             rp.wait_for_timeout(500)
             rp.screenshot(path=str(HERE / "report.png"))
-    for n in ("app.png", "app-validation.png", "report.png"):
+    for n in ("app.png", "app-validation.png", "fit.png", "report.png"):
         print(f"wrote {HERE / n}")
     return 0
 

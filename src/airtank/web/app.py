@@ -1,9 +1,11 @@
 """The local web app: ``airtank serve`` (FastAPI).
 
-One page (``/``) with a form for the engine scenarios (discharge, charge,
+The page ``/`` has a form for the engine scenarios (discharge, charge,
 charge-discharge, transfer): live validation of every field as you type, a run button,
 the plot and the numbers, downloads (results JSON, series CSV, the HTML report) and
-loading/saving the form as a TOML case file.  The page only talks to the JSON API under
+loading/saving the form as a TOML case file; ``/fit`` uploads a tank log and fits C, b (and m)
+(:func:`airtank.measure.flow.fit_flow`); ``/case`` runs a TOML case file of any kind and shows
+its report.  The pages only talk to the JSON API under
 ``/api/`` (OpenAPI schema at ``/openapi.json``, docs at ``/docs``); the case JSON is the
 same document as a TOML case file.  Everything is served locally: plotly.js comes from
 the installed plotly package, so the app works offline.

@@ -95,6 +95,8 @@ class TankResult:
                 "qm_in_kg_s": self.qm_in[0].tolist(),
                 "qm_out_kg_s": self.qm_out[0].tolist(),
             }
+            for port, reg in self.regime_series().items():
+                s["regime" if len(self.ports) == 1 else f"regime_{port}"] = reg
             if len(self.tank_names) > 1:
                 for i, nm in enumerate(self.tank_names[1:], start=1):
                     s[f"p_Pa_{nm}"] = self.p[i].tolist()
@@ -102,6 +104,25 @@ class TankResult:
                     s[f"m_kg_{nm}"] = self.m[i].tolist()
             d["series"] = s
         return d
+
+    @property
+    def ports(self) -> list[str]:
+        seen: list[str] = []
+        for ph in self.phases:
+            if ph["port"] not in seen:
+                seen.append(ph["port"])
+        return seen
+
+    def regime_series(self) -> dict[str, list[str]]:
+        """Flow regime of each port at every time of the series ("choked", "subsonic",
+        "no-flow"); a sample exactly at a switch takes the regime that starts there."""
+        out: dict[str, list[str]] = {}
+        for port in self.ports:
+            phs = [ph for ph in self.phases if ph["port"] == port]
+            starts = np.array([ph["t_start_s"] for ph in phs])
+            idx = np.clip(np.searchsorted(starts, self.t, side="right") - 1, 0, len(phs) - 1)
+            out[port] = [phs[k]["regime"] for k in idx]
+        return out
 
     def to_csv(self, path: Any) -> None:
         """Write the time series as CSV with units in the header."""
@@ -112,6 +133,10 @@ class TankResult:
             suf = "" if i == 0 else f"_{nm}"
             cols += [f"p_Pa{suf}", f"T_K{suf}", f"Tw_K{suf}", f"m_kg{suf}", f"qm_in_kg_s{suf}", f"qm_out_kg_s{suf}"]
             data += [self.p[i], self.T[i], self.Tw[i], self.m[i], self.qm_in[i], self.qm_out[i]]
+        regs = self.regime_series()
+        for port, reg in regs.items():
+            cols.append("regime" if len(regs) == 1 else f"regime_{port}")
+            data.append(np.array(reg, dtype=object))
         try:
             fh = open(path, "w", newline="")
         except OSError as exc:
@@ -122,7 +147,7 @@ class TankResult:
             w = csv.writer(fh)
             w.writerow(cols)
             for row in zip(*data, strict=True):
-                w.writerow([f"{v:.10g}" for v in row])
+                w.writerow([v if isinstance(v, str) else f"{v:.10g}" for v in row])
 
     def pressure_at(self, t: Any, tank: int = 0) -> Any:
         """Pressure [Pa abs] at time(s) t, from the dense series."""

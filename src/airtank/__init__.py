@@ -127,6 +127,8 @@ _EXPORTS: dict[str, str] = {
     "Sweep": "airtank.sweep.spec",
     "sweep_case": "airtank.sweep",
     "run_sweep": "airtank.sweep.run",
+    "batch_discharge": "airtank.sim.batch",
+    "batch_charge": "airtank.sim.batch",
     # --- cases / report / web (issue 9) ---
     "Case": "airtank.cases",
     "CaseResult": "airtank.cases",

@@ -1,0 +1,809 @@
+"""Batched engine (issue 8): many single-tank ideal-gas charges or discharges integrated
+together, one vectorised step for all the cases of a batch.
+
+Each case is the network that :func:`airtank.discharge` / :func:`airtank.charge` build
+(one tank, one reservoir, one component) with exactly the engine's equations
+(:mod:`airtank.sim.engine`): mass and energy balance of the gas, the lumped wall of the
+heat-transfer model with Q̇ = h_i A_i (T_w − T) and h_i from :func:`airtank.thermo.heat.h_inner`
+(vectorised here by :func:`h_inner_array`, the same correlation and transport laws),
+ISO 6358 flow through :func:`airtank.flow.iso6358.mass_flow` (laminar band 0.999) and the
+isentropic nozzle of :func:`airtank.flow.components.nozzle_mass_flow` (vectorised by
+:func:`nozzle_mass_flow_array`).
+
+Integration: an explicit embedded Runge–Kutta pair of order 8(5,3) (the DOP853
+coefficients of Hairer, Nørsett & Wanner, as in SciPy's ``DOP853``) written in NumPy:
+every case has its own step size and error control (the SciPy controller, mixed 5th/3rd
+order error estimate, per case), finished cases leave the arrays, so one step advances
+all the active cases.  The stop event (p crosses ``until``) and the end of the choked
+phase are located per case by re-stepping from the start of the crossing step with a
+bracketing secant (Illinois) on the step length — to the integrator's own accuracy, not
+an interpolant's — for all crossing cases together at the end.  The extremes of the gas
+temperature inside a step are found on the cubic Hermite interpolant.
+
+>>> df = batch_discharge(p0=[10e5, 8e5], until=2e5, back=1e5, V=0.05, C=1e-8, b=0.5,
+...                      thermal="isothermal")
+>>> [round(t, 3) for t in df["time_s"]]          # = closed form discharge_time(...)
+[80.701, 69.512]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from ..constants import G0, P_ATM_DEFAULT, T_AMB_DEFAULT
+from ..errors import InputError
+from ..flow.components import ISO6358, Nozzle, critical_ratio, orifice_C, orifice_K
+from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow
+from ..gas.base import P_MAX, P_MIN, T_MAX, T_MIN, IdealGas
+from ..thermo.heat import NU_JET_C, NU_JET_N, conductivity, nu_natural, viscosity
+from .engine import THERMAL
+from .tank import MATERIALS, Vessel, parse_vessel, vessel_for_volume
+
+__all__ = ["COLUMNS", "batch_charge", "batch_discharge", "h_inner_array", "nozzle_mass_flow_array"]
+
+#: columns of the result table
+COLUMNS = ("case", "time_s", "reached", "status", "p_end_Pa", "T_end_K", "m_end_kg", "Tw_end_K", "T_min_K",
+           "T_max_K", "t_choked_end_s", "Q_J", "energy_balance_error_J", "mass_balance_error_kg", "steps")
+
+_NS = 8  # state per case: m, T, Tw, H_in, H_out, Q, m_in, m_out
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+_ERR_EXP = -1.0 / 8.0  # DOP853: error estimator of order 7
+
+
+def _coefficients() -> tuple[np.ndarray, ...]:
+    # the published DOP853 tableau (Hairer, Nørsett & Wanner), as shipped with SciPy
+    from scipy.integrate._ivp import dop853_coefficients as c
+
+    n = c.N_STAGES
+    return c.A[:n, :n].copy(), c.B.copy(), c.C[:n].copy(), c.E3.copy(), c.E5.copy()
+
+
+# ----------------------------------------------------------------- vectorised models
+def h_inner_array(T: Any, Tw: Any, rho: Any, cp: Any, L: Any, fluid: str = "air", qm_in: Any = 0.0,
+                  d_in: Any = 0.0) -> np.ndarray:
+    """Array twin of :func:`airtank.thermo.heat.h_inner` [W/(m² K)]: the same Churchill–Chu
+    natural convection plus Woodfield inlet jet (0.56 Re_d^0.67 while filling), built from
+    the same transport laws and constants; every argument broadcasts.
+
+    >>> from airtank.thermo.heat import h_inner
+    >>> float(h_inner_array(280.0, 293.0, 1.2, 1005.0, 0.2)) == h_inner(280.0, 293.0, 1.2, 1005.0, 0.2)
+    True
+    """
+    T = np.asarray(T, dtype=float)
+    Tw = np.asarray(Tw, dtype=float)
+    Tm = 0.5 * (T + Tw)
+    mu = viscosity(Tm, fluid)
+    k = conductivity(Tm, fluid)
+    Ra = G0 * np.abs(Tw - T) / Tm * L**3 * rho * rho * cp / (mu * k)
+    Nu: Any = nu_natural(Ra, mu * cp / k)
+    q = np.asarray(qm_in, dtype=float)
+    d = np.asarray(d_in, dtype=float)
+    jet = (q > 0.0) & (d > 0.0)
+    if np.any(jet):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            Re = 4.0 * q / (math.pi * np.where(jet, d, 1.0) * viscosity(T, fluid))
+            Nu = Nu + np.where(jet, NU_JET_C * np.where(jet, Re, 0.0) ** NU_JET_N, 0.0)
+    return np.asarray(Nu * k / L, dtype=float)
+
+
+def nozzle_mass_flow_array(A_eff: Any, p1: Any, T1: Any, p2: Any, kappa: float, R: float,
+                           r_lam: float = R_LAM_DEFAULT) -> np.ndarray:
+    """Array twin of :class:`airtank.flow.components.Nozzle` flow [kg/s] for p1 ≥ p2
+    (:func:`~airtank.flow.components.nozzle_mass_flow`, ideal gas Z = 1, choked below the
+    critical ratio, the laminar band r > ``r_lam`` as the straight line to zero).
+
+    >>> from airtank.flow.components import nozzle_mass_flow
+    >>> a = nozzle_mass_flow_array(1e-6, 8e5, 293.15, 1e5, 1.4, 287.05)
+    >>> float(a) == nozzle_mass_flow(1e-6, 8e5, 293.15, 1e5, 1.4, 287.05)
+    True
+    """
+    p1 = np.asarray(p1, dtype=float)
+    p2 = np.asarray(p2, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(p1 > 0.0, p2 / np.where(p1 > 0.0, p1, 1.0), 1.0)
+        rr = np.minimum(np.maximum(r, critical_ratio(kappa)), r_lam if r_lam < 1.0 else 1.0)
+        f = np.maximum(rr ** (2.0 / kappa) - rr ** ((kappa + 1.0) / kappa), 0.0)
+        q = A_eff * p1 * np.sqrt(2.0 * kappa / ((kappa - 1.0) * R * np.asarray(T1, dtype=float)) * f)
+        if r_lam < 1.0:
+            q = np.where(r > r_lam, q * (1.0 - r) / (1.0 - r_lam), q)
+    return np.asarray(np.where(p1 > p2, q, 0.0), dtype=float)
+
+
+# ----------------------------------------------------------------- inputs
+def _bad(name: str, mask: np.ndarray, msg: Any, param: str | None = None) -> None:
+    """Raise an InputError naming the first failing case (``msg(i)`` the message for case i)."""
+    bad = np.flatnonzero(~mask)
+    if bad.size:
+        i = int(bad[0])
+        more = f" ({bad.size - 1} more case{'s' if bad.size > 2 else ''} fail the same check)" if bad.size > 1 else ""
+        raise InputError(f"case {i}: {msg(i)}{more}", param=param or name)
+
+
+def _as_float(name: str, v: Any) -> np.ndarray:
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be numbers in SI units (Pa abs, K, m3, m3/(s*Pa), m), got {v!r}",
+                         param=name) from None
+    fin = np.isfinite(a).reshape(-1)
+    if not fin.all():
+        i = int(np.flatnonzero(~fin)[0])
+        raise InputError(f"case {i}: {name} = {a.reshape(-1)[i]!r} is not a finite number", param=name)
+    return a
+
+
+def _component_arrays(comp: Any, port: str) -> tuple[float, float, float, bool, float, float]:
+    """(C, b, m, nozzle, d, cd) of a component object or SPEC."""
+    from ..flow.spec import component as parse_component
+
+    c = parse_component(comp, port) if isinstance(comp, str) else comp
+    if isinstance(c, Nozzle):
+        return 0.0, critical_ratio(), 0.5, True, float(c.d), float(c.cd)
+    if isinstance(c, ISO6358):
+        if c.dp_crack:
+            raise InputError(f"{port}: the batch engine has no cracking pressure (dp_crack = {c.dp_crack:g} Pa): "
+                             "use airtank.discharge/charge for check valves", param=port)
+        return float(c.C), float(c.b), float(c.m), False, 0.0, 0.0
+    raise InputError(f"{port}: {type(c).__name__} is not supported by the batch engine (one ISO 6358 "
+                     "component, orifice or nozzle): use airtank.discharge/charge for networks", param=port)
+
+
+def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: Any, wall: Any, orientation: Any,
+              material: Any, heat: bool) -> dict[str, np.ndarray]:
+    """Volume and wall data per case (V, L_char, A_in, A_out, mc_wall)."""
+    given = [nm for nm, v in (("V", V), ("vessel", vessel), ("D", D)) if v is not None]
+    if len(given) > 1:
+        raise InputError(f"give the tank as one of V, vessel or D/L/wall (got {', '.join(given)})", param=given[1])
+    if not given:
+        raise InputError("the tank needs a size: V [m3], vessel (Vessel or SPEC, one or one per case) "
+                         "or D, L, wall arrays [m]", param="V")
+    out = {k: np.empty(N) for k in ("V", "Lc", "Ai", "Ao", "mc")}
+
+    def from_vessels(vs: list[Vessel]) -> None:
+        for i, v in enumerate(vs):
+            out["V"][i], out["Lc"][i], out["Ai"][i], out["Ao"][i] = v.V, v.L_char, v.A_inner, v.A_outer
+            out["mc"][i] = v.wall_mass * v.wall_cp
+
+    if V is not None:
+        Va = np.broadcast_to(_as_float("V", V), shape).reshape(-1)
+        _bad("V", Va > 0, lambda i: f"tank volume V = {Va[i]:g} m3 must be positive")
+        if not heat:
+            out["V"][:] = Va
+            return out
+        uniq, inv = np.unique(Va, return_inverse=True)
+        vs = [vessel_for_volume(float(x)) for x in uniq]
+        from_vessels([vs[k] for k in inv.reshape(-1)])
+        out["V"][:] = Va
+        return out
+    if vessel is not None:
+        if isinstance(vessel, Vessel | str | dict):
+            vs1 = parse_vessel(vessel)
+            from_vessels([vs1] * N)
+            return out
+        items = list(vessel)
+        if len(items) != N:
+            raise InputError(f"vessel: give one vessel or one per case ({N} cases), got {len(items)}",
+                             param="vessel")
+        from_vessels([parse_vessel(v) for v in items])
+        return out
+    if L is None or wall is None:
+        raise InputError("with D give L and wall too (inner length and wall thickness [m])",
+                         param="L" if L is None else "wall")
+    ns = SimpleNamespace(D=np.broadcast_to(_as_float("D", D), shape).reshape(-1),
+                         L=np.broadcast_to(_as_float("L", L), shape).reshape(-1),
+                         wall=np.broadcast_to(_as_float("wall", wall), shape).reshape(-1))
+    for nm in ("D", "L", "wall"):
+        a = getattr(ns, nm)
+        _bad(nm, a > 0, lambda i, a=a, nm=nm: f"vessel {nm} = {a[i]:g} m must be positive")
+    ori = np.broadcast_to(np.asarray(orientation, dtype=object), shape).reshape(-1)
+    mat = np.broadcast_to(np.asarray(material, dtype=object), shape).reshape(-1)
+    _bad("orientation", np.isin(ori, ["horizontal", "vertical"]),
+         lambda i: f"orientation {ori[i]!r}: use horizontal or vertical")
+    _bad("material", np.isin(mat, list(MATERIALS)), lambda i: f"unknown wall material {mat[i]!r}: use "
+         f"{', '.join(MATERIALS)}")
+    # the Vessel's own property code, evaluated on arrays
+    out["V"][:] = Vessel.V.fget(ns)  # type: ignore[attr-defined]
+    ns.V = out["V"]
+    out["Ai"][:] = Vessel.A_inner.fget(ns)  # type: ignore[attr-defined]
+    out["Ao"][:] = Vessel.A_outer.fget(ns)  # type: ignore[attr-defined]
+    for o in ("horizontal", "vertical"):
+        for mname in set(mat.tolist()):
+            sel = (ori == o) & (mat == mname)
+            if not sel.any():
+                continue
+            sub = SimpleNamespace(D=ns.D[sel], L=ns.L[sel], wall=ns.wall[sel], V=ns.V[sel], material=mname,
+                                  orientation=o)
+            out["Lc"][sel] = Vessel.L_char.fget(sub)  # type: ignore[attr-defined]
+            out["mc"][sel] = Vessel.wall_mass.fget(sub) * MATERIALS[mname][1]  # type: ignore[attr-defined]
+    return out
+
+
+def _thermal(thermal: str) -> str:
+    t = str(thermal).strip().lower()
+    t = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
+         "iso": "isothermal"}.get(t, t)
+    if t not in THERMAL:
+        raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(THERMAL)}", param="thermal")
+    return t
+
+
+def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: Any, D: Any, L: Any, wall: Any,
+             orientation: Any, material: Any, C: Any, b: Any, m: Any, d: Any, cd: Any, nozzle: Any,
+             component: Any, T0: Any, ambient: Any, T_supply: Any, thermal: str, n: Any, h_out: Any,
+             fluid: str, t_max: Any) -> tuple[dict[str, Any], tuple[int, ...]]:
+    th = _thermal(thermal)
+    port = "outlet" if scenario == "discharge" else "inlet"
+    oname = "back" if scenario == "discharge" else "supply"
+    if until is None:
+        raise InputError("the batch engine runs to a target pressure: give until [Pa abs]", param="until")
+    if other is None:
+        if scenario == "charge":
+            raise InputError("the charge needs a supply pressure [Pa abs]", param="supply")
+        other = P_ATM_DEFAULT
+    arrays: dict[str, Any] = {"p0": p0, "until": until, oname: other, "h_out": h_out}
+    if T0 is None and ambient is None:
+        T0 = ambient = T_AMB_DEFAULT
+    elif ambient is None:
+        ambient = T0
+    elif T0 is None:
+        T0 = ambient
+    arrays["T0"], arrays["ambient"] = T0, ambient
+    if scenario == "charge":
+        arrays["T_supply"] = ambient if T_supply is None else T_supply
+    if th == "polytropic":
+        if n is None:
+            raise InputError("thermal model 'polytropic' needs the polytropic index n (e.g. n=1.3)", param="n")
+        arrays["n"] = n
+    elif n is not None:
+        raise InputError(f"n is only used with thermal='polytropic' (got thermal={th})", param="n")
+    # component
+    if component is not None:
+        if any(x is not None for x in (C, d)):
+            raise InputError(f"give the {port} either as {port}= (component or SPEC) or as C/b/m or d/cd arrays",
+                             param=port)
+        comps = [component] if isinstance(component, str) or not isinstance(component, Sequence) else list(component)
+        rows = [_component_arrays(c, port) for c in comps]
+        cols = list(zip(*rows, strict=True))
+        for nm, col in zip(("C", "b", "m", "nozzle", "d", "cd"), cols, strict=True):
+            arrays[nm] = np.asarray(col if len(comps) > 1 else col[0])
+        arrays["nozzle"] = arrays["nozzle"].astype(bool)
+    elif d is not None:
+        if C is not None:
+            raise InputError(f"give the {port} as C (ISO 6358) or as d/cd (orifice, nozzle), not both", param="C")
+        arrays["d"] = d
+        arrays["cd"] = 0.8 if cd is None else cd
+        noz = np.asarray(bool(nozzle) if np.ndim(nozzle) == 0 else nozzle, dtype=bool)
+        arrays["nozzle"] = noz
+        if b is not None and np.any(noz):
+            raise InputError("a nozzle has no b (its critical ratio follows from the gas): drop b or nozzle",
+                             param="b")
+        arrays["b"] = 0.528 if b is None else b
+        arrays["m"] = 0.5 if m is None else m
+        arrays["C"] = 0.0
+    elif C is not None:
+        if b is None:
+            raise InputError("ISO 6358 needs the critical pressure ratio b with C", param="b")
+        arrays["C"], arrays["b"], arrays["m"] = C, b, 0.5 if m is None else m
+        arrays["nozzle"], arrays["d"], arrays["cd"] = False, 0.0, 0.0
+    else:
+        raise InputError(f"the {scenario} needs an {port} component: {port}='C=1.2 dm3/(s*bar), b=0.45' or "
+                         "C=[m3/(s*Pa)], b=... or d=[m], cd=...", param=port)
+    if t_max is not None:
+        arrays["t_max"] = t_max
+    num = {k: (v if k == "nozzle" else _as_float(k, v)) for k, v in arrays.items()}
+    shapes = [np.shape(v) for v in num.values()]
+    for v in (V, D, L, wall):
+        if v is not None:
+            shapes.append(np.shape(v))
+    if vessel is not None and not isinstance(vessel, Vessel | str | dict):
+        shapes.append((len(list(vessel)),))
+    try:
+        shape = np.broadcast_shapes(*shapes)
+    except ValueError:
+        raise InputError("the parameter arrays do not broadcast to one shape: "
+                         + ", ".join(f"{k} {np.shape(v)}" for k, v in num.items() if np.ndim(v)),
+                         param="p0") from None
+    N = int(np.prod(shape, dtype=np.int64))
+    if N == 0:
+        raise InputError("the batch has no cases", param="p0")
+    P: dict[str, Any] = {k: np.ascontiguousarray(np.broadcast_to(v, shape).reshape(-1)) for k, v in num.items()}
+    P.update(_geometry(shape, N, V, vessel, D, L, wall, orientation, material, th == "heat-transfer"))
+    # --- checks, in the single-run API's words
+    p0a, pu, po = P["p0"], P["until"], P[oname]
+
+    def bar(x: float) -> str:
+        return f"{x / 1e5:.6g} bar(a)"
+
+    for nm in ("p0", "until", oname):
+        a = P[nm]
+        _bad(nm, (a >= P_MIN) & (a <= P_MAX), lambda i, a=a, nm=nm: f"{nm} {bar(a[i])} is outside the ideal gas "
+             f"model's range {P_MIN / 1e5:g}–{P_MAX / 1e5:g} bar(a)")
+    for nm in ("T0", "ambient", "T_supply"):
+        if nm in P:
+            a = P[nm]
+            _bad(nm, (a >= T_MIN) & (a <= T_MAX), lambda i, a=a, nm=nm: f"{nm} {a[i]:.6g} K is outside the ideal "
+                 f"gas model's range {T_MIN:g}–{T_MAX:g} K")
+    if scenario == "discharge":
+        _bad("back", po < p0a, lambda i: f"back pressure {bar(po[i])} is not below the tank pressure p0 "
+             f"{bar(p0a[i])}: nothing would flow out")
+        _bad("until", (po < pu) & (pu < p0a), lambda i: f"until {bar(pu[i])} is not between the back pressure "
+             f"{bar(po[i])} and p0 {bar(p0a[i])}: the discharge never reaches it")
+    else:
+        _bad("supply", po > p0a, lambda i: f"supply pressure {bar(po[i])} is not above the tank pressure p0 "
+             f"{bar(p0a[i])}: nothing would flow in")
+        _bad("until", (p0a < pu) & (pu < po), lambda i: f"until {bar(pu[i])} is not between p0 {bar(p0a[i])} and "
+             f"the supply {bar(po[i])}: the charge never reaches it")
+    noz = P["nozzle"]
+    Ca, ba, ma, da, cda = P["C"], P["b"], P["m"], P["d"], P["cd"]
+    _bad("d", noz | (da == 0) | (da > 0), lambda i: f"diameter d = {da[i]:g} m must be positive")
+    isd = da != 0
+    _bad("d", ~isd | (da > 0), lambda i: f"orifice/nozzle diameter d = {da[i]:g} m must be positive")
+    _bad("cd", ~isd | ((cda > 0) & (cda <= 1)), lambda i: f"discharge coefficient cd = {cda[i]:g} is outside (0, 1]")
+    C_eff = np.where(isd & ~noz, orifice_C(da, cda), Ca)
+    _bad("C", noz | (C_eff > 0), lambda i: f"sonic conductance C = {C_eff[i]:g} m3/(s*Pa) must be positive")
+    _bad("b", noz | ((ba > 0) & (ba < 1)), lambda i: f"critical pressure ratio b = {ba[i]:g} is outside (0, 1)")
+    _bad("m", noz | ((ma > 0) & (ma <= 2)), lambda i: f"subsonic index m = {ma[i]:g} is outside (0, 2]")
+    _bad("h_out", P["h_out"] >= 0, lambda i: f"outer heat-transfer coefficient h_out = {P['h_out'][i]:g} W/(m2 K) "
+         "must be >= 0")
+    if th == "polytropic":
+        na = P["n"]
+        _bad("n", (na >= 1) & (na <= 2), lambda i: f"polytropic index n = {na[i]:g} is outside [1, 2] "
+             "(1 isothermal, 1.4 adiabatic air)")
+    if "t_max" in P:
+        _bad("t_max", P["t_max"] > 0, lambda i: f"t_max = {P['t_max'][i]:g} s must be positive")
+    gas = IdealGas(fluid)
+    P["C"] = C_eff
+    P["A"] = np.where(noz, math.pi * da**2 / 4.0 * cda, 0.0)
+    P["b_ch"] = np.where(noz, critical_ratio(gas.kappa(1e5, 293.15)), ba)  # choked while p2/p1 <= b_ch
+    meta = {"scenario": scenario, "thermal": th, "gas": gas, "other": oname, "any_nozzle": bool(noz.any()),
+            "all_nozzle": bool(noz.all()), "m_half": bool(np.all(ma == 0.5))}
+    P["_meta"] = meta
+    return P, shape
+
+
+# ----------------------------------------------------------------- the batched ODE
+class _Batch:
+    """Right-hand side of N single-tank networks (state (8, N))."""
+
+    def __init__(self, P: dict[str, Any]) -> None:
+        meta = P["_meta"]
+        self.scen = meta["scenario"]
+        self.th = meta["thermal"]
+        g = meta["gas"]
+        self.fluid, self.R, self.cv, self.cp, self.kappa = g.fluid, g.R, g.cv, g.cp, g.kappa(1e5, 293.15)
+        self.any_noz, self.all_noz = meta["any_nozzle"], meta["all_nozzle"]
+        self.P = P
+        R = self.R
+        self.rho0 = P["p0"] / (R * P["T0"])
+        P["rho0"] = self.rho0
+        P["m0"] = self.rho0 * P["V"]
+        if self.scen == "charge":
+            # effective inlet jet diameter (sim.api._d_eff): d sqrt(cd) of a nozzle, else from C
+            with np.errstate(invalid="ignore"):
+                P["d_in"] = np.where(P["nozzle"], P["d"] * np.sqrt(P["cd"]),
+                                     np.sqrt(4.0 * P["C"] / (math.pi * orifice_K())))
+
+    def flow(self, S: dict[str, np.ndarray], p1: np.ndarray, T1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+        q: np.ndarray
+        if not self.all_noz:
+            q = mass_flow(S["C"], S["b"], S["m"], p1, p2, T1, R=self.R, r_lam=R_LAM_DEFAULT)
+            if self.any_noz:
+                qn = nozzle_mass_flow_array(S["A"], p1, T1, p2, self.kappa, self.R)
+                q = np.where(S["nozzle"], qn, q)
+        else:
+            q = nozzle_mass_flow_array(S["A"], p1, T1, p2, self.kappa, self.R)
+        return np.asarray(q, dtype=float)
+
+    def state(self, y: np.ndarray, S: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p, T, rho) from the state."""
+        rho = y[0] / S["V"]
+        if self.th == "isothermal":
+            T = S["T0"]
+            return rho * self.R * T, T, rho
+        if self.th == "polytropic":
+            p = S["p0"] * (rho / S["rho0"]) ** S["n"]
+            return p, p / (rho * self.R), rho
+        T = y[1]
+        return rho * self.R * T, T, rho
+
+    def rhs(self, y: np.ndarray, S: dict[str, np.ndarray]) -> np.ndarray:
+        m, Tw = y[0], y[2]
+        p, T, rho = self.state(y, S)
+        cv, cp = self.cv, self.cp
+        dy = np.zeros_like(y)
+        if self.scen == "discharge":
+            q = self.flow(S, p, T, S["back"])
+            dm = -q
+            dH = -q * (cp * T)
+            dy[4] = -dH  # H_out
+            dy[7] = q  # m_out
+            qin = None
+        else:
+            q = self.flow(S, S["supply"], S["T_supply"], p)
+            dm = q
+            dH = q * (cp * S["T_supply"])
+            dy[3] = dH  # H_in
+            dy[6] = q  # m_in
+            qin = q
+        dy[0] = dm
+        u = cv * T
+        if self.th == "isothermal":
+            Q = dm * u - dH
+        elif self.th == "polytropic":
+            drho = dm / S["V"]
+            Q = dm * u + m * cv * ((S["n"] - 1.0) * T / rho * drho) - dH
+        elif self.th == "adiabatic":
+            Q = np.zeros_like(m)
+            dy[1] = (dH - dm * u) / (m * cv)
+        else:
+            hi = h_inner_array(T, Tw, rho, cp, S["Lc"], self.fluid, 0.0 if qin is None else qin,
+                               0.0 if qin is None else S["d_in"])
+            Q = hi * S["Ai"] * (Tw - T)
+            dy[2] = (S["h_out"] * S["Ao"] * (S["ambient"] - Tw) - Q) / S["mc"]
+            dy[1] = (dH + Q - dm * u) / (m * cv)
+        dy[5] = Q
+        return dy
+
+    def pressure(self, y: np.ndarray, S: dict[str, np.ndarray]) -> np.ndarray:
+        return self.state(y, S)[0]
+
+
+class _RK:
+    """Vectorised DOP853 step with per-case error control."""
+
+    def __init__(self, model: _Batch, rtol: float) -> None:
+        self.f = model.rhs
+        self.A, self.B, self.C, self.E3, self.E5 = _coefficients()
+        self.rtol = rtol
+        self.calls = 0
+
+    def step(self, y: np.ndarray, f0: np.ndarray, h: np.ndarray, S: dict[str, np.ndarray],
+             atol: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(y_new, f_new, error norm) of one step of size h (per case) from (y, f0)."""
+        ns = len(self.B)
+        K = np.empty((ns + 1, *y.shape))
+        K[0] = f0
+        for s in range(1, ns):
+            dy = np.tensordot(self.A[s, :s], K[:s], axes=1) * h
+            K[s] = self.f(y + dy, S)
+        y_new = y + np.tensordot(self.B, K[:ns], axes=1) * h
+        K[ns] = self.f(y_new, S)
+        self.calls += ns
+        if atol is None:
+            return y_new, K[ns], np.zeros_like(h)
+        scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
+        e5 = np.tensordot(self.E5, K, axes=1) / scale
+        e3 = np.tensordot(self.E3, K, axes=1) / scale
+        n5 = np.sum(e5 * e5, axis=0)
+        n3 = np.sum(e3 * e3, axis=0)
+        den = n5 + 0.01 * n3
+        with np.errstate(divide="ignore", invalid="ignore"):
+            err = np.where(den > 0, np.abs(h) * n5 / np.sqrt(np.where(den > 0, den, 1.0) * y.shape[0]), 0.0)
+        err = np.where(np.isfinite(err) & np.all(np.isfinite(y_new), axis=0), err, np.inf)
+        return y_new, K[ns], err
+
+
+def _hermite_extrema(T0: np.ndarray, T1: np.ndarray, f0: np.ndarray, f1: np.ndarray,
+                     h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(min, max) of the cubic Hermite interpolant of T over each step."""
+    # T(s) = T0 + h f0 s + (3ΔT − h(2 f0 + f1)) s² + (h(f0 + f1) − 2ΔT) s³,  s ∈ [0, 1]
+    dT = T1 - T0
+    c2 = 3.0 * dT - h * (2.0 * f0 + f1)
+    c3 = h * (f0 + f1) - 2.0 * dT
+    a, bq, c = 3.0 * c3, 2.0 * c2, h * f0
+    lo, hi = np.minimum(T0, T1), np.maximum(T0, T1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = np.sqrt(np.maximum(bq * bq - 4.0 * a * c, 0.0))
+        for sgn in (1.0, -1.0):
+            s = np.where(np.abs(a) > 1e-300, (-bq + sgn * disc) / (2.0 * a), -c / bq)
+            ok = np.isfinite(s) & (s > 0.0) & (s < 1.0)
+            Ts = T0 + s * (h * f0 + s * (c2 + s * c3))
+            lo = np.where(ok, np.minimum(lo, Ts), lo)
+            hi = np.where(ok, np.maximum(hi, Ts), hi)
+    return lo, hi
+
+
+def _take(S: dict[str, Any], idx: np.ndarray) -> dict[str, Any]:
+    return {k: (v[idx] if isinstance(v, np.ndarray) and v.ndim == 1 else v) for k, v in S.items()}
+
+
+def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.ndarray]:
+    model = _Batch(P)
+    rk = _RK(model, rtol)
+    N = P["p0"].size
+    R = model.R
+    scen = model.scen
+    sgn = 1.0 if scen == "discharge" else -1.0  # g = sgn (p − until) > 0 before the stop
+    # choked while p >= back/b (discharge) or p <= b·supply (charge)
+    p_ch = P["back"] / P["b_ch"] if scen == "discharge" else P["b_ch"] * P["supply"]
+    m0 = P["m0"]
+    y0 = np.zeros((_NS, N))
+    y0[0] = m0
+    y0[1] = P["T0"]
+    y0[2] = P["T0"] if model.th == "heat-transfer" else P["ambient"]
+    # error scales of the single-run engine (engine.run)
+    sc = np.empty((_NS, N))
+    mref = np.maximum(m0, 1e-9)
+    sc[0], sc[1], sc[2] = mref, P["T0"], P["T0"]
+    sc[3:6] = mref * 3e5
+    sc[6:8] = mref
+    atol_all = np.maximum(sc * 1e-12, 1e-300)
+    # default t_max as the API: 1000 time constants (mass / choked flow) + 1 s
+    if scen == "discharge":
+        q0 = model.flow(P, P["p0"], P["T0"], np.zeros(N))
+        tau = P["m0"] / np.maximum(q0, 1e-30)
+    else:
+        q0 = model.flow(P, P["supply"], P["T_supply"], np.zeros(N))
+        tau = P["supply"] / (R * P["T_supply"]) * P["V"] / np.maximum(q0, 1e-30)
+    t_max = P["t_max"] if "t_max" in P else 1000.0 * tau + 1.0
+    f0 = model.rhs(y0, P)
+    # initial step (Hairer's algorithm, as SciPy's select_initial_step), per case
+    scale0 = atol_all + np.abs(y0) * rtol
+    d0 = np.sqrt(np.mean((y0 / scale0) ** 2, axis=0))
+    d1 = np.sqrt(np.mean((f0 / scale0) ** 2, axis=0))
+    h0 = np.where((d0 < 1e-5) | (d1 < 1e-5), 1e-6 * tau, 0.01 * d0 / np.maximum(d1, 1e-300))
+    h0 = np.minimum(h0, 0.01 * tau)
+    y1 = y0 + h0 * f0
+    f1 = model.rhs(y1, P)
+    d2 = np.sqrt(np.mean(((f1 - f0) / scale0) ** 2, axis=0)) / h0
+    dm = np.maximum(d1, d2)
+    h1 = np.where(dm <= 1e-15, np.maximum(1e-6 * tau, h0 * 1e-3), (0.01 / np.maximum(dm, 1e-300)) ** (1.0 / 8.0))
+    h_init = np.minimum(100.0 * h0, h1)
+
+    res = {k: np.zeros(N) for k in ("t", "tch", "Tmin", "Tmax")}
+    res["yend"] = np.zeros((_NS, N))
+    res["status"] = np.zeros(N, dtype=np.int8)  # 0 running, 1 reached, 2 t_max, 3 failed
+    res["steps"] = np.zeros(N, dtype=np.int64)
+    p_init = model.pressure(y0, P)
+    res["tch"][:] = np.where(sgn * (p_init - p_ch) >= 0.0, np.nan, 0.0)  # nan: still choked
+    res["Tmin"][:] = res["Tmax"][:] = P["T0"]
+    # pending event locations: (case, t_n, y_n, f_n, h) to solve together at the end
+    pend_stop: list[tuple[np.ndarray, ...]] = []
+    pend_ch: list[tuple[np.ndarray, ...]] = []
+
+    idx = np.arange(N)
+    full = dict(P)
+    full["p_ch"] = p_ch
+    S = full
+    y, f, t, h, atol = y0, f0, np.zeros(N), h_init, atol_all
+    tmax_a = np.broadcast_to(np.asarray(t_max, dtype=float), (N,)).copy()
+    rejected = np.zeros(N, dtype=bool)
+    nsteps = np.zeros(N, dtype=np.int64)
+    with np.errstate(all="ignore"):
+        while idx.size:
+            h = np.minimum(h, tmax_a - t)
+            y_new, f_new, err = rk.step(y, f, h, S, atol)
+            acc = err < 1.0
+            fac = np.where(err == 0.0, _MAX_FACTOR, _SAFETY * err**_ERR_EXP)
+            fac_acc = np.minimum(_MAX_FACTOR, fac)
+            fac_acc = np.where(rejected, np.minimum(1.0, fac_acc), fac_acc)
+            fac_rej = np.where(np.isfinite(err), np.maximum(_MIN_FACTOR, fac), _MIN_FACTOR)
+            h_next = h * np.where(acc, fac_acc, fac_rej)
+            rejected = ~acc
+            nsteps += acc
+            p_new = model.pressure(y_new, S)
+            stop = acc & (sgn * (p_new - S["until"]) <= 0.0)
+            ch = acc & np.isnan(res["tch"][idx]) & (sgn * (p_new - S["p_ch"]) < 0.0)
+            if ch.any():
+                k = np.flatnonzero(ch)
+                pend_ch.append((idx[k], t[k], y[:, k], f[:, k], h[k]))
+                res["tch"][idx[k]] = -1.0  # located at the end
+            cont = acc & ~stop
+            if cont.any() and model.th != "isothermal":
+                k = np.flatnonzero(cont)
+                Sk = _take(S, k)
+                Tn, Tn1 = model.state(y[:, k], Sk)[1], model.state(y_new[:, k], Sk)[1]
+                if model.th == "polytropic":
+                    lo, hi = np.minimum(Tn, Tn1), np.maximum(Tn, Tn1)
+                else:
+                    lo, hi = _hermite_extrema(Tn, Tn1, f[1, k], f_new[1, k], h[k])
+                ci = idx[k]
+                res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
+                res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
+            if stop.any():
+                k = np.flatnonzero(stop)
+                pend_stop.append((idx[k], t[k], y[:, k], f[:, k], h[k]))
+            t = np.where(cont, t + h, t)
+            y = np.where(cont, y_new, y)
+            f = np.where(cont, f_new, f)
+            h = h_next
+            out_t = cont & (t >= tmax_a * (1.0 - 1e-15))
+            bad = ~stop & ~out_t & ((~acc & ((h_next < 1e-14 * np.maximum(t, tau[idx])) | ~np.isfinite(h_next)))
+                                    | (nsteps >= max_steps))
+            done = stop | out_t | bad
+            if done.any():
+                for mask, code in ((out_t, 2), (bad, 3)):
+                    ci = idx[mask]
+                    res["status"][ci] = code
+                    res["t"][ci] = t[mask]
+                    res["yend"][:, ci] = y[:, mask]
+                res["steps"][idx[done]] = nsteps[done]
+                keep = ~done
+                idx, y, f, t, h = idx[keep], y[:, keep], f[:, keep], t[keep], h[keep]
+                atol, tmax_a, rejected, nsteps = atol[:, keep], tmax_a[keep], rejected[keep], nsteps[keep]
+                S = _take(full, idx)
+
+        # --- locate the events by re-stepping from the start of the crossing step
+        if pend_stop:
+            ci, tn, yn, fn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_stop, strict=True))
+            Sl = _take(P, ci)
+            s, ys = _locate(rk, model, yn, fn, hn, Sl, Sl["until"], sgn)
+            res["t"][ci] = tn + s
+            res["yend"][:, ci] = ys
+            res["status"][ci] = 1
+            if model.th != "isothermal":
+                fs = model.rhs(ys, Sl)
+                Tn, Ts = model.state(yn, Sl)[1], model.state(ys, Sl)[1]
+                if model.th == "polytropic":
+                    lo, hi = np.minimum(Tn, Ts), np.maximum(Tn, Ts)
+                else:
+                    lo, hi = _hermite_extrema(Tn, Ts, fn[1], fs[1], s)
+                res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
+                res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
+        if pend_ch:
+            ci, tn, yn, fn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_ch, strict=True))
+            Sl = _take(P, ci)
+            s, _ = _locate(rk, model, yn, fn, hn, Sl, p_ch[ci], sgn)
+            res["tch"][ci] = tn + s
+    # a case that ended (target, t_max) while still choked was choked throughout
+    still = np.isnan(res["tch"]) | (res["tch"] > res["t"])
+    res["tch"] = np.where(still, res["t"], res["tch"])
+    res["tau"] = tau
+    res["rhs_calls"] = np.array(rk.calls)
+    return res
+
+
+def _locate(rk: _RK, model: _Batch, yn: np.ndarray, fn: np.ndarray, hn: np.ndarray, S: dict[str, Any],
+            target: np.ndarray, sgn: float) -> tuple[np.ndarray, np.ndarray]:
+    """Step length s ∈ (0, h] where p(step(y_n, s)) = target (Illinois), and the state there."""
+    a = np.zeros_like(hn)
+    b = hn.copy()
+    ga = sgn * (model.pressure(yn, S) - target)
+    yb, _, _ = rk.step(yn, fn, b, S)
+    gb = sgn * (model.pressure(yb, S) - target)
+    ys = yb
+    s = b.copy()
+    side = np.zeros_like(hn)
+    tol = 1e-14 * np.abs(target)
+    for _ in range(60):
+        conv = (np.abs(gb) <= tol) | (b - a <= 4e-16 * np.maximum(b, 1e-300))
+        if conv.all():
+            break
+        with np.errstate(all="ignore"):
+            s = np.where(conv, b, b - gb * (b - a) / (gb - ga))
+        s = np.where(np.isfinite(s) & (s > a) & (s < b), s, 0.5 * (a + b))
+        s = np.where(conv, b, s)
+        yt, _, _ = rk.step(yn, fn, s, S)
+        gs = sgn * (model.pressure(yt, S) - target)
+        # Illinois: keep the bracket [a (g > 0), b (g <= 0)]
+        pos = (gs > 0.0) & ~conv
+        neg = (gs <= 0.0) & ~conv
+        ga = np.where(pos, gs, np.where(neg & (side == -1), ga * 0.5, ga))
+        gb = np.where(neg, gs, np.where(pos & (side == 1), gb * 0.5, gb))
+        a = np.where(pos, s, a)
+        b = np.where(neg, s, b)
+        ys = np.where(neg, yt, ys)
+        side = np.where(pos, 1, np.where(neg, -1, side))
+    # the state at b (g <= 0 side, within tolerance of the target)
+    yb, _, _ = rk.step(yn, fn, b, S)
+    return b, yb
+
+
+# ----------------------------------------------------------------- results
+def _table(P: dict[str, Any], res: dict[str, np.ndarray]) -> Any:
+    import pandas as pd
+
+    meta = P["_meta"]
+    g = meta["gas"]
+    th = meta["thermal"]
+    R, cv = g.R, g.cv
+    y = res["yend"]
+    rho = y[0] / P["V"]
+    if th == "isothermal":
+        T = P["T0"].copy()
+    elif th == "polytropic":
+        T = P["p0"] * (rho / P["rho0"]) ** P["n"] / (rho * R)
+    else:
+        T = y[1]
+    p = rho * R * T
+    Tw = y[2] if th == "heat-transfer" else T
+    U0 = P["m0"] * cv * P["T0"]
+    U1 = y[0] * cv * T
+    e_err = U1 - U0 - (y[3] - y[4] + y[5])
+    m_err = y[0] - P["m0"] - (y[6] - y[7])
+    st = res["status"]
+    names = np.array(["running", "reached", "t_max", "failed"], dtype=object)
+    return pd.DataFrame({
+        "case": np.arange(p.size), "time_s": res["t"], "reached": st == 1, "status": names[st],
+        "p_end_Pa": p, "T_end_K": T, "m_end_kg": y[0], "Tw_end_K": Tw,
+        "T_min_K": np.minimum(res["Tmin"], T), "T_max_K": np.maximum(res["Tmax"], T),
+        "t_choked_end_s": res["tch"], "Q_J": y[5], "energy_balance_error_J": e_err, "mass_balance_error_kg": m_err,
+        "steps": res["steps"],
+    })
+
+
+def _run(scenario: str, p0: Any, until: Any, other: Any, kw: dict[str, Any]) -> Any:
+    rtol = float(kw.pop("rtol"))
+    max_steps = int(kw.pop("max_steps"))
+    if not (1e-13 <= rtol <= 1e-3):
+        raise InputError(f"rtol = {rtol:g} is outside [1e-13, 1e-3]", param="rtol")
+    P, _shape = _prepare(scenario, p0, until, other, **kw)
+    res = _integrate(P, rtol, max_steps)
+    return _table(P, res)
+
+
+def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, vessel: Any = None, D: Any = None,
+                    L: Any = None, wall: Any = None, orientation: Any = "horizontal", material: Any = "steel",
+                    C: Any = None, b: Any = None, m: Any = None, d: Any = None, cd: Any = None,
+                    nozzle: Any = False, outlet: Any = None, T0: Any = None, ambient: Any = None,
+                    thermal: str = "heat-transfer", n: Any = None, h_out: Any = 5.0, fluid: str = "air",
+                    t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000) -> Any:
+    """Discharge many tanks at once (ideal gas, one component each) — the batch twin of
+    :func:`airtank.discharge`; every numeric argument is an SI scalar or array, and they
+    broadcast together to the cases (flattened in C order).
+
+    Parameters
+    ----------
+    p0 : initial tank pressure [Pa abs]
+    until : stop pressure [Pa abs], back < until < p0 per case
+    back : back pressure [Pa abs] (default 101325 Pa)
+    V : tank volume [m³] (heat-transfer: the default vessel of :func:`airtank.sim.tank.vessel_for_volume`);
+        or ``vessel``: a :class:`~airtank.sim.tank.Vessel` / SPEC, or one per case; or ``D``, ``L``,
+        ``wall`` [m] arrays with ``orientation`` and ``material`` (words or arrays of words)
+    C, b, m : ISO 6358 sonic conductance [m³/(s·Pa)], critical pressure ratio, subsonic index (½);
+        or ``d`` [m], ``cd`` [-]: an orifice (C = A C_d K, b = 0.528 unless given) or, with
+        ``nozzle=True`` (bool or per-case array), an isentropic nozzle; or ``outlet``: a component
+        object / SPEC, or one per case
+    T0, ambient : initial gas and ambient temperature [K] (default 293.15 K; one gives the other)
+    thermal : isothermal | adiabatic | polytropic (with ``n`` [-], 1–2) | heat-transfer
+    h_out : outer heat-transfer coefficient [W/(m² K)]
+    fluid : air | nitrogen (ideal gas)
+    t_max : longest simulated time [s] (default 1000 time constants + 1 s, as the API)
+    rtol : relative tolerance of the per-case error control (the engine's default 1e-10)
+
+    Returns
+    -------
+    pandas.DataFrame, one row per case: ``case, time_s, reached, status`` (reached | t_max |
+    failed), ``p_end_Pa, T_end_K, m_end_kg, Tw_end_K, T_min_K, T_max_K``, ``t_choked_end_s``
+    (end of the choked phase; 0 if never choked, time_s if choked to the end), ``Q_J`` (heat
+    into the gas), ``energy_balance_error_J, mass_balance_error_kg`` (integration residuals of
+    U₁ − U₀ = H_in − H_out + Q and of the mass), ``steps``.
+
+    Raises InputError naming the first bad case (``case 3: until ... is not between ...``).
+
+    >>> df = batch_discharge(10e5, 2e5, 1e5, V=[0.05, 0.1], C=1e-8, b=0.5, thermal="adiabatic")
+    >>> [round(t, 3) for t in df["time_s"]], bool(df["reached"].all())
+    ([64.809, 129.617], True)
+    """
+    kw = dict(V=V, vessel=vessel, D=D, L=L, wall=wall, orientation=orientation, material=material, C=C, b=b,
+              m=m, d=d, cd=cd, nozzle=nozzle, component=outlet, T0=T0, ambient=ambient, T_supply=None,
+              thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps)
+    return _run("discharge", p0, until, back, kw)
+
+
+def batch_charge(p0: Any, until: Any, supply: Any, *, T_supply: Any = None, V: Any = None, vessel: Any = None,
+                 D: Any = None, L: Any = None, wall: Any = None, orientation: Any = "horizontal",
+                 material: Any = "steel", C: Any = None, b: Any = None, m: Any = None, d: Any = None,
+                 cd: Any = None, nozzle: Any = False, inlet: Any = None, T0: Any = None, ambient: Any = None,
+                 thermal: str = "heat-transfer", n: Any = None, h_out: Any = 5.0, fluid: str = "air",
+                 t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000) -> Any:
+    """Charge many tanks at once from a supply — the batch twin of :func:`airtank.charge`.
+
+    Parameters as :func:`batch_discharge`, with ``supply`` [Pa abs] (p0 < until < supply),
+    ``T_supply`` [K] (default ambient) and ``inlet`` for the component; the inlet jet
+    (forced convection while filling) has the API's effective diameter d√C_d (nozzle) or
+    √(4C/(πK)).
+
+    >>> df = batch_charge(1e5, 5e5, 8e5, V=0.05, C=[1e-8, 2e-8], b=0.3, thermal="isothermal")
+    >>> [round(t, 3) for t in df["time_s"]]
+    [25.722, 12.861]
+    """
+    kw = dict(V=V, vessel=vessel, D=D, L=L, wall=wall, orientation=orientation, material=material, C=C, b=b,
+              m=m, d=d, cd=cd, nozzle=nozzle, component=inlet, T0=T0, ambient=ambient, T_supply=T_supply,
+              thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps)
+    return _run("charge", p0, until, supply, kw)

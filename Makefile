@@ -20,7 +20,7 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests $(wildcard benchmarks)
-	$(BIN)/mypy src/airtank/errors.py src/airtank/units.py src/airtank/constants.py $(wildcard src/airtank/flow src/airtank/gas src/airtank/thermo src/airtank/calc src/airtank/sim)
+	$(BIN)/mypy src/airtank
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)

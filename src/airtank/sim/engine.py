@@ -160,8 +160,8 @@ class Model:
             ves.append(tk.vessel)
         self.vessels = ves
         self.d_in = list(net.d_in) + [0.0] * (self.nt - len(net.d_in))
-        # wall data per tank (heat-transfer): characteristic length, inner/outer area, m c
-        self.wall: list[tuple[float, float, float, float]] = []
+        # wall data per tank (heat-transfer): characteristic length, inner/outer area, m c, D
+        self.wall: list[tuple[float, float, float, float, float]] = []
         if net.thermal == "heat-transfer":
             from ..thermo.heat import h_inner
 
@@ -170,7 +170,7 @@ class Model:
                 if v is None:
                     raise InputError(f"tank '{net.tanks[i].name}' needs a vessel geometry for the heat-transfer model",
                                      param="vessel")
-                self.wall.append((v.L_char, v.A_inner, v.A_outer, v.wall_mass * v.wall_cp))
+                self.wall.append((v.L_char, v.A_inner, v.A_outer, v.wall_mass * v.wall_cp, v.D))
 
     # -- state helpers ------------------------------------------------------------------
     def y0(self) -> np.ndarray:
@@ -340,8 +340,8 @@ class Model:
                 Q = dm[i] * u + m * (cv * dT + dudrho * drho) - dH[i]
             else:
                 if ht:
-                    L_char, A_in, A_out, mc_wall = self.wall[i]
-                    hi = self._h_inner(T, Tw, rho, cp, L_char, g.fluid, qin[i], self.d_in[i])
+                    L_char, A_in, A_out, mc_wall, D_in = self.wall[i]
+                    hi = self._h_inner(T, Tw, rho, cp, L_char, g.fluid, qin[i], self.d_in[i], D_in)
                     Q = hi * A_in * (Tw - T)
                     dy[3 * i + 2] = (net.h_out * A_out * (net.T_amb - Tw) - Q) / mc_wall
                 dy[3 * i + 1] = (dH[i] + Q - dm[i] * u - m * dudrho * drho) / (m * cv)

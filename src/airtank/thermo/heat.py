@@ -80,7 +80,7 @@ def nu_natural(Ra: float, Pr: float) -> float:
 
 
 def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "air",
-            qm_in: float = 0.0, d_in: float = 0.0) -> float:
+            qm_in: float = 0.0, d_in: float = 0.0, D: float | None = None) -> float:
     """Inner heat-transfer coefficient [W/(m² K)] (natural + inlet-jet forced convection).
 
     Parameters
@@ -90,6 +90,8 @@ def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "
     L : characteristic length (vertical inner extent) [m]
     qm_in : mass flow entering through the inlet [kg/s] (≥ 0)
     d_in : effective inlet diameter [m]
+    D : inner diameter of the vessel [m], the length Woodfield's jet Nusselt number refers
+        to (default: L, i.e. a horizontal vessel)
 
     >>> round(h_inner(280.0, 293.0, 1.2, 1005.0, 0.2), 2)   # still air, ΔT = 13 K
     4.08
@@ -98,8 +100,8 @@ def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "
     mu = viscosity(Tm, fluid)
     k = conductivity(Tm, fluid)
     Ra = G0 * abs(Tw - T) / Tm * L**3 * rho * rho * cp / (mu * k)
-    Nu = nu_natural(Ra, mu * cp / k)
+    h = nu_natural(Ra, mu * cp / k) * k / L
     if qm_in > 0.0 and d_in > 0.0:
         Re = 4.0 * qm_in / (math.pi * d_in * viscosity(T, fluid))
-        Nu += NU_JET_C * Re**NU_JET_N
-    return Nu * k / L
+        h += NU_JET_C * Re**NU_JET_N * k / (L if D is None else D)
+    return h

@@ -185,3 +185,21 @@ def test_run_a_case_file_and_see_its_report(context, app_url):
     assert "Energy and mass balance" in frame.locator("#energy").text_content()
     assert pg.get_attribute("#dl-csv", "href").endswith("/series.csv")
     pg.close()
+
+
+def test_save_the_form_as_a_case_file(page, tmp_path):
+    import tomllib
+
+    fill_discharge(page)
+    with page.expect_download() as dl:
+        page.click("#save-case")
+    case = tomllib.loads(Path(dl.value.path()).read_text())
+    assert case["kind"] == "discharge"
+    assert case["tank"] == {"volume": "50 L", "p0": "10 bar(a)"}
+    assert case["discharge"]["outlet"] == "C=1 dm3/(s*bar), b=0.5"
+    # the saved file is a valid case: airtank check accepts it
+    from airtank.cli.main import main
+
+    p = tmp_path / "saved.toml"
+    p.write_text(Path(dl.value.path()).read_text())
+    assert main(["check", str(p)]) == 0

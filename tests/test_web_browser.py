@@ -203,3 +203,13 @@ def test_save_the_form_as_a_case_file(page, tmp_path):
     p = tmp_path / "saved.toml"
     p.write_text(Path(dl.value.path()).read_text())
     assert main(["check", str(p)]) == 0
+
+
+@pytest.mark.parametrize("kind", ["charge", "charge-discharge", "transfer"])
+def test_every_scenario_runs_from_its_starting_values(page, kind):
+    page.select_option("#f-gas", "ideal")
+    page.select_option("#f-kind", kind)
+    page.click("#run")
+    page.wait_for_selector("#plot .main-svg", timeout=30000)
+    assert page.text_content("#general-error") == ""
+    assert page.text_content("#r-time").endswith(" s")

@@ -176,8 +176,28 @@
     }
   });
 
-  form.addEventListener("input", function (ev) { if (ev.target.type !== "file") schedule(); });
-  kindSel.addEventListener("change", function () { updateVisibility(); schedule(); });
+  // starting values that make each scenario runnable; fields the user typed into are kept
+  const PRESETS = {
+    "discharge": { "f-tank-p0": "7 bar(g)", "f-until": "1 bar(g)", "f-duration": "" },
+    "charge": { "f-tank-p0": "0 bar(g)", "f-until": "7 bar(g)", "f-duration": "" },
+    "charge-discharge": { "f-tank-p0": "3 bar(g)", "f-until": "", "f-duration": "2 min" },
+    "transfer": { "f-tank-p0": "12 bar(g)", "f-until": "", "f-duration": "" },
+  };
+  const touched = new Set();
+  function applyPreset() {
+    const p = PRESETS[kind()] || {};
+    Object.keys(p).forEach(function (id) {
+      const el = document.getElementById(id);
+      if (el && !touched.has(id)) el.value = p[id];
+    });
+  }
+
+  form.addEventListener("input", function (ev) {
+    if (ev.target.type === "file") return;
+    if (ev.target.id) touched.add(ev.target.id);
+    schedule();
+  });
+  kindSel.addEventListener("change", function () { applyPreset(); updateVisibility(); schedule(); });
   thermalSel.addEventListener("change", function () { updateVisibility(); schedule(); });
 
   document.getElementById("save-case").addEventListener("click", async function () {
@@ -203,6 +223,7 @@
       let v = parts.length === 1 ? c[parts[0]] : (c[parts[0]] || {})[parts[1]];
       if (v === undefined || key === "kind") return;
       el.value = String(v);
+      if (el.id) touched.add(el.id);
     });
     updateVisibility();
     validate();

@@ -55,12 +55,14 @@ _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _ERR_EXP = -1.0 / 8.0  # DOP853: error estimator of order 7
 
 
-def _coefficients() -> tuple[np.ndarray, ...]:
-    # the published DOP853 tableau (Hairer, Nørsett & Wanner), as shipped with SciPy
+def _coefficients() -> dict[str, np.ndarray]:
+    # the published DOP853 tableau and its 7th-order dense output (Hairer, Nørsett & Wanner),
+    # as shipped with SciPy
     from scipy.integrate._ivp import dop853_coefficients as c
 
     n = c.N_STAGES
-    return c.A[:n, :n].copy(), c.B.copy(), c.C[:n].copy(), c.E3.copy(), c.E5.copy()
+    return {"A": c.A[:n, :n].copy(), "B": c.B.copy(), "E3": c.E3.copy(), "E5": c.E5.copy(),
+            "A_extra": c.A[n + 1:].copy(), "D": c.D.copy()}
 
 
 # ----------------------------------------------------------------- vectorised models
@@ -133,7 +135,7 @@ def _as_float(name: str, v: Any) -> np.ndarray:
     fin = np.isfinite(a).reshape(-1)
     if not fin.all():
         i = int(np.flatnonzero(~fin)[0])
-        raise InputError(f"case {i}: {name} = {a.reshape(-1)[i]!r} is not a finite number", param=name)
+        raise InputError(f"case {i}: {name} = {float(a.reshape(-1)[i])!r} is not a finite number", param=name)
     return a
 
 
@@ -300,14 +302,19 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     for v in (V, D, L, wall):
         if v is not None:
             shapes.append(np.shape(v))
-    if vessel is not None and not isinstance(vessel, Vessel | str | dict):
-        shapes.append((len(list(vessel)),))
     try:
         shape = np.broadcast_shapes(*shapes)
     except ValueError:
         raise InputError("the parameter arrays do not broadcast to one shape: "
                          + ", ".join(f"{k} {np.shape(v)}" for k, v in num.items() if np.ndim(v)),
                          param="p0") from None
+    if vessel is not None and not isinstance(vessel, Vessel | str | dict):
+        nv = len(list(vessel))
+        if shape == ():
+            shape = (nv,)
+        elif int(np.prod(shape, dtype=np.int64)) != nv:
+            raise InputError(f"vessel: give one vessel or one per case ({int(np.prod(shape))} cases), got {nv}",
+                             param="vessel")
     N = int(np.prod(shape, dtype=np.int64))
     if N == 0:
         raise InputError("the batch has no cases", param="p0")
@@ -454,17 +461,20 @@ class _Batch:
 
 
 class _RK:
-    """Vectorised DOP853 step with per-case error control."""
+    """Vectorised DOP853 step with per-case error control, and its dense output."""
 
     def __init__(self, model: _Batch, rtol: float) -> None:
         self.f = model.rhs
-        self.A, self.B, self.C, self.E3, self.E5 = _coefficients()
+        co = _coefficients()
+        self.A, self.B, self.E3, self.E5 = co["A"], co["B"], co["E3"], co["E5"]
+        self.A_extra, self.D = co["A_extra"], co["D"]
         self.rtol = rtol
         self.calls = 0
 
     def step(self, y: np.ndarray, f0: np.ndarray, h: np.ndarray, S: dict[str, np.ndarray],
-             atol: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(y_new, f_new, error norm) of one step of size h (per case) from (y, f0)."""
+             atol: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(y_new, stages K (13, ...) with K[12] = f(y_new), error norm) of one step of size h
+        (per case) from (y, f0)."""
         ns = len(self.B)
         K = np.empty((ns + 1, *y.shape))
         K[0] = f0
@@ -474,8 +484,6 @@ class _RK:
         y_new = y + np.tensordot(self.B, K[:ns], axes=1) * h
         K[ns] = self.f(y_new, S)
         self.calls += ns
-        if atol is None:
-            return y_new, K[ns], np.zeros_like(h)
         scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
         e5 = np.tensordot(self.E5, K, axes=1) / scale
         e3 = np.tensordot(self.E3, K, axes=1) / scale
@@ -485,7 +493,32 @@ class _RK:
         with np.errstate(divide="ignore", invalid="ignore"):
             err = np.where(den > 0, np.abs(h) * n5 / np.sqrt(np.where(den > 0, den, 1.0) * y.shape[0]), 0.0)
         err = np.where(np.isfinite(err) & np.all(np.isfinite(y_new), axis=0), err, np.inf)
-        return y_new, K[ns], err
+        return y_new, K, err
+
+    def dense(self, y: np.ndarray, y_new: np.ndarray, K: np.ndarray, h: np.ndarray,
+              S: dict[str, np.ndarray]) -> np.ndarray:
+        """Coefficients F (7, ...) of the 7th-order continuous extension of the steps."""
+        Ke = np.empty((16, *y.shape))
+        Ke[:13] = K
+        for s, a in enumerate(self.A_extra, start=13):
+            Ke[s] = self.f(y + np.tensordot(a[:s], Ke[:s], axes=1) * h, S)
+        self.calls += 3
+        dy = y_new - y
+        F = np.empty((7, *y.shape))
+        F[0] = dy
+        F[1] = h * K[0] - dy
+        F[2] = 2.0 * dy - h * (K[12] + K[0])
+        F[3:] = h * np.tensordot(self.D, Ke, axes=1)
+        return F
+
+    @staticmethod
+    def at(y: np.ndarray, F: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """State at the fraction x ∈ [0, 1] of the step (per case)."""
+        out = np.zeros_like(y)
+        for i, Fi in enumerate(F[::-1]):
+            out += Fi
+            out *= x if i % 2 == 0 else 1.0 - x
+        return out + y
 
 
 def _hermite_extrema(T0: np.ndarray, T1: np.ndarray, f0: np.ndarray, f1: np.ndarray,
@@ -577,7 +610,8 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
     with np.errstate(all="ignore"):
         while idx.size:
             h = np.minimum(h, tmax_a - t)
-            y_new, f_new, err = rk.step(y, f, h, S, atol)
+            y_new, K, err = rk.step(y, f, h, S, atol)
+            f_new = K[12]
             acc = err < 1.0
             fac = np.where(err == 0.0, _MAX_FACTOR, _SAFETY * err**_ERR_EXP)
             fac_acc = np.minimum(_MAX_FACTOR, fac)
@@ -591,7 +625,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             ch = acc & np.isnan(res["tch"][idx]) & (sgn * (p_new - S["p_ch"]) < 0.0)
             if ch.any():
                 k = np.flatnonzero(ch)
-                pend_ch.append((idx[k], t[k], y[:, k], f[:, k], h[k]))
+                pend_ch.append((idx[k], t[k], y[:, k], y_new[:, k], K[:, :, k], h[k]))
                 res["tch"][idx[k]] = -1.0  # located at the end
             cont = acc & ~stop
             if cont.any() and model.th != "isothermal":
@@ -607,7 +641,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
             if stop.any():
                 k = np.flatnonzero(stop)
-                pend_stop.append((idx[k], t[k], y[:, k], f[:, k], h[k]))
+                pend_stop.append((idx[k], t[k], y[:, k], y_new[:, k], K[:, :, k], h[k]))
             t = np.where(cont, t + h, t)
             y = np.where(cont, y_new, y)
             f = np.where(cont, f_new, f)
@@ -628,11 +662,12 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 atol, tmax_a, rejected, nsteps = atol[:, keep], tmax_a[keep], rejected[keep], nsteps[keep]
                 S = _take(full, idx)
 
-        # --- locate the events by re-stepping from the start of the crossing step
+        # --- locate the events on the dense output of the crossing step
         if pend_stop:
-            ci, tn, yn, fn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_stop, strict=True))
+            ci, tn, yn, yn1, Kn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_stop, strict=True))
             Sl = _take(P, ci)
-            s, ys = _locate(rk, model, yn, fn, hn, Sl, Sl["until"], sgn)
+            x, ys = _locate(rk, model, yn, yn1, Kn, hn, Sl, Sl["until"], sgn)
+            s = x * hn
             res["t"][ci] = tn + s
             res["yend"][:, ci] = ys
             res["status"][ci] = 1
@@ -642,14 +677,14 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 if model.th == "polytropic":
                     lo, hi = np.minimum(Tn, Ts), np.maximum(Tn, Ts)
                 else:
-                    lo, hi = _hermite_extrema(Tn, Ts, fn[1], fs[1], s)
+                    lo, hi = _hermite_extrema(Tn, Ts, Kn[0, 1], fs[1], s)
                 res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
                 res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
         if pend_ch:
-            ci, tn, yn, fn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_ch, strict=True))
+            ci, tn, yn, yn1, Kn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_ch, strict=True))
             Sl = _take(P, ci)
-            s, _ = _locate(rk, model, yn, fn, hn, Sl, p_ch[ci], sgn)
-            res["tch"][ci] = tn + s
+            x, _ = _locate(rk, model, yn, yn1, Kn, hn, Sl, p_ch[ci], sgn)
+            res["tch"][ci] = tn + x * hn
     # a case that ended (target, t_max) while still choked was choked throughout
     still = np.isnan(res["tch"]) | (res["tch"] > res["t"])
     res["tch"] = np.where(still, res["t"], res["tch"])
@@ -658,40 +693,36 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
     return res
 
 
-def _locate(rk: _RK, model: _Batch, yn: np.ndarray, fn: np.ndarray, hn: np.ndarray, S: dict[str, Any],
-            target: np.ndarray, sgn: float) -> tuple[np.ndarray, np.ndarray]:
-    """Step length s ∈ (0, h] where p(step(y_n, s)) = target (Illinois), and the state there."""
+def _locate(rk: _RK, model: _Batch, yn: np.ndarray, yn1: np.ndarray, K: np.ndarray, hn: np.ndarray,
+            S: dict[str, Any], target: np.ndarray, sgn: float) -> tuple[np.ndarray, np.ndarray]:
+    """Fraction x ∈ (0, 1] of the crossing step where p = target, on the step's 7th-order
+    dense output (Illinois' bracketing secant), and the state there."""
+    F = rk.dense(yn, yn1, K, hn, S)
     a = np.zeros_like(hn)
-    b = hn.copy()
+    b = np.ones_like(hn)
     ga = sgn * (model.pressure(yn, S) - target)
-    yb, _, _ = rk.step(yn, fn, b, S)
-    gb = sgn * (model.pressure(yb, S) - target)
-    ys = yb
-    s = b.copy()
+    gb = sgn * (model.pressure(yn1, S) - target)
+    gbt = gb.copy()  # the true g at b (gb may be halved by Illinois)
     side = np.zeros_like(hn)
     tol = 1e-14 * np.abs(target)
-    for _ in range(60):
-        conv = (np.abs(gb) <= tol) | (b - a <= 4e-16 * np.maximum(b, 1e-300))
+    for _ in range(100):
+        conv = (np.abs(gbt) <= tol) | (b - a <= 1e-15)
         if conv.all():
             break
         with np.errstate(all="ignore"):
-            s = np.where(conv, b, b - gb * (b - a) / (gb - ga))
-        s = np.where(np.isfinite(s) & (s > a) & (s < b), s, 0.5 * (a + b))
-        s = np.where(conv, b, s)
-        yt, _, _ = rk.step(yn, fn, s, S)
-        gs = sgn * (model.pressure(yt, S) - target)
-        # Illinois: keep the bracket [a (g > 0), b (g <= 0)]
-        pos = (gs > 0.0) & ~conv
-        neg = (gs <= 0.0) & ~conv
-        ga = np.where(pos, gs, np.where(neg & (side == -1), ga * 0.5, ga))
-        gb = np.where(neg, gs, np.where(pos & (side == 1), gb * 0.5, gb))
-        a = np.where(pos, s, a)
-        b = np.where(neg, s, b)
-        ys = np.where(neg, yt, ys)
-        side = np.where(pos, 1, np.where(neg, -1, side))
-    # the state at b (g <= 0 side, within tolerance of the target)
-    yb, _, _ = rk.step(yn, fn, b, S)
-    return b, yb
+            x = b - gb * (b - a) / (gb - ga)
+        x = np.where(np.isfinite(x) & (x > a) & (x < b), x, 0.5 * (a + b))
+        gx = sgn * (model.pressure(rk.at(yn, F, x), S) - target)
+        pos = (gx > 0.0) & ~conv
+        neg = (gx <= 0.0) & ~conv
+        # Illinois: halve the stale end's value when the same end moves twice
+        ga = np.where(pos, gx, np.where(neg & (side == -1), 0.5 * ga, ga))
+        gb = np.where(neg, gx, np.where(pos & (side == 1), 0.5 * gb, gb))
+        gbt = np.where(neg, gx, gbt)
+        a = np.where(pos, x, a)
+        b = np.where(neg, x, b)
+        side = np.where(pos, 1.0, np.where(neg, -1.0, side))
+    return b, rk.at(yn, F, b)
 
 
 # ----------------------------------------------------------------- results

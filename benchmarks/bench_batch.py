@@ -1,0 +1,107 @@
+"""Throughput of the batched engine (issue 8): ``airtank.sim.batch.batch_discharge`` on
+N heat-transfer discharges against ``airtank.discharge`` called in a loop on a sample of
+the same cases, measured in the same run (target: ≥ 20× the loop's cases per second).
+
+    .venv/bin/python benchmarks/bench_batch.py              # N = 1000 and 10000, ~1 min
+    .venv/bin/python benchmarks/bench_batch.py --n 2000 --sample 20 --json
+
+CPU seconds of this process (``time.process_time``; the machine is shared), wall seconds
+are printed too.  Cases: the review's ranges for the ideal gas — tank 5 L–5 m³ (default
+vessel), p0 2–40 bar(a), orifice 3–100 mm (C_d 0.6–0.9) to 1 atm, until between, T0 and
+ambient 263–313 K.  The loop's results are compared with the batch's (time to target
+and final state, relative).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from typing import Any
+
+import numpy as np
+
+import airtank
+from airtank.sim.batch import batch_charge, batch_discharge
+
+
+def cases(n: int, seed: int = 0) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    p0 = np.exp(rng.uniform(np.log(2e5), np.log(40e5), n))
+    back = np.full(n, 101325.0)
+    until = back + (p0 - back) * rng.uniform(0.05, 0.9, n)
+    return {"p0": p0, "until": until, "back": back, "V": np.exp(rng.uniform(np.log(5e-3), np.log(5.0), n)),
+            "d": np.exp(rng.uniform(np.log(3e-3), np.log(0.1), n)), "cd": rng.uniform(0.6, 0.9, n),
+            "T0": rng.uniform(263.0, 313.0, n)}
+
+
+def timed(fn: Any) -> tuple[Any, float, float]:
+    c0, w0 = time.process_time(), time.perf_counter()
+    out = fn()
+    return out, time.process_time() - c0, time.perf_counter() - w0
+
+
+def loop(c: dict[str, np.ndarray], idx: np.ndarray, scenario: str) -> list[Any]:
+    out = []
+    for i in idx.tolist():
+        comp = f"d={float(c['d'][i])!r} m, cd={float(c['cd'][i])!r}"
+        if scenario == "discharge":
+            r = airtank.discharge(float(c["p0"][i]), float(c["until"][i]), float(c["back"][i]), comp, volume=float(c["V"][i]),
+                                  thermal="heat-transfer", T0=float(c["T0"][i]), gas="ideal")
+        else:
+            r = airtank.charge(float(c["p0"][i]), float(c["until"][i]), float(c["supply"][i]), inlet=comp, volume=float(c["V"][i]),
+                               thermal="heat-transfer", T0=float(c["T0"][i]), gas="ideal")
+        out.append(r)
+    return out
+
+
+def run(n: int, sample: int, scenario: str = "discharge") -> dict[str, Any]:
+    c = cases(n)
+    if scenario == "charge":
+        c["supply"], c["p0"] = c["p0"], np.full(n, 101325.0)
+        c["until"] = c["p0"] + (c["supply"] - c["p0"]) * np.random.default_rng(1).uniform(0.05, 0.9, n)
+    # warm-up (imports of pandas and SciPy's tableau) outside the timing
+    batch_discharge(10e5, 5e5, 1e5, V=0.05, C=1e-8, b=0.5)
+    if scenario == "discharge":
+        df, cpu_b, wall_b = timed(lambda: batch_discharge(c["p0"], c["until"], c["back"], V=c["V"], d=c["d"],
+                                                          cd=c["cd"], T0=c["T0"], thermal="heat-transfer"))
+    else:
+        df, cpu_b, wall_b = timed(lambda: batch_charge(c["p0"], c["until"], c["supply"], V=c["V"], d=c["d"],
+                                                       cd=c["cd"], T0=c["T0"], thermal="heat-transfer"))
+    idx = np.linspace(0, n - 1, sample).astype(int)
+    loop(c, idx[:1], scenario)  # warm-up (imports)
+    res, cpu_l, wall_l = timed(lambda: loop(c, idx, scenario))
+    dt = max(abs(df["time_s"][i] / r.time_s - 1.0) for i, r in zip(idx, res, strict=True))
+    dT = max(abs(df["T_end_K"][i] / r.final["T_K"] - 1.0) for i, r in zip(idx, res, strict=True))
+    dTw = max(abs(df["Tw_end_K"][i] / r.final["Tw_K"] - 1.0) for i, r in zip(idx, res, strict=True))
+    per_b, per_l = cpu_b / n, cpu_l / sample
+    return {"scenario": scenario, "n": n, "batch_cpu_s": cpu_b, "batch_wall_s": wall_b,
+            "batch_cases_per_s": n / cpu_b, "loop_sample": sample, "loop_cpu_s": cpu_l, "loop_wall_s": wall_l,
+            "loop_cases_per_s": sample / cpu_l, "ratio": per_l / per_b, "max_rel_dt": dt, "max_rel_dT": dT,
+            "max_rel_dTw": dTw, "all_reached": bool(df["reached"].all()), "steps_median": float(df["steps"].median()),
+            "steps_max": int(df["steps"].max())}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, nargs="*", default=[1000, 10000])
+    ap.add_argument("--sample", type=int, default=20)
+    ap.add_argument("--charge", action="store_true", help="also time heat-transfer charges")
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args()
+    rows = [run(n, a.sample) for n in a.n]
+    if a.charge:
+        rows += [run(n, a.sample, "charge") for n in a.n]
+    if a.json:
+        print(json.dumps(rows, indent=1))
+        return
+    for r in rows:
+        print(f"{r['scenario']:9s} N={r['n']:6d}: batch {r['batch_cpu_s']:.2f} s CPU ({r['batch_wall_s']:.2f} s wall) "
+              f"= {r['batch_cases_per_s']:.0f} cases/s | loop of {r['loop_sample']}: {r['loop_cpu_s']:.2f} s CPU "
+              f"= {r['loop_cases_per_s']:.1f} cases/s | ratio x{r['ratio']:.1f} | max rel diff time "
+              f"{r['max_rel_dt']:.1e}, T {r['max_rel_dT']:.1e}, Tw {r['max_rel_dTw']:.1e} | steps median "
+              f"{r['steps_median']:.0f}, max {r['steps_max']}")
+
+
+if __name__ == "__main__":
+    main()

@@ -112,10 +112,13 @@ def test_cited_tests_exist():
 
 # ------------------------------------------------------------------ README commands
 
-# reason for every README command that is not run here
+# reason for every README command that is not run here.  The README's `sweep` example is run:
+# it is 40,000 closed-form cases (< 1 s in-process); a long sweep (engine cases, a year of
+# `system`) would be listed here or in LONG with its reason instead.
 SKIP = {
     "serve": "starts a web server that does not return",
 }
+LONG = ("365 d", "8760 h")  # a year of plant simulation takes about a minute on 2 cores
 
 
 def _readme_commands() -> list[str]:
@@ -163,6 +166,8 @@ def test_readme_command_runs(cmd, tmp_path, monkeypatch, capsys):
         pytest.skip(SKIP[argv[0]])
     if _needs_outside_files(argv):
         pytest.skip("needs a file outside examples/")
+    if any(y in argv for y in LONG):
+        pytest.skip("a year-long run: too slow for the docs check")
     # run where outputs may be written; the examples are reachable under the same relative path
     (tmp_path / "examples").symlink_to(ROOT / "examples", target_is_directory=True)
     monkeypatch.chdir(tmp_path)
@@ -172,3 +177,15 @@ def test_readme_command_runs(cmd, tmp_path, monkeypatch, capsys):
     assert rc == 0, f"{cmd!r} exited {rc}: {err.strip()}"
     assert out.strip(), f"{cmd!r} printed nothing"
     assert time.perf_counter() - t0 < 30, f"{cmd!r} is too slow for a README example"
+
+
+@pytest.mark.slow
+def test_readme_python_example_runs(tmp_path, monkeypatch):
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+    assert blocks, "README has no Python example"
+    monkeypatch.chdir(tmp_path)  # it writes run.csv and run.html
+    ns: dict = {}
+    exec(compile(blocks[0], "README.md", "exec"), ns)  # our own README
+    r = ns["r"]
+    assert r.reached and r.time_s > 0
+    assert (tmp_path / "run.csv").is_file() and (tmp_path / "run.html").is_file()

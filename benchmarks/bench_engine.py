@@ -62,7 +62,7 @@ def run_engine_only(thermal: str, rtol: float = 1e-10) -> Any:
 
 
 def geankoplis_h_inner(T: float, Tw: float, rho: float, cp: float, Lc: float, fluid: str = "air",
-                       qm_in: float = 0.0, d_in: float = 0.0) -> float:
+                       qm_in: float = 0.0, d_in: float = 0.0, D: float | None = None) -> float:
     """HydDown 0.50's free-convection law (Geankoplis Table 4.7-1, piecewise in Ra) on
     airtank's dilute transport properties: patched into the engine for the
     "same correlation" comparison only (discharge: no jet term)."""

@@ -29,7 +29,8 @@ from ..constants import T_AMB_DEFAULT
 from ..errors import AirtankError, InputError
 from .spec import Sweep, column_name, to_si
 
-__all__ = ["OUTPUTS", "boxes", "case_kwargs", "evaluate_block", "is_closed_form", "run_case", "word_values"]
+__all__ = ["OUTPUTS", "boxes", "case_kwargs", "evaluate_block", "is_batchable", "is_closed_form", "run_case",
+           "word_values"]
 
 OUTPUTS = ("time_s", "p_end_Pa", "T_end_K", "m_end_kg", "T_min_K", "T_max_K")
 _THERMAL_ALIASES = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
@@ -67,6 +68,32 @@ def is_closed_form(sw: Sweep, thermal: str | None, gas: str | None) -> bool:
     if f"{port}.m" in varied:
         return False
     return isinstance(comp, ISO6358) and comp.m == 0.5 and comp.dp_crack == 0.0
+
+
+def is_batchable(sw: Sweep, thermal: str | None, gas: str | None) -> bool:
+    """Whether cases with this thermal model and gas choice can run in the batched engine
+    (:mod:`airtank.sim.batch`): an ideal-gas (or ``auto``) single-tank charge or discharge
+    to a target pressure through one ISO 6358 component (no cracking pressure), orifice or
+    nozzle, any thermal model."""
+    port = _port(sw.scenario)
+    if port is None or gas not in (None, "auto", "ideal"):
+        return False
+    if _thermal_name(thermal) not in ("isothermal", "adiabatic", "polytropic", "heat-transfer"):
+        return False
+    varied = {a.name for a in sw.axes} | {d.name for d in sw.dists}
+    if sw.params.get("until") is None and "until" not in varied:
+        return False
+    if "rtol" in varied:
+        return False
+    try:
+        comp = _base_component(sw, port)
+    except AirtankError:
+        return False
+    from ..flow.components import ISO6358, Nozzle
+
+    if isinstance(comp, Nozzle):
+        return not ({f"{port}.{k}" for k in ("C", "b", "m", "S", "cv", "kv")} & varied)
+    return isinstance(comp, ISO6358) and comp.dp_crack == 0.0 and comp.reverse
 
 
 def _base_component(sw: Sweep, port: str) -> Any:
@@ -234,7 +261,7 @@ class _Closed:
 
     def inputs(self, vals: dict[str, Any]) -> dict[str, Any]:
         """The closed form's SI inputs (broadcastable arrays) from the box's parameters."""
-        sc, port = self.scen, self.port
+        port = self.port
         has = {nm: nm in vals or self.consts.get(nm) is not None for nm in ("T0", "ambient", "T_supply")}
         if has["T0"]:
             T0 = self._get(vals, "T0")
@@ -243,6 +270,10 @@ class _Closed:
         else:
             T0 = np.float64(T_AMB_DEFAULT)
         amb = self._get(vals, "ambient") if has["ambient"] else T0
+        from ..flow.components import Nozzle
+
+        if isinstance(self.comp, Nozzle):
+            return self._nozzle_inputs(vals, T0, amb, has)
         Cb = float(self.comp.C)
         C: Any = np.float64(Cb)
         src = getattr(self.comp, "source", {}) or {}
@@ -263,17 +294,41 @@ class _Closed:
             else:
                 C = C * (v / src.get(f"{key}_m2" if key == "S" else key, 1.0))
         b = self._get(vals, f"{port}.b", float(self.comp.b))
+        d = {"C": C, "b": b, "m": self._get(vals, f"{port}.m", float(self.comp.m))}
+        return self._common(vals, d, T0, amb, has)
+
+    def _nozzle_inputs(self, vals: dict[str, Any], T0: Any, amb: Any, has: dict[str, bool]) -> dict[str, Any]:
+        from ..flow.components import critical_ratio, orifice_C
+
+        port = self.port
+        d_ = self._get(vals, f"{port}.d", float(self.comp.d))
+        cd = self._get(vals, f"{port}.cd", float(self.comp.cd))
+        d = {"d": d_, "cd": cd, "nozzle": True, "C": orifice_C(d_, cd),  # C: for the range checks only
+             "b": np.float64(critical_ratio(self.kappa)), "m": np.float64(0.5)}
+        return self._common(vals, d, T0, amb, has)
+
+    def _common(self, vals: dict[str, Any], d: dict[str, Any], T0: Any, amb: Any,
+                has: dict[str, bool]) -> dict[str, Any]:
+        sc = self.scen
         if self.thermal == "isothermal":
             n: Any = np.float64(1.0)
         elif self.thermal == "adiabatic":
             n = np.float64(self.kappa)
-        else:
+        elif self.thermal == "polytropic":
             if "n" not in vals and self.consts["n"] is None:
                 raise InputError("thermal model 'polytropic' needs the polytropic index: add n = 1.3 to the case",
                                  param="n")
             n = self._get(vals, "n")
-        d = {"V": self._get(vals, "volume"), "C": C, "b": b, "n": n, "T0": T0, "ambient": amb,
-             "p0": self._get(vals, "p0"), "until": self._get(vals, "until")}
+        else:
+            n = np.float64(1.0)  # not used (heat-transfer)
+        if "volume" in vals or self.consts["volume"] is not None or self.sw.params.get("vessel") is None:
+            V = self._get(vals, "volume")
+        else:
+            from ..sim.tank import parse_vessel
+
+            V = np.float64(parse_vessel(self.sw.params["vessel"]).V)
+        d.update({"V": V, "n": n, "T0": T0, "ambient": amb,
+                  "p0": self._get(vals, "p0"), "until": self._get(vals, "until")})
         if sc == "discharge":
             d["back"] = self._get(vals, "back", self.pa)
         else:
@@ -321,10 +376,27 @@ class _Closed:
                                         f"supply {ps / 1e5:.6g} bar(a): the charge never reaches it")]
         return out
 
+    def real_gas(self, d: dict[str, Any], gas_word: str | None) -> Any:
+        """Mask of the cases for which ``gas="auto"`` would choose the real gas (they go to the engine)."""
+        from ..gas.select import AUTO_TOLERANCE, virial_Z
+
+        if gas_word not in (None, "auto"):
+            return np.False_
+        sc = self.scen
+        p_other = d["back"] if sc == "discharge" else d["supply"]
+        with np.errstate(all="ignore"):
+            pmax = np.maximum(np.maximum(d["p0"], p_other), d["until"])
+            Ts_all = [d["T0"], d["ambient"]] + ([] if sc == "discharge" else [d["T_supply"]])
+            tlo = 0.9 * functools.reduce(np.minimum, Ts_all)
+            thi = 1.2 * functools.reduce(np.maximum, Ts_all)
+            worst: Any = 0.0
+            for T in (tlo, 0.5 * (tlo + thi), thi):
+                worst = np.maximum(worst, np.abs(virial_Z(self.fluid, pmax, T) - 1.0))
+        return worst > AUTO_TOLERANCE
+
     def evaluate(self, d: dict[str, Any], gas_word: str | None, dest: dict[str, np.ndarray]) -> tuple[Any, Any, list[Any]]:
         """Write the outputs into ``dest`` (views of the sub-box); return the valid mask,
         the to-engine mask and the failed checks."""
-        from ..gas.select import AUTO_TOLERANCE, virial_Z
         from ..sim import closed
 
         failed = []
@@ -335,18 +407,9 @@ class _Closed:
                 if not np.all(good):
                     failed.append((names, good, msg))
                 ok = ok & good
-            to_engine: Any = np.False_
             sc = self.scen
             p_other = d["back"] if sc == "discharge" else d["supply"]
-            if gas_word in (None, "auto"):
-                pmax = np.maximum(np.maximum(d["p0"], p_other), d["until"])
-                Ts_all = [d["T0"], d["ambient"]] + ([] if sc == "discharge" else [d["T_supply"]])
-                tlo = 0.9 * functools.reduce(np.minimum, Ts_all)
-                thi = 1.2 * functools.reduce(np.maximum, Ts_all)
-                worst: Any = 0.0
-                for T in (tlo, 0.5 * (tlo + thi), thi):
-                    worst = np.maximum(worst, np.abs(virial_Z(self.fluid, pmax, T) - 1.0))
-                to_engine = worst > AUTO_TOLERANCE
+            to_engine = self.real_gas(d, gas_word)
             # shape part: pressures, b, n only — evaluated on their own broadcast shape
             p0, pu, b, n = d["p0"], d["until"], d["b"], d["n"]
             if sc == "discharge":
@@ -426,6 +489,9 @@ def run_case(sw: Sweep, case: int) -> tuple[tuple[float, ...] | None, str | None
 
 # ------------------------------------------------------------------------ a block of cases
 _MAX_MESSAGES = 1000
+#: fewest cases of a sub-block worth one batched integration (below, the single runs are as
+#: fast: measured break-even ≈ 8 heat-transfer discharges, benchmarks/bench_batch.py)
+_MIN_BATCH = 8
 
 
 def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = False) -> dict[str, Any]:
@@ -474,6 +540,12 @@ def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = Fals
             sub_cases = bx.cases()[slt]
             thermal = _thermal_name(w["thermal"])
             if engine_only or not is_closed_form(sw, thermal, w["gas"]):
+                if not engine_only and sub_cases.size >= _MIN_BATCH and is_batchable(sw, thermal, w["gas"]):
+                    to_eng_b = _batched(sw, thermal, w, vals, sub_cases,
+                                        {name: box_out[name][slt] for name in OUTPUTS}, err, start, n_msg)
+                    if to_eng_b.any():
+                        engine_rows.append(sub_cases[to_eng_b])
+                    continue
                 engine_rows.append(sub_cases.reshape(-1))
                 continue
             cf = _closed_for(sw, thermal, w["fluid"])
@@ -523,6 +595,118 @@ def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = Fals
 
 
 _WORDS = ("thermal", "gas", "fluid")
+
+
+def _messages(failed: list[Any], bad: np.ndarray, d: dict[str, Any], sub_cases: np.ndarray, err: list[str | None],
+              start: int, n_msg: list[int]) -> None:
+    """Write the first failing check's message of every bad case into ``err``."""
+    shp = sub_cases.shape
+    bad_left = bad.copy()
+    for cnames, good, msg in failed:
+        hit = bad_left & ~np.broadcast_to(good, shp)
+        if not hit.any():
+            continue
+        bad_left &= ~hit
+        args = [np.broadcast_to(d[c], shp)[hit] for c in cnames]
+        for r, case in enumerate(sub_cases[hit].tolist()):
+            if n_msg[0] < _MAX_MESSAGES:
+                err[case - start] = msg(*(float(a[r]) for a in args))
+                n_msg[0] += 1
+            else:
+                err[case - start] = f"invalid case ({_MAX_MESSAGES} messages shown in this chunk)"
+
+
+def _batched(sw: Sweep, thermal: str, w: dict[str, str | None], vals: dict[str, Any], sub_cases: np.ndarray,
+             dest: dict[str, np.ndarray], err: list[str | None], start: int, n_msg: list[int]) -> np.ndarray:
+    """Run a sub-box through the batched engine (:mod:`airtank.sim.batch`): outputs into
+    ``dest``, messages of invalid cases into ``err``; returns the mask of the cases the
+    single-run engine must take (real gas chosen by ``auto``, failed integrations, inputs
+    the batch refuses)."""
+    from ..sim.batch import batch_charge, batch_discharge
+
+    shp = sub_cases.shape
+    to_engine = np.zeros(shp, dtype=bool)
+    if sw.params.get("vessel") is not None and ("volume" in vals or sw.params.get("volume") is not None):
+        to_engine[...] = True  # both: the API's own message
+        return to_engine
+    try:
+        cf = _closed_for(sw, thermal, w["fluid"])
+        d = cf.inputs(vals)
+    except AirtankError:
+        to_engine[...] = True
+        return to_engine
+    ok: Any = np.True_
+    failed = []
+    with np.errstate(all="ignore"):
+        for names, valid, msg in cf.checks():
+            good = valid(*(d[nm] for nm in names))
+            if not np.all(good):
+                failed.append((names, good, msg))
+            ok = ok & good
+    okb = np.broadcast_to(ok, shp)
+    real = np.broadcast_to(cf.real_gas(d, w["gas"]), shp)
+    if not okb.all():
+        for name in OUTPUTS:
+            dest[name][~okb] = np.nan
+        _messages(failed, ~okb, d, sub_cases, err, start, n_msg)
+    run = okb & ~real
+    to_engine |= okb & real
+    if not run.any():
+        return to_engine
+
+    def pick(name: str, default: Any = None) -> Any:
+        if name in vals:
+            return np.broadcast_to(np.asarray(vals[name], dtype=float), shp)[run]
+        v = sw.params.get(name)
+        return default if v is None else to_si(name, v, p_atm=cf.pa, param=name)
+
+    def arr(x: Any) -> np.ndarray:
+        return np.broadcast_to(np.asarray(x, dtype=float), shp)[run]
+
+    kw: dict[str, Any] = {"T0": arr(d["T0"]), "ambient": arr(d["ambient"]), "thermal": thermal,
+                          "fluid": cf.fluid, "h_out": pick("h_out", 5.0), "t_max": pick("t_max")}
+    if sw.params.get("rtol") is not None:
+        kw["rtol"] = float(to_si("rtol", sw.params["rtol"]))
+    if thermal == "polytropic":
+        kw["n"] = arr(d["n"])
+    if "volume" in vals or cf.consts["volume"] is not None or sw.params.get("vessel") is None:
+        kw["V"] = arr(d["V"])
+    else:
+        kw["vessel"] = sw.params["vessel"]
+    if d.get("nozzle"):
+        kw.update(d=arr(d["d"]), cd=arr(d["cd"]), nozzle=True)
+    else:
+        kw.update(C=arr(d["C"]), b=arr(d["b"]), m=arr(d["m"]))
+    try:
+        if sw.scenario == "discharge":
+            df = batch_discharge(arr(d["p0"]), arr(d["until"]), arr(d["back"]), **kw)
+        else:
+            df = batch_charge(arr(d["p0"]), arr(d["until"]), arr(d["supply"]), T_supply=arr(d["T_supply"]), **kw)
+    except AirtankError:
+        # an input the checks above do not cover: the engine gives each case its own message
+        to_engine |= run
+        return to_engine
+    cols = {"time_s": "time_s", "p_end_Pa": "p_end_Pa", "T_end_K": "T_end_K", "m_end_kg": "m_end_kg",
+            "T_min_K": "T_min_K", "T_max_K": "T_max_K"}
+    status = df["status"].to_numpy()
+    reached = status == "reached"
+    for out_name, col in cols.items():
+        v = df[col].to_numpy()
+        dest[out_name][run] = np.where(reached, v, np.nan)
+    # cases that did not reach the target within t_max: the API's message; failures: the engine
+    run_cases = sub_cases[run]
+    pu_run = arr(d["until"])
+    t_run = df["time_s"].to_numpy()
+    for k in np.flatnonzero(status == "t_max").tolist():  # the batch stopped at t_max
+        err[int(run_cases[k]) - start] = (f"--until: the tank did not reach until = {pu_run[k] / 1e5:.6g} bar(a) "
+                                          f"within t_max = {t_run[k]:g} s")
+    fail = status == "failed"
+    if fail.any():
+        idx = np.flatnonzero(run)
+        flat = to_engine.reshape(-1)
+        flat[idx[fail]] = True
+        to_engine = flat.reshape(shp)
+    return to_engine
 
 
 def _closed_for(sw: Sweep, thermal: str, fluid: str | None) -> _Closed:

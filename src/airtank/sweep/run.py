@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from .batch import OUTPUTS, evaluate_block, is_closed_form, word_values
+from .batch import OUTPUTS, evaluate_block, is_batchable, is_closed_form, word_values
 from .spec import Sweep
 
 __all__ = ["SweepSummary", "chunk_table", "default_chunk", "read_table", "run_sweep"]
@@ -71,6 +71,9 @@ def default_chunk(sw: Sweep) -> int:
     ga = word_values(sw, "gas", "auto")
     if all(is_closed_form(sw, t, g) for t in th for g in ga):
         return 1 << 18
+    if all(is_closed_form(sw, t, g) or is_batchable(sw, t, g) for t in th for g in ga):
+        # the batched engine: a few thousand cases per vectorised integration
+        return max(1, min(8192, -(-sw.n_cases // 2)))
     return max(1, min(64, -(-sw.n_cases // 64)))
 
 

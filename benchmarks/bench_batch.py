@@ -4,6 +4,7 @@ the same cases, measured in the same run (target: ≥ 20× the loop's cases per 
 
     .venv/bin/python benchmarks/bench_batch.py              # N = 1000 and 10000, ~1 min
     .venv/bin/python benchmarks/bench_batch.py --n 2000 --sample 20 --json
+    .venv/bin/python benchmarks/bench_batch.py --n 1000 --charge --sweep 12   # + charges, a 1728-case sweep
 
 CPU seconds of this process (``time.process_time``; the machine is shared), wall seconds
 are printed too.  Cases: the review's ranges for the ideal gas — tank 5 L–5 m³ (default
@@ -82,16 +83,42 @@ def run(n: int, sample: int, scenario: str = "discharge") -> dict[str, Any]:
             "steps_max": int(df["steps"].max())}
 
 
+def sweep_run(n_side: int, sample: int) -> dict[str, Any]:
+    """``airtank.sweep.evaluate`` of a heat-transfer grid (V × d × p0, n_side³ cases) through
+    the batched engine against the sweep's single-run path (``engine_only``) on a sample."""
+    from airtank.sweep import evaluate, sweep_case
+
+    case = {"scenario": "discharge", "p0": "10 bar(a)", "until": "1.5 bar(a)", "back": "1 bar(a)",
+            "outlet": "d=5 mm, cd=0.8", "volume": "50 L", "gas": "ideal", "thermal": "heat-transfer"}
+    sw = sweep_case(case, vary=[f"volume=5..5000 L:{n_side}:log", f"outlet.d=3..100 mm:{n_side}:log",
+                                f"p0=2..40 bar(a):{n_side}:log"])
+    evaluate(sw, 0, 16)  # warm-up
+    cols, cpu_b, wall_b = timed(lambda: evaluate(sw))
+    step = max(1, sw.n_cases // sample)
+    picks = list(range(0, sw.n_cases, step))[:sample]
+    ref, cpu_l, wall_l = timed(lambda: [evaluate(sw, i, i + 1, engine_only=True) for i in picks])
+    dt = max(abs(cols["time_s"][i] / r["time_s"][0] - 1.0) for i, r in zip(picks, ref, strict=True))
+    per_b, per_l = cpu_b / sw.n_cases, cpu_l / len(picks)
+    return {"scenario": "sweep evaluate", "n": sw.n_cases, "batch_cpu_s": cpu_b, "batch_wall_s": wall_b,
+            "batch_cases_per_s": sw.n_cases / cpu_b, "loop_sample": len(picks), "loop_cpu_s": cpu_l,
+            "loop_wall_s": wall_l, "loop_cases_per_s": len(picks) / cpu_l, "ratio": per_l / per_b,
+            "max_rel_dt": dt, "max_rel_dT": float("nan"), "max_rel_dTw": float("nan"), "all_reached": True,
+            "steps_median": float("nan"), "steps_max": 0}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, nargs="*", default=[1000, 10000])
     ap.add_argument("--sample", type=int, default=20)
     ap.add_argument("--charge", action="store_true", help="also time heat-transfer charges")
+    ap.add_argument("--sweep", type=int, default=0, help="also time an airtank.sweep grid of SWEEP^3 cases")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     rows = [run(n, a.sample) for n in a.n]
     if a.charge:
         rows += [run(n, a.sample, "charge") for n in a.n]
+    if a.sweep:
+        rows.append(sweep_run(a.sweep, a.sample))
     if a.json:
         print(json.dumps(rows, indent=1))
         return

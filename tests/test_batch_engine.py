@@ -121,9 +121,10 @@ def test_arrays_and_objects_give_the_same_table():
     a = batch_discharge(10e5, 3e5, 1e5, V=[0.01, 0.5, 5.0], d=d, cd=cd, nozzle=[False, True, False])
     b = batch_discharge(10e5, 3e5, 1e5, V=[0.01, 0.5, 5.0],
                         outlet=[Orifice(3e-3, 0.8), Nozzle(10e-3, 0.7), "d=50 mm, cd=0.9"])
-    np.testing.assert_array_equal(a["time_s"].to_numpy(), b["time_s"].to_numpy())
+    # the same equations; only the summation order of SIMD loops may differ with the batch size
+    np.testing.assert_allclose(a["time_s"].to_numpy(), b["time_s"].to_numpy(), rtol=1e-12)
     c = batch_discharge(10e5, 3e5, 1e5, V=0.01, C=orifice_C(3e-3, 0.8), b=0.528)
-    assert c["time_s"][0] == a["time_s"][0]
+    assert c["time_s"][0] == pytest.approx(a["time_s"][0], rel=1e-12)
 
 
 def test_vessel_arrays_equal_vessel_objects_and_the_engine():
@@ -166,7 +167,7 @@ def test_broadcasting_flattens_in_c_order():
     df = batch_discharge(p0, 2e5, 1e5, V=V, C=1e-8, b=0.4, thermal="isothermal")
     assert len(df) == 6 and df["case"].tolist() == list(range(6))
     t = df["time_s"].to_numpy().reshape(2, 3)
-    np.testing.assert_allclose(t[:, 1] / t[:, 0], 10.0, rtol=1e-8)  # isothermal: t ∝ V
+    np.testing.assert_allclose(t[:, 1] / t[:, 0], 10.0, rtol=1e-9)  # isothermal: t ∝ V
 
 
 def test_choked_phase_end():

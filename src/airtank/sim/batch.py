@@ -51,6 +51,7 @@ COLUMNS = ("case", "time_s", "reached", "status", "p_end_Pa", "T_end_K", "m_end_
            "T_max_K", "t_choked_end_s", "Q_J", "energy_balance_error_J", "mass_balance_error_kg", "steps")
 
 _NS = 8  # state per case: m, T, Tw, H_in, H_out, Q, m_in, m_out
+_ND = 3  # of which dynamic (the rest are quadratures that do not feed back)
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _ERR_EXP = -1.0 / 8.0  # DOP853: error estimator of order 7
 
@@ -422,7 +423,7 @@ class _Batch:
         m, Tw = y[0], y[2]
         p, T, rho = self.state(y, S)
         cv, cp = self.cv, self.cp
-        dy = np.zeros_like(y)
+        dy = np.zeros((_NS, y.shape[1]))
         if self.scen == "discharge":
             q = self.flow(S, p, T, S["back"])
             dm = -q
@@ -468,25 +469,34 @@ class _RK:
         co = _coefficients()
         self.A, self.B, self.E3, self.E5 = co["A"], co["B"], co["E3"], co["E5"]
         self.A_extra, self.D = co["A_extra"], co["D"]
+        self.E53 = np.stack([self.E5, self.E3])
         self.rtol = rtol
         self.calls = 0
 
     def step(self, y: np.ndarray, f0: np.ndarray, h: np.ndarray, S: dict[str, np.ndarray],
              atol: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(y_new, stages K (13, ...) with K[12] = f(y_new), error norm) of one step of size h
-        (per case) from (y, f0)."""
+        """(y_new, stages K (13, 8, ...) with K[12] = f(y_new), error norm) of one step of
+        size h (per case) from (y, f0).  Only the dynamic states (m, T, T_w) enter the
+        stages; the cumulative balances are quadratures, combined once per step."""
         ns = len(self.B)
+        nd = _ND
         K = np.empty((ns + 1, *y.shape))
         K[0] = f0
+        Kd = np.empty((ns + 1, nd, y.shape[1]))  # contiguous copy of the dynamic rows
+        Kd[0] = f0[:nd]
+        yd = y[:nd]
         for s in range(1, ns):
-            dy = np.tensordot(self.A[s, :s], K[:s], axes=1) * h
-            K[s] = self.f(y + dy, S)
-        y_new = y + np.tensordot(self.B, K[:ns], axes=1) * h
+            K[s] = self.f(yd + np.tensordot(self.A[s, :s], Kd[:s], axes=1) * h, S)
+            Kd[s] = K[s, :nd]
+        # (einsum streams the (13, 8, N) stages once; BLAS' gemv on them is 2-3x slower
+        # once they outgrow the cache)
+        y_new = y + np.einsum("i,ijk->jk", self.B, K[:ns]) * h
         K[ns] = self.f(y_new, S)
         self.calls += ns
         scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
-        e5 = np.tensordot(self.E5, K, axes=1) / scale
-        e3 = np.tensordot(self.E3, K, axes=1) / scale
+        e53 = np.einsum("ei,ijk->ejk", self.E53, K)
+        e5 = e53[0] / scale
+        e3 = e53[1] / scale
         n5 = np.sum(e5 * e5, axis=0)
         n3 = np.sum(e3 * e3, axis=0)
         den = n5 + 0.01 * n3
@@ -606,6 +616,8 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
     y, f, t, h, atol = y0, f0, np.zeros(N), h_init, atol_all
     tmax_a = np.broadcast_to(np.asarray(t_max, dtype=float), (N,)).copy()
     rejected = np.zeros(N, dtype=bool)
+    kinked = np.zeros(N, dtype=bool)
+    p_old = model.pressure(y0, P)
     nsteps = np.zeros(N, dtype=np.int64)
     with np.errstate(all="ignore"):
         while idx.size:
@@ -619,8 +631,20 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             fac_rej = np.where(np.isfinite(err), np.maximum(_MIN_FACTOR, fac), _MIN_FACTOR)
             h_next = h * np.where(acc, fac_acc, fac_rej)
             rejected = ~acc
-            nsteps += acc
             p_new = model.pressure(y_new, S)
+            # the choked/subsonic switch is a kink of the flow (φ is only C¹ at r = b): a step
+            # that crosses it is retaken to end just past it (root of its dense output), so no
+            # step straddles the kink and the error estimate stays valid
+            kink = acc & ~kinked & (sgn * (p_new - S["p_ch"]) < 0.0) & (sgn * (p_old - S["p_ch"]) > 0.0)
+            if kink.any():
+                k = np.flatnonzero(kink)
+                Sk = _take(S, k)
+                x = _dense_root(rk, model, y[:, k], y_new[:, k], K[:, :, k], h[k], Sk, Sk["p_ch"], sgn)[0]
+                acc[k] = False
+                rejected[k] = False
+                h_next[k] = h[k] * np.minimum(1.0, x * (1.0 + 1e-9) + 1e-12)
+                kinked[k] = True
+            nsteps += acc
             stop = acc & (sgn * (p_new - S["until"]) <= 0.0)
             ch = acc & np.isnan(res["tch"][idx]) & (sgn * (p_new - S["p_ch"]) < 0.0)
             if ch.any():
@@ -643,6 +667,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 k = np.flatnonzero(stop)
                 pend_stop.append((idx[k], t[k], y[:, k], y_new[:, k], K[:, :, k], h[k]))
             t = np.where(cont, t + h, t)
+            p_old = np.where(cont, p_new, p_old)
             y = np.where(cont, y_new, y)
             f = np.where(cont, f_new, f)
             h = h_next
@@ -660,6 +685,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 keep = ~done
                 idx, y, f, t, h = idx[keep], y[:, keep], f[:, keep], t[keep], h[keep]
                 atol, tmax_a, rejected, nsteps = atol[:, keep], tmax_a[keep], rejected[keep], nsteps[keep]
+                kinked, p_old = kinked[keep], p_old[keep]
                 S = _take(full, idx)
 
         # --- locate the events on the dense output of the crossing step
@@ -695,8 +721,28 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
 
 def _locate(rk: _RK, model: _Batch, yn: np.ndarray, yn1: np.ndarray, K: np.ndarray, hn: np.ndarray,
             S: dict[str, Any], target: np.ndarray, sgn: float) -> tuple[np.ndarray, np.ndarray]:
-    """Fraction x ∈ (0, 1] of the crossing step where p = target, on the step's 7th-order
-    dense output (Illinois' bracketing secant), and the state there."""
+    """Fraction x ∈ (0, 1] of the crossing step where p = target, and the state there: root
+    of the step's 7th-order dense output (Illinois' bracketing secant), then one exact step
+    to it and a Newton correction."""
+    b, _ = _dense_root(rk, model, yn, yn1, K, hn, S, target, sgn)
+    # polish to the integrator's own accuracy: an exact step to the interpolated root and
+    # one Newton correction along f there (the dense output is one order lower than the step)
+    s = b * hn
+    ys, Ks, _ = rk.step(yn, K[0], s, S, np.ones_like(yn))
+    fs = Ks[12]
+    with np.errstate(all="ignore"):
+        g = model.pressure(ys, S) - target
+        eps = 1e-6 * s
+        dp = (model.pressure(ys + eps * fs, S) - model.pressure(ys, S)) / eps
+        ds = np.where(np.isfinite(g / dp) & (dp != 0.0), -g / dp, 0.0)
+    ds = np.clip(ds, -s, hn - s)
+    return (s + ds) / hn, ys + fs * ds
+
+
+def _dense_root(rk: _RK, model: _Batch, yn: np.ndarray, yn1: np.ndarray, K: np.ndarray, hn: np.ndarray,
+                S: dict[str, Any], target: np.ndarray, sgn: float) -> tuple[np.ndarray, np.ndarray]:
+    """Root x ∈ (0, 1] of sgn·(p − target) on the dense output of the steps (Illinois), and
+    the dense-output coefficients."""
     F = rk.dense(yn, yn1, K, hn, S)
     a = np.zeros_like(hn)
     b = np.ones_like(hn)
@@ -722,7 +768,7 @@ def _locate(rk: _RK, model: _Batch, yn: np.ndarray, yn1: np.ndarray, K: np.ndarr
         a = np.where(pos, x, a)
         b = np.where(neg, x, b)
         side = np.where(pos, 1.0, np.where(neg, -1.0, side))
-    return b, rk.at(yn, F, b)
+    return b, F
 
 
 # ----------------------------------------------------------------- results

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 import airtank
-from airtank.errors import InputError
+from airtank.errors import InputError, ModelRangeError
 from airtank.flow.components import ISO6358, Nozzle, Orifice, orifice_C
 from airtank.flow.network import Series
 from airtank.sim.batch import batch_charge, batch_discharge, h_inner_array, nozzle_mass_flow_array
@@ -159,6 +159,16 @@ def test_early_finishers_and_t_max_are_masked_out():
     # the state at t_max is the engine's state at 10 s
     eng = airtank.discharge(40e5, None, 1e5, "d=3 mm, cd=0.8", volume=5.0, t_max=10.0, gas="ideal")
     assert df["p_end_Pa"][3] == pytest.approx(float(eng.pressure_at(10.0)), rel=1e-6)
+
+
+def test_condensing_states_are_flagged_as_the_engine_refuses_them():
+    df = batch_discharge(40e5, 1.5e5, 1e5, V=0.05, d=5e-3, cd=0.8, T0=[200.0, 293.15], ambient=293.15,
+                         thermal="adiabatic")
+    assert df["status"].tolist() == ["condensing", "reached"]
+    assert df["reached"].tolist() == [False, True]
+    with pytest.raises(ModelRangeError, match="liquid or condensing"):
+        airtank.discharge(40e5, 1.5e5, 1e5, "d=5 mm, cd=0.8", volume=0.05, T0=200.0, ambient=293.15,
+                          thermal="adiabatic", gas="ideal")
 
 
 def test_broadcasting_flattens_in_c_order():

@@ -84,6 +84,13 @@ def test_polytropic_m_not_half_and_too_short_t_max(monkeypatch):
     assert len(errs) == 4 and all("did not reach until = 2 bar(a) within t_max = 1 s" in e for e in errs)
 
 
+def test_condensing_cases_get_the_engine_message():
+    sw = sweep_case({**DIS, "p0": "40 bar(a)", "until": "1.5 bar(a)", "thermal": "adiabatic", "ambient": "20 degC",
+                     "outlet": "nozzle, d=5 mm, cd=0.8"}, vary=["T0=200..290 K:8"])
+    a = _same_as_engine(sw)
+    assert "liquid or condensing" in a["error"][0] and a["error"][-1] is None
+
+
 def test_small_blocks_stay_with_the_engine_and_chunks_grow():
     sw = sweep_case({**DIS, "thermal": "heat-transfer"}, vary=["volume=10..100 L:2"])
     b = evaluate(sw, engine_only=True)

@@ -39,7 +39,8 @@ from ..constants import G0, P_ATM_DEFAULT, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.components import ISO6358, Nozzle, critical_ratio, orifice_C, orifice_K
 from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow
-from ..gas.base import P_MAX, P_MIN, T_MAX, T_MIN, IdealGas
+from ..gas.base import FLUIDS, P_MAX, P_MIN, T_MAX, T_MIN, IdealGas
+from ..gas.select import COLD_CHECK_K
 from ..thermo.heat import NU_JET_C, NU_JET_N, conductivity, nu_natural, viscosity
 from .engine import THERMAL
 from .tank import MATERIALS, Vessel, parse_vessel, vessel_for_volume
@@ -115,6 +116,32 @@ def nozzle_mass_flow_array(A_eff: Any, p1: Any, T1: Any, p2: Any, kappa: float, 
         if r_lam < 1.0:
             q = np.where(r > r_lam, q * (1.0 - r) / (1.0 - r_lam), q)
     return np.asarray(np.where(p1 > p2, q, 0.0), dtype=float)
+
+
+_DEW: dict[str, tuple[np.ndarray, np.ndarray, float, float]] = {}
+
+
+def _condensing(fluid: str, p: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """Mask of states that :func:`airtank.gas.select.check_gas_phase` refuses (cold states at
+    or below the dew line, or below T_c above p_c); the dew line is tabulated once per fluid
+    from the same CoolProp call (imported only when a state gets this cold)."""
+    from ..gas.select import dew_temperature
+
+    T = np.asarray(T, dtype=float)
+    p = np.asarray(p, dtype=float)
+    out = np.zeros(np.broadcast(p, T).shape, dtype=bool)
+    cold = T < COLD_CHECK_K
+    if not cold.any():
+        return out
+    if fluid not in _DEW:
+        _name, _R, _k, Tc, pc, _w = FLUIDS[fluid]
+        ps = np.geomspace(6e3, pc * (1.0 - 1e-9), 400)
+        _DEW[fluid] = (np.log(ps), np.array([dew_temperature(fluid, float(x)) for x in ps]), Tc, pc)
+    lp, Td, Tc, pc = _DEW[fluid]
+    pp = np.broadcast_to(p, out.shape)[cold]
+    limit = np.where(pp >= pc, Tc, np.interp(np.log(np.maximum(pp, 1.0)), lp, Td))
+    out[cold] = np.broadcast_to(T, out.shape)[cold] <= limit
+    return out
 
 
 # ----------------------------------------------------------------- inputs
@@ -652,10 +679,13 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 pend_ch.append((idx[k], t[k], y[:, k], y_new[:, k], K[:, :, k], h[k]))
                 res["tch"][idx[k]] = -1.0  # located at the end
             cont = acc & ~stop
+            cold = np.zeros(idx.size, dtype=bool)
             if cont.any() and model.th != "isothermal":
                 k = np.flatnonzero(cont)
                 Sk = _take(S, k)
                 Tn, Tn1 = model.state(y[:, k], Sk)[1], model.state(y_new[:, k], Sk)[1]
+                if np.any(Tn1 < COLD_CHECK_K):  # the engine refuses liquid / condensing states
+                    cold[k] = _condensing(model.fluid, p_new[k], Tn1)
                 if model.th == "polytropic":
                     lo, hi = np.minimum(Tn, Tn1), np.maximum(Tn, Tn1)
                 else:
@@ -674,9 +704,11 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             out_t = cont & (t >= tmax_a * (1.0 - 1e-15))
             bad = ~stop & ~out_t & ((~acc & ((h_next < 1e-14 * np.maximum(t, tau[idx])) | ~np.isfinite(h_next)))
                                     | (nsteps >= max_steps))
-            done = stop | out_t | bad
+            bad &= ~cold
+            out_t &= ~cold
+            done = stop | out_t | bad | cold
             if done.any():
-                for mask, code in ((out_t, 2), (bad, 3)):
+                for mask, code in ((out_t, 2), (bad, 3), (cold, 4)):
                     ci = idx[mask]
                     res["status"][ci] = code
                     res["t"][ci] = t[mask]
@@ -696,7 +728,8 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             s = x * hn
             res["t"][ci] = tn + s
             res["yend"][:, ci] = ys
-            res["status"][ci] = 1
+            _p, T_s, _r = model.state(ys, Sl)
+            res["status"][ci] = np.where(_condensing(model.fluid, _p, T_s), 4, 1)
             if model.th != "isothermal":
                 fs = model.rhs(ys, Sl)
                 Tn, Ts = model.state(yn, Sl)[1], model.state(ys, Sl)[1]
@@ -794,7 +827,7 @@ def _table(P: dict[str, Any], res: dict[str, np.ndarray]) -> Any:
     e_err = U1 - U0 - (y[3] - y[4] + y[5])
     m_err = y[0] - P["m0"] - (y[6] - y[7])
     st = res["status"]
-    names = np.array(["running", "reached", "t_max", "failed"], dtype=object)
+    names = np.array(["running", "reached", "t_max", "failed", "condensing"], dtype=object)
     return pd.DataFrame({
         "case": np.arange(p.size), "time_s": res["t"], "reached": st == 1, "status": names[st],
         "p_end_Pa": p, "T_end_K": T, "m_end_kg": y[0], "Tw_end_K": Tw,
@@ -846,7 +879,8 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
     Returns
     -------
     pandas.DataFrame, one row per case: ``case, time_s, reached, status`` (reached | t_max |
-    failed), ``p_end_Pa, T_end_K, m_end_kg, Tw_end_K, T_min_K, T_max_K``, ``t_choked_end_s``
+    failed | condensing: a state at or below the dew line, which the single-run engine
+    refuses), ``p_end_Pa, T_end_K, m_end_kg, Tw_end_K, T_min_K, T_max_K``, ``t_choked_end_s``
     (end of the choked phase; 0 if never choked, time_s if choked to the end), ``Q_J`` (heat
     into the gas), ``energy_balance_error_J, mass_balance_error_kg`` (integration residuals of
     U₁ − U₀ = H_in − H_out + Q and of the mass), ``steps``.

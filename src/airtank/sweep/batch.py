@@ -700,7 +700,7 @@ def _batched(sw: Sweep, thermal: str, w: dict[str, str | None], vals: dict[str, 
     for k in np.flatnonzero(status == "t_max").tolist():  # the batch stopped at t_max
         err[int(run_cases[k]) - start] = (f"--until: the tank did not reach until = {pu_run[k] / 1e5:.6g} bar(a) "
                                           f"within t_max = {t_run[k]:g} s")
-    fail = status == "failed"
+    fail = ~reached & (status != "t_max")  # failed, condensing: the engine's own message
     if fail.any():
         idx = np.flatnonzero(run)
         flat = to_engine.reshape(-1)

@@ -53,6 +53,7 @@ def test_heat_transfer_grid_equals_engine_loop(monkeypatch):
     assert is_batchable(sw, "heat-transfer", "ideal") and not is_closed_form(sw, "heat-transfer", "ideal")
     a = _same_as_engine(sw, monkeypatch=monkeypatch)
     assert a["closed_form"].tolist() == [False, True] * 12  # the thermal axis varies fastest
+    assert a["batched"].tolist() == [True, False] * 12
 
 
 @pytest.mark.slow
@@ -113,6 +114,6 @@ def test_run_sweep_end_to_end(tmp_path):
     import pyarrow.parquet as pq
 
     tab = pq.read_table(tmp_path / "ht.parquet").to_pandas()
-    assert np.isfinite(tab["time_s"]).all()
+    assert np.isfinite(tab["time_s"]).all() and tab["batched"].all()
     b = evaluate(sw, engine_only=True)
     np.testing.assert_allclose(tab.sort_values("case")["time_s"].to_numpy(), b["time_s"], rtol=1e-6)

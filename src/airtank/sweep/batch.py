@@ -1,5 +1,5 @@
-"""Evaluate a block of sweep cases: closed forms as one NumPy batch, the rest through
-the engine one case at a time.
+"""Evaluate a block of sweep cases: closed forms as one NumPy batch, ideal-gas runs
+without one through the batched engine, the rest through the engine one case at a time.
 
 A block of cases is *closed-form* when the engine itself would solve an ideal-gas
 isothermal, adiabatic or polytropic charge or discharge through one ISO 6358 (m = ½, no
@@ -10,8 +10,15 @@ a dimensionless shape (pressures, b, n) and a time scale (V, C, T):
 the shape is evaluated once per distinct grid combination of the parameters it depends
 on and gathered, so grid sweeps cost a few array operations per case.
 
+Ideal-gas single-tank charges and discharges without a closed form (heat transfer,
+nozzles, m ≠ ½, a vessel geometry, ...) run in the batched engine
+(:mod:`airtank.sim.batch`): one vectorised integration per sub-block of ≥ 8 cases, with
+the engine's equations and its results to 1e-6 (measured ~1e-8).  Cases that ``gas="auto"``
+would give the real gas, that the batch refuses or that fail in it go to the engine one
+at a time, which then gives its own result or message.
+
 Every case gives a row: the swept parameters (SI, unit in the column name), the outputs
-``time_s, p_end_Pa, T_end_K, m_end_kg, T_min_K, T_max_K``, ``closed_form`` and
+``time_s, p_end_Pa, T_end_K, m_end_kg, T_min_K, T_max_K``, ``closed_form``, ``batched`` and
 ``error`` (the one-line message when the case is invalid, e.g. ``until`` above ``p0`` in
 one corner of the grid; its outputs are then null — never NaN).
 """
@@ -503,6 +510,7 @@ def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = Fals
     out = {name: np.empty(n) for name in OUTPUTS}
     err: list[str | None] = [None] * n
     closed_mask = np.zeros(n, dtype=bool)
+    batched_mask = np.zeros(n, dtype=bool)
     names = [a.name for a in sw.axes] + [d.name for d in sw.dists]
     params: dict[str, Any] = {}
     for nm in names:
@@ -519,6 +527,7 @@ def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = Fals
             params[nm][flat].reshape(bx.shape)[...] = bx.vals[nm]
         box_out = {name: out[name][flat].reshape(bx.shape) for name in OUTPUTS}
         box_closed = closed_mask[flat].reshape(bx.shape)
+        box_batched = batched_mask[flat].reshape(bx.shape)
         # sub-boxes in which the words (thermal, gas, fluid) are fixed
         split = [k for k in word_axes if k >= j]
         ranges = [range(lo, hi) if k == j else range(len(sw.axes[k])) for k in split]
@@ -541,8 +550,9 @@ def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = Fals
             thermal = _thermal_name(w["thermal"])
             if engine_only or not is_closed_form(sw, thermal, w["gas"]):
                 if not engine_only and sub_cases.size >= _MIN_BATCH and is_batchable(sw, thermal, w["gas"]):
-                    to_eng_b = _batched(sw, thermal, w, vals, sub_cases,
-                                        {name: box_out[name][slt] for name in OUTPUTS}, err, start, n_msg)
+                    to_eng_b, done_b = _batched(sw, thermal, w, vals, sub_cases,
+                                                {name: box_out[name][slt] for name in OUTPUTS}, err, start, n_msg)
+                    box_batched[slt] = done_b
                     if to_eng_b.any():
                         engine_rows.append(sub_cases[to_eng_b])
                     continue
@@ -590,6 +600,7 @@ def evaluate_block(sw: Sweep, start: int, stop: int, *, engine_only: bool = Fals
         cols[column_name(nm)] = v if v.dtype != object else [str(x) for x in v]
     cols.update(out)
     cols["closed_form"] = closed_mask
+    cols["batched"] = batched_mask
     cols["error"] = err
     return cols
 
@@ -617,24 +628,25 @@ def _messages(failed: list[Any], bad: np.ndarray, d: dict[str, Any], sub_cases: 
 
 
 def _batched(sw: Sweep, thermal: str, w: dict[str, str | None], vals: dict[str, Any], sub_cases: np.ndarray,
-             dest: dict[str, np.ndarray], err: list[str | None], start: int, n_msg: list[int]) -> np.ndarray:
+             dest: dict[str, np.ndarray], err: list[str | None], start: int,
+             n_msg: list[int]) -> tuple[np.ndarray, np.ndarray]:
     """Run a sub-box through the batched engine (:mod:`airtank.sim.batch`): outputs into
     ``dest``, messages of invalid cases into ``err``; returns the mask of the cases the
     single-run engine must take (real gas chosen by ``auto``, failed integrations, inputs
-    the batch refuses)."""
+    the batch refuses) and the mask of the cases the batch gave results for."""
     from ..sim.batch import batch_charge, batch_discharge
 
     shp = sub_cases.shape
     to_engine = np.zeros(shp, dtype=bool)
     if sw.params.get("vessel") is not None and ("volume" in vals or sw.params.get("volume") is not None):
         to_engine[...] = True  # both: the API's own message
-        return to_engine
+        return to_engine, ~to_engine
     try:
         cf = _closed_for(sw, thermal, w["fluid"])
         d = cf.inputs(vals)
     except AirtankError:
         to_engine[...] = True
-        return to_engine
+        return to_engine, ~to_engine
     ok: Any = np.True_
     failed = []
     with np.errstate(all="ignore"):
@@ -652,7 +664,7 @@ def _batched(sw: Sweep, thermal: str, w: dict[str, str | None], vals: dict[str, 
     run = okb & ~real
     to_engine |= okb & real
     if not run.any():
-        return to_engine
+        return to_engine, np.zeros(shp, dtype=bool)
 
     def pick(name: str, default: Any = None) -> Any:
         if name in vals:
@@ -685,7 +697,7 @@ def _batched(sw: Sweep, thermal: str, w: dict[str, str | None], vals: dict[str, 
     except AirtankError:
         # an input the checks above do not cover: the engine gives each case its own message
         to_engine |= run
-        return to_engine
+        return to_engine, np.zeros(shp, dtype=bool)
     cols = {"time_s": "time_s", "p_end_Pa": "p_end_Pa", "T_end_K": "T_end_K", "m_end_kg": "m_end_kg",
             "T_min_K": "T_min_K", "T_max_K": "T_max_K"}
     status = df["status"].to_numpy()
@@ -706,7 +718,7 @@ def _batched(sw: Sweep, thermal: str, w: dict[str, str | None], vals: dict[str, 
         flat = to_engine.reshape(-1)
         flat[idx[fail]] = True
         to_engine = flat.reshape(shp)
-    return to_engine
+    return to_engine, run & ~to_engine
 
 
 def _closed_for(sw: Sweep, thermal: str, fluid: str | None) -> _Closed:

@@ -260,3 +260,32 @@ def test_bad_charge_input():
 def test_public_names():
     assert airtank.batch_discharge is batch_discharge
     assert airtank.batch_charge is batch_charge
+
+
+@settings(max_examples=40, deadline=None)
+@given(p=st.floats(1e4, 60e5), T=st.floats(70.0, 139.0), fluid=st.sampled_from(["air", "nitrogen"]))
+def test_dew_line_table_agrees_with_the_engine_check(p, T, fluid):
+    from airtank.errors import ModelRangeError as MRE
+    from airtank.gas.select import check_gas_phase, dew_temperature
+    from airtank.sim.batch import _condensing
+
+    Td = dew_temperature(fluid, p)
+    if Td is not None and abs(T - Td) < 0.05:  # the table interpolates the dew line to ~0.01 K
+        return
+    try:
+        check_gas_phase(fluid, p, T)
+        refused = False
+    except MRE:
+        refused = True
+    assert bool(_condensing(fluid, np.array([p]), np.array([T]))[0]) == refused
+
+
+def test_nitrogen_heat_transfer_charge_equals_engine():
+    df = batch_charge(1e5, [5e5, 9e5], 10e5, T_supply=300.0, V=[0.02, 2.0], d=[4e-3, 20e-3], cd=0.8,
+                      nozzle=[True, False], T0=290.0, ambient=295.0, fluid="nitrogen")
+    for i, (pu, V, comp) in enumerate([(5e5, 0.02, "nozzle, d=4 mm, cd=0.8"), (9e5, 2.0, "d=20 mm, cd=0.8")]):
+        r = airtank.charge(1e5, pu, 10e5, 300.0, comp, volume=V, T0=290.0, ambient=295.0, fluid="nitrogen",
+                           gas="ideal")
+        assert df["time_s"][i] == pytest.approx(r.time_s, rel=1e-6)
+        assert df["T_end_K"][i] == pytest.approx(r.final["T_K"], rel=1e-6)
+        assert df["Tw_end_K"][i] == pytest.approx(r.final["Tw_K"], rel=1e-6)

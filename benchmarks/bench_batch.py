@@ -61,8 +61,13 @@ def run(n: int, sample: int, scenario: str = "discharge") -> dict[str, Any]:
     if scenario == "charge":
         c["supply"], c["p0"] = c["p0"], np.full(n, 101325.0)
         c["until"] = c["p0"] + (c["supply"] - c["p0"]) * np.random.default_rng(1).uniform(0.05, 0.9, n)
-    # warm-up (imports of pandas and SciPy's tableau) outside the timing
+    # warm-up outside the timing: imports of pandas and SciPy's tableau, and the dew-line
+    # table (CoolProp, imported once per process when a state gets colder than 140 K — the
+    # single-run engine pays the same import for the same cases)
+    from airtank.sim.batch import _condensing
+
     batch_discharge(10e5, 5e5, 1e5, V=0.05, C=1e-8, b=0.5)
+    _condensing("air", np.array([1e5]), np.array([100.0]))
     if scenario == "discharge":
         df, cpu_b, wall_b = timed(lambda: batch_discharge(c["p0"], c["until"], c["back"], V=c["V"], d=c["d"],
                                                           cd=c["cd"], T0=c["T0"], thermal="heat-transfer"))

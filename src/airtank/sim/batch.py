@@ -682,8 +682,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             cold = np.zeros(idx.size, dtype=bool)
             if cont.any() and model.th != "isothermal":
                 k = np.flatnonzero(cont)
-                Sk = _take(S, k)
-                Tn, Tn1 = model.state(y[:, k], Sk)[1], model.state(y_new[:, k], Sk)[1]
+                Tn, Tn1 = model.state(y, S)[1][k], model.state(y_new, S)[1][k]
                 if np.any(Tn1 < COLD_CHECK_K):  # the engine refuses liquid / condensing states
                     cold[k] = _condensing(model.fluid, p_new[k], Tn1)
                 if model.th == "polytropic":

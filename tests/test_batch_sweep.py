@@ -99,7 +99,8 @@ def test_small_blocks_stay_with_the_engine_and_chunks_grow():
     assert a["time_s"].tolist() == b["time_s"].tolist()  # 2 cases: single runs
     big = sweep_case({**DIS, "thermal": "heat-transfer"}, vary=["volume=10..100 L:100", "p0=5..10 bar(a):100"])
     assert default_chunk(big) == 5000
-    rt = sweep_case({**DIS, "thermal": "heat-transfer"}, vary=["rtol=0.00001,0.000001"])
+    rt = sweep_case({**DIS, "thermal": "heat-transfer"}, vary=["rtol=1e-8,1e-10"])
+    assert rt.axes[0].values.tolist() == [1e-8, 1e-10]  # exponent form is a number, not "1 e-10"
     assert not is_batchable(rt, "heat-transfer", "ideal")
     real = sweep_case({**DIS, "thermal": "heat-transfer", "gas": "real"})
     assert not is_batchable(real, "heat-transfer", "real")

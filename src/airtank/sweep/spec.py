@@ -197,7 +197,8 @@ def parse_vary(text: str, *, p_atm: float = P_ATM_DEFAULT) -> Axis:
         return Axis(name, [s.lower() for s in items], text)
     # a unit written only on the last item applies to bare numbers before it
     m = re.match(rf"\s*({_NUMBER})\s*([^\d.\s].*)$", items[-1])
-    unit = m.group(2) if m else ""
+    # (a bare number in exponent form, 1e-10, has no unit: the regex would read "e-10" as one)
+    unit = m.group(2) if m and not re.fullmatch(_NUMBER, items[-1]) else ""
     xs = [to_si(name, f"{s} {unit}" if unit and re.fullmatch(_NUMBER, s) else s, p_atm=p_atm) for s in items]
     return Axis(name, np.array(xs, dtype=float), text)
 

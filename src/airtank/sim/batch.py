@@ -627,7 +627,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
 
     res = {k: np.zeros(N) for k in ("t", "tch", "Tmin", "Tmax")}
     res["yend"] = np.zeros((_NS, N))
-    res["status"] = np.zeros(N, dtype=np.int8)  # 0 running, 1 reached, 2 t_max, 3 failed
+    res["status"] = np.zeros(N, dtype=np.int8)  # 0 running, 1 reached, 2 t_max, 3 failed, 4 condensing
     res["steps"] = np.zeros(N, dtype=np.int64)
     p_init = model.pressure(y0, P)
     res["tch"][:] = np.where(sgn * (p_init - p_ch) >= 0.0, np.nan, 0.0)  # nan: still choked

@@ -304,7 +304,7 @@ def _common(p_atm: Any) -> float:
 def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, volume: Any = None,
               vessel: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
               ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, t_max: Any = None,
-              h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10, points: int = 400) -> TankResult:
+              h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10, points: int = 250) -> TankResult:
     """Discharge a tank through an outlet component to a back pressure.
 
     Parameters
@@ -380,7 +380,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
            volume: Any = None, vessel: Any = None, thermal: str | None = None, n: Any = None,
            T0: Any = None, ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *,
            t_max: Any = None, h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10,
-           points: int = 400) -> TankResult:
+           points: int = 250) -> TankResult:
     """Charge a tank from a supply at fixed pressure and temperature through an inlet.
 
     Parameters as :func:`discharge`, plus ``supply`` [Pa abs] (p0 < until < supply),
@@ -433,7 +433,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
                      volume: Any = None, vessel: Any = None, until: Any = None, duration: Any = None,
                      T_supply: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
                      ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, h_out: float = 5.0,
-                     p_atm: Any = None, rtol: float = 1e-10, points: int = 400) -> TankResult:
+                     p_atm: Any = None, rtol: float = 1e-10, points: int = 250) -> TankResult:
     """Charge and discharge at once: supply → inlet → tank → outlet → back pressure.
 
     Runs until ``until`` (a pressure between p0 and the steady state), for ``duration``, or
@@ -511,7 +511,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
                  vessel: Any = None, vessel_2: Any = None, until: Any = None, thermal: str | None = None,
                  n: Any = None, T0: Any = None, T0_2: Any = None, ambient: Any = None, gas: Any = "auto",
                  fluid: Any = "air", *, t_max: Any = None, h_out: float = 5.0, p_atm: Any = None,
-                 rtol: float = 1e-10, points: int = 400) -> TankResult:
+                 rtol: float = 1e-10, points: int = 250) -> TankResult:
     """Transfer air from tank 1 (p0) to tank 2 (p0_2 < p0) through a component.
 
     Stops when tank 1 reaches ``until`` (above the equalisation pressure), or at

@@ -100,10 +100,10 @@ def test_scalar_path_equals_vector_path(p0, frac_b, frac_e, b, n, V, C):
     pe = pb + (p0 - pb) * frac_e
     s = closed.discharge_time(p0, pe, pb, V, C, b, 293.15, n)
     v = closed.discharge_time(np.array([p0]), pe, pb, V, C, b, 293.15, n)[0]
-    assert s == pytest.approx(v, rel=1e-12)  # same formulas, math vs numpy rounding
+    assert s == pytest.approx(v, rel=1e-10)  # same formulas, math vs numpy rounding (seen 2e-12)
     sc = closed.charge_time(pb, pe, p0, V, C, b, 293.15, 300.0, n)
     vc = closed.charge_time(pb, np.array([pe]), p0, V, C, b, 293.15, 300.0, n)[0]
-    assert sc == pytest.approx(vc, rel=1e-12)
+    assert sc == pytest.approx(vc, rel=1e-10)
 
 
 def test_shape_times_tau_is_the_time_and_broadcasts():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 from ..constants import R_UNIVERSAL
@@ -52,10 +53,20 @@ def dew_temperature(fluid: str, p: float) -> float | None:
     name, _R, _k, _Tc, pc, _w = FLUIDS[check_fluid(fluid)]
     if p >= pc:
         return None
+    return _dew_T(name, float(p))
+
+
+@lru_cache(maxsize=4)
+def _saturation_state(name: str) -> Any:
     import CoolProp.CoolProp as CP
 
-    st = CP.AbstractState("HEOS", name)
-    st.update(CP.PQ_INPUTS, p, 1.0)
+    return CP.AbstractState("HEOS", name), CP.PQ_INPUTS
+
+
+@lru_cache(maxsize=4096)
+def _dew_T(name: str, p: float) -> float:
+    st, PQ = _saturation_state(name)
+    st.update(PQ, p, 1.0)
     return float(st.T())
 
 

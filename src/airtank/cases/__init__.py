@@ -11,7 +11,8 @@ A case says what it runs with a top-level ``kind``:
   system case);
 * ``brake``, ``caes``, ``recovery`` (:mod:`airtank.apps`) and ``sweep`` (:mod:`airtank.sweep`,
   a file with a ``[sweep]`` table) are adapted in :mod:`airtank.cases._areas`;
-* the other areas (``vehicle``, ``fit``, ``calc``) are dispatched lazily to their package, which provides
+* ``calc`` and ``fit`` cases name CLI commands and their options (:class:`airtank.cases._areas.CliPlan`);
+* the other areas (``vehicle``) are dispatched lazily to their package, which provides
   ``run_case(data, base_dir=...)`` (and optionally ``check_case``) in ``airtank.<area>.case``
   or ``airtank.<area>``.  A kind whose package is not installed gives a clear error.
 
@@ -188,6 +189,9 @@ def available_kinds() -> list[str]:
         if pkg == "engine":
             out.append(kind)
             continue
+        if kind in ("calc", "fit", "measure"):
+            out.append(kind)
+            continue
         if pkg == "airtank.system" or kind in ("brake", "caes", "recovery", "sweep"):
             if importlib.util.find_spec(pkg if kind not in ("brake", "caes", "recovery")
                                         else f"airtank.apps.{kind}") is not None:
@@ -238,6 +242,11 @@ def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | N
             from ._areas import SweepPlan
 
             plan = SweepPlan.build(data)
+            title = plan.title
+        elif kind in ("calc", "fit", "measure"):
+            from ._areas import CliPlan
+
+            plan = CliPlan.build(kind, data, base_dir)
             title = plan.title
         else:
             mod = _area_module(kind)

@@ -148,3 +148,153 @@ class SweepPlan:
         from airtank.sweep import evaluate
 
         return SweepOutcome(self.sweep, evaluate(self.sweep))
+
+
+# --- calculators and fits: a case names CLI commands and their options ----------------
+CLI_KINDS = {"calc": ("size", "indicators", "leak", "cylinder", "energy", "savings"),
+             "fit": ("flow", "jis", "receiving", "polytropic", "heat", "leak"),
+             "measure": ("flow", "jis", "receiving", "polytropic", "heat", "leak")}
+
+
+@dataclass
+class CliResult:
+    """Results of the commands of a ``calc`` or ``fit`` case (their ``--json`` output)."""
+
+    kind: str
+    runs: list[dict[str, Any]]
+
+    def to_dict(self, series: bool = True) -> dict[str, Any]:
+        """``{"kind", "commands": [...], "<command>": <its --json output>, ...}`` (a command
+        that appears twice gets " (2)" appended)."""
+        out: dict[str, Any] = {"kind": self.kind, "commands": [r["command"] for r in self.runs]}
+        for r in self.runs:
+            label = r["label"]
+            k, n = label, 2
+            while k in out:
+                k, n = f"{label} ({n})", n + 1
+            res = r["result"]
+            if not series and isinstance(res, dict):
+                res = {a: b for a, b in res.items() if a != "series"}
+            out[k] = res
+        return out
+
+
+@dataclass
+class CliPlan:
+    """A ``kind = "calc"`` or ``kind = "fit"`` case.
+
+    Each ``[[calc]]`` (or ``[calc]``) table has ``command`` (e.g. ``"size general"``,
+    ``"leak decay"``; for fits ``"flow"``, ``"leak"`` …, plus ``log`` = the file, relative
+    to the case file) and the command's options by name (``demand = "10 m3 FAD"``,
+    ``dp = "1 bar"``; ``true`` for flags).  They run exactly as
+    ``airtank <command> --<option> <value> ... --json`` would; a user error names the key.
+
+    >>> plan = CliPlan.build("calc", {"calc": {"command": "size general", "demand": "10 m3 FAD", "dp": "1 bar"}}, None)
+    >>> round(plan.run().to_dict()["size general"]["V_m3"], 3)
+    10.132
+    """
+
+    kind: str
+    entries: list[dict[str, Any]]
+    base_dir: Path | None
+    title: str = ""
+
+    @classmethod
+    def build(cls, kind: str, data: dict[str, Any], base_dir: Path | None) -> CliPlan:
+        table = data.get(kind)
+        if isinstance(table, dict):
+            entries = [table]
+        elif isinstance(table, list) and table and all(isinstance(t, dict) for t in table):
+            entries = list(table)
+        else:
+            raise InputError(f"{kind}: a kind = {kind!r} case needs a [{kind}] table (or [[{kind}]] tables) "
+                             "with command = ... and the command's options", param=kind)
+        unknown = set(data) - {"kind", "title", kind}
+        if unknown:
+            raise InputError(f"{sorted(unknown)[0]}: unknown key in a {kind} case (use title and [{kind}])",
+                             param=sorted(unknown)[0])
+        plan = cls(kind, entries, base_dir, str(data.get("title", "")) if isinstance(data.get("title"), str) else "")
+        for i, e in enumerate(entries):
+            plan._argv(i, e)
+        return plan
+
+    def _key(self, i: int, k: str) -> str:
+        return f"{self.kind}[{i}].{k}" if len(self.entries) > 1 else f"{self.kind}.{k}"
+
+    def _argv(self, i: int, e: dict[str, Any]) -> tuple[list[str], dict[str, str]]:
+        cmd = e.get("command")
+        if not isinstance(cmd, str) or not cmd.split():
+            raise InputError(f"{self._key(i, 'command')}: say which command runs, e.g. command = "
+                             f"\"{'size general' if self.kind == 'calc' else 'flow'}\"", param=self._key(i, "command"))
+        words = cmd.split()
+        allowed = CLI_KINDS[self.kind]
+        if words[0] not in allowed:
+            raise InputError(f"{self._key(i, 'command')}: unknown command {cmd!r}: use one of {', '.join(allowed)}",
+                             param=self._key(i, "command"))
+        argv = (["fit"] if self.kind != "calc" else []) + words
+        opt_key: dict[str, str] = {}
+        if self.kind != "calc":
+            log = e.get("log")
+            if not isinstance(log, str) or not log:
+                raise InputError(f"{self._key(i, 'log')}: a fit needs the log file, e.g. log = \"logs/run.csv\"",
+                                 param=self._key(i, "log"))
+            p = Path(log)
+            if not p.is_absolute() and self.base_dir is not None:
+                p = self.base_dir / p
+            if not p.exists():
+                raise InputError(f"{self._key(i, 'log')}: no such file {str(p)!r}", param=self._key(i, "log"))
+            argv.append(str(p))
+        for k, v in e.items():
+            if k in ("command", "log"):
+                continue
+            if k in ("json", "plot", "csv"):
+                raise InputError(f"{self._key(i, k)}: the case runs the command with --json itself; remove {k}",
+                                 param=self._key(i, k))
+            opt = "--" + k.replace("_", "-")
+            opt_key[opt] = self._key(i, k)
+            if v is True:
+                argv.append(opt)
+            elif v is False:
+                continue
+            elif isinstance(v, str | int | float):
+                argv += [opt, str(v)]
+            else:
+                raise InputError(f"{self._key(i, k)}: write the value as a string with its unit, got {v!r}",
+                                 param=self._key(i, k))
+        return [*argv, "--json"], opt_key
+
+    def describe(self) -> dict[str, Any]:
+        import shlex
+
+        return {"runs": [shlex.join(["airtank", *self._argv(i, e)[0]]) for i, e in enumerate(self.entries)]}
+
+    def run(self) -> CliResult:
+        import contextlib
+        import io
+        import json
+
+        from airtank.cli.main import main
+
+        runs = []
+        for i, e in enumerate(self.entries):
+            argv, opt_key = self._argv(i, e)
+            out, err = io.StringIO(), io.StringIO()
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                rc = main(argv)
+            if rc != 0:
+                msg = err.getvalue().strip().splitlines()[-1] if err.getvalue().strip() else f"exit code {rc}"
+                msg = msg.removeprefix("error: ")
+                key = self._key(i, "command")
+                for opt, k in opt_key.items():
+                    if msg.startswith(opt + ":"):
+                        key, msg = k, msg[len(opt) + 1:].strip()
+                        break
+                raise InputError(f"{key}: {msg}", param=key)
+            import shlex
+
+            label = " ".join(argv[: (3 if self.kind != "calc" else 2)]) if self.kind != "calc" else str(e["command"])
+            if self.kind != "calc":
+                label = "fit " + str(e["command"])
+            runs.append({"command": shlex.join(["airtank", *argv]), "label": label,
+                         "result": json.loads(out.getvalue())})
+        return CliResult(self.kind, runs)

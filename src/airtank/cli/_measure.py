@@ -42,6 +42,17 @@ def _read(path: str, time_col: str | None, p_col: str | None, T_col: str | None,
                     mark_col=mark_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=pa, sheet=sh)
 
 
+def _write_output(write: Any, path: Any, param: str) -> None:
+    """Run ``write(path)``; an unwritable path is a user error naming the option."""
+    try:
+        write(path)
+    except OSError as exc:
+        from airtank.errors import InputError
+
+        raise InputError(f"cannot write {str(path)!r}: {exc.strerror or exc}; give a file in an existing, "
+                         "writable directory", param=param) from None
+
+
 def _fmt_ci(v: Any, ci: Any, scale: float = 1.0, unit: str = "", digits: int = 5) -> str:
     s = f"{v * scale:.{digits}g}"
     if ci is not None:
@@ -52,7 +63,7 @@ def _fmt_ci(v: Any, ci: Any, scale: float = 1.0, unit: str = "", digits: int = 5
 def _finish(res: Any, json_out: bool, plot: str | None, series: bool, title: str,
             rows: list[tuple[str, str]]) -> None:
     if plot:
-        res.plot(plot)
+        _write_output(res.plot, plot, "plot")
     if json_out:
         emit_json(res.to_dict(series=series))
         return

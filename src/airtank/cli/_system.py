@@ -56,13 +56,24 @@ def register(app: typer.Typer) -> None:
         if vols:
             res.volume_study = volume_study(sc, vols)
         if csv is not None:
-            res.to_csv(csv)
+            _write_output(res.to_csv, csv, "csv")
         if plot is not None:
-            res.plot(plot)
+            _write_output(res.plot, plot, "plot")
         if as_json:
             emit_json(res.to_dict())
             return
         _print_human(res.to_dict())
+
+
+def _write_output(write: Any, path: Any, param: str) -> None:
+    """Run ``write(path)``; an unwritable path is a user error naming the option."""
+    try:
+        write(path)
+    except OSError as exc:
+        from airtank.errors import InputError
+
+        raise InputError(f"cannot write {str(path)!r}: {exc.strerror or exc}; give a file in an existing, "
+                         "writable directory", param=param) from None
 
 
 def _with_progress(sc: Any, simulate: Any, study: bool) -> Any:

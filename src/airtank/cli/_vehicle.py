@@ -16,6 +16,17 @@ import typer
 from airtank.cli._common import emit_json, emit_table
 
 
+def _write_output(write: Any, path: Any, param: str) -> None:
+    """Run ``write(path)``; an unwritable path is a user error naming the option."""
+    try:
+        write(path)
+    except OSError as exc:
+        from airtank.errors import InputError
+
+        raise InputError(f"cannot write {str(path)!r}: {exc.strerror or exc}; give a file in an existing, "
+                         "writable directory", param=param) from None
+
+
 def _fmt_rows(d: dict[str, Any]) -> list[tuple[str, str]]:
     from airtank.constants import P_ATM_DEFAULT
 
@@ -83,9 +94,9 @@ def register(app: typer.Typer) -> None:
                                           grade=float(max(c.profile.grade)), valve=c.valve,
                                           buffer=c.buffer, T_amb=c.T_amb, p_atm=c.p_atm, t_max=c.t_max)
         if csv is not None:
-            res.to_csv(csv)
+            _write_output(res.to_csv, csv, "csv")
         if plot is not None:
-            res.plot(plot)
+            _write_output(res.plot, plot, "plot")
         if json_out:
             emit_json(out)
             return

@@ -306,7 +306,12 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
     values["q_normal_m3_s"] = qm / RHO_NORMAL
     values["q_normal_m3_s_ci"] = [c / RHO_NORMAL for c in qm_ci]
     s_J = _spc(spc)
-    cost = leak_cost(qm / RHO_NORMAL, s_J, hours, rate, intensity)
+    try:
+        cost = leak_cost(qm / RHO_NORMAL, s_J, hours, rate, intensity)
+    except InputError as exc:  # the calculators name it 'ei'; here the keyword is 'intensity'
+        if exc.param != "ei":
+            raise
+        raise InputError(exc.message, param="intensity") from None
     values.update({k: float(v) for k, v in cost.items()})
     values["spc_J_per_Nm3"] = s_J
     values["spc_kWh_per_Nm3"] = s_J / KWH

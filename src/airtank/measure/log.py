@@ -204,6 +204,8 @@ def _read_table(src: Any, sheet: Any) -> tuple[list[str], list[list[str]], str, 
         name = str(path)
         if not path.exists():
             raise InputError(f"log file {name!r} does not exist", param="log")
+        if path.is_dir():
+            raise InputError(f"log {name!r} is a directory: give a CSV or Excel file", param="log")
         if path.suffix.lower() in (".xlsx", ".xlsm", ".xls", ".ods"):
             try:
                 df = pd.read_excel(path, sheet_name=0 if sheet is None else sheet, dtype=object, header=0)
@@ -363,13 +365,20 @@ def read_log(
         try:
             tvals[k] = _parse_float(cell, decimal_comma)
         except ValueError:
+            if k > 0:  # the rows before are numbers: this cell is a typo, not a clock time
+                raise InputError(f"column {tcol!r}, row {k + 1} (line {k + line0}): cannot read {cell!r} "
+                                 "as a number (time in seconds)", param="time_col") from None
             stamps = True
             break
     if stamps:
+        import warnings
+
         import pandas as pd
 
         try:
-            ts = pd.to_datetime([r[it].strip() for r in rows], errors="raise")
+            with warnings.catch_warnings():  # pandas warns about its format inference on stderr
+                warnings.simplefilter("ignore")
+                ts = pd.to_datetime([r[it].strip() for r in rows], errors="raise")
         except (ValueError, TypeError):
             bad = next(k for k, r in enumerate(rows) if not _is_time(r[it]))
             raise InputError(f"column {tcol!r}, row {bad + 1} (line {bad + line0}): cannot read "
@@ -462,8 +471,12 @@ def _is_unit_row(row: list[str]) -> bool:
 def _is_time(cell: str) -> bool:
     import pandas as pd
 
+    import warnings
+
     try:
-        pd.to_datetime(cell.strip())
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            pd.to_datetime(cell.strip())
         return True
     except (ValueError, TypeError):
         return False

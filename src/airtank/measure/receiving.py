@@ -78,6 +78,12 @@ def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kap
     meth = str(method).lower()
     if meth not in ("energy", "review", "isothermal"):
         raise InputError(f"unknown method {method!r}: use energy, review (eq. 16) or isothermal", param="method")
+    try:
+        kappa = float(kappa)
+    except (TypeError, ValueError):
+        raise InputError(f"adiabatic index kappa must be a number, got {kappa!r}", param="kappa") from None
+    if not (1.0 < kappa <= 1.7):
+        raise InputError(f"adiabatic index kappa = {kappa:g} is outside (1, 1.7]: air is 1.4", param="kappa")
     assumptions: list[str] = []
     T1v = temperature(T1, "T1") if T1 is not None else T_AMB_DEFAULT
     if T1 is None:

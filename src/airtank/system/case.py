@@ -265,6 +265,11 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
 
     p_atm = P_ATM_DEFAULT
     if ci.site.atmospheric_pressure is not None:
+        _, u_atm = units.parse_number_unit(str(ci.site.atmospheric_pressure), "site.atmospheric_pressure")
+        if re.search(r"(\(g\)|psig|gauge)\s*$", u_atm.strip()):
+            raise InputError(f"site.atmospheric_pressure {ci.site.atmospheric_pressure!r} is absolute by "
+                             "definition: write e.g. '1.01325 bar(a)' or '101.325 kPa(a)'",
+                             param="site.atmospheric_pressure")
         p_atm = units.pressure(ci.site.atmospheric_pressure, "site.atmospheric_pressure",
                                what="site.atmospheric_pressure")
     T_amb = T_AMB_DEFAULT
@@ -328,8 +333,9 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
         pw_l = Qty(c.power_loaded, "W", f"{k}.power_loaded", positive=True)
         pw_u = (Qty(c.power_unloaded, "W", f"{k}.power_unloaded", nonnegative=True)
                 if c.power_unloaded is not None else 0.25 * pw_l)
+        fad = F(c.fad, f"{k}.fad")
         try:
-            comps.append(Compressor(name=name, fad=F(c.fad, f"{k}.fad"), power_loaded=pw_l,
+            comps.append(Compressor(name=name, fad=fad, power_loaded=pw_l,
                                     power_unloaded=pw_u, load_pressure=p_lo, unload_pressure=p_hi,
                                     control=c.control, **kw))
         except InputError as exc:

@@ -103,6 +103,10 @@ def _as_case(case_or_path: Any) -> SystemCase:
                      f"{type(case_or_path).__name__}", param="case")
 
 
+_MAX_SAMPLES = 2e6  #: most samples of the recorded time series per run (memory: ~100 B each)
+_MIN_CYCLE_S = 1.0  #: shortest load/unload cycle accepted [s]; below it the receiver is no receiver
+
+
 def _default_output_step(duration: float) -> float:
     if duration <= 86400.0:
         return 1.0
@@ -179,7 +183,12 @@ def volume_study(case_or_path: Any, volumes: list[float]) -> list[dict[str, Any]
     for V in volumes:
         c = replace(case, plant=replace(case.plant, volume=float(V)),
                     output_step=max(case.duration / 1000.0, 1.0))
-        r = _run_case(c, None)
+        try:
+            r = _run_case(c, None)
+        except InputError as exc:
+            if exc.param != "receiver.volume":
+                raise
+            raise InputError(f"volume study: {exc.message}", param="volumes") from None
         s = r.summary
         idle = sum(x["unloaded_time_s"] + x["off_time_s"] for x in r.compressors)
         n_loads = sum(x["loads"] for x in r.compressors)
@@ -205,6 +214,22 @@ def _run_case(case: SystemCase, progress: Callable[[float], None] | None) -> Sys
     if plant.p0 <= plant.p_atm:
         raise InputError(f"receiver.initial_pressure {plant.p0:g} Pa(a) must be above atmospheric "
                          f"{plant.p_atm:g} Pa(a)", param="receiver.initial_pressure")
+    n_samples = dur / step
+    if n_samples > _MAX_SAMPLES:
+        raise InputError(f"output_step {step:g} s over {dur:g} s would record {n_samples:.3g} samples, more "
+                         f"than {_MAX_SAMPLES:.0e}: give an output step of at least "
+                         f"{math.ceil(dur / _MAX_SAMPLES):g} s (it does not change the figures)",
+                         param="output_step")
+    for c in plant.compressors:
+        if c.control not in ("load_unload", "start_stop"):
+            continue
+        # fastest possible load/unload cycle: fill and empty the band at the full delivery
+        t_min = 4.0 * plant.volume * (c.unload_pressure - c.load_pressure) / (plant.R * plant.temperature * c.fad)
+        if t_min < _MIN_CYCLE_S:
+            raise InputError(f"receiver volume {plant.volume:g} m3 is too small for compressor {c.name!r}: "
+                             f"it could load and unload every {t_min:.3g} s (a real compressor needs at "
+                             f"least {_MIN_CYCLE_S:g} s); enlarge the receiver or widen the pressure band",
+                             param="receiver.volume")
     raw: RawRun
     if case.secondary is not None:
         from .network import run_network

@@ -1,0 +1,105 @@
+"""Regression tests of the CLI review (calculators, fit, vehicle, system, applications):
+every user error is one line ``error: --option: message`` with exit code 2, and no
+physically impossible input passes silently.  All cases are fast (< 2 s each)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from airtank.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[1]
+EX = ROOT / "examples"
+LOGS = EX / "logs"
+
+
+def _error(capsys, *args: str) -> str:
+    code = main(list(args))
+    _out, err = capsys.readouterr()
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert re.match(r"^error: --[A-Za-z0-9_.\[\]-]+: ", lines[0]), lines[0]
+    return lines[0]
+
+
+def _json(capsys, *args: str) -> dict:
+    code = main([*args, "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    return json.loads(out)
+
+
+def _mutate(tmp_path: Path, example: str, old: str, new: str) -> str:
+    text = (EX / example).read_text()
+    assert old in text
+    f = tmp_path / example
+    f.write_text(text.replace(old, new, 1))
+    return str(f)
+
+
+# ------------------------------------------------------------------ fit (measure) ---
+def test_fit_receiving_kappa_zero_is_refused(capsys):
+    line = _error(capsys, "fit", "receiving", str(LOGS / "valve_signal.csv"), "--volume", "50 L", "--kappa", "0")
+    assert line.startswith("error: --kappa:")
+
+
+def test_fit_text_in_time_column_names_the_bad_cell(tmp_path, capsys):
+    f = tmp_path / "bad.csv"
+    f.write_text("t [s],p [bar(g)]\n0,6\nabc,5.9\n0.2,5.8\n")
+    line = _error(capsys, "fit", "flow", str(f), "--volume", "10 L")
+    assert "--time-col" in line and "'abc'" in line and "row 2" in line
+
+
+def test_fit_log_is_a_directory(capsys):
+    assert _error(capsys, "fit", "flow", str(LOGS), "--volume", "10 L").startswith("error: --log:")
+
+
+def test_fit_plot_to_missing_directory_names_the_option(tmp_path, capsys):
+    line = _error(capsys, "fit", "jis", str(LOGS / "jis.csv"), "--volume", "10 L",
+                  "--plot", str(tmp_path / "no" / "such" / "fit.html"))
+    assert line.startswith("error: --plot:")
+
+
+def test_fit_leak_intensity_error_names_intensity(capsys):
+    line = _error(capsys, "fit", "leak", str(LOGS / "leak.csv"), "--volume", "500 L", "--intensity", "-1")
+    assert line.startswith("error: --intensity:")
+
+
+# ---------------------------------------------------------------------- system ----
+def test_system_gauge_atmospheric_pressure_is_refused(tmp_path, capsys):
+    f = _mutate(tmp_path, "system-plant.toml", 'atmospheric_pressure = "1.01325 bar(a)"',
+                'atmospheric_pressure = "1.01325 bar(g)"')
+    assert "absolute by definition" in _error(capsys, "system", f)
+
+
+def test_system_fad_error_is_not_prefixed_twice(tmp_path, capsys):
+    f = _mutate(tmp_path, "system-plant.toml", 'fad = "6.5 m3/min FAD"', 'fad = "6.5 m3/min"')
+    line = _error(capsys, "system", f)
+    assert line.count("compressor[0]") == 2  # option and message, once each
+
+
+def test_system_output_step_too_fine_is_refused_before_running(capsys):
+    line = _error(capsys, "system", str(EX / "system-plant.toml"), "--output-step", "1 ms")
+    assert line.startswith("error: --output-step:")
+
+
+def test_system_tiny_receiver_in_study_is_refused(capsys):
+    line = _error(capsys, "system", str(EX / "system-plant.toml"), "--duration", "1 h", "--volumes", "1 L")
+    assert line.startswith("error: --volumes:")
+
+
+def test_system_csv_to_missing_directory(tmp_path, capsys):
+    line = _error(capsys, "system", str(EX / "system-plant.toml"), "--duration", "1 h",
+                  "--csv", str(tmp_path / "no" / "x.csv"))
+    assert line.startswith("error: --csv:")
+
+
+# --------------------------------------------------------------------- vehicle ----
+def test_vehicle_plot_to_missing_directory(tmp_path, capsys):
+    line = _error(capsys, "vehicle", str(EX / "vehicle-airpod.toml"), "--plot", str(tmp_path / "no" / "x.html"))
+    assert line.startswith("error: --plot:")

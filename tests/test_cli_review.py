@@ -103,3 +103,29 @@ def test_system_csv_to_missing_directory(tmp_path, capsys):
 def test_vehicle_plot_to_missing_directory(tmp_path, capsys):
     line = _error(capsys, "vehicle", str(EX / "vehicle-airpod.toml"), "--plot", str(tmp_path / "no" / "x.html"))
     assert line.startswith("error: --plot:")
+
+
+# ------------------------------------------------------------------ calculators ---
+@pytest.mark.parametrize("args, option", [
+    (["size", "dedicated", "--duration", "2 min", "--flow", "100 scfm", "--p-start", "7 bar(g)",
+      "--p-end", "0.5 bar(a)"], "--p-end"),
+    (["size", "metered", "--volume", "1 m3", "--flow", "100 scfm", "--metered-flow", "1 scfm",
+      "--p-start", "7 bar(g)", "--p-end", "0.5 bar(a)"], "--p-end"),
+    (["leak", "decay", "--volume", "2 m3", "--p-start", "7 bar(g)", "--p-end", "0.5 bar(a)",
+      "--duration", "5 min"], "--p-end"),
+    (["leak", "two-interval", "--reference-flow", "50 L/min ANR", "--p-start1", "0.9 bar(a)",
+      "--p-end1", "0.8 bar(a)", "--duration1", "60 s", "--p-start2", "0.8 bar(a)", "--p-end2",
+      "0.6 bar(a)", "--duration2", "60 s"], "--p-end1"),
+    (["indicators", "--power", "75 kW", "--flow", "12 Nm3/min", "--pressure", "0.5 bar(a)"], "--pressure"),
+    (["energy", "stored", "--volume", "50 L", "--pressure", "0 bar(g)"], "--pressure"),
+    (["energy", "usable", "--volume", "50 L", "--p-start", "0.5 bar(a)"], "--p-start"),
+    (["energy", "density", "--pressure", "0.5 bar(a)"], "--pressure"),
+])
+def test_pressures_below_atmospheric_are_refused_by_their_option(capsys, args, option):
+    assert _error(capsys, *args).startswith(f"error: {option}: ")
+
+
+def test_energy_real_gas_temperature_range_names_the_temperature(capsys):
+    line = _error(capsys, "energy", "stored", "--volume", "50 L", "--pressure", "300 bar(g)", "--gas", "real",
+                  "--temperature", "-250 degC")
+    assert line.startswith("error: --temperature:") and "23.15 K" in line

@@ -147,12 +147,17 @@ def decay_leak(V: Any, p_start: Any, p_end: Any, duration: Any, p_atm: Any = P_A
     below(p2, p1, "the end pressure", "the start pressure", param="p_end",
           hint="in a decay test the pressure falls; check the order of --p-start and --p-end")
     t = arr(duration, "duration", what="test duration", unit="s", positive=True)
+    pa = pa_check(p_atm)
+    if np.any(p2 < pa):
+        raise InputError(f"the end pressure {float(np.min(p2)) / 1e5:.6g} bar(a) is below the atmospheric "
+                         f"pressure {float(np.min(pa)) / 1e5:.6g} bar(a): a leak cannot empty the volume "
+                         "below it; check gauge/absolute", param="p_end")
     nn = arr(n, "n", what="polytropic index", unit="")
     if np.any((nn < 1.0) | (nn > KAPPA_AIR + 1e-12)):
         raise InputError(f"polytropic index n must lie between 1 (isothermal) and 1.4 "
                          f"(adiabatic), got {float(np.ravel(nn)[0]):g}", param="n")
     k = arr(factor, "factor", what="practice factor", unit="", positive=True)
-    return out(k * v * (p1 - p2) / (nn * pa_check(p_atm) * t))
+    return out(k * v * (p1 - p2) / (nn * pa * t))
 
 
 def timing_leak(t_load: Any, t_unload: Any, capacity: Any = None) -> tuple[Any, Any]:

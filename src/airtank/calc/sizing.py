@@ -54,6 +54,13 @@ __all__ = [
 ]
 
 
+def _end_above_atm(p_end: np.ndarray, pa: np.ndarray) -> None:
+    if np.any(p_end < pa):
+        raise InputError(f"the end pressure {float(np.min(p_end)) / 1e5:.6g} bar(a) is below the atmospheric "
+                         f"pressure {float(np.min(pa)) / 1e5:.6g} bar(a): a receiver delivers no air below "
+                         "it; check gauge/absolute, e.g. '5.5 bar(g)'", param="p_end")
+
+
 def _dp(dp: Any) -> np.ndarray:
     return arr(dp, "dp", what="allowed pressure drop", unit="Pa", positive=True)
 
@@ -173,7 +180,9 @@ def dedicated_volume(duration: Any, flow: Any, p_start: Any, p_end: Any,
     t = arr(duration, "duration", what="duration", unit="s", nonnegative=True)
     q = arr(flow, "flow", what="flow", unit="m³/s", nonnegative=True)
     p1, p2 = _pair(p_start, p_end)
-    return out(t * q * pa_check(p_atm) / (p1 - p2))
+    pa = pa_check(p_atm)
+    _end_above_atm(p2, pa)
+    return out(t * q * pa / (p1 - p2))
 
 
 def dedicated_duration(V: Any, flow: Any, p_start: Any, p_end: Any,
@@ -186,7 +195,9 @@ def dedicated_duration(V: Any, flow: Any, p_start: Any, p_end: Any,
     v = arr(V, "volume", what="receiver volume", unit="m³", positive=True)
     q = arr(flow, "flow", what="flow", unit="m³/s", positive=True)
     p1, p2 = _pair(p_start, p_end)
-    return out(v * (p1 - p2) / (pa_check(p_atm) * q))
+    pa = pa_check(p_atm)
+    _end_above_atm(p2, pa)
+    return out(v * (p1 - p2) / (pa * q))
 
 
 def dedicated_pressure_end(V: Any, duration: Any, flow: Any, p_start: Any,

@@ -205,6 +205,12 @@ def _spc(text: str | None, p_atm: float, T: float) -> float:
     return per_kg * rho_free
 
 
+def _above_atm(p: float, p_atm: float, param: str, what: str, example: str) -> None:
+    if p <= p_atm:
+        raise _err(f"{what} {p / 1e5:.6g} bar(a) is not above the atmospheric pressure "
+                   f"{p_atm / 1e5:.6g} bar(a): give it as gauge, e.g. '{example}'", param)
+
+
 def _choice(value: str, allowed: tuple[str, ...], param: str) -> str:
     if value not in allowed:
         raise _err(f"--{param.replace('_', '-')} must be one of {', '.join(allowed)}, got {value!r}", param)
@@ -611,6 +617,11 @@ def _register_leak(leak: typer.Typer) -> None:
         q_ref = _free_flow(reference_flow, "reference_flow", pa, T)
         a = (_p(p_start1, "p_start1", pa), _p(p_end1, "p_end1", pa), _time(duration1, "duration1"))
         b = (_p(p_start2, "p_start2", pa), _p(p_end2, "p_end2", pa), _time(duration2, "duration2"))
+        for k, (lo, nm) in enumerate(((a[1], "p_end1"), (b[1], "p_end2"))):
+            if lo < pa:
+                raise _err(f"the end pressure of interval {k + 1}, {lo / 1e5:.6g} bar(a), is below the "
+                           f"atmospheric pressure {pa / 1e5:.6g} bar(a): a leak cannot empty the volume "
+                           "below it; check gauge/absolute", nm)
         fn = leaks.two_interval_log if method == "log" else leaks.two_interval_linear
         q = fn(q_ref, *a, *b)
         data = {"method": f"two-interval-{method}", "q_free_m3_s": q, "q_reference_free_m3_s": q_ref,
@@ -725,6 +736,7 @@ def _register_energy(energy: typer.Typer) -> None:
         pa, T = _p_atm(p_atm), _temp(temperature)
         _choice(gas, ("ideal", "real"), "gas")
         V, p = _vol(volume), _p(pressure, "pressure", pa)
+        _above_atm(p, pa, "pressure", "tank pressure", "300 bar(g)")
         X = en.tank_exergy(V, p, T, pa, gas)
         ad = en.usable_energy(V, p, pa, pa, "adiabatic", T, "ideal") if gas == "ideal" else None
         data = {"V_m3": V, "p_Pa": p, "T_K": T, "gas": gas, "E_J": X,
@@ -765,6 +777,7 @@ def _register_energy(energy: typer.Typer) -> None:
         _choice(process, ("isothermal", "adiabatic"), "process")
         _choice(gas, ("ideal", "real"), "gas")
         V, p1 = _vol(volume), _p(p_start, "p_start", pa)
+        _above_atm(p1, pa, "p_start", "start pressure", "300 bar(g)")
         p2 = pa if p_end is None else _p(p_end, "p_end", pa, "6 bar(g)")
         if regulated:
             if process != "isothermal" or gas != "ideal":
@@ -802,6 +815,7 @@ def _register_energy(energy: typer.Typer) -> None:
         _choice(process, ("isothermal", "adiabatic"), "process")
         _choice(gas, ("ideal", "real"), "gas")
         p = _p(pressure, "pressure", pa, "300 bar(g)")
+        _above_atm(p, pa, "pressure", "charged pressure", "300 bar(g)")
         pe = None if p_end is None else _p(p_end, "p_end", pa, "6 bar(g)")
         sig = None if stress is None else _q(stress, "stress", "Pa", "300 MPa", positive=True)
         rho = None if material_density is None else _q(material_density, "material_density", "kg/m^3", "1600 kg/m3", positive=True)
@@ -860,6 +874,7 @@ def _register_single(app: typer.Typer) -> None:
                                 "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
         if pressure is not None:
             p = _p(pressure, "pressure", pa)
+            _above_atm(p, pa, "pressure", "discharge pressure", "7 bar(g)")
             Piso = ind.isothermal_air_power(q, p, pa)
             data.update({"p_Pa": p, "P_isothermal_W": Piso, "isothermal_efficiency": Piso / P if P > 0 else None,
                          "P_adiabatic_W": ind.adiabatic_air_power(q, p, pa)})

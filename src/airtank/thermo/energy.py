@@ -167,9 +167,13 @@ def _gas(gas: str) -> str:
 
 
 def _real_range(p: np.ndarray, T: np.ndarray) -> None:
-    if np.any(p > 1e8) or np.any(T < 60.0) or np.any(T > 2000.0):
-        raise ModelRangeError("real-gas air (CoolProp HEOS) is used here for 60–2000 K and up "
-                              "to 1000 bar", param="pressure")
+    if np.any(p > 1e8):
+        raise ModelRangeError(f"pressure {float(np.max(p)) / 1e5:.6g} bar(a) is above 1000 bar, the limit "
+                              "of the real-gas air model (CoolProp HEOS) used here", param="pressure")
+    if np.any(T < 60.0) or np.any(T > 2000.0):
+        bad = float(np.ravel(T)[np.flatnonzero((np.ravel(T) < 60.0) | (np.ravel(T) > 2000.0))[0]])
+        raise ModelRangeError(f"temperature {bad:.6g} K is outside 60–2000 K, the range of the real-gas "
+                              "air model (CoolProp HEOS) used here", param="temperature")
 
 
 def tank_exergy(V: Any, p: Any, T: Any = T_AMB_DEFAULT, p_atm: Any = P_ATM_DEFAULT,

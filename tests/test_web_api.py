@@ -53,7 +53,8 @@ def test_page_and_assets_are_local(client):
 
 def test_run_equals_the_engine(ran):
     direct = discharge(p0="10 bar(a)", until="2 bar(a)", back="1 bar(a)", outlet="C=1 dm3/(s*bar), b=0.5",
-                       volume="50 L", thermal="isothermal", gas="ideal")
+                       volume="50 L", thermal="isothermal", gas="ideal",
+                       points=400)   # the case schema's model.points default (the engine's is 250)
     st = ran["result"]["steps"][0]
     assert st["time_s"] == direct.time_s
     assert st["series"]["p_Pa"] == direct.to_dict()["series"]["p_Pa"]

@@ -213,3 +213,30 @@ def test_every_scenario_runs_from_its_starting_values(page, kind):
     page.wait_for_selector("#plot .main-svg", timeout=30000)
     assert page.text_content("#general-error") == ""
     assert page.text_content("#r-time").endswith(" s")
+
+
+def test_calculator_page_sizes_a_receiver(context, app_url):
+    pg = context.new_page()
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(app_url + "/calc")
+    pg.select_option("#calc-select", "size-general")
+    form = pg.locator("#calc-size-general")
+    form.locator('input[name="demand"]').fill("150 ft^3 FAD")
+    form.locator('input[name="dp"]').fill("1 bar")
+    form.locator("button.run").click()
+    cell = form.locator('td[data-key="V_m3"]')
+    cell.wait_for(timeout=10000)
+    assert float(cell.text_content()) == pytest.approx(4.3038, rel=1e-4)    # V = D·p_a/Δp
+    # a bare pressure in another calculator is refused next to its field
+    pg.select_option("#calc-select", "size-usable")
+    form = pg.locator("#calc-size-usable")
+    form.locator('input[name="volume"]').fill("1 m3")
+    form.locator('input[name="p_end"]').fill("5 bar(g)")
+    form.locator('input[name="p_start"]').fill("7 bar")
+    form.locator("button.run").click()
+    pg.wait_for_function("() => document.querySelector('#calc-size-usable [data-error=\"p_start\"]')"
+                         ".textContent.length > 0")
+    assert "gauge or absolute" in form.locator('[data-error="p_start"]').text_content()
+    assert not errors, errors
+    pg.close()

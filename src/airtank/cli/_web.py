@@ -16,8 +16,9 @@ def register(app: typer.Typer) -> None:
 
         Pages: a form for discharge, charge, charge-discharge and transfer with live validation,
         the plot, the numbers and JSON/CSV/report downloads, loading and saving TOML case files
-        (/); upload a tank log and fit C, b (/fit); run a case file of any kind and read its
-        report (/case).  The JSON API is under /api/ (OpenAPI at /openapi.json, docs at /docs).  It binds to this
+        (/); the calculators (sizing, indicators, leaks, cylinders, energy, savings: /calc);
+        vehicle, system, brake, recovery, CAES and sweep cases as forms (/workflow/KIND); upload a
+        tank log and fit C, b (/fit); run a case file of any kind and read its report (/case).  The JSON API is under /api/ (OpenAPI at /openapi.json, docs at /docs).  It binds to this
         machine only unless --host says otherwise.  Example: airtank serve --port 8000, then
         open http://127.0.0.1:8000/
         """

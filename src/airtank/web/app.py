@@ -31,7 +31,7 @@ import threading
 import uuid
 from collections import OrderedDict
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from fastapi import FastAPI, File, Form, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
@@ -58,6 +58,8 @@ _ERR_422 = {"description": "Invalid input: detail[0].param names the case key, d
             "content": {"application/json": {"schema": {"type": "object"}}}}
 _ERR_404 = {"description": "Unknown run id (runs are kept in memory, the last 32)",
             "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_404C = {"description": "Unknown calculator (GET /api/calc lists them)",
+             "content": {"application/json": {"schema": {"type": "object"}}}}
 _ERR_413 = {"description": "Request body too large", "content": {"application/json": {"schema": {"type": "object"}}}}
 
 
@@ -84,6 +86,16 @@ class CaseFileIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     toml: str = Field(..., max_length=MAX_BODY)
     name: str | None = Field(None, max_length=200, description="file name (for messages)")
+
+
+class CalcIn(BaseModel):
+    """The options of a calculator command, by option name (``p_start`` or ``p-start``): values are
+    strings with units (``"7 bar(g)"``); switches (``regulated``) are true/false."""
+
+    model_config = ConfigDict(extra="forbid")
+    options: dict[Annotated[str, Field(max_length=60)], Annotated[str, Field(max_length=400)] | bool | None] = Field(
+        default_factory=dict, max_length=40,
+        examples=[{"demand": "150 scf", "dp": "1 bar"}])
 
 
 class TomlIn(BaseModel):
@@ -279,6 +291,55 @@ def create_app() -> FastAPI:
 
         env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
         return HTMLResponse(env.get_template("index.html").render(version=__version__))
+
+    def _page(name: str, **ctx: Any) -> HTMLResponse:
+        import jinja2
+
+        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
+        return HTMLResponse(env.get_template(name).render(version=__version__, **ctx))
+
+    @app.get("/calc", response_class=HTMLResponse, include_in_schema=False)
+    def calc_page() -> HTMLResponse:
+        from ._calc import catalogue
+
+        return _page("calc.html", commands=catalogue())
+
+    @app.get("/api/calc", summary="The calculator commands and their options (the forms of /calc)")
+    def calc_list() -> list[dict[str, Any]]:
+        from ._calc import catalogue
+
+        return catalogue()
+
+    def _calc(group: str | None, command: str, body: CalcIn) -> Any:
+        from ._calc import CalcError, find, run_calc
+
+        if find(group, command) is None:
+            name = f"{group} {command}" if group else command
+            return JSONResponse(status_code=404, content={"detail": [_detail(
+                "command", f"no calculator 'airtank {name}': see GET /api/calc")]})
+        try:
+            return run_calc(group, command, body.options)
+        except CalcError as exc:
+            param = exc.param or "body"
+            flag = "--" + param.replace("_", "-") if param not in ("body", "command") else None
+            return JSONResponse(status_code=422, content={"detail": [{
+                "loc": ["body", "options", param] if flag else ["body"], "param": param, "option": flag,
+                "msg": exc.message, "type": "input_error"}]})
+
+    @app.post("/api/calc/{group}/{command}", summary="Run a calculator (airtank GROUP COMMAND --json)",
+              responses={404: _ERR_404C, 422: _ERR_422, 413: _ERR_413})
+    def calc_group(group: str, command: str, body: CalcIn) -> Any:
+        """Runs ``airtank GROUP COMMAND --opt=value ... --json`` in-process (``size general``,
+        ``leak decay``, ``energy stored``...) and returns ``{"command": argv, "result": <the CLI's
+        JSON, SI>}``; a refused value gives 422 with ``detail[0].param`` = the option
+        (``p_start``) and ``detail[0].option`` = ``--p-start``."""
+        return _calc(group, command, body)
+
+    @app.post("/api/calc/{command}", summary="Run a single calculator (indicators, savings, cylinder)",
+              responses={404: _ERR_404C, 422: _ERR_422, 413: _ERR_413})
+    def calc_single(command: str, body: CalcIn) -> Any:
+        """``airtank COMMAND --opt=value ... --json`` for the calculators without a group."""
+        return _calc(None, command, body)
 
     @app.get("/fit", response_class=HTMLResponse, include_in_schema=False)
     def fit_page() -> HTMLResponse:

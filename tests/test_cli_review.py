@@ -129,3 +129,42 @@ def test_energy_real_gas_temperature_range_names_the_temperature(capsys):
     line = _error(capsys, "energy", "stored", "--volume", "50 L", "--pressure", "300 bar(g)", "--gas", "real",
                   "--temperature", "-250 degC")
     assert line.startswith("error: --temperature:") and "23.15 K" in line
+
+
+# ----------------------------------------------------------------- applications ---
+@pytest.mark.parametrize("old, new, option", [
+    ('charge_to = "6.5 bar(g)"', 'charge_to = "9.5 bar(g)"', "--charge-to"),
+    ('p_secondary = "4.5 bar(g)"', 'p_secondary = "9.5 bar(g)"', "--p-secondary"),
+])
+def test_brake_pressures_above_cut_out_are_refused(tmp_path, capsys, old, new, option):
+    f = _mutate(tmp_path, "brake-truck.toml", old, new)
+    assert _error(capsys, "brake", "--case", f).startswith(f"error: {option}: ")
+
+
+def test_brake_start_above_cut_out_is_refused(capsys):
+    line = _error(capsys, "brake", "--circuit", "name=p, reservoir=30 L, chambers=2 x 1.2 L", "--cut-out",
+                  "8 bar(g)", "--cut-in", "7 bar(g)", "--fad", "350 L/min ANR", "--p-start", "9 bar(g)")
+    assert line.startswith("error: --p-start:")
+
+
+@pytest.mark.parametrize("old, new, option", [
+    ('spc = "0.10 kWh/Nm3"', 'spc = "0.10 kWh/m3"', "--spc"),
+    ('hours = "4000 h"', 'hours = "40000 h"', "--hours"),
+])
+def test_recovery_spc_needs_normal_m3_and_hours_a_year(tmp_path, capsys, old, new, option):
+    f = _mutate(tmp_path, "recovery-retract.toml", old, new)
+    assert _error(capsys, "recovery", "--case", f).startswith(f"error: {option}: ")
+
+
+def test_caes_supply_temperature_error_names_an_existing_option(capsys):
+    line = _error(capsys, "caes", "--volume", "50 L", "--p-max", "10 bar(g)", "--t-supply", "-300 degC")
+    assert line.startswith("error: --T-supply:")  # an alias of --t-supply
+    assert main(["caes", "--volume", "50 L", "--p-max", "10 bar(g)", "--T-supply", "30 degC", "--json"]) == 0
+    capsys.readouterr()
+
+
+def test_recovery_human_output_shows_the_cycle_rate_warning(tmp_path, capsys):
+    f = _mutate(tmp_path, "recovery-retract.toml", 'rate = "6/min"', 'rate = "6000/min"')
+    assert main(["recovery", "--case", f]) == 0
+    out, _ = capsys.readouterr()
+    assert "note: the cycle-time penalty" in out

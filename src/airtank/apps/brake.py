@@ -199,6 +199,9 @@ def _circuits(circuits: Any, p_atm: float, brake_valve: Any, p_secondary: float 
             raise InputError(f"{where}.vehicle {vehicle!r}: use {', '.join(_VEHICLES)}", param=f"{where}.vehicle")
         ps = cd.get("p_secondary")
         psec = c.p_abs(ps, f"{where}.p_secondary", p_atm) if ps is not None else p_secondary
+        if ps is not None and not psec > p_atm:
+            raise InputError(f"{where}.p_secondary {psec / 1e5:.4g} bar(a) is not above the atmospheric pressure: "
+                             "give it as gauge, e.g. '4.5 bar(g)'", param=f"{where}.p_secondary")
         valve = c.component(cd.get("brake_valve", brake_valve), f"{where}.brake_valve")
         out.append(Circuit(name, V, Vc, n, service, vehicle, psec, valve, bool(cd.get("fed", True))))
     if not any(ci.service for ci in out):
@@ -495,6 +498,10 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
             raise InputError(f"cut-in {p_ci / 1e5:.4g} bar(a) must lie below cut-out {p_co / 1e5:.4g} bar(a)",
                              param="cut_in")
     psec = None if p_secondary is None else c.p_abs(p_secondary, "p_secondary", patm)
+    if psec is not None and not patm < psec < p_co:
+        raise InputError(f"p_secondary {psec / 1e5:.4g} bar(a) must lie between the atmospheric pressure "
+                         f"{patm / 1e5:.4g} bar(a) and the cut-out {p_co / 1e5:.4g} bar(a); give it as gauge, "
+                         "e.g. '4.5 bar(g)'", param="p_secondary")
     bv = c.component(brake_valve, "brake_valve")
     fv = c.component(feed_valve, "feed_valve")
     circ = _circuits(circuits, patm, bv, psec)
@@ -504,6 +511,9 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
     p0 = p_co if p_start is None else c.p_abs(p_start, "p_start", patm)
     if not p0 > patm:
         raise InputError("the start pressure must be above atmospheric pressure", param="p_start")
+    if p0 > p_co * (1 + 1e-9):
+        raise InputError(f"the start pressure {p0 / 1e5:.4g} bar(a) is above the cut-out {p_co / 1e5:.4g} bar(a): "
+                         "the governor stops charging at cut-out; lower p_start or raise cut_out", param="p_start")
     comp = _compressor(compressor, patm, T_amb)
     if thermal_ == "heat-transfer":
         assumptions.append("heat-transfer: each tank gets the engine's default steel vessel for its volume")
@@ -557,6 +567,9 @@ def brake(circuits: Any = None, cut_out: Any = None, *, supply: Any = None, comp
                                  "motor vehicle"))
         pf = patm if charge_from is None else c.p_abs(charge_from, "charge_from", patm)
         pt = p_co if charge_to is None else c.p_abs(charge_to, "charge_to", patm)
+        if pt > p_co * (1 + 1e-9):
+            raise InputError(f"charge_to {pt / 1e5:.4g} bar(a) is above the cut-out {p_co / 1e5:.4g} bar(a): the "
+                             "governor stops charging at cut-out; lower charge_to or raise cut_out", param="charge_to")
         if not pf < pt:
             raise InputError(f"charge_from {pf / 1e5:.4g} bar(a) must lie below charge_to {pt / 1e5:.4g} bar(a)",
                              param="charge_from")

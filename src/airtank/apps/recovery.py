@@ -105,9 +105,10 @@ def _spc(value: Any) -> float:
     if isinstance(value, int | float):
         x = float(value)  # kWh/Nm³
     else:
-        m = re.match(r"^\s*([0-9.eE+-]+)\s*kWh\s*/\s*N?m(3|\^3|³)\s*$", str(value))
+        m = re.match(r"^\s*([0-9.eE+-]+)\s*kWh\s*/\s*Nm(3|\^3|³)\s*$", str(value))
         if not m:
-            raise InputError(f"cannot read spc {value!r}: write e.g. '0.10 kWh/Nm3' (normal m³)", param="spc")
+            raise InputError(f"cannot read spc {value!r}: write it per normal m³ (the reference state of the "
+                             "saved air), e.g. '0.10 kWh/Nm3'", param="spc")
         x = float(m.group(1))
     if not (math.isfinite(x) and 0 < x < 10):
         raise InputError(f"spc {value!r} is outside 0–10 kWh/Nm3 (typical 0.09–0.15)", param="spc")
@@ -228,6 +229,9 @@ def recovery(bore: Any = None, rod: Any = None, stroke: Any = None, p_extend: An
     if not isinstance(max_cycles, int) or not 1 <= max_cycles <= 5000:
         raise InputError(f"max_cycles must be a whole number 1–5000, got {max_cycles!r}", param="max_cycles")
     hrs = c.duration(hours, "hours") / HOUR
+    if hrs > 8784.0 * (1 + 1e-12):
+        raise InputError(f"hours {hrs:.6g} h is more than a year (8784 h in a leap year): give the operating "
+                         "hours per year, e.g. '4000 h'", param="hours")
     e_spc = _spc(spc)
     pr_val, currency = c.price(price)
 

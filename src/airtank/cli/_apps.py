@@ -45,6 +45,12 @@ def _circuit(text: str) -> dict[str, Any]:
     return out
 
 
+def _notes(r: Any) -> None:
+    """The assumptions (and limits such as a cycle rate that cannot be kept) below the table."""
+    for a in getattr(r, "assumptions", None) or []:
+        typer.echo(f"note: {a}")
+
+
 def _bar_g(p: float, patm: float) -> str:
     return f"{(p - patm) / 1e5:.3f} bar(g)"
 
@@ -122,6 +128,7 @@ def register(app: typer.Typer) -> None:
             rows.append(("charging time", f"{chg['time_s']:.1f} s ({_bar_g(chg['p_from_Pa'], patm)} → "
                                           f"{_bar_g(chg['p_to_Pa'], patm)})"))
         emit_table(r.title or "airtank brake", rows)
+        _notes(r)
 
     @app.command("recovery")
     def recovery_cmd(
@@ -170,6 +177,7 @@ def register(app: typer.Typer) -> None:
                 ("saved per year", f"{py['free_air_saved_normal_m3']:.4g} Nm3, {py['E_saved_kWh']:.4g} kWh"
                                    + (f", {py['cost_saved']:.4g} {py['currency']}" if py["currency"] else ""))]
         emit_table(r.title or "airtank recovery", rows)
+        _notes(r)
 
     @app.command("caes")
     def caes_cmd(
@@ -182,7 +190,7 @@ def register(app: typer.Typer) -> None:
         compressor_efficiency: float = typer.Option(None, "--compressor-efficiency", help="vs the ideal process."),
         motor_efficiency: float = typer.Option(None, "--motor-efficiency", help="Compressor motor efficiency."),
         flow: str = typer.Option(None, "--flow", help="Compressor delivery, e.g. '200 L/min ANR'."),
-        t_supply: str = typer.Option(None, "--t-supply", help="Temperature of the air entering the tank."),
+        t_supply: str = typer.Option(None, "--t-supply", "--T-supply", help="Temperature of the air entering the tank."),
         thermal: str = typer.Option(None, "--thermal", help="Tank model charging/holding: heat-transfer (default) | "
                                     "isothermal | adiabatic."),
         thermal_discharge: str = typer.Option(None, "--thermal-discharge", help="Tank model discharging."),
@@ -219,3 +227,4 @@ def register(app: typer.Typer) -> None:
         if r.economics and "cost_per_kWh" in r.economics:
             rows.append(("cost per kWh", f"{r.economics['cost_per_kWh']:.4g} {r.economics['currency']}"))
         emit_table(r.title or "airtank caes", rows)
+        _notes(r)

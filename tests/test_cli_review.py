@@ -168,3 +168,22 @@ def test_recovery_human_output_shows_the_cycle_rate_warning(tmp_path, capsys):
     assert main(["recovery", "--case", f]) == 0
     out, _ = capsys.readouterr()
     assert "note: the cycle-time penalty" in out
+
+
+# --------------------------------------------------------------------- vehicle ----
+def test_vehicle_regulator_errors_name_the_regulator_table(tmp_path, capsys):
+    f = _mutate(tmp_path, "vehicle-htb.toml", 'capacity = "C=2 dm3/(s*bar), b=0.3"', 'capacity = "C=2 dm3/(s*bar), b=1.3"')
+    code = main(["vehicle", f])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and ": regulator.capacity: " in err
+
+
+def test_vehicle_case_is_a_directory(tmp_path, capsys):
+    assert _error(capsys, "vehicle", str(tmp_path)).startswith("error: --case:")
+
+
+def test_vehicle_points_error_names_the_case_key(tmp_path, capsys):
+    f = _mutate(tmp_path, "vehicle-htb.toml", "points = 300", "points = 1")
+    code = main(["vehicle", f])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and err == f"error: {f}: simulation.points: must be a whole number 2–100000 (output samples), got 1"

@@ -376,12 +376,12 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     if rg.capacity is not None:
         from ..flow.spec import component
 
-        cap = _wrap("regulatorg.capacity", component, rg.capacity)
+        cap = _wrap("regulator.capacity", component, rg.capacity)
     if rg.min_drop is None:
-        notes.append("regulatorg.min_drop not given: the regulator holds its set pressure down to a tank "
+        notes.append("regulator.min_drop not given: the regulator holds its set pressure down to a tank "
                      "pressure equal to it")
-    reg = _wrap("regulator", Regulator, _pressure("regulatorg.set_pressure", rg.set_pressure, p_atm),
-                float(_wrap("regulatorg.min_drop", units.pressure_difference, rg.min_drop, "regulatorg.min_drop",
+    reg = _wrap("regulator", Regulator, _pressure("regulator.set_pressure", rg.set_pressure, p_atm),
+                float(_wrap("regulator.min_drop", units.pressure_difference, rg.min_drop, "regulator.min_drop",
                             positive=False)) if rg.min_drop is not None else 0.0, cap)
     buffer = BufferTank(_qty("buffer.volume", c.buffer.volume, "m^3", positive=True)) if c.buffer else None
     valve = None
@@ -419,8 +419,9 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
         if c.ebike.speed is not None:
             eb["speed"] = _qty("ebike.speed", c.ebike.speed, "m/s", positive=True)
     t_max = _qty("simulation.t_max", c.simulation.t_max, "s", positive=True) if c.simulation.t_max else 86400.0
-    if c.simulation.points < 2:
-        raise InputError("simulation.points must be at least 2", param="simulation.points")
+    if not 2 <= c.simulation.points <= 100_000:
+        raise InputError(f"simulation.points: must be a whole number 2–100000 (output samples), got "
+                         f"{c.simulation.points}", param="simulation.points")
     return VehicleCase(c.title or "vehicle", body, tr, motor, tank, reg, profile, valve, buffer, eb, T_amb,
                        p_atm, t_max, c.simulation.points, notes, speed_override=speed is not None)
 
@@ -438,6 +439,11 @@ def load_case(path: str | Path, *, speed: Any = None) -> VehicleCase:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError(f"case file {str(p)!r} not found", param="case") from None
+    except IsADirectoryError:
+        raise InputError(f"case file {str(p)!r} is a directory: give a TOML file", param="case") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read the case file {str(p)!r}: {getattr(exc, 'strerror', None) or exc}",
+                         param="case") from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"case file {str(p)!r} is not valid TOML: {exc}", param="case") from None
     return parse_case(data, speed=speed)

@@ -187,3 +187,12 @@ def test_vehicle_points_error_names_the_case_key(tmp_path, capsys):
     code = main(["vehicle", f])
     err = capsys.readouterr().err.strip()
     assert code == 2 and err == f"error: {f}: simulation.points: must be a whole number 2–100000 (output samples), got 1"
+
+
+def test_energy_usable_adiabatic_free_air_follows_the_isentrope(capsys):
+    # m2/m1 = (p2/p1)^(1/kappa) for an adiabatic tank: 50 L, 31.01325 -> 11.01325 bar(a), 20 degC
+    d = _json(capsys, "energy", "usable", "--volume", "50 L", "--p-start", "30 bar(g)", "--p-end", "10 bar(g)",
+              "--process", "adiabatic")
+    m1 = 31.01325e5 * 0.05 / (287.05 * 293.15)
+    free = m1 * (1 - (11.01325 / 31.01325) ** (1 / 1.4)) * 287.05 * 293.15 / 101325.0
+    assert d["free_air_m3"] == pytest.approx(free, rel=1e-3)  # rtol: R_AIR/kappa constants of the project

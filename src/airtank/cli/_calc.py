@@ -785,13 +785,11 @@ def _register_energy(energy: typer.Typer) -> None:
             E = en.regulated_energy(V, p1, p2, pa)
         else:
             E = en.usable_energy(V, p1, p2, pa, process, T, gas)
-        from airtank.calc.sizing import usable_free_air
         from airtank.constants import R_AIR
 
         data = {"V_m3": V, "p_start_Pa": p1, "p_end_Pa": p2, "process": process, "gas": gas,
                 "regulated": regulated, "E_J": E, "E_J_per_m3": E / V,
-                "free_air_m3": (usable_free_air(V, p1, p2, pa) if gas == "ideal" else
-                                (_real_mass(V, p1, T) - _real_mass(V, p2, T)) * R_AIR * T / pa),
+                "free_air_m3": _delivered_mass(V, p1, p2, T, pa, process, gas) * R_AIR * T / pa,
                 "p_atm_Pa": pa, "free_air_reference": _ref(pa, T)}
         _show("Usable energy", data, [("usable energy", "E_J", "E"), ("free air delivered", "free_air_m3", "free")],
               as_json, units, pa, T)
@@ -834,6 +832,26 @@ def _register_energy(energy: typer.Typer) -> None:
                 ("tank wall mass", _fmt("m", r["tank_mass_kg_per_m3"], units, pa, T) + " per m³")]
         rows += [(k, f"{v[0] / 3.6e3:.4g} Wh/kg, {v[1] / 3.6e6:.4g} kWh/m³  ({v[2]})") for k, v in en.COMPARISON.items()]
         emit_table("Energy density", rows)
+
+
+def _delivered_mass(V: float, p1: float, p2: float, T: float, pa: float, process: str, gas: str) -> float:
+    """Air mass [kg] leaving a rigid tank while its pressure falls from p1 to p2: at constant
+    temperature, or along the isentrope from (p1, T) for an adiabatic tank."""
+    from airtank.constants import KAPPA_AIR, R_AIR
+
+    if gas == "ideal":
+        m1 = p1 * V / (R_AIR * T)
+        return m1 * (1.0 - (p2 / p1 if process == "isothermal" else (p2 / p1) ** (1.0 / KAPPA_AIR)))
+    import CoolProp.CoolProp as CP
+
+    st = CP.AbstractState("HEOS", "Air")
+    st.update(CP.PT_INPUTS, p1, T)
+    rho1, s1 = st.rhomass(), st.smass()
+    if process == "isothermal":
+        st.update(CP.PT_INPUTS, p2, T)
+    else:
+        st.update(CP.PSmass_INPUTS, p2, s1)
+    return float((rho1 - st.rhomass()) * V)
 
 
 def _real_mass(V: float, p: float, T: float) -> float:

@@ -469,9 +469,9 @@ def _is_unit_row(row: list[str]) -> bool:
 
 
 def _is_time(cell: str) -> bool:
-    import pandas as pd
-
     import warnings
+
+    import pandas as pd
 
     try:
         with warnings.catch_warnings():

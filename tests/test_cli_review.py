@@ -196,3 +196,15 @@ def test_energy_usable_adiabatic_free_air_follows_the_isentrope(capsys):
     m1 = 31.01325e5 * 0.05 / (287.05 * 293.15)
     free = m1 * (1 - (11.01325 / 31.01325) ** (1 / 1.4)) * 287.05 * 293.15 / 101325.0
     assert d["free_air_m3"] == pytest.approx(free, rel=1e-3)  # rtol: R_AIR/kappa constants of the project
+
+
+def test_fit_flow_negative_bootstrap_is_refused(capsys):
+    line = _error(capsys, "fit", "flow", str(LOGS / "discharge_isothermal.csv"), "--volume", "10 L", "--bootstrap", "-3")
+    assert line.startswith("error: --bootstrap:")
+
+
+def test_fit_leak_two_interval_without_a_measurable_reference_warns(capsys):
+    # leak.csv has no reference flow: the two "intervals" decay at the same rate
+    d = _json(capsys, "fit", "leak", str(LOGS / "leak.csv"), "--volume", "500 L", "--two-interval",
+              "--reference-flow", "46 L/min ANR", "--interval1", "0..200", "--interval2", "300..500", "--no-series")
+    assert any("not measurably faster" in w for w in d["warnings"])

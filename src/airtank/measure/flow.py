@@ -187,6 +187,9 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     assumptions: list[str] = []
     warnings: list[str] = []
     V = quantity(volume, "m^3", "volume", what="tank volume", positive=True)
+    if isinstance(bootstrap, bool) or not isinstance(bootstrap, int) or not (bootstrap == 0 or 10 <= bootstrap <= 10_000):
+        raise InputError(f"bootstrap = {bootstrap!r}: give 0 (Jacobian interval) or a number of refits 10–10000, "
+                         "e.g. 200", param="bootstrap")
     gmodel = str(gas).lower().strip()
     if gmodel not in ("ideal", "real"):
         raise InputError(f"unknown gas model {gas!r}: use ideal or real (CoolProp)", param="gas")

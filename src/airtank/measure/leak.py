@@ -207,9 +207,12 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
 
     for f in fits:
         drop = float(f["p"][0] - f["p"][-1])
-        if drop < 3 * noise_sigma(f["p"]) + 1e-9 * float(f["p"][0]):
-            warnings.append(f"interval {f['t0']:g}–{f['t1']:g} s: the pressure falls by {drop:.3g} Pa, not more than "
-                            "the noise: no leak measurable there (the interval gives an upper bound)")
+        if drop < 0 and -drop >= 3 * noise_sigma(f["p"]):
+            warnings.append(f"interval {f['t0']:g}–{f['t1']:g} s: the pressure rises by {-drop:.3g} Pa: this is no "
+                            "decay (is a compressor or a supply still feeding the volume?); no leak measurable there")
+        elif drop < 3 * noise_sigma(f["p"]) + 1e-9 * float(f["p"][0]):
+            warnings.append(f"interval {f['t0']:g}–{f['t1']:g} s: the pressure falls by {max(drop, 0.0):.3g} Pa, not "
+                            "more than the noise: no leak measurable there (the interval gives an upper bound)")
         if float(np.min(f["p"])) < p_atm / 0.528:
             warnings.append(f"interval {f['t0']:g}–{f['t1']:g} s goes below {p_atm / 0.528 / 1e5:.3g} bar(a): "
                             "the leak is no longer choked there and the exponential law overstates the decay")
@@ -252,11 +255,15 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
         if not k[1] > k[0]:
             raise InputError("the pressure does not fall faster with the reference flow open (interval 2) than "
                              "without it (interval 1): check the intervals or the mark column", param="interval2")
+        z = float(stats.norm.ppf(0.5 + level / 2))
+        if k[1] - k[0] < z * math.hypot(sek[0], sek[1]):
+            warnings.append(f"the decay with the reference flow open is not measurably faster than without it "
+                            f"(decay rates {k[1]:.4g} and {k[0]:.4g} 1/s, difference inside the {level:.0%} noise "
+                            "band): the leak is not identified — use a larger reference flow or longer intervals")
         qL = qref * k[0] / (k[1] - k[0])
         d1 = qref * k[1] / (k[1] - k[0]) ** 2
         d2 = -qref * k[0] / (k[1] - k[0]) ** 2
         se = math.hypot(d1 * sek[0], d2 * sek[1])
-        z = float(stats.norm.ppf(0.5 + level / 2))
         ends = []
         for f in fits:
             lfp = local_poly(f["tt"], f["p"])

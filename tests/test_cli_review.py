@@ -208,3 +208,17 @@ def test_fit_leak_two_interval_without_a_measurable_reference_warns(capsys):
     d = _json(capsys, "fit", "leak", str(LOGS / "leak.csv"), "--volume", "500 L", "--two-interval",
               "--reference-flow", "46 L/min ANR", "--interval1", "0..200", "--interval2", "300..500", "--no-series")
     assert any("not measurably faster" in w for w in d["warnings"])
+
+
+@pytest.mark.parametrize("value, text", [("1 bar(g)", "absolute by definition"), ("14.7 psig", "absolute by definition"),
+                                         ("5 bar(a)", "outside 50–120 kPa")])
+def test_fit_p_atm_gauge_or_absurd_is_refused(capsys, value, text):
+    line = _error(capsys, "fit", "jis", str(LOGS / "jis.csv"), "--volume", "10 L", "--p-atm", value)
+    assert line.startswith("error: --p-atm:") and text in line
+
+
+def test_calc_cost_row_shows_the_currency(capsys):
+    assert main(["leak", "orifice", "--diameter", "3 mm", "--pressure", "100 psig", "--hours", "8760 h",
+                 "--rate", "0.1 USD/kWh"]) == 0
+    out, _ = capsys.readouterr()
+    assert re.search(r"cost per year\s+[0-9.]+ USD", out)

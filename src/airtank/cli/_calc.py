@@ -279,7 +279,10 @@ def _show(title: str, data: dict[str, Any], rows: list[tuple[str, str, str]], as
     for label, key, kind in rows:
         if key in data and data[key] is not None:
             v = data[key]
-            out.append((label, v if isinstance(v, str) else _fmt(kind, float(v), units, p_atm, T)))
+            txt = v if isinstance(v, str) else _fmt(kind, float(v), units, p_atm, T)
+            if key == "cost_per_year" and data.get("currency") and data["currency"] not in label:
+                txt = f"{txt} {data['currency']}"
+            out.append((label, txt))
     emit_table(title, out)
 
 

@@ -222,3 +222,14 @@ def test_calc_cost_row_shows_the_currency(capsys):
                  "--rate", "0.1 USD/kWh"]) == 0
     out, _ = capsys.readouterr()
     assert re.search(r"cost per year\s+[0-9.]+ USD", out)
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["indicators", "--power", "75 kW", "--flow", "100"], "error: --flow: free-air flow '100' has no unit"),
+    (["size", "general", "--demand", "150", "--dp", "1 bar"], "error: --demand: free-air volume '150' has no unit"),
+    (["size", "general", "--demand", "150 scf", "--dp", "1 bar", "--units", "foo"],
+     "error: --units: 'foo' is not one of si, imperial"),
+    (["size", "general", "--demand", "150 scf"], "missing --volume, --dp"),
+])
+def test_calc_messages_name_units_and_options(capsys, args, expected):
+    assert expected in _error(capsys, *args)

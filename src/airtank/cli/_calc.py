@@ -89,12 +89,20 @@ def _time(text: str | None, param: str) -> float:
     return _q(text, param, "s", "10 min", positive=True)
 
 
+def _has_unit(text: str, param: str, what: str, examples: str) -> None:
+    from airtank.units import parse_number_unit
+
+    if not parse_number_unit(str(text), param)[1].strip():
+        raise _err(f"{what} {str(text)!r} has no unit and no reference state: write e.g. {examples}", param)
+
+
 def _free_flow(text: str | None, param: str, p_atm: float, T: float) -> float:
     """Flow with reference state -> free-air flow [m³/s] at (p_atm, T)."""
     from airtank.constants import R_AIR
     from airtank.units import mass_flow
 
-    qm = mass_flow(_need(text, param, "100 scfm"), param, p_atm=p_atm, T_amb=T, what=param.replace("_", " "))
+    _has_unit(_need(text, param, "100 scfm"), param, "free-air flow", "'100 scfm', '3 Nm3/min' or '600 L/min ANR'")
+    qm = mass_flow(text, param, p_atm=p_atm, T_amb=T, what=param.replace("_", " "))
     return qm * R_AIR * T / p_atm
 
 
@@ -105,6 +113,7 @@ def _free_volume(text: str | None, param: str, p_atm: float, T: float) -> float:
     from airtank.units import air_mass
 
     t = str(_need(text, param, "10 Nm3"))
+    _has_unit(t, param, "free-air volume", "'150 scf', '4 Nm3' or '4 m3 FAD'")
     try:
         m = air_mass(t, param, p_atm=p_atm, T_amb=T, what=param.replace("_", " "))
     except InputError as exc:
@@ -213,7 +222,7 @@ def _above_atm(p: float, p_atm: float, param: str, what: str, example: str) -> N
 
 def _choice(value: str, allowed: tuple[str, ...], param: str) -> str:
     if value not in allowed:
-        raise _err(f"--{param.replace('_', '-')} must be one of {', '.join(allowed)}, got {value!r}", param)
+        raise _err(f"{value!r} is not one of {', '.join(allowed)}", param)
     return value
 
 
@@ -291,7 +300,7 @@ def _solve_one(names: dict[str, Any]) -> str:
     if len(missing) != 1:
         opts = ", ".join("--" + k.replace("_", "-") for k in names)
         raise _err(f"give all but one of {opts} (the missing one is solved for); "
-                   f"{'missing ' + ', '.join(missing) if missing else 'all were given'}",
+                   f"{'missing ' + ', '.join('--' + k.replace('_', '-') for k in missing) if missing else 'all were given'}",
                    missing[0] if missing else next(iter(names)))
     return missing[0]
 

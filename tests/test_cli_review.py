@@ -233,3 +233,9 @@ def test_calc_cost_row_shows_the_currency(capsys):
 ])
 def test_calc_messages_name_units_and_options(capsys, args, expected):
     assert expected in _error(capsys, *args)
+
+
+def test_brake_unknown_circuit_key_names_the_circuit(capsys):
+    line = _error(capsys, "brake", "--circuit", "name=p, reservoir=30 L, chambers=2 x 1.2 L, foo=3",
+                  "--cut-out", "8 bar(g)", "--fad", "350 L/min ANR")
+    assert line.startswith("error: --circuits[0]: unknown key(s) foo")

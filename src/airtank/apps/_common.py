@@ -383,11 +383,12 @@ def case_table(data: dict[str, Any], section: str, where: str = "the case") -> d
     return out
 
 
-def check_keys(kwargs: dict[str, Any], allowed: set[str], where: str) -> None:
+def check_keys(kwargs: dict[str, Any], allowed: set[str], where: str, param: str | None = None) -> None:
+    """Refuse unknown keys; ``param`` names the table (default: the first unknown key)."""
     bad = sorted(set(kwargs) - allowed)
     if bad:
         raise InputError(f"unknown key(s) {', '.join(bad)} in {where}: use {', '.join(sorted(allowed))}",
-                         param=bad[0])
+                         param=param or bad[0])
 
 
 # ------------------------------------------------------------------ output ----------

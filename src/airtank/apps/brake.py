@@ -175,7 +175,7 @@ def _circuits(circuits: Any, p_atm: float, brake_valve: Any, p_secondary: float 
         where = f"circuits[{i}]"
         if not isinstance(cd, dict):
             raise InputError(f"{where} must be a table with name, reservoir and chambers", param="circuits")
-        c.check_keys(cd, _CIRCUIT_KEYS, where)
+        c.check_keys(cd, _CIRCUIT_KEYS, where, param=where)
         name = str(cd.get("name", f"circuit{i + 1}"))
         if name in names:
             raise InputError(f"circuit name {name!r} is used twice: give each circuit its own name",
@@ -216,7 +216,7 @@ def _compressor(spec: Any, p_atm: float, T_amb: float) -> c.CompressorFlow | Non
         raise InputError("compressor must be a table: {fad='300 L/min ANR'} or "
                          "{delivery=[['0 bar(g)', '320 L/min ANR'], ['10 bar(g)', '260 L/min ANR']]}",
                          param="compressor")
-    c.check_keys(spec, {"fad", "delivery"}, "compressor")
+    c.check_keys(spec, {"fad", "delivery"}, "compressor", param="compressor")
     if ("fad" in spec) == ("delivery" in spec):
         raise InputError("compressor: give either fad (a constant delivery) or delivery (a curve of "
                          "[pressure, flow] pairs)", param="compressor")

@@ -150,7 +150,7 @@ def _economics(econ: Any, E_out: float, E_per_m3: float) -> dict[str, Any] | Non
     if not isinstance(econ, dict):
         raise InputError("economics must be a table {cost = '23780 USD', energy = '840 kWh', compare = [...]}",
                          param="economics")
-    c.check_keys(econ, {"cost", "energy", "power", "compare", "note"}, "economics")
+    c.check_keys(econ, {"cost", "energy", "power", "compare", "note"}, "economics", param="economics")
     out: dict[str, Any] = {"note": econ.get("note", "")}
     E = c_quantity(econ.get("energy"), "economics.energy") if econ.get("energy") is not None else E_out
     out["E_design_J"] = E
@@ -166,7 +166,7 @@ def _economics(econ: Any, E_out: float, E_per_m3: float) -> dict[str, Any] | Non
         where = f"economics.compare[{k}]"
         if not isinstance(row, dict):
             raise InputError(f"{where} must be a table {{name, energy, cost}}", param=where)
-        c.check_keys(row, {"name", "energy", "cost", "power", "note"}, where)
+        c.check_keys(row, {"name", "energy", "cost", "power", "note"}, where, param=where)
         Ek = c_quantity(row.get("energy"), f"{where}.energy")
         ck, cur = c.money(row.get("cost"), f"{where}.cost")
         rows.append({"name": str(row.get("name", f"option{k + 1}")), "E_J": Ek, "cost": ck, "currency": cur,

@@ -241,7 +241,8 @@ def test_parking_circuit_loses_nothing():
      "not smaller than its reservoir"),
     ({"circuits": [{"name": "s", "reservoir": "30 L", "service": True}]}, "circuits[0].chambers",
      "no brake chambers"),
-    ({"circuits": [{"name": "s", "reservoir": "30 L", "chambers": "1 L", "colour": "red"}]}, "colour",
+    # the circuit (like its other keys' errors), not "--colour", which is no option
+    ({"circuits": [{"name": "s", "reservoir": "30 L", "chambers": "1 L", "colour": "red"}]}, "circuits[0]",
      "unknown key"),
     ({"circuits": [{"name": "s", "reservoir": "30 L", "chambers": "1 L", "vehicle": "bike"}]},
      "circuits[0].vehicle", "use truck"),

@@ -240,3 +240,31 @@ def test_calculator_page_sizes_a_receiver(context, app_url):
     assert "gauge or absolute" in form.locator('[data-error="p_start"]').text_content()
     assert not errors, errors
     pg.close()
+
+
+def test_system_workflow_page_runs_the_example(context, app_url):
+    pg = context.new_page()
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(app_url + "/workflow/system")
+    vol = pg.locator("#w-receiver-volume")
+    vol.wait_for(timeout=10000)
+    assert vol.input_value() == "2 m3"                        # the form is the example case file
+    assert pg.input_value("#w-compressor-0-fad") == "6.5 m3/min FAD"
+    # live validation: a volume in bar is refused next to its field
+    vol.fill("2 bar")
+    pg.wait_for_function("() => document.querySelector('[data-error=\"receiver.volume\"]').textContent.length > 0")
+    assert "wrong dimension" in pg.text_content('[data-error="receiver.volume"]')
+    vol.fill("2 m3")
+    pg.wait_for_function("() => document.querySelector('[data-error=\"receiver.volume\"]').textContent === ''")
+    pg.click("#run")
+    cell = pg.locator('#summary td[data-key="cycles_per_hour"]')
+    cell.wait_for(timeout=60000)
+    from airtank.cases import load_case, run_case
+
+    direct = run_case(load_case(ROOT / "examples" / "system-plant.toml")).to_dict(series=False)["result"]
+    assert float(cell.text_content()) == pytest.approx(direct["cycles_per_hour"], rel=1e-5)
+    assert pg.get_attribute("#dl-json", "href").endswith("/results.json")
+    assert pg.get_attribute("#dl-report", "href").endswith("/report.html")
+    assert not errors, errors
+    pg.close()

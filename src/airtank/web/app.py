@@ -98,6 +98,23 @@ class CalcIn(BaseModel):
         examples=[{"demand": "150 scf", "dp": "1 bar"}])
 
 
+class FormField(BaseModel):
+    """One field of a workflow form: the key path in the case, its type and the text typed."""
+
+    model_config = ConfigDict(extra="ignore")
+    path: list[Annotated[str, Field(max_length=100)] | Annotated[int, Field(ge=0, le=999)]] = Field(
+        ..., min_length=1, max_length=12)
+    type: Literal["str", "int", "float", "bool", "array", "toml"] = "str"
+    value: Annotated[str, Field(max_length=MAX_BODY)] | bool | None = None
+
+
+class FormIn(BaseModel):
+    """The fields of a workflow form (``/workflow/KIND``)."""
+
+    model_config = ConfigDict(extra="forbid")
+    fields: list[FormField] = Field(..., max_length=2000)
+
+
 class TomlIn(BaseModel):
     """A TOML case file as text (the page's "load case")."""
 
@@ -143,7 +160,9 @@ def _toml_str(s: str) -> str:
 
 
 def case_to_toml(data: dict[str, Any]) -> str:
-    """Write a case dict (strings, numbers, tables, a list of step tables) as TOML text.
+    """Write a case dict as TOML text: strings, numbers, booleans, arrays, tables nested to any
+    depth (``[brake.compressor]``), arrays of tables (``[[step]]``, ``[[brake.circuits]]``) and
+    inline tables inside arrays; ``None`` values and empty tables are left out.
 
     >>> print(case_to_toml({"kind": "sequence", "tank": {"p0": "0 bar(g)"}, "step": [{"scenario": "charge"}]}))
     kind = "sequence"
@@ -154,41 +173,86 @@ def case_to_toml(data: dict[str, Any]) -> str:
     [[step]]
     scenario = "charge"
     <BLANKLINE>
+    >>> import tomllib
+    >>> d = {"a": {"b": {"c": 1.5, "d": [["0 h", "1 L/s"]]}, "e": [{"f": True, "g": {"h": "x"}}],
+    ...      "i": [{"j": 1}, 2]}}
+    >>> tomllib.loads(case_to_toml(d)) == d
+    True
     """
+    import re
+
+    def key(k: str) -> str:
+        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else _toml_str(k)
+
     def val(v: Any) -> str:
         if isinstance(v, bool):
             return "true" if v else "false"
         if isinstance(v, int | float):
             return repr(v)
-        if isinstance(v, list):
+        if isinstance(v, list | tuple):
             return "[" + ", ".join(val(x) for x in v) + "]"
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{key(str(k))} = {val(x)}" for k, x in v.items() if x is not None) + "}"
         return _toml_str(str(v))
 
-    def key(k: str) -> str:
-        import re
+    def is_table(v: Any) -> bool:
+        return isinstance(v, dict)
 
-        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else _toml_str(k)
+    def is_aot(v: Any) -> bool:
+        return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
+
+    def empty(v: Any) -> bool:
+        return isinstance(v, dict) and not any(x is not None for x in v.values())
 
     lines: list[str] = []
-    tables: list[tuple[str, Any]] = []
-    for k, v in data.items():
-        if v is None:
-            continue
-        if isinstance(v, dict) and not any(x is not None for x in v.values()):
-            continue
-        if isinstance(v, dict) or (isinstance(v, list) and v and all(isinstance(x, dict) for x in v)):
-            tables.append((k, v))
-        else:
-            lines.append(f"{key(k)} = {val(v)}")
-    for k, v in tables:
-        items = v if isinstance(v, list) else [v]
-        for it in items:
-            lines.append("")
-            lines.append(f"[[{key(k)}]]" if isinstance(v, list) else f"[{key(k)}]")
-            for k2, v2 in it.items():
-                if v2 is not None:
-                    lines.append(f"{key(k2)} = {val(v2)}")
+
+    def table(tbl: dict[str, Any], path: list[str]) -> None:
+        for k, v in tbl.items():
+            if v is None or is_table(v) or is_aot(v):
+                continue
+            lines.append(f"{key(str(k))} = {val(v)}")
+        for k, v in tbl.items():
+            sub = [*path, key(str(k))]
+            if is_table(v) and not empty(v):
+                lines.append("")
+                lines.append(f"[{'.'.join(sub)}]")
+                table(v, sub)
+            elif is_aot(v):
+                for it in v:
+                    lines.append("")
+                    lines.append(f"[[{'.'.join(sub)}]]")
+                    table(it, sub)
+
+    table({k: v for k, v in data.items()}, [])
     return "\n".join(lines) + "\n"
+
+
+_SKIP_SUMMARY = ("series", "table", "inputs", "assumptions", "reference", "case", "warnings")
+
+
+def _summary(result: Any, limit: int = 80) -> dict[str, Any]:
+    """The numbers (and short texts) of a result, flattened to ``{"a.b": value}``, for the page's table.
+
+    >>> _summary({"cycles_per_hour": 4.5, "cost": {"total": 3.0}, "series": {"t_s": [0, 1]}})
+    {'cycles_per_hour': 4.5, 'cost.total': 3.0}
+    """
+    out: dict[str, Any] = {}
+
+    def walk(v: Any, key: str, depth: int) -> None:
+        if len(out) >= limit:
+            return
+        if isinstance(v, dict):
+            if depth >= 3:
+                return
+            for k, x in v.items():
+                if str(k) in _SKIP_SUMMARY:
+                    continue
+                walk(x, f"{key}.{k}" if key else str(k), depth + 1)
+        elif isinstance(v, bool) or isinstance(v, int | float) or (isinstance(v, str) and len(v) <= 120):
+            out[key] = v
+
+    walk(result, "", 0)
+    return out
 
 
 def validate_fields(data: dict[str, Any]) -> list[dict[str, Any]]:
@@ -341,6 +405,52 @@ def create_app() -> FastAPI:
         """``airtank COMMAND --opt=value ... --json`` for the calculators without a group."""
         return _calc(None, command, body)
 
+    @app.get("/workflow/{kind}", response_class=HTMLResponse, include_in_schema=False)
+    def workflow_page(kind: str) -> HTMLResponse:
+        from ._workflow import TITLES, WORKFLOW_KINDS
+
+        if kind not in WORKFLOW_KINDS:
+            return HTMLResponse(f"<h1>404</h1><p>no workflow page {kind!r}: try "
+                                + ", ".join(f'<a href="/workflow/{k}">{k}</a>' for k in WORKFLOW_KINDS) + "</p>",
+                                status_code=404)
+        return _page("workflow.html", kind=kind, title=TITLES[kind])
+
+    @app.get("/api/workflow/{kind}", summary="The form of a workflow, generated from its example case file",
+             responses={404: _ERR_404C, 422: _ERR_422})
+    def workflow_form(kind: str, example: str | None = None) -> Any:
+        """``{kind, title, examples, example, toml, form}``: the sections and fields of the form
+        (``form[i].fields[j] = {key, path, label, type, value}``) built from the example
+        ``example`` (default: the workflow's main example in examples/)."""
+        from ._workflow import TITLES, WORKFLOW_KINDS, example_text, examples_for, form_from_case
+
+        if kind not in WORKFLOW_KINDS:
+            return JSONResponse(status_code=404, content={"detail": [_detail(
+                "kind", f"no workflow {kind!r}: one of {', '.join(WORKFLOW_KINDS)}")]})
+        name, text = example_text(kind, example)
+        from ..cases._toml import parse_toml
+
+        return {"kind": kind, "title": TITLES[kind], "examples": examples_for(kind), "example": name,
+                "toml": text, "form": form_from_case(parse_toml(text, name))}
+
+    @app.post("/api/workflow/form", summary="Read a TOML case file into a workflow form (the page's 'load')",
+              responses={422: _ERR_422, 413: _ERR_413})
+    def workflow_load(body: CaseFileIn) -> dict[str, Any]:
+        from ..cases._toml import parse_toml
+        from ._workflow import case_kind, form_from_case
+
+        data = parse_toml(body.toml, Path(body.name or "case.toml").name or "case.toml")
+        return {"kind": case_kind(data), "toml": body.toml, "form": form_from_case(data)}
+
+    @app.post("/api/workflow/toml", summary="Assemble the fields of a workflow form into a TOML case file",
+              responses={422: _ERR_422, 413: _ERR_413})
+    def workflow_toml(body: FormIn) -> dict[str, Any]:
+        """``{"toml": text, "case": dict}``; a field that cannot be read (a bad TOML array) gives 422
+        naming its key.  Check the case with ``/api/case/check``, run it with ``/api/case/run``."""
+        from ._workflow import assemble
+
+        data = assemble([f.model_dump() for f in body.fields])
+        return {"toml": case_to_toml(data), "case": data}
+
     @app.get("/fit", response_class=HTMLResponse, include_in_schema=False)
     def fit_page() -> HTMLResponse:
         import jinja2
@@ -486,7 +596,28 @@ def create_app() -> FastAPI:
         if series_csv(res) is not None:
             links["csv"] = f"{base}/series.csv"
         return {"run_id": rid, "kind": res.kind, "title": res.case.title, "elapsed_s": res.elapsed_s,
-                "assumptions": to_jsonable(res.case.describe()["assumptions"]), "links": links}
+                "assumptions": to_jsonable(res.case.describe()["assumptions"]), "links": links,
+                "summary": _summary(to_jsonable(res.to_dict(series=False)["result"]))}
+
+    @app.post("/api/case/check", summary="Check a TOML case file of any kind without running it (airtank check)",
+              responses={422: _ERR_422, 413: _ERR_413})
+    async def check_toml_case(body: CaseFileIn) -> dict[str, Any]:
+        """Validates the case like ``airtank check`` (brake, recovery and CAES cases run their fast
+        model to check it) and the web app's bounds: ``{"valid": true, "kind", "title"}``, or 422
+        with ``detail[0].param`` = the case key and the message with its line."""
+        from starlette.concurrency import run_in_threadpool
+
+        from ..cases import loads_case
+
+        name = Path(body.name or "case.toml").name or "case.toml"
+        async with sem:
+            try:
+                c = await asyncio.wait_for(run_in_threadpool(loads_case, body.toml, name), RUN_TIMEOUT_S)
+            except TimeoutError:
+                raise InputError(f"checking the case took longer than {RUN_TIMEOUT_S:g} s: use "
+                                 f"'airtank check {name}'", param="case") from None
+        _bound(c)
+        return {"valid": True, "kind": c.kind, "title": c.title}
 
     @app.get("/case", response_class=HTMLResponse, include_in_schema=False)
     def case_page() -> HTMLResponse:

@@ -1,0 +1,245 @@
+// airtank web app, workflow pages (/workflow/KIND): a form generated from a case file (GET
+// /api/workflow/KIND), assembled back into TOML (/api/workflow/toml), checked live
+// (/api/case/check) and run (/api/case/run) through the case API; the report shows the plots.
+"use strict";
+(function () {
+  const kind = document.body.dataset.kind;
+  const form = document.getElementById("workflow-form");
+  const box = document.getElementById("sections");
+  const statusEl = document.getElementById("status");
+  const exSel = document.getElementById("w-example");
+  let caseName = "case.toml";
+  let timer = null;
+  let seq = 0;
+
+  function el(tag, attrs, text) {
+    const e = document.createElement(tag);
+    Object.keys(attrs || {}).forEach(function (k) { e.setAttribute(k, attrs[k]); });
+    if (text !== undefined) e.textContent = text;
+    return e;
+  }
+  function idOf(key) { return "w-" + key.replace(/[^A-Za-z0-9_-]+/g, "-"); }
+
+  function fieldEl(f, sub) {
+    const wide = f.type === "toml" || (f.type === "array" && String(f.value).length > 30);
+    const d = el("div", { "class": "field" + (wide ? " wide" : "") });
+    const id = idOf(f.key);
+    let input;
+    if (f.type === "bool") {
+      const lab = el("label", { "class": "check", "for": id });
+      input = el("input", { type: "checkbox", id: id });
+      input.checked = !!f.value;
+      lab.appendChild(input); lab.appendChild(document.createTextNode(" " + f.label));
+      d.appendChild(lab);
+    } else {
+      d.appendChild(el("label", { "for": id }, f.label));
+      input = f.type === "toml" ? el("textarea", { id: id, rows: "8" }) : el("input", { id: id });
+      input.value = f.value;
+      d.appendChild(input);
+    }
+    input.dataset.type = f.type;
+    input.dataset.key = f.key;
+    if (sub !== undefined) input.dataset.sub = sub; else input.dataset.path = JSON.stringify(f.path);
+    const err = el("div", { "class": "error" }); err.dataset.error = f.key;
+    d.appendChild(err);
+    return d;
+  }
+
+  function render(sections) {
+    box.innerHTML = "";
+    sections.forEach(function (s, i) {
+      const fs = el("fieldset", {});
+      fs.appendChild(el("legend", {}, s.title));
+      if (s.group) {
+        fs.dataset.group = s.group;
+        fs.dataset.groupPath = JSON.stringify(s.group_path);
+        s.fields.forEach(function (f) { fs.appendChild(fieldEl(f, f.path[f.path.length - 1])); });
+        const rm = el("button", { type: "button", "class": "remove" }, "remove");
+        rm.addEventListener("click", function () { fs.remove(); renumber(); changed(); });
+        fs.appendChild(rm);
+      } else {
+        s.fields.forEach(function (f) { fs.appendChild(fieldEl(f)); });
+      }
+      box.appendChild(fs);
+      const next = sections[i + 1];
+      if (s.group && (!next || next.group !== s.group)) {
+        const add = el("button", { type: "button", "class": "add" }, "add " + s.group);
+        add.dataset.addGroup = s.group;
+        add.addEventListener("click", function () { addGroup(s.group, add); });
+        box.appendChild(add);
+      }
+    });
+    renumber();
+  }
+
+  function groups(name) {
+    return Array.from(box.querySelectorAll("fieldset")).filter(function (g) { return g.dataset.group === name; });
+  }
+
+  function renumber() {
+    const seen = {};
+    box.querySelectorAll("fieldset[data-group]").forEach(function (g) {
+      const n = seen[g.dataset.group] = (seen[g.dataset.group] || 0) + 1;
+      g.querySelector("legend").textContent = g.dataset.group + " " + n;
+      g.querySelectorAll("[data-sub]").forEach(function (inp) {
+        const key = g.dataset.group + "[" + (n - 1) + "]." + inp.dataset.sub;
+        inp.dataset.key = key;
+        inp.id = idOf(key);
+        const fd = inp.closest(".field");
+        const lab = fd.querySelector("label");
+        if (lab && lab.htmlFor !== undefined) lab.htmlFor = inp.id;
+        fd.querySelector("[data-error]").dataset.error = key;
+      });
+    });
+  }
+
+  function addGroup(name, before) {
+    const gs = groups(name);
+    const last = gs[gs.length - 1];
+    const copy = last.cloneNode(true);
+    copy.querySelector(".remove").addEventListener("click", function () { copy.remove(); renumber(); changed(); });
+    box.insertBefore(copy, before);
+    renumber();
+    changed();
+  }
+
+  function fields() {
+    const out = [];
+    const count = {};
+    box.querySelectorAll("fieldset").forEach(function (fs) {
+      let idx = null;
+      if (fs.dataset.group) { idx = count[fs.dataset.group] = (count[fs.dataset.group] === undefined ? 0 : count[fs.dataset.group] + 1); }
+      fs.querySelectorAll("[data-type]").forEach(function (inp) {
+        const path = inp.dataset.sub !== undefined ? JSON.parse(fs.dataset.groupPath).concat([idx, inp.dataset.sub])
+                                                   : JSON.parse(inp.dataset.path);
+        out.push({ path: path, type: inp.dataset.type, value: inp.type === "checkbox" ? inp.checked : inp.value });
+      });
+    });
+    return out;
+  }
+
+  function clearErrors() {
+    form.querySelectorAll("[data-error]").forEach(function (e) { e.textContent = ""; });
+    form.querySelectorAll("[aria-invalid]").forEach(function (e) { e.removeAttribute("aria-invalid"); });
+  }
+
+  // the field a message belongs to: the key itself, a key ending with it (messages of a
+  // workflow name keys inside its table), or the TOML area holding it; else the general line
+  function target(param) {
+    const keys = Array.from(form.querySelectorAll("[data-error]")).map(function (e) { return e.dataset.error; });
+    if (keys.indexOf(param) >= 0) return param;
+    const suffix = keys.filter(function (k) { return k.endsWith("." + param); });
+    if (suffix.length === 1) return suffix[0];
+    let best = null;
+    keys.forEach(function (k) {
+      if (k && (param.startsWith(k + ".") || param.startsWith(k + "[")) && (!best || k.length > best.length)) best = k;
+    });
+    return best || "case";
+  }
+
+  function showErrors(detail) {
+    clearErrors();
+    (detail || []).forEach(function (d) {
+      const key = target(d.param || "case");
+      const e = form.querySelector('[data-error="' + key + '"]');
+      e.textContent = (e.textContent ? e.textContent + " · " : "") + d.msg;
+      const inp = form.querySelector('[data-key="' + key + '"]');
+      if (inp) inp.setAttribute("aria-invalid", "true");
+    });
+  }
+
+  async function post(url, body) {
+    const r = await fetch(url, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+    let data = null;
+    try { data = await r.json(); } catch (e) { data = { detail: [{ param: "case", msg: "HTTP " + r.status }] }; }
+    return { status: r.status, data: data };
+  }
+
+  async function toml() {
+    const r = await post("/api/workflow/toml", { fields: fields() });
+    if (r.status !== 200) { showErrors(r.data.detail); return null; }
+    return r.data.toml;
+  }
+
+  async function check() {
+    const mine = ++seq;
+    const text = await toml();
+    if (text === null || mine !== seq) return;
+    statusEl.textContent = "checking…";
+    const r = await post("/api/case/check", { toml: text, name: caseName });
+    if (mine !== seq) return;
+    if (r.status === 200) { clearErrors(); statusEl.textContent = "valid " + r.data.kind + " case"; }
+    else { showErrors(r.data.detail); statusEl.textContent = "not valid: see the message"; }
+  }
+
+  function changed() { clearTimeout(timer); timer = setTimeout(check, 500); }
+  form.addEventListener("input", changed);
+
+  form.addEventListener("submit", async function (ev) {
+    ev.preventDefault();
+    clearTimeout(timer);
+    const mine = ++seq;
+    const text = await toml();
+    if (text === null) { statusEl.textContent = "not run: see the message"; return; }
+    statusEl.textContent = "running…";
+    const r = await post("/api/case/run", { toml: text, name: caseName });
+    if (mine !== seq) return;
+    if (r.status !== 200) { showErrors(r.data.detail); statusEl.textContent = "not run: see the message"; return; }
+    clearErrors();
+    const data = r.data;
+    document.getElementById("case-title").textContent = (data.title || caseName) + " (" + data.kind + ")";
+    const dl = document.getElementById("downloads");
+    dl.innerHTML = "";
+    Object.keys(data.links).forEach(function (k) {
+      const a = el("a", { href: data.links[k], id: "dl-" + k }, data.links[k].split("/").pop());
+      a.download = a.textContent; dl.appendChild(a);
+    });
+    const tbl = document.getElementById("summary");
+    tbl.innerHTML = "";
+    Object.keys(data.summary || {}).forEach(function (k) {
+      const v = data.summary[k];
+      const tr = el("tr", {});
+      tr.appendChild(el("th", {}, k));
+      const td = el("td", {}, typeof v === "number" && !Number.isInteger(v) ? Number(v.toPrecision(6)).toString() : String(v));
+      td.dataset.key = k;
+      tr.appendChild(td); tbl.appendChild(tr);
+    });
+    document.getElementById("report").src = data.links.report + "?inline=true";
+    document.getElementById("results").hidden = false;
+    statusEl.textContent = "done in " + Number(data.elapsed_s).toPrecision(3) + " s";
+  });
+
+  document.getElementById("save-case").addEventListener("click", async function () {
+    const text = await toml();
+    if (text === null) return;
+    const a = el("a", { href: URL.createObjectURL(new Blob([text], { type: "application/toml" })) });
+    a.download = caseName; document.body.appendChild(a); a.click(); a.remove();
+  });
+
+  document.getElementById("load-case").addEventListener("change", async function (ev) {
+    const file = ev.target.files[0];
+    if (!file) return;
+    const r = await post("/api/workflow/form", { toml: await file.text(), name: file.name });
+    ev.target.value = "";
+    if (r.status !== 200) { showErrors(r.data.detail); statusEl.textContent = "cannot load " + file.name; return; }
+    caseName = file.name;
+    render(r.data.form);
+    statusEl.textContent = "loaded " + file.name + (r.data.kind && r.data.kind !== kind ? " (a " + r.data.kind + " case)" : "");
+    check();
+  });
+
+  async function loadExample(name) {
+    const r = await fetch("/api/workflow/" + kind + (name ? "?example=" + encodeURIComponent(name) : ""));
+    const data = await r.json();
+    if (r.status !== 200) { showErrors(data.detail); statusEl.textContent = "no example: load a case file"; return; }
+    if (!exSel.options.length) {
+      data.examples.forEach(function (n) { exSel.appendChild(el("option", { value: n }, n)); });
+    }
+    exSel.value = data.example;
+    caseName = data.example;
+    render(data.form);
+    statusEl.textContent = "example " + data.example;
+  }
+  exSel.addEventListener("change", function () { loadExample(exSel.value); });
+  loadExample(null);
+})();

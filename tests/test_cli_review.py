@@ -239,3 +239,9 @@ def test_brake_unknown_circuit_key_names_the_circuit(capsys):
     line = _error(capsys, "brake", "--circuit", "name=p, reservoir=30 L, chambers=2 x 1.2 L, foo=3",
                   "--cut-out", "8 bar(g)", "--fad", "350 L/min ANR")
     assert line.startswith("error: --circuits[0]: unknown key(s) foo")
+
+
+def test_application_case_quantities_need_their_unit(tmp_path, capsys):
+    # a bare 6 was read as 6 cycles per second (60 times the case's 6/min)
+    f = _mutate(tmp_path, "recovery-retract.toml", 'rate = "6/min"', "rate = 6")
+    assert "has no unit" in _error(capsys, "recovery", "--case", f)

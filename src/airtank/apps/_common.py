@@ -343,6 +343,14 @@ def load_case(path: Any, section: str) -> dict[str, Any]:
 
 
 _APPS = ("brake", "recovery", "caes")
+#: keys of [brake], [recovery] and [caes] that are plain numbers (counts, ratios, efficiencies)
+_DIMENSIONLESS = {"applications", "booster_ratio", "booster_efficiency", "cycles", "max_cycles", "equalisation",
+                  "stages", "compressor_efficiency", "motor_efficiency", "expander_efficiency",
+                  "generator_efficiency", "points"}
+_UNIT_HINT = {"rate": "/min", "hours": "h", "spc": "kWh/Nm3", "price": "EUR/kWh", "p_atm": "kPa", "tank": "L",
+              "volume": "L", "supply": "L", "hold": "h", "bore": "mm", "rod": "mm", "stroke": "mm",
+              "dead_volume": "cm3", "flow": "L/min ANR", "ambient": "degC", "T_supply": "degC",
+              "application_time": "s", "leak_time": "min", "leak_limit": "bar", "leak_flow": "L/min ANR"}
 
 
 def case_kind(data: dict[str, Any]) -> str:
@@ -373,6 +381,10 @@ def case_table(data: dict[str, Any], section: str, where: str = "the case") -> d
     if extra:
         raise InputError(f"{where}: unknown top-level key(s) {', '.join(extra)}: put the parameters "
                          f"under [{section}] (top level: kind, title, [reference], notes)", param=extra[0])
+    for k, v in tab.items():  # a case file is user text: quantities carry their unit (DESIGN.md)
+        if isinstance(v, int | float) and not isinstance(v, bool) and k not in _DIMENSIONLESS:
+            raise InputError(f"{section}.{k} = {v!r} in {where} has no unit: write it as a string with its "
+                             f"unit, e.g. {k} = \"{v:g} {_UNIT_HINT.get(k, '...')}\"", param=k)
     out = dict(tab)
     if "title" in data:
         out.setdefault("title", data["title"])

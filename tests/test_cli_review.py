@@ -245,3 +245,10 @@ def test_application_case_quantities_need_their_unit(tmp_path, capsys):
     # a bare 6 was read as 6 cycles per second (60 times the case's 6/min)
     f = _mutate(tmp_path, "recovery-retract.toml", 'rate = "6/min"', "rate = 6")
     assert "has no unit" in _error(capsys, "recovery", "--case", f)
+
+
+def test_vehicle_speed_and_cycle_together_is_a_case_key_error(tmp_path, capsys):
+    f = _mutate(tmp_path, "vehicle-airpod.toml", "repeat = true", 'repeat = true\nspeed = "10 km/h"')
+    code = main(["vehicle", f])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and err.startswith(f"error: {f}: profile: give either speed")

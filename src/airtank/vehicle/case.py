@@ -396,7 +396,7 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
         profile = _wrap("speed", SpeedProfile.constant, sp, _grade("profile.grade", pr.grade))
     elif (pr.speed is None) == (pr.cycle is None):
         raise InputError("profile: give either speed (constant, e.g. \"15 km/h\") or cycle (a table of "
-                         "[\"time\", \"speed\"] rows)", param="profile.speed")
+                         "[\"time\", \"speed\"] rows)", param="profile")
     elif pr.speed is not None:
         profile = _wrap("profile.speed", SpeedProfile.constant,
                         _qty("profile.speed", pr.speed, "m/s", positive=True), _grade("profile.grade", pr.grade))

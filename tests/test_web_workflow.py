@@ -94,7 +94,7 @@ def test_fields_that_cannot_be_read_name_their_key(client):
 def test_repeated_groups_add_and_remove(client):
     j = client.get("/api/workflow/brake").json()
     fields = [f for f in fields_of(j["form"]) if f["path"][:3] != ["brake", "circuits", 1]]   # removed
-    fields = [{**f, "path": f["path"][:2] + [1] + f["path"][3:]} if f["path"][:3] == ["brake", "circuits", 2]
+    fields = [{**f, "path": [*f["path"][:2], 1, *f["path"][3:]]} if f["path"][:3] == ["brake", "circuits", 2]
               else f for f in fields]
     fields.append({"path": ["brake", "circuits", 2, "name"], "type": "str", "value": "trailer"})   # added
     fields.append({"path": ["brake", "circuits", 2, "reservoir"], "type": "str", "value": "40 L"})

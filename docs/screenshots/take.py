@@ -4,7 +4,8 @@
 
 Starts the web app on a free port, fills the form, runs a discharge and saves
 ``app.png`` (form, numbers and plot), ``app-validation.png`` (a bare '7 bar' refused) and
-``fit.png`` (a tank log uploaded and fitted);
+``fit.png`` (a tank log uploaded and fitted), ``calc.png`` (the receiver-sizing calculator) and
+``workflow-system.png`` (the system example as a form, run, with its report);
 runs ``examples/demo.toml`` into a temporary directory and saves ``report.png`` (the top
 of the HTML report with its plot).  Needs Debian's /usr/bin/chromium.
 """
@@ -55,6 +56,27 @@ def main() -> int:
         fp.wait_for_timeout(500)
         fp.screenshot(path=str(HERE / "fit.png"), full_page=True)
 
+        cp = browser.new_page(viewport={"width": 1280, "height": 900}, device_scale_factor=1)
+        cp.goto(url + "/calc")
+        cp.fill('#calc-size-general input[name="demand"]', "150 ft^3 FAD")
+        cp.fill('#calc-size-general input[name="dp"]', "1 bar")
+        cp.click("#calc-size-general button.run")
+        cp.wait_for_selector('#calc-size-general td[data-key="V_m3"]', timeout=30000)
+        cp.screenshot(path=str(HERE / "calc.png"), full_page=True)
+
+        wp = browser.new_page(viewport={"width": 1280, "height": 900}, device_scale_factor=1)
+        wp.goto(url + "/workflow/system")
+        wp.wait_for_selector("#w-receiver-volume", timeout=30000)
+        wp.click("#run")
+        wp.wait_for_selector('#summary td[data-key="cycles_per_hour"]', timeout=60000)
+        wp.frame_locator("#report").locator(".main-svg").first.wait_for(timeout=60000)
+        wp.evaluate("() => window.scrollTo(0, 0)")
+        wp.wait_for_timeout(500)
+        wp.screenshot(path=str(HERE / "workflow-system.png"))
+        wp.evaluate("() => document.getElementById('results').scrollIntoView()")
+        wp.wait_for_timeout(300)
+        wp.screenshot(path=str(HERE / "workflow-system-results.png"))
+
         with tempfile.TemporaryDirectory() as d:
             paths = write_report(run_case(ROOT / "examples" / "demo.toml"), d)
             rp = browser.new_page(viewport={"width": 1200, "height": 1500}, device_scale_factor=1)
@@ -62,7 +84,8 @@ def main() -> int:
             rp.wait_for_selector("#plot-0 .main-svg", timeout=60000)
             rp.wait_for_timeout(500)
             rp.screenshot(path=str(HERE / "report.png"))
-    for n in ("app.png", "app-validation.png", "fit.png", "report.png"):
+    for n in ("app.png", "app-validation.png", "fit.png", "calc.png", "workflow-system.png",
+              "workflow-system-results.png", "report.png"):
         print(f"wrote {HERE / n}")
     return 0
 

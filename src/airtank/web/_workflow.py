@@ -19,6 +19,7 @@ True
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -128,6 +129,8 @@ def _field(path: list[Any], v: Any, label: str) -> dict[str, Any]:
         typ, val = "str", v
     elif _simple_array(v):
         typ, val = "array", case_to_toml({"x": v})[len("x = "):].strip()
+        if len(val) > 60 and v and all(isinstance(x, list) for x in v):  # a table: one row a line
+            val = "[\n" + "".join("  " + case_to_toml({"x": x})[len("x = "):].strip() + ",\n" for x in v) + "]"
     else:  # anything deeper: the TOML text of this key
         typ, val = "toml", case_to_toml({str(path[-1]): v}).strip()
     return {"key": _key(path), "path": path, "label": label, "type": typ, "value": val}
@@ -261,4 +264,6 @@ def _drop_holes(v: Any) -> Any:
         return {k: _drop_holes(x) for k, x in v.items()}
     if isinstance(v, list):
         return [_drop_holes(x) for x in v if x is not None]
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)  # JSON has no nan/inf: the case check refuses the text with the key named
     return v

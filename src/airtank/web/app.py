@@ -3,7 +3,11 @@
 The page ``/`` has a form for the engine scenarios (discharge, charge,
 charge-discharge, transfer): live validation of every field as you type, a run button,
 the plot and the numbers, downloads (results JSON, series CSV, the HTML report) and
-loading/saving the form as a TOML case file; ``/fit`` uploads a tank log and fits C, b (and m)
+loading/saving the form as a TOML case file; ``/calc`` has a form for every calculator command
+of the CLI (:mod:`airtank.web._calc`: sizing, indicators, leaks, cylinders, energy, savings, run
+in-process with ``--json`` by ``/api/calc/...``); ``/workflow/{kind}`` (system, vehicle, brake,
+recovery, caes, sweep) turns a case file into a form (:mod:`airtank.web._workflow`), checks it
+live and runs it through the case API; ``/fit`` uploads a tank log and fits C, b (and m)
 (:func:`airtank.measure.flow.fit_flow`); ``/case`` runs a TOML case file of any kind and shows
 its report.  The pages only talk to the JSON API under
 ``/api/`` (OpenAPI schema at ``/openapi.json``, docs at ``/docs``); the case JSON is the
@@ -463,12 +467,16 @@ def create_app() -> FastAPI:
         return FileResponse(_plotly_js(), media_type="application/javascript",
                             headers={"Cache-Control": "max-age=86400"})
 
+    from ._workflow import WORKFLOW_KINDS
+
     @app.get("/api/version", summary="airtank version and the case kinds this installation runs")
     def version() -> dict[str, Any]:
         from ..cases import available_kinds
 
         return {"version": __version__, "kinds": available_kinds(),
-                "web_kinds": ["discharge", "charge", "charge-discharge", "transfer", "sequence"]}
+                "web_kinds": ["discharge", "charge", "charge-discharge", "transfer", "sequence"],
+                "pages": {"engine": "/", "calculators": "/calc", "fit": "/fit", "case": "/case",
+                          **{k: f"/workflow/{k}" for k in WORKFLOW_KINDS}}}
 
     @app.post("/api/validate", summary="Check a case without running it",
               responses={422: _ERR_422, 413: _ERR_413})

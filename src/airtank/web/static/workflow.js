@@ -21,7 +21,7 @@
   function idOf(key) { return "w-" + key.replace(/[^A-Za-z0-9_-]+/g, "-"); }
 
   function fieldEl(f, sub) {
-    const wide = f.type === "toml" || (f.type === "array" && String(f.value).length > 30);
+    const wide = f.type === "toml" || ((f.type === "array" || f.type === "str") && String(f.value).length > 40);
     const d = el("div", { "class": "field" + (wide ? " wide" : "") });
     const id = idOf(f.key);
     let input;
@@ -33,7 +33,9 @@
       d.appendChild(lab);
     } else {
       d.appendChild(el("label", { "for": id }, f.label));
-      input = f.type === "toml" ? el("textarea", { id: id, rows: "8" }) : el("input", { id: id });
+      const lines = String(f.value).split("\n").length;
+      input = f.type === "toml" || lines > 1 ? el("textarea", { id: id, rows: String(Math.min(Math.max(lines, 3), 16)) })
+                                             : el("input", { id: id });
       input.value = f.value;
       d.appendChild(input);
     }
@@ -206,7 +208,7 @@
     });
     document.getElementById("report").src = data.links.report + "?inline=true";
     document.getElementById("results").hidden = false;
-    statusEl.textContent = "done in " + Number(data.elapsed_s).toPrecision(3) + " s";
+    statusEl.textContent = data.elapsed_s >= 0.001 ? "done in " + Number(data.elapsed_s).toPrecision(3) + " s" : "done";
   });
 
   document.getElementById("save-case").addEventListener("click", async function () {

@@ -252,3 +252,12 @@ def test_vehicle_speed_and_cycle_together_is_a_case_key_error(tmp_path, capsys):
     code = main(["vehicle", f])
     err = capsys.readouterr().err.strip()
     assert code == 2 and err.startswith(f"error: {f}: profile: give either speed")
+
+
+def test_system_without_series_output_samples_coarsely(capsys):
+    # figures do not depend on the sampling; without --csv/--plot the CLI keeps at most ~2000 samples
+    d = _json(capsys, "system", str(EX / "system-plant.toml"), "--duration", "2 d", "--volumes", "2 m3", "--no-progress")
+    assert d["output_step_s"] == pytest.approx(2 * 86400 / 2000)
+    d10 = _json(capsys, "system", str(EX / "system-plant.toml"), "--duration", "2 d", "--volumes", "2 m3",
+                "--no-progress", "--output-step", "10 s")
+    assert d10["energy_kWh"] == d["energy_kWh"] and d10["p_min_Pa"] == d["p_min_Pa"]

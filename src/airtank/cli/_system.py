@@ -44,6 +44,10 @@ def register(app: typer.Typer) -> None:
             sc = replace(sc, duration=units.quantity(duration, "s", "duration", positive=True))
         if output_step is not None:
             sc = replace(sc, output_step=units.quantity(output_step, "s", "output_step", positive=True))
+        if csv is None and plot is None and output_step is None:
+            # no time series is written: sample coarsely (the figures do not depend on it; a year
+            # at the case's 10 s step would hold 3e6 samples, ~1 GB)
+            sc = replace(sc, output_step=max(sc.output_step or 0.0, sc.duration / 2000.0, 1.0))
         vols: list[float] | None = None
         if volumes is not None:
             vols = [units.quantity(v.strip(), "m^3", "volumes", positive=True)

@@ -103,7 +103,7 @@ def _as_case(case_or_path: Any) -> SystemCase:
                      f"{type(case_or_path).__name__}", param="case")
 
 
-_MAX_SAMPLES = 2e6  #: most samples of the recorded time series per run (memory: ~100 B each)
+_MAX_SAMPLES = 4e6  #: most samples of the recorded time series per run (memory: ~100 B each)
 _MIN_CYCLE_S = 1.0  #: shortest load/unload cycle accepted [s]; below it the receiver is no receiver
 
 

@@ -261,3 +261,12 @@ def test_system_without_series_output_samples_coarsely(capsys):
     d10 = _json(capsys, "system", str(EX / "system-plant.toml"), "--duration", "2 d", "--volumes", "2 m3",
                 "--no-progress", "--output-step", "10 s")
     assert d10["energy_kWh"] == d["energy_kWh"] and d10["p_min_Pa"] == d["p_min_Pa"]
+
+
+@pytest.mark.parametrize("args, option", [
+    (["indicators", "--power", "75 kW", "--flow", "12 Nm3/min", "--rate", "0.15 EUR/kWh"], "--hours"),
+    (["cylinder", "--bore", "50 mm", "--rod", "20 mm", "--stroke", "200 mm", "--p-extend", "6 bar(g)",
+      "--single-acting", "--p-retract", "3 bar(g)"], "--p-retract"),
+])
+def test_calc_options_that_would_be_ignored_are_refused(capsys, args, option):
+    assert _error(capsys, *args).startswith(f"error: {option}: ")

@@ -908,6 +908,11 @@ def _register_single(app: typer.Typer) -> None:
             Piso = ind.isothermal_air_power(q, p, pa)
             data.update({"p_Pa": p, "P_isothermal_W": Piso, "isothermal_efficiency": Piso / P if P > 0 else None,
                          "P_adiabatic_W": ind.adiabatic_air_power(q, p, pa)})
+        if hours is None:
+            for name, v in (("rate", rate), ("load_fraction", load_fraction)):
+                if v is not None:
+                    raise _err(f"--{name.replace('_', '-')} needs --hours (operating hours per year) to give a "
+                               "yearly energy and cost", "hours")
         if hours is not None:
             H = _hours(hours)
             price, cur = _rate_price(rate)
@@ -976,6 +981,9 @@ def _register_single(app: typer.Typer) -> None:
         s = _q(stroke, "stroke", "m", "200 mm", positive=True)
         pe = _p(p_extend, "p_extend", pa, "6 bar(g)")
         pr = None if p_retract is None else _p(p_retract, "p_retract", pa, "3 bar(g)")
+        if single_acting and pr is not None:
+            raise _err("--p-retract has no meaning with --single-acting (a spring retracts the piston): "
+                       "drop one of them", "p_retract")
         n = None if rate is None else _rate(rate, "rate", "10/min")
         V0 = 0.0 if dead_volume is None else _q(dead_volume, "dead_volume", "m^3", "5 cm3", nonnegative=True)
         air = cy.cylinder_air(D, d, s, pe, pr, n, pa, not single_acting, V0)

@@ -378,7 +378,9 @@ def create_app() -> FastAPI:
 
         return catalogue()
 
-    def _calc(group: str | None, command: str, body: CalcIn) -> Any:
+    async def _calc(group: str | None, command: str, body: CalcIn) -> Any:
+        from starlette.concurrency import run_in_threadpool
+
         from ._calc import CalcError, find, run_calc
 
         if find(group, command) is None:
@@ -386,7 +388,13 @@ def create_app() -> FastAPI:
             return JSONResponse(status_code=404, content={"detail": [_detail(
                 "command", f"no calculator 'airtank {name}': see GET /api/calc")]})
         try:
-            return run_calc(group, command, body.options)
+            async with sem:  # --gas real shares the CoolProp states with the engine runs
+                try:
+                    return await asyncio.wait_for(run_in_threadpool(run_calc, group, command, body.options),
+                                                  RUN_TIMEOUT_S)
+                except TimeoutError:
+                    raise CalcError(f"the calculator did not finish within {RUN_TIMEOUT_S:g} s",
+                                    param="body") from None
         except CalcError as exc:
             param = exc.param or "body"
             flag = "--" + param.replace("_", "-") if param not in ("body", "command") else None
@@ -396,18 +404,18 @@ def create_app() -> FastAPI:
 
     @app.post("/api/calc/{group}/{command}", summary="Run a calculator (airtank GROUP COMMAND --json)",
               responses={404: _ERR_404C, 422: _ERR_422, 413: _ERR_413})
-    def calc_group(group: str, command: str, body: CalcIn) -> Any:
+    async def calc_group(group: str, command: str, body: CalcIn) -> Any:
         """Runs ``airtank GROUP COMMAND --opt=value ... --json`` in-process (``size general``,
         ``leak decay``, ``energy stored``...) and returns ``{"command": argv, "result": <the CLI's
         JSON, SI>}``; a refused value gives 422 with ``detail[0].param`` = the option
         (``p_start``) and ``detail[0].option`` = ``--p-start``."""
-        return _calc(group, command, body)
+        return await _calc(group, command, body)
 
     @app.post("/api/calc/{command}", summary="Run a single calculator (indicators, savings, cylinder)",
               responses={404: _ERR_404C, 422: _ERR_422, 413: _ERR_413})
-    def calc_single(command: str, body: CalcIn) -> Any:
+    async def calc_single(command: str, body: CalcIn) -> Any:
         """``airtank COMMAND --opt=value ... --json`` for the calculators without a group."""
-        return _calc(None, command, body)
+        return await _calc(None, command, body)
 
     @app.get("/workflow/{kind}", response_class=HTMLResponse, include_in_schema=False)
     def workflow_page(kind: str) -> HTMLResponse:

@@ -79,6 +79,7 @@
     const csv = "key,value\n" + rows.map(function (row) { return row[0] + "," + JSON.stringify(fmt(row[1])); }).join("\n") + "\n";
     form.querySelector(".dl-csv").href = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
     form.querySelector(".cli").textContent = data.command.map(function (a) { return /\s/.test(a) ? "'" + a + "'" : a; }).join(" ");
+    form.querySelector(".warnings").textContent = data.warnings || "";
     form.querySelector(".calc-results").hidden = false;
     st.textContent = "done";
   }

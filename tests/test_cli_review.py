@@ -270,3 +270,8 @@ def test_system_without_series_output_samples_coarsely(capsys):
 ])
 def test_calc_options_that_would_be_ignored_are_refused(capsys, args, option):
     assert _error(capsys, *args).startswith(f"error: {option}: ")
+
+
+def test_fit_polytropic_with_t_column_refuses_unused_options(capsys):
+    line = _error(capsys, "fit", "polytropic", str(LOGS / "polytropic.csv"), "--T0", "0 K")
+    assert line.startswith("error: --T0:")

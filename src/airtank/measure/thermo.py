@@ -82,6 +82,10 @@ def fit_polytropic(log: Log, *, volume: Any = None, component: Any = None, back:
     lg = _tw(log, t_start, t_end)
     if not lg.has("T"):
         return _polytropic_from_p(lg, volume, component, back, supply, T0, level, fluid)
+    for name, v in (("volume", volume), ("component", component), ("back", back), ("supply", supply), ("T0", T0)):
+        if v is not None:  # the T-column method uses none of them: do not let a typo pass silently
+            raise InputError(f"{name} is used by the pressure-only method; this log has a temperature column, "
+                             "so n comes from ln T against ln p: drop it", param=name)
     t, p, T = lg.joint("p", "T")
     if t.size < 5:
         raise InputError("fewer than 5 rows have both pressure and temperature", param="log")

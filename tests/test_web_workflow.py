@@ -128,3 +128,16 @@ def test_the_web_limits_hold_for_workflow_cases(client):
     r = client.post("/api/case/check", json={"toml": text})
     assert r.status_code == 422 and r.json()["detail"][0]["param"] == "sweep"
     assert "airtank sweep" in r.json()["detail"][0]["msg"]
+
+
+def test_every_page_links_to_every_page_and_the_api_is_in_the_schema(client):
+    pages = ["/", "/calc", "/fit", "/case", *[f"/workflow/{k}" for k in WORKFLOW_KINDS]]
+    for p in pages:
+        html = client.get(p).text
+        for q in pages:
+            assert f'href="{q}"' in html, (p, q)
+    paths = client.get("/openapi.json").json()["paths"]
+    for p in ("/api/calc", "/api/calc/{group}/{command}", "/api/calc/{command}", "/api/workflow/{kind}",
+              "/api/workflow/form", "/api/workflow/toml", "/api/case/check", "/api/case/run"):
+        assert p in paths, p
+    assert client.get("/api/version").json()["pages"]["system"] == "/workflow/system"

@@ -275,3 +275,17 @@ def test_calc_options_that_would_be_ignored_are_refused(capsys, args, option):
 def test_fit_polytropic_with_t_column_refuses_unused_options(capsys):
     line = _error(capsys, "fit", "polytropic", str(LOGS / "polytropic.csv"), "--T0", "0 K")
     assert line.startswith("error: --T0:")
+
+
+@pytest.mark.parametrize("value, text", [("1 bar(g)", "absolute by definition"), ("5 bar(a)", "outside 50–120 kPa")])
+def test_vehicle_site_pressure_gauge_or_absurd_is_refused(tmp_path, capsys, value, text):
+    f = _mutate(tmp_path, "vehicle-airpod.toml", "[site]\n", f'[site]\natmospheric_pressure = "{value}"\n')
+    code = main(["vehicle", f])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and ": site.atmospheric_pressure: " in err and text in err
+
+
+def test_vehicle_site_pressure_in_psia_is_read(tmp_path, capsys):
+    f = _mutate(tmp_path, "vehicle-airpod.toml", "[site]\n", '[site]\natmospheric_pressure = "14.696 psia"\n')
+    d = _json(capsys, "vehicle", f)
+    assert d["parameters"]["p_atm_Pa"] == pytest.approx(101325.0, rel=1e-4)

@@ -271,8 +271,17 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     notes: list[str] = []
     p_atm = P_ATM_DEFAULT
     if c.site.atmospheric_pressure is not None:
-        p_atm = _qty("site.atmospheric_pressure", c.site.atmospheric_pressure.replace("(a)", ""), "Pa",
-                     positive=True)
+        key, txt = "site.atmospheric_pressure", str(c.site.atmospheric_pressure).strip()
+        if re.search(r"(\(g\)|psig|gauge)\s*$", txt):
+            raise InputError(f"{key}: {txt!r} is absolute by definition: write e.g. '1.01325 bar(a)' or "
+                             "'101.325 kPa'", param=key)
+        if re.search(r"(\(a\)|psia|bara)\s*$", txt):
+            p_atm = float(_wrap(key, units.pressure, txt, key, what="atmospheric pressure"))
+        else:
+            p_atm = _qty(key, txt, "Pa", positive=True)
+        if not 50e3 <= p_atm <= 120e3:
+            raise InputError(f"{key}: {txt!r} = {p_atm / 1e3:.6g} kPa is outside 50–120 kPa: give the site's "
+                             "barometric pressure, e.g. '101.325 kPa'", param=key)
     T_amb = T_AMB_DEFAULT
     if c.site.ambient_temperature is not None:
         T_amb = float(_wrap("site.ambient_temperature", units.temperature, c.site.ambient_temperature,

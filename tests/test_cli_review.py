@@ -289,3 +289,8 @@ def test_vehicle_site_pressure_in_psia_is_read(tmp_path, capsys):
     f = _mutate(tmp_path, "vehicle-airpod.toml", "[site]\n", '[site]\natmospheric_pressure = "14.696 psia"\n')
     d = _json(capsys, "vehicle", f)
     assert d["parameters"]["p_atm_Pa"] == pytest.approx(101325.0, rel=1e-4)
+
+
+def test_energy_density_reports_a_custom_material_density(capsys):
+    d = _json(capsys, "energy", "density", "--pressure", "300 bar(g)", "--material-density", "1600 kg/m3")
+    assert d["material"] == "custom" and "density: user input" in d["material_source"]

@@ -831,10 +831,12 @@ def _register_energy(energy: typer.Typer) -> None:
         rho = None if material_density is None else _q(material_density, "material_density", "kg/m^3", "1600 kg/m3", positive=True)
         r = en.energy_density(p, pe, pa, process, T, gas, material, aspect, rho, sig)
         data = {"p_Pa": p, "p_end_Pa": pa if pe is None else pe, "process": process, "gas": gas,
-                "material": material if sig is None else "custom", **r,
+                "material": material if sig is None and rho is None else "custom", **r,
                 "comparison": {k: {"E_J_per_kg": v[0], "E_J_per_m3": v[1], "source": v[2]}
                                for k, v in en.COMPARISON.items()},
-                "material_source": en.MATERIALS.get(material, (0, 0, "user input"))[2] if sig is None else "user input"}
+                "material_source": (en.MATERIALS.get(material, (0, 0, "user input"))[2] if sig is None and rho is None
+                                    else f"allowable stress: {'user input' if sig is not None else material}, "
+                                         f"density: {'user input' if rho is not None else material}")}
         if as_json:
             emit_json(data)
             return

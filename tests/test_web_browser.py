@@ -226,8 +226,12 @@ def test_calculator_page_sizes_a_receiver(context, app_url):
     form.locator('input[name="dp"]').fill("1 bar")
     form.locator("button.run").click()
     cell = form.locator('td[data-key="V_m3"]')
-    cell.wait_for(timeout=10000)
+    cell.wait_for(state="attached", timeout=10000)
     assert float(cell.text_content()) == pytest.approx(4.3038, rel=1e-4)    # V = D·p_a/Δp
+    assert "4.3038 m³ (4303.8 L)" in form.locator("pre.human").text_content()   # the CLI's own table
+    form.locator("select.units").select_option("imperial")
+    pg.wait_for_function("() => document.querySelector('#calc-size-general pre.human').textContent"
+                         ".includes('ft³')")
     # a bare pressure in another calculator is refused next to its field
     pg.select_option("#calc-select", "size-usable")
     form = pg.locator("#calc-size-usable")

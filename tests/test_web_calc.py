@@ -96,3 +96,11 @@ def test_every_cli_calculator_has_a_form(client):
     assert 'name="p_start"' in page and "Lowest acceptable pressure" in page
     for href in ("/", "/calc", "/fit", "/case", "/workflow/system"):
         assert f'href="{href}"' in page
+
+
+def test_the_clis_table_comes_along_in_si_or_imperial(client):
+    r = client.post("/api/calc/size/general", json={"options": {"demand": "150 ft^3 FAD", "dp": "1 bar"}})
+    assert "4.3038 m³ (4303.8 L)" in r.json()["text"]
+    r = client.post("/api/calc/size/general", json={"options": {"demand": "150 ft^3 FAD", "dp": "1 bar"},
+                                                     "units": "imperial"})
+    assert "ft³" in r.json()["text"] and r.json()["result"]["V_m3"] == pytest.approx(4.3038, rel=1e-4)

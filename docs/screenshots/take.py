@@ -61,7 +61,8 @@ def main() -> int:
         cp.fill('#calc-size-general input[name="demand"]', "150 ft^3 FAD")
         cp.fill('#calc-size-general input[name="dp"]', "1 bar")
         cp.click("#calc-size-general button.run")
-        cp.wait_for_selector('#calc-size-general td[data-key="V_m3"]', timeout=30000)
+        cp.wait_for_selector('#calc-size-general td[data-key="V_m3"]', state="attached", timeout=30000)
+        cp.wait_for_function("() => document.querySelector('#calc-size-general .status').textContent === 'done'")
         cp.screenshot(path=str(HERE / "calc.png"), full_page=True)
 
         wp = browser.new_page(viewport={"width": 1280, "height": 900}, device_scale_factor=1)

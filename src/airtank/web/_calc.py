@@ -91,14 +91,26 @@ def _norm(name: str) -> str:
 _OPT_IN_MSG = re.compile(r"'(--[A-Za-z0-9][A-Za-z0-9-]*)'")
 
 
-def run_calc(group: str | None, command: str, options: dict[str, Any]) -> dict[str, Any]:
-    """Run ``airtank [GROUP] COMMAND --opt=value ... --json`` in-process.
-
-    Returns ``{"command": argv, "result": <the CLI's JSON>}``; raises :class:`CalcError`
-    whose ``param`` is the option named by the CLI's ``error: --opt: ...`` line.
-    """
+def _capture(argv: list[str]) -> tuple[int, str, str]:
     from ..cli.main import main
 
+    out, err = io.StringIO(), io.StringIO()
+    with _LOCK, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main(argv)
+        except Exception as exc:  # an unexpected failure of a calculator: a message, not a 500
+            rc = -1
+            err.write(f"error: the calculation failed ({type(exc).__name__}: {exc}); check the inputs\n")
+    return rc, out.getvalue(), err.getvalue().strip()
+
+
+def run_calc(group: str | None, command: str, options: dict[str, Any], units: str = "si") -> dict[str, Any]:
+    """Run ``airtank [GROUP] COMMAND --opt=value ... --json`` in-process.
+
+    Returns ``{"command": argv, "result": <the CLI's JSON>, "text": <the CLI's table in
+    ``units`` (si or imperial)>, "warnings": stderr}``; raises :class:`CalcError` whose
+    ``param`` is the option named by the CLI's ``error: --opt: ...`` line.
+    """
     entry = find(group, command)
     if entry is None:
         raise CalcError(f"no calculator 'airtank {(group + ' ') if group else ''}{command}'", param="command")
@@ -121,15 +133,7 @@ def run_calc(group: str | None, command: str, options: dict[str, Any]) -> dict[s
         if isinstance(value, bool) or not isinstance(value, str | int | float):
             raise CalcError(f"{opt['flag']}: write the value as a string with its unit", param=name)
         argv.append(f"{opt['flag']}={str(value).strip()}")
-    argv.append("--json")
-    out, err = io.StringIO(), io.StringIO()
-    with _LOCK, contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            rc = main(argv)
-        except Exception as exc:  # an unexpected failure of a calculator: a message, not a 500
-            rc, msg = -1, f"{type(exc).__name__}: {exc}"
-            err.write(f"error: the calculation failed ({msg}); check the inputs\n")
-    text = err.getvalue().strip()
+    rc, stdout, text = _capture([*argv, "--json"])
     if rc != 0:
         line = next((ln for ln in text.splitlines() if ln.startswith("error:")), text or "error: failed")
         msg = line[len("error:"):].strip()
@@ -145,7 +149,9 @@ def run_calc(group: str | None, command: str, options: dict[str, Any]) -> dict[s
             param = "body"
         raise CalcError(msg, param=param)
     try:
-        result = json.loads(out.getvalue())
+        result = json.loads(stdout)
     except ValueError:
-        raise CalcError("the calculator printed no JSON: " + (out.getvalue()[:200] or text), param="body") from None
-    return {"command": ["airtank", *argv], "result": result, "warnings": text}
+        raise CalcError("the calculator printed no JSON: " + (stdout[:200] or text), param="body") from None
+    rc2, human, _ = _capture([*argv, f"--units={'imperial' if units == 'imperial' else 'si'}"])
+    return {"command": ["airtank", *argv, "--json"], "result": result, "text": human if rc2 == 0 else "",
+            "warnings": text}

@@ -100,6 +100,7 @@ class CalcIn(BaseModel):
     options: dict[Annotated[str, Field(max_length=60)], Annotated[str, Field(max_length=400)] | bool | None] = Field(
         default_factory=dict, max_length=40,
         examples=[{"demand": "150 scf", "dp": "1 bar"}])
+    units: Literal["si", "imperial"] = Field("si", description="units of the human-readable table (the JSON stays SI)")
 
 
 class FormField(BaseModel):
@@ -390,7 +391,7 @@ def create_app() -> FastAPI:
         try:
             async with sem:  # --gas real shares the CoolProp states with the engine runs
                 try:
-                    return await asyncio.wait_for(run_in_threadpool(run_calc, group, command, body.options),
+                    return await asyncio.wait_for(run_in_threadpool(run_calc, group, command, body.options, body.units),
                                                   RUN_TIMEOUT_S)
                 except TimeoutError:
                     raise CalcError(f"the calculator did not finish within {RUN_TIMEOUT_S:g} s",

@@ -49,7 +49,7 @@
     st.textContent = "running…";
     const mine = (form._seq = (form._seq || 0) + 1);
     const r = await fetch("/api/calc/" + form.dataset.path, { method: "POST", headers: { "Content-Type": "application/json" },
-                                                            body: JSON.stringify({ options: opts }) });
+                                                            body: JSON.stringify({ options: opts, units: form.querySelector("select.units").value }) });
     const data = await r.json();
     if (mine !== form._seq) return;      // a newer request is on its way
     clear(form);
@@ -80,13 +80,14 @@
     form.querySelector(".dl-csv").href = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
     form.querySelector(".cli").textContent = data.command.map(function (a) { return /\s/.test(a) ? "'" + a + "'" : a; }).join(" ");
     form.querySelector(".warnings").textContent = data.warnings || "";
+    form.querySelector(".human").textContent = data.text || "";
     form.querySelector(".calc-results").hidden = false;
     st.textContent = "done";
   }
 
   forms.forEach(function (form) {
     let timer = null;
-    form.addEventListener("submit", function (ev) { ev.preventDefault(); run(form, false); });
+    form.addEventListener("submit", function (ev) { ev.preventDefault(); clearTimeout(timer); run(form, false); });
     form.addEventListener("input", function () {
       clearTimeout(timer);
       timer = setTimeout(function () { run(form, true); }, 400);

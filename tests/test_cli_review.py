@@ -294,3 +294,27 @@ def test_vehicle_site_pressure_in_psia_is_read(tmp_path, capsys):
 def test_energy_density_reports_a_custom_material_density(capsys):
     d = _json(capsys, "energy", "density", "--pressure", "300 bar(g)", "--material-density", "1600 kg/m3")
     assert d["material"] == "custom" and "density: user input" in d["material_source"]
+
+
+def test_local_poly_batched_equals_the_per_point_fit():
+    # the batched normal equations (a 60 000-sample log fitted 2.6x faster) against lstsq per point
+    import numpy as np
+
+    from airtank.measure.signal import local_poly
+
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.5, 1.5, 400)) * 0.01
+    t[200:] += 1.0  # a gap: windows of different sizes
+    y = 6e5 * np.exp(-t / 2) + rng.normal(0, 300, t.size)
+    f = local_poly(t, y, window=0.2, order=2)
+    h = 0.1
+    for i in (0, 57, 199, 200, 399):
+        sel = np.abs(t - t[i]) <= h
+        x = (t[sel] - t[i]) / h
+        X = np.vander(x, 3, increasing=True)
+        c = np.linalg.lstsq(X, y[sel], rcond=None)[0]
+        r = y[sel] - X @ c
+        cov = (r @ r) / (sel.sum() - 3) * np.linalg.inv(X.T @ X)
+        assert f.y[i] == pytest.approx(c[0], rel=1e-12)  # rtol: normal equations on x in [-1, 1]
+        assert f.dy[i] == pytest.approx(c[1] / h, rel=1e-9)
+        assert f.se_dy[i] == pytest.approx(np.sqrt(cov[1, 1]) / h, rel=1e-9)

@@ -85,10 +85,39 @@ def local_poly(t: np.ndarray, y: np.ndarray, window: float | None = None, order:
     sed = np.zeros(n)
     valid = np.zeros(n, dtype=bool)
     k = order + 1
-    for i in range(n):
-        a, b = lo[i], hi[i]
-        if b - a < order + 2:
+    # batched over the points whose windows hold the same number of samples (normal equations
+    # on x in [-1, 1], well conditioned for order <= 4); the per-point loop below is the fallback
+    L = hi - lo
+    todo = np.zeros(n, dtype=bool)
+    powers = np.arange(k)
+    for m in np.unique(L):
+        if m < order + 2:
             continue
+        group = np.flatnonzero(L == m)
+        for c0 in range(0, group.size, max(1, 200_000 // int(m))):
+            g = group[c0:c0 + max(1, 200_000 // int(m))]
+            J = lo[g][:, None] + np.arange(m)
+            x = (t[J] - t[g][:, None]) / h
+            X = x[..., None] ** powers
+            XtX = np.einsum("glk,glj->gkj", X, X)
+            yy = y[J]
+            Xty = np.einsum("glk,gl->gk", X, yy)
+            cond = np.linalg.cond(XtX)
+            ok = np.isfinite(cond) & (cond < 1e10)
+            todo[g[~ok]] = True
+            if not ok.any():
+                continue
+            g, X, XtX, Xty, yy = g[ok], X[ok], XtX[ok], Xty[ok], yy[ok]
+            inv = np.linalg.inv(XtX)
+            coef = np.einsum("gkj,gj->gk", inv, Xty)
+            r = yy - np.einsum("glk,gk->gl", X, coef)
+            dof = int(m) - k
+            s2 = np.einsum("gl,gl->g", r, r) / dof if dof > 0 else np.zeros(g.size)
+            ys[g], dys[g] = coef[:, 0], coef[:, 1] / h
+            se[g], sed[g] = np.sqrt(s2 * inv[:, 0, 0]), np.sqrt(s2 * inv[:, 1, 1]) / h
+            valid[g] = True
+    for i in np.flatnonzero(todo):
+        a, b = lo[i], hi[i]
         x = (t[a:b] - t[i]) / h
         X = np.vander(x, k, increasing=True)
         coef, _res, rank, _sv = np.linalg.lstsq(X, y[a:b], rcond=None)

@@ -199,7 +199,7 @@ def _circuits(circuits: Any, p_atm: float, brake_valve: Any, p_secondary: float 
             raise InputError(f"{where}.vehicle {vehicle!r}: use {', '.join(_VEHICLES)}", param=f"{where}.vehicle")
         ps = cd.get("p_secondary")
         psec = c.p_abs(ps, f"{where}.p_secondary", p_atm) if ps is not None else p_secondary
-        if ps is not None and not psec > p_atm:
+        if ps is not None and psec is not None and not psec > p_atm:
             raise InputError(f"{where}.p_secondary {psec / 1e5:.4g} bar(a) is not above the atmospheric pressure: "
                              "give it as gauge, e.g. '4.5 bar(g)'", param=f"{where}.p_secondary")
         valve = c.component(cd.get("brake_valve", brake_valve), f"{where}.brake_valve")

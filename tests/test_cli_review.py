@@ -320,9 +320,7 @@ def test_local_poly_batched_equals_the_per_point_fit():
         assert f.se_dy[i] == pytest.approx(np.sqrt(cov[1, 1]) / h, rel=1e-9)
 
 
-# ------------------------------------------- found here, owned by units.py (not fixed) ---
-@pytest.mark.xfail(strict=True, reason="units.mass_flow builds its hint from an empty unit: "
-                   "\"write '100  ANR', '100 N' (normal)\" -- owner: units.py")
+# ------------------------------------------- found here, fixed in units.py ---
 def test_units_mass_flow_without_unit_message():
     from airtank.errors import InputError
     from airtank.units import mass_flow

@@ -437,6 +437,10 @@ def mass_flow(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFA
     if not isinstance(value, str):
         return quantity(value, "kg/s", param, what=what, nonnegative=nonnegative)
     num, unit, tag = _split_reference(value, param)
+    if not unit:
+        raise InputError(
+            f"{param or what} {value!r} has no unit: write e.g. '{num:g} g/s', '{num:g} L/min ANR', "
+            f"'{num:g} Nm3/h' or '{num:g} scfm'", param=param)
     ureg = _ureg()
     try:
         dim = ureg.Quantity(1.0, _normalise_unit(unit)).dimensionality
@@ -466,6 +470,9 @@ def air_mass(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFAU
     if not isinstance(value, str):
         return quantity(value, "kg", param, what=what, nonnegative=True)
     num, unit, tag = _split_reference(value, param)
+    if not unit:
+        raise InputError(f"{param or what} {value!r} has no unit: write e.g. '{num:g} kg', '{num:g} m3 FAD' "
+                         f"or '{num:g} Nm3'", param=param)
     if tag is None:
         return quantity(f"{num} {unit}", "kg", param, what=what, nonnegative=True)
     V = quantity(f"{num} {unit}", "m^3", param, what=what, nonnegative=True)

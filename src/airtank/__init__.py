@@ -43,6 +43,12 @@ _EXPORTS: dict[str, str] = {
     "tank_to_tank": "airtank.sim.api",
     "flow_rate": "airtank.sim.api",
     "TankResult": "airtank.sim.result",
+    "discharge_time": "airtank.sim.closed",
+    "charge_time": "airtank.sim.closed",
+    "discharge_pressure": "airtank.sim.closed",
+    "charge_pressure": "airtank.sim.closed",
+    "review_charge": "airtank.sim.closed",
+    "review_discharge": "airtank.sim.closed",
     # --- calculators (issue 3) ---
     "general_volume": "airtank.calc.sizing",
     "dedicated_volume": "airtank.calc.sizing",

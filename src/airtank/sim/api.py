@@ -350,16 +350,22 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(pb, tamb, "back")],
                   [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, P0, t0, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium="pressure" if pu is None else False,
-              tau=_tau(g, V, P0, t0, comp))
-    reached = bool(pu is not None and raw.stopped)
-    if pu is not None and not reached:
-        raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {tm:g} s",
-                         param="until")
-    t_end = float(raw.t[-1])
+    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, P0, t0, comp))
     inputs = {"p0_Pa": P0, "until_Pa": pu, "back_Pa": pb, "V_m3": V, "T0_K": t0, "ambient_K": tamb,
               "outlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None}
     return _finish("discharge", net, raw, t_end, reached, {"outlet": 0}, assumptions, inputs, points)
+
+
+def _run_until(net: Network, t_max: float, pu: float | None, rtol: float, tau: float) -> tuple[Any, bool, float]:
+    """Run to the stop pressure ``pu`` (an error if the run ends first) or, without one, to
+    mechanical equilibrium or ``t_max``; returns (raw run, reached, end time [s])."""
+    raw = run(net, t_max, Stop(0, pu) if pu is not None else None, rtol=rtol,
+              equilibrium="pressure" if pu is None else False, tau=tau)
+    reached = bool(pu is not None and raw.stopped)
+    if pu is not None and not reached:
+        raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {t_max:g} s",
+                         param="until")
+    return raw, reached, float(raw.t[-1])
 
 
 def _tmax(t_max: Any, g: Any, V: float, p: float, T: float, comp: Any) -> float:
@@ -417,13 +423,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
                   [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out, d_in=[_d_eff(comp)])
     tm = _tmax(t_max, g, V, ps, ts, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium="pressure" if pu is None else False,
-              tau=_tau(g, V, ps, ts, comp))
-    reached = bool(pu is not None and raw.stopped)
-    if pu is not None and not reached:
-        raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {tm:g} s",
-                         param="until")
-    t_end = float(raw.t[-1])
+    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, ps, ts, comp))
     inputs = {"p0_Pa": P0, "until_Pa": pu, "supply_Pa": ps, "T_supply_K": ts, "V_m3": V, "T0_K": t0,
               "ambient_K": tamb, "inlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None}
     return _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions, inputs, points)
@@ -542,10 +542,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     net = Network([TankNode(V1, P1, t1, ves1, "tank1"), TankNode(V2, P2, t2, ves2, "tank2")], [],
                   [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out, d_in=[0.0, _d_eff(comp)])
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
-    raw = run(net, tm, Stop(0, pu) if pu is not None else None, rtol=rtol, equilibrium="pressure" if pu is None else False,
-              tau=_tau(g, min(V1, V2), P1, t1, comp))
-    reached = bool(pu is not None and raw.stopped)
-    t_end = float(raw.t[-1])
+    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, min(V1, V2), P1, t1, comp))
     inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,
               "ambient_K": tamb, "component": comp.to_dict(), "until_Pa": pu, "n": nn}
     return _finish("transfer", net, raw, t_end, reached, {"transfer": 0}, assumptions, inputs, points,

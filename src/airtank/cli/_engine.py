@@ -13,6 +13,17 @@ _SPEC = ("Component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45[, m=0.5]', 'd=3 mm, cd
          "'nozzle, d=3 mm, cd=0.84', 'S=5 mm2', 'cv=0.6', 'kv=0.5'; ';' = series, '|' = parallel.")
 _GEOM = "Vessel 'D=0.2 m, L=0.515 m[, wall=8 mm][, orientation=vertical][, material=steel]'."
 
+# options shared by the run commands (one definition: same name, default and help everywhere)
+_THERMAL = typer.Option(None, "--thermal", help=_T)
+_N = typer.Option(None, "--n", help="Polytropic index (with --thermal polytropic).")
+_AMBIENT = typer.Option(None, "--ambient", help="Ambient temperature.")
+_GAS = typer.Option("auto", "--gas", help="auto | ideal | real.")
+_FLUID = typer.Option("air", "--fluid", help="air | nitrogen.")
+_H_OUT = typer.Option(5.0, "--h-out", help="Outer heat-transfer coefficient [W/(m2 K)].")
+_JSON = typer.Option(False, "--json", help="Print one JSON object (SI units).")
+_CSV = typer.Option(None, "--csv", help="Write the time series as CSV.")
+_PLOT = typer.Option(None, "--plot", help="Write a plot (.html).")
+
 
 def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: str) -> None:
     if csv:
@@ -53,17 +64,17 @@ def register(app: typer.Typer) -> None:
         outlet: str = typer.Option(..., "--outlet", help=_SPEC),
         volume: str = typer.Option(None, "--volume", help="Tank volume, e.g. '50 L'."),
         vessel: str = typer.Option(None, "--vessel", help=_GEOM),
-        thermal: str = typer.Option(None, "--thermal", help=_T),
-        n: float = typer.Option(None, "--n", help="Polytropic index (with --thermal polytropic)."),
+        thermal: str = _THERMAL,
+        n: float = _N,
         T0: str = typer.Option(None, "--T0", help="Initial gas temperature, e.g. '20 degC'."),
-        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
-        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
-        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        ambient: str = _AMBIENT,
+        gas: str = _GAS,
+        fluid: str = _FLUID,
         t_max: str = typer.Option(None, "--t-max", help="Longest simulated time, e.g. '10 min'."),
-        h_out: float = typer.Option(5.0, "--h-out", help="Outer heat-transfer coefficient [W/(m2 K)]."),
-        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
-        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
-        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+        h_out: float = _H_OUT,
+        json_: bool = _JSON,
+        csv: str = _CSV,
+        plot: str = _PLOT,
     ) -> None:
         """Discharge a tank through an outlet component (review §5.2)."""
         from airtank.sim.api import discharge
@@ -82,17 +93,17 @@ def register(app: typer.Typer) -> None:
         inlet: str = typer.Option(..., "--inlet", help=_SPEC),
         volume: str = typer.Option(None, "--volume", help="Tank volume, e.g. '50 L'."),
         vessel: str = typer.Option(None, "--vessel", help=_GEOM),
-        thermal: str = typer.Option(None, "--thermal", help=_T),
-        n: float = typer.Option(None, "--n", help="Polytropic index (with --thermal polytropic)."),
+        thermal: str = _THERMAL,
+        n: float = _N,
         T0: str = typer.Option(None, "--T0", help="Initial gas temperature."),
-        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
-        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
-        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        ambient: str = _AMBIENT,
+        gas: str = _GAS,
+        fluid: str = _FLUID,
         t_max: str = typer.Option(None, "--t-max", help="Longest simulated time."),
-        h_out: float = typer.Option(5.0, "--h-out", help="Outer heat-transfer coefficient [W/(m2 K)]."),
-        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
-        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
-        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+        h_out: float = _H_OUT,
+        json_: bool = _JSON,
+        csv: str = _CSV,
+        plot: str = _PLOT,
     ) -> None:
         """Charge a tank from a supply through an inlet component (review §5.1)."""
         from airtank.sim.api import charge
@@ -114,15 +125,15 @@ def register(app: typer.Typer) -> None:
         T_supply: str = typer.Option(None, "--T-supply", help="Supply temperature."),
         volume: str = typer.Option(None, "--volume", help="Tank volume."),
         vessel: str = typer.Option(None, "--vessel", help=_GEOM),
-        thermal: str = typer.Option(None, "--thermal", help=_T),
-        n: float = typer.Option(None, "--n", help="Polytropic index."),
+        thermal: str = _THERMAL,
+        n: float = _N,
         T0: str = typer.Option(None, "--T0", help="Initial gas temperature."),
-        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
-        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
-        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
-        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
-        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
-        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+        ambient: str = _AMBIENT,
+        gas: str = _GAS,
+        fluid: str = _FLUID,
+        json_: bool = _JSON,
+        csv: str = _CSV,
+        plot: str = _PLOT,
     ) -> None:
         """Charge and discharge at once (supply → inlet → tank → outlet), with the steady state."""
         from airtank.sim.api import charge_discharge
@@ -142,16 +153,16 @@ def register(app: typer.Typer) -> None:
         vessel: str = typer.Option(None, "--vessel", help=_GEOM + " (tank 1)"),
         vessel_2: str = typer.Option(None, "--vessel-2", help="Vessel of tank 2."),
         until: str = typer.Option(None, "--until", help="Stop when tank 1 reaches this pressure."),
-        thermal: str = typer.Option(None, "--thermal", help=_T),
-        n: float = typer.Option(None, "--n", help="Polytropic index."),
+        thermal: str = _THERMAL,
+        n: float = _N,
         T0: str = typer.Option(None, "--T0", help="Initial temperature of tank 1."),
         T0_2: str = typer.Option(None, "--T0-2", help="Initial temperature of tank 2."),
-        ambient: str = typer.Option(None, "--ambient", help="Ambient temperature."),
-        gas: str = typer.Option("auto", "--gas", help="auto | ideal | real."),
-        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
-        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
-        csv: str = typer.Option(None, "--csv", help="Write the time series as CSV."),
-        plot: str = typer.Option(None, "--plot", help="Write a plot (.html)."),
+        ambient: str = _AMBIENT,
+        gas: str = _GAS,
+        fluid: str = _FLUID,
+        json_: bool = _JSON,
+        csv: str = _CSV,
+        plot: str = _PLOT,
     ) -> None:
         """Tank-to-tank transfer through a component, until a pressure or equalisation."""
         from airtank.sim.api import tank_to_tank
@@ -167,10 +178,10 @@ def register(app: typer.Typer) -> None:
         p1: str = typer.Option(..., "--p1", help="Upstream pressure, e.g. '6 bar(g)'."),
         p2: str = typer.Option(..., "--p2", help="Downstream pressure."),
         T1: str = typer.Option(None, "--T1", help="Upstream temperature (default 20 °C)."),
-        fluid: str = typer.Option("air", "--fluid", help="air | nitrogen."),
+        fluid: str = _FLUID,
         gas: str = typer.Option("ideal", "--gas", help="ideal | real | auto."),
         p_atm: str = typer.Option(None, "--p-atm", help="Atmospheric pressure for gauge values."),
-        json_: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
+        json_: bool = _JSON,
     ) -> None:
         """Mass flow through a component at given pressures (ISO 6358), with its regime."""
         from airtank.sim.api import flow_rate

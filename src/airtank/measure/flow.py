@@ -341,7 +341,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         def resid(x: np.ndarray) -> np.ndarray:
             return model(x) - pp
     else:  # heat-transfer: the engine
-        from ..flow.components import ISO6358, orifice_K
+        from ..flow.components import ISO6358
         from ..sim.engine import Link, Network, Reservoir, TankNode, run
         from ..sim.tank import parse_vessel, vessel_for_volume
 
@@ -364,8 +364,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
                               [Link(0, 1, comp, "outlet")], gas_, "heat-transfer", None, T_amb, h_out)
             else:
                 net = Network([TankNode(V, p0, T0v, ves, "tank")], [Reservoir(p_ref, Ts, "supply")],
-                              [Link(1, 0, comp, "inlet")], gas_, "heat-transfer", None, T_amb, h_out,
-                              d_in=[math.sqrt(4 * C / (math.pi * orifice_K()))])
+                              [Link(1, 0, comp, "inlet")], gas_, "heat-transfer", None, T_amb, h_out)
             raw = run(net, float(tt[-1]) * 1.0001 + 1e-9, None, rtol=1e-7)
             Y = raw.sol(tt)
             if gmodel == "ideal":

@@ -15,7 +15,6 @@ what ``airtank ... --json`` prints.
 from __future__ import annotations
 
 import itertools
-import math
 from typing import Any
 
 import numpy as np
@@ -25,25 +24,15 @@ from ..errors import InputError
 from ..flow.spec import component as parse_component
 from ..gas import get_gas
 from ..units import pressure, quantity, temperature
-from .engine import THERMAL, Link, Model, Network, Reservoir, Stop, TankNode, run
+from . import thermal as _thermal_models
+from .engine import Link, Model, Network, Reservoir, Stop, TankNode, run
 from .result import TankResult
 from .tank import Vessel, parse_vessel, vessel_for_volume
 
 __all__ = ["charge", "charge_discharge", "discharge", "flow_rate", "tank_to_tank"]
 
-_THERMAL_ALIASES = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
-                    "iso": "isothermal", "adiabatic": "adiabatic", "polytropic": "polytropic"}
-
-
 def _thermal(thermal: str | None, assumptions: list[str]) -> str:
-    if thermal is None:
-        assumptions.append("thermal model not given: heat-transfer (natural/forced convection inside, wall, 5 W/(m2 K) outside)")
-        return "heat-transfer"
-    t = str(thermal).strip().lower()
-    t = _THERMAL_ALIASES.get(t, t)
-    if t not in THERMAL:
-        raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(THERMAL)}", param="thermal")
-    return t
+    return _thermal_models.resolve(thermal, context="engine", assumptions=assumptions)
 
 
 def _tank_geometry(volume: Any, vessel: Any, thermal: str, assumptions: list[str],
@@ -59,7 +48,7 @@ def _tank_geometry(volume: Any, vessel: Any, thermal: str, assumptions: list[str
         assumptions.extend(ves.assumed)
         return ves.V, ves
     V = quantity(volume, "m^3", pv, what="tank volume", positive=True)
-    if thermal == "heat-transfer":
+    if _thermal_models.get(thermal).needs_vessel:
         ves = vessel_for_volume(V)
         assumptions.extend(ves.assumed)
         return V, ves
@@ -136,34 +125,14 @@ def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]
     return temperature(T0, "T0"), amb
 
 
-def _d_eff(comp: Any) -> float:
-    """Effective inlet jet diameter [m] from a component (for the forced-convection term)."""
-    if hasattr(comp, "d"):
-        return float(comp.d) * math.sqrt(getattr(comp, "cd", 1.0))
-    C = getattr(comp, "C", None)
-    if C is None and hasattr(comp, "equivalent"):
-        C = comp.equivalent().C
-    if C is None:
-        return 0.0
-    from ..flow.components import orifice_K
-
-    return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
-
-
 def _n(n: Any, thermal: str) -> float | None:
-    if thermal != "polytropic":
+    if not _thermal_models.get(thermal).needs_n:
         if n is not None:
             raise InputError(f"--n is only used with --thermal polytropic (got thermal={thermal})", param="n")
         return None
     if n is None:
         raise InputError("thermal model 'polytropic' needs the polytropic index: add e.g. --n 1.3", param="n")
-    try:
-        nv = float(n)
-    except (TypeError, ValueError):
-        raise InputError(f"polytropic index n must be a number, got {n!r}", param="n") from None
-    if not (1.0 <= nv <= 2.0):
-        raise InputError(f"polytropic index n = {nv:g} is outside [1, 2] (1 isothermal, 1.4 adiabatic air)", param="n")
-    return nv
+    return _thermal_models.check_n(n)
 
 
 def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.ndarray]:
@@ -180,7 +149,7 @@ def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.n
     Qout = np.zeros_like(P)
     Y = raw.sol(ts)
     links = model.net.links
-    ht = model.net.thermal == "heat-transfer"
+    ht = model.tm.has_wall
     for k in range(ts.size):
         y = Y[:, k]
         st = model.states(y)
@@ -421,7 +390,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, **({"until": pu} if pu else {})}, [t0, tamb, ts], assumptions)
     _note_component(comp, assumptions, "inlet")
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
-                  [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out, d_in=[_d_eff(comp)])
+                  [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, ps, ts, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, ps, ts, comp))
     inputs = {"p0_Pa": P0, "until_Pa": pu, "supply_Pa": ps, "T_supply_K": ts, "V_m3": V, "T0_K": t0,
@@ -489,8 +458,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     _note_component(cin, assumptions, "inlet")
     _note_component(cout, assumptions, "outlet")
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply"), Reservoir(pb, tamb, "back")],
-                  [Link(1, 0, cin, "inlet"), Link(0, 2, cout, "outlet")], g, thermal_, nn, tamb, h_out,
-                  d_in=[_d_eff(cin)])
+                  [Link(1, 0, cin, "inlet"), Link(0, 2, cout, "outlet")], g, thermal_, nn, tamb, h_out)
     tau = min(_tau(g, V, ps, ts, cin), _tau(g, V, max(P0, p_ss), t0, cout))
     if duration is not None:
         tm = quantity(duration, "s", "duration", what="duration", positive=True)
@@ -540,7 +508,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
                          f"{p_eq_iso / 1e5:.6g} and p0 {P1 / 1e5:.6g} bar(a)", param="until")
     _note_component(comp, assumptions, "component")
     net = Network([TankNode(V1, P1, t1, ves1, "tank1"), TankNode(V2, P2, t2, ves2, "tank2")], [],
-                  [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out, d_in=[0.0, _d_eff(comp)])
+                  [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, min(V1, V2), P1, t1, comp))
     inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,

@@ -27,15 +27,18 @@ choked/subsonic/laminar switch of every component and at the stop pressure.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..errors import ConvergenceError, InputError, ModelRangeError
+from . import physics
+from . import thermal as _thermal
 from .tank import Vessel
 
-THERMAL = ("isothermal", "adiabatic", "polytropic", "heat-transfer")
+#: the engine's thermal models, from the registry (:mod:`airtank.sim.thermal`)
+THERMAL = _thermal.names("engine")
 
 #: right-hand-side evaluations after which DOP853 hands a (stiff) run to LSODA
 STIFF_CALLS = 20_000
@@ -89,11 +92,10 @@ class Network:
     reservoirs: list[Reservoir]
     links: list[Link]
     gas: Any
-    thermal: str = "heat-transfer"
+    thermal: str = _thermal.DEFAULTS["engine"]
     n: float | None = None
     T_amb: float = 293.15
     h_out: float = 5.0
-    d_in: list[float] = field(default_factory=list)  # effective inlet diameter per tank [m]
 
     def node_is_tank(self, i: int) -> bool:
         return i < len(self.tanks)
@@ -111,87 +113,116 @@ class RawRun:
     rhs_calls: int = 0
 
 
-def _poly_T(gas: Any, rho: float, p_ref: float, rho_ref: float, n: float) -> tuple[float, float]:
-    p = p_ref * (rho / rho_ref) ** n
-    if gas.name == "ideal":
-        return p / (rho * gas.R), p
-    return gas.T_from_rho_p(rho, p), p
+def jet_diameter(comp: Any) -> float:
+    """Effective diameter [m] of the jet a component blows into a downstream tank (0: no
+    jet term), from the component itself (``comp.jet_diameter``)."""
+    d = getattr(comp, "jet_diameter", None)
+    if d is not None:
+        return float(d)
+    if hasattr(comp, "d"):
+        return float(comp.d) * math.sqrt(getattr(comp, "cd", 1.0))
+    C = getattr(comp, "C", None)
+    if C is None and hasattr(comp, "equivalent"):
+        C = comp.equivalent().C
+    if C is None:
+        return 0.0
+    from ..flow.components import orifice_K
+
+    return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
+
+
+def _accepts_kz(comp: Any) -> bool:
+    import inspect
+
+    try:
+        return "kz" in inspect.signature(comp.qm).parameters
+    except (TypeError, ValueError):
+        return False
 
 
 class Model:
     """Right-hand side and helpers for a :class:`Network` (state: m, T, T_w per tank, then
-    cumulative H_in, H_out, Q, m_in, m_out per tank)."""
+    cumulative H_in, H_out, Q, m_in, m_out, W_in, W_out per tank).  The rates of each tank
+    come from its thermal model (:mod:`airtank.sim.thermal`) and the kernel
+    (:mod:`airtank.sim.physics`); nothing is written into the gas backend or the
+    components during a run."""
 
     NS = 3  # m, T, Tw
     NC = 7  # H_in, H_out, Q, m_in, m_out, W_in, W_out (flow work p/ρ·dm)
 
     def __init__(self, net: Network) -> None:
-        if net.thermal not in THERMAL:
-            raise InputError(f"unknown thermal model {net.thermal!r}: use {', '.join(THERMAL)}", param="thermal")
-        if net.thermal == "polytropic":
+        name = _thermal.resolve(net.thermal)
+        tm = _thermal.get(name)
+        if tm.needs_n:
             if net.n is None:
-                raise InputError("thermal model 'polytropic' needs the polytropic index n (e.g. --n 1.3)", param="n")
-            if not (0.5 <= net.n <= 2.0):
-                raise InputError(f"polytropic index n = {net.n:g} is outside [0.5, 2]", param="n")
+                raise InputError(f"thermal model '{name}' needs the polytropic index n (e.g. --n 1.3)", param="n")
+            _thermal.check_n(net.n)
         if not (math.isfinite(net.h_out) and net.h_out >= 0.0):
             raise InputError(f"outer heat-transfer coefficient h_out = {net.h_out!r} W/(m2 K) must be a finite "
                              "number >= 0", param="h_out")
         if not (math.isfinite(net.T_amb) and net.T_amb > 0.0):
             raise InputError(f"ambient temperature {net.T_amb!r} K must be positive", param="ambient")
         self.net = net
+        self.tm = tm
         self.n_poly = float(net.n) if net.n is not None else 1.0
         g = net.gas
         self.nt = len(net.tanks)
         self.res_h = [g.h_pT(r.p, r.T) for r in net.reservoirs]
         self.res_pv = [r.p / g.rho(r.p, r.T) for r in net.reservoirs]
         self.real = g.name != "ideal"
-        self.res_kz: dict[tuple[float, float], tuple[float, float]] = {}
-        if self.real:
-            for r in net.reservoirs:
+        # (κ, Z) of the reservoirs, passed to the components that use them (nozzles)
+        self.res_kz: list[tuple[float, float]] = []
+        for r in net.reservoirs:
+            if self.real:
                 rho_r = g.rho(r.p, r.T)
-                self.res_kz[(r.p, r.T)] = (g.kappa(r.p, r.T), r.p / (rho_r * g.R * r.T))
-            g.kz_cache = dict(self.res_kz)
-        self.rho_ref = [t_.p0 / 1.0 for t_ in net.tanks]
+                self.res_kz.append((g.kappa(r.p, r.T), r.p / (rho_r * g.R * r.T)))
+            else:
+                self.res_kz.append((g.kappa(r.p, r.T), 1.0))
         self.rho0 = [g.rho(t_.p0, t_.T0) for t_ in net.tanks]
         self.calls = 0
         self.bad_trials = 0
-        ves = []
-        for tk in net.tanks:
-            ves.append(tk.vessel)
-        self.vessels = ves
-        self.d_in = list(net.d_in) + [0.0] * (self.nt - len(net.d_in))
-        # wall data per tank (heat-transfer): characteristic length, inner/outer area, m c, D
-        self.wall: list[tuple[float, float, float, float, float]] = []
-        if net.thermal == "heat-transfer":
-            from ..thermo.heat import h_inner
-
-            self._h_inner = h_inner
-            for i, v in enumerate(ves):
-                if v is None:
-                    raise InputError(f"tank '{net.tanks[i].name}' needs a vessel geometry for the heat-transfer model",
-                                     param="vessel")
-                self.wall.append((v.L_char, v.A_inner, v.A_outer, v.wall_mass * v.wall_cp, v.D))
+        self.vessels = [tk.vessel for tk in net.tanks]
+        self.kz_links = [_accepts_kz(lk.component) for lk in net.links]
+        self.jet_d = [jet_diameter(lk.component) for lk in net.links] if tm.has_wall else [0.0] * len(net.links)
+        # wall data per tank (heat-transfer): natural-convection length, vessel diameter (the
+        # jets' length scale), inner/outer area, wall heat capacity m c
+        self.wall: list[tuple[float, float, float, float, float] | None] = []
+        for i, v in enumerate(self.vessels):
+            if not tm.needs_vessel:
+                self.wall.append(None)
+                continue
+            if v is None:
+                raise InputError(f"tank '{net.tanks[i].name}' needs a vessel geometry for the {name} model",
+                                 param="vessel")
+            self.wall.append((v.L_char, v.D, v.A_inner, v.A_outer, v.wall_mass * v.wall_cp))
 
     # -- state helpers ------------------------------------------------------------------
     def y0(self) -> np.ndarray:
         y = []
         for i, tk in enumerate(self.net.tanks):
-            y += [self.rho0[i] * tk.V, tk.T0, tk.T0 if self.net.thermal == "heat-transfer" else self.net.T_amb]
+            y += [self.rho0[i] * tk.V, tk.T0, tk.T0 if self.tm.has_wall else self.net.T_amb]
         y += [0.0] * (self.NC * self.nt)
         return np.array(y, dtype=float)
+
+    def _T(self, i: int, rho: float, T_state: float) -> float:
+        """Gas temperature of tank i: imposed by a fixed-T model, else the state."""
+        if not self.tm.fixed_T:
+            return T_state
+        tk = self.net.tanks[i]
+        return float(self.tm.imposed_T(self.net.gas, rho, tk.T0, tk.p0, self.rho0[i], self.n_poly))
 
     def tank_state(self, y: np.ndarray, i: int) -> tuple[float, float, float, float]:
         """(p, T, rho, Tw) of tank i from the state vector."""
         tk = self.net.tanks[i]
-        m, T, Tw = y[3 * i], y[3 * i + 1], y[3 * i + 2]
+        m, Tw = y[3 * i], y[3 * i + 2]
         rho = m / tk.V
-        if self.net.thermal == "isothermal":
-            T = tk.T0
-        elif self.net.thermal == "polytropic":
-            T, p = _poly_T(self.net.gas, rho, tk.p0, self.rho0[i], self.n_poly)
-            return p, T, rho, Tw
-        if not (rho > 0.0 and T > 0.0):
+        if not rho > 0.0:
+            raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg)")
+        T = self._T(i, rho, y[3 * i + 1])
+        if not T > 0.0:
             raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {m:g} kg, T = {T:g} K)")
+        if self.tm.fixed_T:
+            return float(self.tm.imposed_p(self.net.gas, rho, T, tk.p0, self.rho0[i], self.n_poly)), T, rho, Tw
         return self.net.gas.pressure(rho, T), T, rho, Tw
 
     def pressures(self, y: np.ndarray) -> list[float]:
@@ -205,47 +236,52 @@ class Model:
         return r.p, r.T
 
     def states(self, y: np.ndarray) -> list[tuple[float, float, float, float]]:
-        """(p, T, rho, Tw) of every tank; for real gas also refreshes the (κ, Z) cache the
-        nozzles use (one CoolProp update per tank)."""
+        """(p, T, rho, Tw) of every tank."""
+        return [self.tank_state(y, i) for i in range(self.nt)]
+
+    def _kz(self, y: np.ndarray, j: int, p: float, T: float, rho: float) -> tuple[float, float]:
         g = self.net.gas
-        out = []
-        cache = dict(self.res_kz) if self.real else None
-        for i in range(self.nt):
-            if self.real and self.net.thermal != "polytropic":
-                tk = self.net.tanks[i]
-                rho = y[3 * i] / tk.V
-                T = tk.T0 if self.net.thermal == "isothermal" else y[3 * i + 1]
-                if not (rho > 0.0 and T > 0.0):
-                    raise ModelRangeError(f"tank '{tk.name}' state left the physical range (m = {y[3 * i]:g} kg, T = {T:g} K)")
-                p, _u, _h, cv, _d, cp = g.props_cp(rho, T)
-                out.append((p, T, rho, y[3 * i + 2]))
-                assert cache is not None
-                cache[(p, T)] = (cp / cv, p / (rho * g.R * T))
-            else:
-                out.append(self.tank_state(y, i))
-        if cache is not None:
-            g.kz_cache = cache
-        return out
+        if j >= self.nt:
+            return self.res_kz[j - self.nt]
+        if not self.real:
+            return g.kappa(p, T), 1.0
+        _p, _u, _h, cv, _d, cp = g.props_cp(rho, T)
+        return cp / cv, p / (rho * g.R * T)
+
+    def _kz_of(self, st: list[Any], j: int, p: float, T: float) -> tuple[float, float]:
+        """(κ, Z) of node j from the right-hand side's tank states (cp/cv and p/(ρRT))."""
+        if j >= self.nt:
+            return self.res_kz[j - self.nt]
+        if not self.real:
+            return self.net.gas.kappa(p, T), 1.0
+        s_ = st[j]
+        return s_[9] / s_[6], p / (s_[2] * self.net.gas.R * T)
+
+    def _qm(self, li: int, pa: float, Ta: float, pb: float, Tb: float,
+            kz: tuple[tuple[float, float], tuple[float, float]] | None) -> float:
+        comp = self.net.links[li].component
+        if kz is not None and self.kz_links[li]:
+            return float(comp.qm(pa, Ta, pb, Tb, self.net.gas, kz=kz))
+        return float(comp.qm(pa, Ta, pb, Tb, self.net.gas))
 
     def link_flows(self, t: float, y: np.ndarray,
                    states: list[tuple[float, float, float, float]] | None = None) -> list[float]:
         """Signed mass flow of every link at state y [kg/s]."""
-        g = self.net.gas
         st = self.states(y) if states is None else states
         nt = self.nt
         out = []
-        for lk in self.net.links:
-            if lk.a < nt:
-                pa, Ta = st[lk.a][0], st[lk.a][1]
-            else:
-                r = self.net.reservoirs[lk.a - nt]
-                pa, Ta = r.p, r.T
-            if lk.b < nt:
-                pb, Tb = st[lk.b][0], st[lk.b][1]
-            else:
-                r = self.net.reservoirs[lk.b - nt]
-                pb, Tb = r.p, r.T
-            out.append(lk.component.qm(pa, Ta, pb, Tb, g))
+        for li, lk in enumerate(self.net.links):
+            ends = []
+            for j in (lk.a, lk.b):
+                if j < nt:
+                    p, T, rho, _ = st[j]
+                else:
+                    r = self.net.reservoirs[j - nt]
+                    p, T, rho = r.p, r.T, 0.0
+                ends.append((p, T, rho, j))
+            (pa, Ta, ra, ja), (pb, Tb, rb, jb) = ends
+            kz = (self._kz(y, ja, pa, Ta, ra), self._kz(y, jb, pb, Tb, rb)) if self.kz_links[li] else None
+            out.append(self._qm(li, pa, Ta, pb, Tb, kz))
         return out
 
     # -- right-hand side ------------------------------------------------------------------
@@ -254,23 +290,24 @@ class Model:
         net = self.net
         g = net.gas
         nt = self.nt
+        tm = self.tm
         dy = np.zeros_like(y)
-        ht = net.thermal == "heat-transfer"
+        need_cp = tm.has_wall or self.real
         st = []
         for i in range(nt):
             tk = net.tanks[i]
-            m, T, Tw = y[3 * i], y[3 * i + 1], y[3 * i + 2]
+            m, Tw = y[3 * i], y[3 * i + 2]
             rho = m / tk.V
-            if net.thermal == "isothermal":
-                T = tk.T0
-            elif net.thermal == "polytropic":
-                T, _ = _poly_T(g, rho, tk.p0, self.rho0[i], self.n_poly)
-            if not (rho > 0.0 and T > 1.0):
-                # a trial step of the explicit solver overshot: NaN makes it reject the step
+            if not rho > 0.0:
                 self.bad_trials += 1
                 return np.full_like(y, np.nan)
             try:
-                if ht or self.real:
+                T = self._T(i, rho, y[3 * i + 1])
+                if not T > 1.0:
+                    # a trial step of the explicit solver overshot: NaN makes it reject the step
+                    self.bad_trials += 1
+                    return np.full_like(y, np.nan)
+                if need_cp:
                     p, u, h, cv, dudrho, cp = g.props_cp(rho, T)
                 else:
                     p, u, h, cv, dudrho = g.props(rho, T)
@@ -279,11 +316,6 @@ class Model:
                 self.bad_trials += 1
                 return np.full_like(y, np.nan)
             st.append((p, T, rho, Tw, u, h, cv, dudrho, m, cp))
-        if self.real:
-            cache = dict(self.res_kz)
-            for s_ in st:
-                cache[(s_[0], s_[1])] = (s_[9] / s_[6], s_[0] / (s_[2] * g.R * s_[1]))
-            g.kz_cache = cache
         dm = [0.0] * nt
         dH = [0.0] * nt
         Hin = [0.0] * nt
@@ -292,7 +324,8 @@ class Model:
         qout = [0.0] * nt
         Win = [0.0] * nt
         Wout = [0.0] * nt
-        for lk in net.links:
+        nu_jet = [0.0] * nt
+        for li, lk in enumerate(net.links):
             if lk.a < nt:
                 sa = st[lk.a]
                 pa, Ta, ha, pva = sa[0], sa[1], sa[5], sa[0] / sa[2]
@@ -305,7 +338,10 @@ class Model:
             else:
                 r = net.reservoirs[lk.b - nt]
                 pb, Tb, hb, pvb = r.p, r.T, self.res_h[lk.b - nt], self.res_pv[lk.b - nt]
-            q = lk.component.qm(pa, Ta, pb, Tb, g)
+            kz = None
+            if self.kz_links[li]:
+                kz = (self._kz_of(st, lk.a, pa, Ta), self._kz_of(st, lk.b, pb, Tb))
+            q = self._qm(li, pa, Ta, pb, Tb, kz)
             if q == 0.0:
                 continue
             hup = ha if q > 0 else hb
@@ -324,27 +360,20 @@ class Model:
                 Hin[dst] += aq * hup
                 qin[dst] += aq
                 Win[dst] += aq * pvup
+                if self.jet_d[li] > 0.0:
+                    nu_jet[dst] += physics.jet_nusselt(aq, self.jet_d[li], st[dst][1], g.fluid)
         c0 = 3 * nt
         for i in range(nt):
             p, T, rho, Tw, u, h, cv, dudrho, m, cp = st[i]
             tk = net.tanks[i]
-            drho = dm[i] / tk.V
+            dTdt = 0.0
+            if tm.fixed_T:
+                dTdt = tm.imposed_T_rate(g, rho, T, dm[i] / tk.V, tk.T0, tk.p0, self.rho0[i], self.n_poly)
+            dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, dm[i], dH[i], dTdt, nu_jet[i],
+                                  self.wall[i], net.h_out, net.T_amb, g.fluid)
             dy[3 * i] = dm[i]
-            Q = 0.0
-            if net.thermal == "isothermal":
-                Q = dm[i] * u + m * dudrho * drho - dH[i]
-            elif net.thermal == "polytropic":
-                eps = 1e-7 * rho
-                T2, _ = _poly_T(g, rho + eps, tk.p0, self.rho0[i], self.n_poly)
-                dT = (T2 - T) / eps * drho
-                Q = dm[i] * u + m * (cv * dT + dudrho * drho) - dH[i]
-            else:
-                if ht:
-                    L_char, A_in, A_out, mc_wall, D_in = self.wall[i]
-                    hi = self._h_inner(T, Tw, rho, cp, L_char, g.fluid, qin[i], self.d_in[i], D_in)
-                    Q = hi * A_in * (Tw - T)
-                    dy[3 * i + 2] = (net.h_out * A_out * (net.T_amb - Tw) - Q) / mc_wall
-                dy[3 * i + 1] = (dH[i] + Q - dm[i] * u - m * dudrho * drho) / (m * cv)
+            dy[3 * i + 1] = dT
+            dy[3 * i + 2] = dTw
             k = c0 + self.NC * i
             dy[k] = Hin[i]
             dy[k + 1] = Hout[i]

@@ -23,8 +23,9 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 from ..errors import InputError
+from . import physics
 
-__all__ = ["CONTEXTS", "DEFAULTS", "ThermalModel", "describe", "get", "names", "register", "resolve"]
+__all__ = ["CONTEXTS", "DEFAULTS", "ThermalModel", "check_n", "describe", "get", "names", "register", "resolve"]
 
 
 class ThermalModel:
@@ -52,6 +53,33 @@ class ThermalModel:
     has_wall: ClassVar[bool] = False
     fixed_T: ClassVar[bool] = False
     contexts: ClassVar[frozenset[str]] = frozenset()
+
+    # -- hooks into the kernel (airtank.sim.physics); floats or arrays, same code --------
+    @staticmethod
+    def imposed_T(gas: Any, rho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        """The gas temperature a fixed-T model imposes at density ρ [K] (fixed_T only)."""
+        raise NotImplementedError
+
+    @staticmethod
+    def imposed_p(gas: Any, rho: Any, T: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        """The pressure on the imposed path at density ρ and temperature T [Pa abs]
+        (fixed_T only; by default the gas's p(ρ, T))."""
+        return gas.pressure(rho, T)
+
+    @staticmethod
+    def imposed_T_rate(gas: Any, rho: Any, T: Any, drho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        """dT/dt along the imposed path at density rate dρ/dt [K/s] (fixed_T only)."""
+        raise NotImplementedError
+
+    @staticmethod
+    def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
+              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+        """(dT/dt [K/s], dT_w/dt [K/s], Q̇ [W]) of a tank: gas mass m [kg], volume V [m³],
+        state T, T_w, ρ and properties u, c_v, (∂u/∂ρ)_T, c_p; the links' net mass and
+        enthalpy rates dm [kg/s], dH [W]; dTdt the imposed rate (fixed-T models, else 0);
+        nu_jet the inlet jets' Nusselt number; wall = (L_nat, D, A_i, A_o, m_w c_w) [m, m, m²,
+        m², J/K] (heat-transfer only, else None); h_out [W/(m² K)], T_amb [K]."""
+        raise NotImplementedError
 
 
 #: contexts in which thermal models are offered: the engine (single runs, batches,
@@ -93,12 +121,31 @@ class Isothermal(ThermalModel):
     fixed_T = True
     contexts = frozenset(CONTEXTS)
 
+    @staticmethod
+    def imposed_T(gas: Any, rho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        return T0
+
+    @staticmethod
+    def imposed_T_rate(gas: Any, rho: Any, T: Any, drho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        return 0.0 * drho
+
+    @staticmethod
+    def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
+              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+        return 0.0 * dm, 0.0 * dm, physics.heat_for_temperature_rate(m, V, u, cv, dudrho, dm, dH, dTdt)
+
 
 @register
 class Adiabatic(ThermalModel):
     name = "adiabatic"
     summary = "no heat exchanged: the full energy balance of the open tank"
     contexts = frozenset(CONTEXTS)
+
+    @staticmethod
+    def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
+              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+        Q = 0.0 * dm
+        return physics.gas_temperature_rate(m, V, u, cv, dudrho, dm, dH, Q), 0.0 * dm, Q
 
 
 @register
@@ -110,6 +157,31 @@ class Polytropic(ThermalModel):
     fixed_T = True
     contexts = frozenset({"engine", "fit"})
 
+    @staticmethod
+    def imposed_T(gas: Any, rho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        if gas.name == "ideal":
+            return physics.polytropic_temperature(p0, rho0, rho, n, gas.R)
+        return gas.T_from_rho_p(rho, p0 * (rho / rho0) ** n)
+
+    @staticmethod
+    def imposed_p(gas: Any, rho: Any, T: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        return p0 * (rho / rho0) ** n
+
+    @staticmethod
+    def imposed_T_rate(gas: Any, rho: Any, T: Any, drho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
+        if gas.name == "ideal":
+            return physics.polytropic_temperature_rate(n, T, rho, drho)
+        # real gas: the slope of T(ρ) on the polytrope by a forward difference (1e-7 ρ)
+        eps = 1e-7 * rho
+        T2 = gas.T_from_rho_p(rho + eps, p0 * ((rho + eps) / rho0) ** n)
+        return (T2 - T) / eps * drho
+
+    rates = Isothermal.rates
+
+    #: the accepted polytropic index [-]: 1 (isothermal) to 2, bracketing κ = 1.4 of air
+    #: (the review's n = 1.03-1.13 measured in discharge, eq. 57)
+    N_RANGE = (1.0, 2.0)
+
 
 @register
 class HeatTransfer(ThermalModel):
@@ -120,6 +192,28 @@ class HeatTransfer(ThermalModel):
     needs_vessel = True
     has_wall = True
     contexts = frozenset(CONTEXTS)
+
+    @staticmethod
+    def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
+              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+        L_nat, D, A_i, A_o, mc = wall
+        h_i = physics.h_inner_jets(T, Tw, rho, cp, L_nat, fluid, nu_jet, D)
+        Q = physics.wall_heat(h_i, A_i, Tw, T)
+        dT = physics.gas_temperature_rate(m, V, u, cv, dudrho, dm, dH, Q)
+        return dT, physics.wall_temperature_rate(Q, h_out, A_o, T_amb, Tw, mc), Q
+
+
+def check_n(n: Any, param: str = "n") -> float:
+    """The polytropic index as a float, or InputError outside :attr:`Polytropic.N_RANGE`."""
+    lo, hi = Polytropic.N_RANGE
+    try:
+        nv = float(n)
+    except (TypeError, ValueError):
+        raise InputError(f"polytropic index n must be a number, got {n!r}", param=param) from None
+    if not (lo <= nv <= hi):
+        raise InputError(f"polytropic index n = {nv:g} is outside [{lo:g}, {hi:g}] (1 isothermal, 1.4 adiabatic "
+                         "air)", param=param)
+    return nv
 
 
 def names(context: str = "engine") -> tuple[str, ...]:

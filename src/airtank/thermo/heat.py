@@ -37,6 +37,7 @@ gas-temperature RMS error by < 0.6 K).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from ..constants import G0
 
@@ -79,9 +80,40 @@ def nu_natural(Ra: float, Pr: float) -> float:
     return (0.825 + 0.387 * Ra ** (1.0 / 6.0) / (1.0 + (0.492 / Pr) ** (9.0 / 16.0)) ** (8.0 / 27.0)) ** 2
 
 
+def jet_nusselt(qm_in: Any, d_jet: Any, T: Any, fluid: str = "air") -> Any:
+    """Nusselt number of an inlet jet (Woodfield, Monde & Mitsutake 2007) [-]:
+    Nu = 0.56 Re_d^0.67 with Re_d = 4 ṁ/(π d μ(T)), for a jet of effective diameter
+    ``d_jet`` > 0 [m] carrying ``qm_in`` ≥ 0 [kg/s] into gas at T [K] (floats or arrays).
+
+    >>> round(jet_nusselt(0.01, 0.003, 293.15), 2)
+    2216.3
+    """
+    Re = 4.0 * qm_in / (math.pi * d_jet * viscosity(T, fluid))
+    return NU_JET_C * Re**NU_JET_N
+
+
+def h_inner_jets(T: Any, Tw: Any, rho: Any, cp: Any, L: Any, fluid: str = "air", nu_jet: Any = 0.0,
+                 D: Any = 1.0) -> Any:
+    """Inner heat-transfer coefficient [W/(m² K)] from the natural convection over L [m]
+    and the inlet jets' Nusselt number ``nu_jet`` (the sum of :func:`jet_nusselt` over the
+    links blowing into the tank) referred to the vessel's inner diameter D [m]:
+    h = Nu_nat k/L + Nu_jet k/D.  Plain arithmetic on floats or arrays: the form the
+    kernel (:mod:`airtank.sim.physics`) uses for one case or many.
+
+    >>> round(h_inner_jets(280.0, 293.0, 1.2, 1005.0, 0.2), 2)
+    4.08
+    """
+    Tm = 0.5 * (T + Tw)
+    mu = viscosity(Tm, fluid)
+    k = conductivity(Tm, fluid)
+    Ra = G0 * abs(Tw - T) / Tm * L**3 * rho * rho * cp / (mu * k)
+    return nu_natural(Ra, mu * cp / k) * k / L + nu_jet * k / D
+
+
 def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "air",
             qm_in: float = 0.0, d_in: float = 0.0, D: float | None = None) -> float:
-    """Inner heat-transfer coefficient [W/(m² K)] (natural + inlet-jet forced convection).
+    """Inner heat-transfer coefficient [W/(m² K)] (natural + inlet-jet forced convection),
+    for one state and one inlet: :func:`h_inner_jets` with the jet of :func:`jet_nusselt`.
 
     Parameters
     ----------
@@ -96,12 +128,5 @@ def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "
     >>> round(h_inner(280.0, 293.0, 1.2, 1005.0, 0.2), 2)   # still air, ΔT = 13 K
     4.08
     """
-    Tm = 0.5 * (T + Tw)
-    mu = viscosity(Tm, fluid)
-    k = conductivity(Tm, fluid)
-    Ra = G0 * abs(Tw - T) / Tm * L**3 * rho * rho * cp / (mu * k)
-    h = nu_natural(Ra, mu * cp / k) * k / L
-    if qm_in > 0.0 and d_in > 0.0:
-        Re = 4.0 * qm_in / (math.pi * d_in * viscosity(T, fluid))
-        h += NU_JET_C * Re**NU_JET_N * k / (L if D is None else D)
-    return h
+    nu = jet_nusselt(qm_in, d_in, T, fluid) if (qm_in > 0.0 and d_in > 0.0) else 0.0
+    return float(h_inner_jets(T, Tw, rho, cp, L, fluid, nu, L if D is None else D))

@@ -1,0 +1,99 @@
+r"""The one physics kernel of a tank: mass and energy balances, inner heat transfer, wall.
+
+Every engine path — single runs (:mod:`airtank.sim.engine`), batches
+(:mod:`airtank.sim.batch`, and through it the sweeps) and the vehicle's high-pressure tank
+(:mod:`airtank.vehicle.model`) — computes the rates of a tank with these functions and
+with the thermal models of :mod:`airtank.sim.thermal`, which are built from them.  They are
+plain arithmetic on floats or NumPy arrays: one case, or N cases at once, by the same code
+(no branch on values, no Python objects), so that they can later be compiled.
+
+The balances of a rigid tank of volume V holding gas of mass m, temperature T, specific
+internal energy u(ρ, T), ρ = m/V, with the links' net mass rate ṁ = Σ q_in − Σ q_out and
+net enthalpy rate Ḣ = Σ q_in h_up − Σ q_out h (review eqs. 39–45, generalised to the
+full energy balance of an open control volume) and the heat Q̇ from the wall:
+
+.. math::
+
+    \frac{d(m u)}{dt} = \dot H + \dot Q, \qquad
+    m c_v \dot T = \dot H + \dot Q - \dot m\,u
+                   - m \Bigl(\frac{\partial u}{\partial\rho}\Bigr)_T \frac{\dot m}{V}
+
+with (∂u/∂ρ)_T = 0 for the ideal gas.  A thermal model either integrates T from this
+balance (adiabatic: Q̇ = 0; heat transfer: Q̇ = h_i A_i (T_w − T)) or imposes T(t)
+(isothermal, polytropic) and then reports the Q̇ the balance needs for it.  The lumped
+wall: m_w c_w Ṫ_w = h_o A_o (T_amb − T_w) − Q̇.
+
+>>> # 1 kg of ideal air (cv 717.6) at 293.15 K takes 0.01 kg/s at 293.15 K (cp T):
+>>> cv, cp, T = 717.625, 1004.675, 293.15
+>>> round(gas_temperature_rate(1.0, 0.1, cv * T, cv, 0.0, 0.01, 0.01 * cp * T, 0.0), 4)
+1.1726
+>>> round(0.01 * (cp - cv) * T / (1.0 * cv), 4)  # = q (h_in − u) / (m c_v)
+1.1726
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..thermo.heat import h_inner_jets, jet_nusselt
+
+__all__ = [
+    "gas_temperature_rate",
+    "h_inner_jets",
+    "heat_for_temperature_rate",
+    "jet_nusselt",
+    "polytropic_temperature",
+    "polytropic_temperature_rate",
+    "wall_heat",
+    "wall_temperature_rate",
+]
+
+
+def gas_temperature_rate(m: Any, V: Any, u: Any, cv: Any, dudrho: Any, dm: Any, dH: Any, Q: Any) -> Any:
+    """dT/dt of the gas from the energy balance [K/s].
+
+    Parameters
+    ----------
+    m : gas mass [kg];  V : tank volume [m³]
+    u : specific internal energy [J/kg];  cv : isochoric heat capacity [J/(kg K)]
+    dudrho : (∂u/∂ρ)_T [J m³/kg²] (0 for the ideal gas)
+    dm : net mass rate into the tank [kg/s];  dH : net enthalpy rate into the tank [W]
+    Q : heat rate into the gas [W]
+    """
+    return (dH + Q - dm * u - m * dudrho * dm / V) / (m * cv)
+
+
+def heat_for_temperature_rate(m: Any, V: Any, u: Any, cv: Any, dudrho: Any, dm: Any, dH: Any, dTdt: Any) -> Any:
+    """Heat rate [W] the energy balance needs for the gas to follow dT/dt (0 for the
+    isothermal tank, the polytrope's rate for the polytropic one): the inverse of
+    :func:`gas_temperature_rate`.
+
+    >>> heat_for_temperature_rate(1.0, 0.1, 2e5, 717.6, 0.0, 0.0, 0.0, 0.0)
+    0.0
+    """
+    return dm * u + m * (cv * dTdt + dudrho * dm / V) - dH
+
+
+def polytropic_temperature(p0: Any, rho0: Any, rho: Any, n: Any, R: Any) -> Any:
+    """Ideal-gas temperature on the polytrope p/ρⁿ = p0/ρ0ⁿ through the initial state [K]
+    (review eq. 53): T = p0 (ρ/ρ0)ⁿ / (ρ R).
+
+    >>> round(polytropic_temperature(1e5, 1.2, 1.2, 1.3, 287.05), 4)
+    290.3095
+    """
+    return p0 * (rho / rho0) ** n / (rho * R)
+
+
+def polytropic_temperature_rate(n: Any, T: Any, rho: Any, drho: Any) -> Any:
+    """dT/dt along the ideal-gas polytrope [K/s]: (n − 1) T/ρ · dρ/dt."""
+    return (n - 1.0) * T / rho * drho
+
+
+def wall_heat(h_i: Any, A_i: Any, Tw: Any, T: Any) -> Any:
+    """Heat rate from the wall into the gas [W]: h_i A_i (T_w − T)."""
+    return h_i * A_i * (Tw - T)
+
+
+def wall_temperature_rate(Q: Any, h_out: Any, A_out: Any, T_amb: Any, Tw: Any, mc_wall: Any) -> Any:
+    """dT_w/dt of the lumped wall [K/s]: (h_o A_o (T_amb − T_w) − Q̇) / (m_w c_w)."""
+    return (h_out * A_out * (T_amb - Tw) - Q) / mc_wall

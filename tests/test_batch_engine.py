@@ -13,9 +13,9 @@ import airtank
 from airtank.errors import InputError, ModelRangeError
 from airtank.flow.components import ISO6358, Nozzle, Orifice, orifice_C
 from airtank.flow.network import Series
-from airtank.sim.batch import batch_charge, batch_discharge, h_inner_array, nozzle_mass_flow_array
+from airtank.sim.batch import batch_charge, batch_discharge, nozzle_mass_flow_array
 from airtank.sim.tank import Vessel
-from airtank.thermo.heat import h_inner
+from airtank.thermo.heat import h_inner, h_inner_jets, jet_nusselt
 
 THERMALS = [("isothermal", None), ("adiabatic", None), ("polytropic", 1.25), ("heat-transfer", None)]
 
@@ -196,8 +196,11 @@ def test_choked_phase_end():
 @given(T=st.floats(150, 500), Tw=st.floats(150, 500), rho=st.floats(0.01, 60.0), L=st.floats(0.05, 5.0),
        q=st.sampled_from([0.0, 1e-4, 0.3]), d=st.floats(1e-3, 0.1), fluid=st.sampled_from(["air", "nitrogen"]))
 def test_h_inner_array_equals_scalar(T, Tw, rho, L, q, d, fluid):
+    # the kernel's one correlation on arrays (batch) equals its scalar call (single runs);
+    # the jet refers to the vessel diameter D, here L (a horizontal vessel)
     ref = h_inner(T, Tw, rho, 1004.7, L, fluid, q, d)
-    got = h_inner_array(np.array([T, T]), np.array([Tw, Tw]), rho, 1004.7, L, fluid, np.array([q, 0.0]), d)
+    nu = jet_nusselt(np.array([q, 0.0]), d, np.array([T, T]), fluid)
+    got = h_inner_jets(np.array([T, T]), np.array([Tw, Tw]), rho, 1004.7, L, fluid, nu, L)
     assert got[0] == pytest.approx(ref, rel=1e-13)
     assert got[1] == pytest.approx(h_inner(T, Tw, rho, 1004.7, L, fluid), rel=1e-13)
 

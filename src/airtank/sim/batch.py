@@ -35,17 +35,17 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import G0, P_ATM_DEFAULT, T_AMB_DEFAULT
+from ..constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.components import ISO6358, Nozzle, critical_ratio, orifice_C, orifice_K
 from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow
 from ..gas.base import FLUIDS, P_MAX, P_MIN, T_MAX, T_MIN, IdealGas
 from ..gas.select import COLD_CHECK_K
-from ..thermo.heat import NU_JET_C, NU_JET_N, conductivity, nu_natural, viscosity
-from .engine import THERMAL
+from . import physics
+from . import thermal as _thermal
 from .tank import MATERIALS, Vessel, parse_vessel, vessel_for_volume
 
-__all__ = ["COLUMNS", "batch_charge", "batch_discharge", "h_inner_array", "nozzle_mass_flow_array"]
+__all__ = ["COLUMNS", "batch_charge", "batch_discharge", "nozzle_mass_flow_array"]
 
 #: columns of the result table
 COLUMNS = ("case", "time_s", "reached", "status", "p_end_Pa", "T_end_K", "m_end_kg", "Tw_end_K", "T_min_K",
@@ -68,33 +68,6 @@ def _coefficients() -> dict[str, np.ndarray]:
 
 
 # ----------------------------------------------------------------- vectorised models
-def h_inner_array(T: Any, Tw: Any, rho: Any, cp: Any, L: Any, fluid: str = "air", qm_in: Any = 0.0,
-                  d_in: Any = 0.0) -> np.ndarray:
-    """Array twin of :func:`airtank.thermo.heat.h_inner` [W/(m² K)]: the same Churchill–Chu
-    natural convection plus Woodfield inlet jet (0.56 Re_d^0.67 while filling), built from
-    the same transport laws and constants; every argument broadcasts.
-
-    >>> from airtank.thermo.heat import h_inner
-    >>> float(h_inner_array(280.0, 293.0, 1.2, 1005.0, 0.2)) == h_inner(280.0, 293.0, 1.2, 1005.0, 0.2)
-    True
-    """
-    T = np.asarray(T, dtype=float)
-    Tw = np.asarray(Tw, dtype=float)
-    Tm = 0.5 * (T + Tw)
-    mu = viscosity(Tm, fluid)
-    k = conductivity(Tm, fluid)
-    Ra = G0 * np.abs(Tw - T) / Tm * L**3 * rho * rho * cp / (mu * k)
-    Nu: Any = nu_natural(Ra, mu * cp / k)
-    q = np.asarray(qm_in, dtype=float)
-    d = np.asarray(d_in, dtype=float)
-    jet = (q > 0.0) & (d > 0.0)
-    if np.any(jet):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            Re = 4.0 * q / (math.pi * np.where(jet, d, 1.0) * viscosity(T, fluid))
-            Nu = Nu + np.where(jet, NU_JET_C * np.where(jet, Re, 0.0) ** NU_JET_N, 0.0)
-    return np.asarray(Nu * k / L, dtype=float)
-
-
 def nozzle_mass_flow_array(A_eff: Any, p1: Any, T1: Any, p2: Any, kappa: float, R: float,
                            r_lam: float = R_LAM_DEFAULT) -> np.ndarray:
     """Array twin of :class:`airtank.flow.components.Nozzle` flow [kg/s] for p1 ≥ p2
@@ -192,11 +165,12 @@ def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: An
     if not given:
         raise InputError("the tank needs a size: V [m3], vessel (Vessel or SPEC, one or one per case) "
                          "or D, L, wall arrays [m]", param="V")
-    out = {k: np.empty(N) for k in ("V", "Lc", "Ai", "Ao", "mc")}
+    out = {k: np.empty(N) for k in ("V", "Lc", "Dj", "Ai", "Ao", "mc")}
 
     def from_vessels(vs: list[Vessel]) -> None:
         for i, v in enumerate(vs):
             out["V"][i], out["Lc"][i], out["Ai"][i], out["Ao"][i] = v.V, v.L_char, v.A_inner, v.A_outer
+            out["Dj"][i] = v.D
             out["mc"][i] = v.wall_mass * v.wall_cp
 
     if V is not None:
@@ -238,6 +212,7 @@ def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: An
          f"{', '.join(MATERIALS)}")
     # the Vessel's own property code, evaluated on arrays
     out["V"][:] = Vessel.V.fget(ns)  # type: ignore[attr-defined]
+    out["Dj"][:] = ns.D
     ns.V = out["V"]
     out["Ai"][:] = Vessel.A_inner.fget(ns)  # type: ignore[attr-defined]
     out["Ao"][:] = Vessel.A_outer.fget(ns)  # type: ignore[attr-defined]
@@ -253,20 +228,16 @@ def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: An
     return out
 
 
-def _thermal(thermal: str) -> str:
-    t = str(thermal).strip().lower()
-    t = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
-         "iso": "isothermal"}.get(t, t)
-    if t not in THERMAL:
-        raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(THERMAL)}", param="thermal")
-    return t
+def _thermal_name(thermal: str) -> str:
+    return _thermal.resolve(thermal, context="engine")
 
 
 def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: Any, D: Any, L: Any, wall: Any,
              orientation: Any, material: Any, C: Any, b: Any, m: Any, d: Any, cd: Any, nozzle: Any,
              component: Any, T0: Any, ambient: Any, T_supply: Any, thermal: str, n: Any, h_out: Any,
              fluid: str, t_max: Any) -> tuple[dict[str, Any], tuple[int, ...]]:
-    th = _thermal(thermal)
+    th = _thermal_name(thermal)
+    tmodel = _thermal.get(th)
     port = "outlet" if scenario == "discharge" else "inlet"
     oname = "back" if scenario == "discharge" else "supply"
     if until is None:
@@ -285,9 +256,9 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     arrays["T0"], arrays["ambient"] = T0, ambient
     if scenario == "charge":
         arrays["T_supply"] = ambient if T_supply is None else T_supply
-    if th == "polytropic":
+    if tmodel.needs_n:
         if n is None:
-            raise InputError("thermal model 'polytropic' needs the polytropic index n (e.g. n=1.3)", param="n")
+            raise InputError(f"thermal model '{th}' needs the polytropic index n (e.g. n=1.3)", param="n")
         arrays["n"] = n
     elif n is not None:
         raise InputError(f"n is only used with thermal='polytropic' (got thermal={th})", param="n")
@@ -347,7 +318,7 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     if N == 0:
         raise InputError("the batch has no cases", param="p0")
     P: dict[str, Any] = {k: np.ascontiguousarray(np.broadcast_to(v, shape).reshape(-1)) for k, v in num.items()}
-    P.update(_geometry(shape, N, V, vessel, D, L, wall, orientation, material, th == "heat-transfer"))
+    P.update(_geometry(shape, N, V, vessel, D, L, wall, orientation, material, tmodel.needs_vessel))
     # --- checks, in the single-run API's words
     p0a, pu, po = P["p0"], P["until"], P[oname]
 
@@ -385,9 +356,10 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     _bad("m", noz | ((ma > 0) & (ma <= 2)), lambda i: f"subsonic index m = {ma[i]:g} is outside (0, 2]")
     _bad("h_out", P["h_out"] >= 0, lambda i: f"outer heat-transfer coefficient h_out = {P['h_out'][i]:g} W/(m2 K) "
          "must be >= 0")
-    if th == "polytropic":
+    if tmodel.needs_n:
         na = P["n"]
-        _bad("n", (na >= 1) & (na <= 2), lambda i: f"polytropic index n = {na[i]:g} is outside [1, 2] "
+        lo, hi = _thermal.Polytropic.N_RANGE
+        _bad("n", (na >= lo) & (na <= hi), lambda i: f"polytropic index n = {na[i]:g} is outside [{lo:g}, {hi:g}] "
              "(1 isothermal, 1.4 adiabatic air)")
     if "t_max" in P:
         _bad("t_max", P["t_max"] > 0, lambda i: f"t_max = {P['t_max'][i]:g} s must be positive")
@@ -403,13 +375,17 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
 
 # ----------------------------------------------------------------- the batched ODE
 class _Batch:
-    """Right-hand side of N single-tank networks (state (8, N))."""
+    """Right-hand side of N single-tank networks (state (8, N)): the tank rates of the one
+    kernel (:mod:`airtank.sim.physics` through the thermal model of
+    :mod:`airtank.sim.thermal`), on arrays."""
 
     def __init__(self, P: dict[str, Any]) -> None:
         meta = P["_meta"]
         self.scen = meta["scenario"]
         self.th = meta["thermal"]
+        self.tm = _thermal.get(self.th)
         g = meta["gas"]
+        self.gas = g
         self.fluid, self.R, self.cv, self.cp, self.kappa = g.fluid, g.R, g.cv, g.cp, g.kappa(1e5, 293.15)
         self.any_noz, self.all_noz = meta["any_nozzle"], meta["all_nozzle"]
         self.P = P
@@ -418,7 +394,7 @@ class _Batch:
         P["rho0"] = self.rho0
         P["m0"] = self.rho0 * P["V"]
         if self.scen == "charge":
-            # effective inlet jet diameter (sim.api._d_eff): d sqrt(cd) of a nozzle, else from C
+            # effective inlet jet diameter: d sqrt(cd) of a nozzle, else from C (the components' rule)
             with np.errstate(invalid="ignore"):
                 P["d_in"] = np.where(P["nozzle"], P["d"] * np.sqrt(P["cd"]),
                                      np.sqrt(4.0 * P["C"] / (math.pi * orifice_K())))
@@ -437,12 +413,10 @@ class _Batch:
     def state(self, y: np.ndarray, S: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(p, T, rho) from the state."""
         rho = y[0] / S["V"]
-        if self.th == "isothermal":
-            T = S["T0"]
-            return rho * self.R * T, T, rho
-        if self.th == "polytropic":
-            p = S["p0"] * (rho / S["rho0"]) ** S["n"]
-            return p, p / (rho * self.R), rho
+        tm = self.tm
+        if tm.fixed_T:
+            T = tm.imposed_T(self.gas, rho, S["T0"], S["p0"], S["rho0"], S.get("n"))
+            return tm.imposed_p(self.gas, rho, T, S["p0"], S["rho0"], S.get("n")), T, rho
         T = y[1]
         return rho * self.R * T, T, rho
 
@@ -450,37 +424,33 @@ class _Batch:
         m, Tw = y[0], y[2]
         p, T, rho = self.state(y, S)
         cv, cp = self.cv, self.cp
+        tm = self.tm
         dy = np.zeros((_NS, y.shape[1]))
+        nu_jet: Any = 0.0
         if self.scen == "discharge":
             q = self.flow(S, p, T, S["back"])
             dm = -q
             dH = -q * (cp * T)
             dy[4] = -dH  # H_out
             dy[7] = q  # m_out
-            qin = None
         else:
             q = self.flow(S, S["supply"], S["T_supply"], p)
             dm = q
             dH = q * (cp * S["T_supply"])
             dy[3] = dH  # H_in
             dy[6] = q  # m_in
-            qin = q
+            if tm.has_wall:
+                nu_jet = physics.jet_nusselt(q, S["d_in"], T, self.fluid)
         dy[0] = dm
-        u = cv * T
-        if self.th == "isothermal":
-            Q = dm * u - dH
-        elif self.th == "polytropic":
-            drho = dm / S["V"]
-            Q = dm * u + m * cv * ((S["n"] - 1.0) * T / rho * drho) - dH
-        elif self.th == "adiabatic":
-            Q = np.zeros_like(m)
-            dy[1] = (dH - dm * u) / (m * cv)
-        else:
-            hi = h_inner_array(T, Tw, rho, cp, S["Lc"], self.fluid, 0.0 if qin is None else qin,
-                               0.0 if qin is None else S["d_in"])
-            Q = hi * S["Ai"] * (Tw - T)
-            dy[2] = (S["h_out"] * S["Ao"] * (S["ambient"] - Tw) - Q) / S["mc"]
-            dy[1] = (dH + Q - dm * u) / (m * cv)
+        V = S["V"]
+        dTdt: Any = 0.0
+        if tm.fixed_T:
+            dTdt = tm.imposed_T_rate(self.gas, rho, T, dm / V, S["T0"], S["p0"], S["rho0"], S.get("n"))
+        wall = (S["Lc"], S["Dj"], S["Ai"], S["Ao"], S["mc"]) if tm.has_wall else None
+        dT, dTw, Q = tm.rates(m, V, T, Tw, rho, cv * T, cv, 0.0, cp, dm, dH, dTdt, nu_jet, wall,
+                              S["h_out"], S["ambient"], self.fluid)
+        dy[1] = dT
+        dy[2] = dTw
         dy[5] = Q
         return dy
 
@@ -595,7 +565,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
     y0 = np.zeros((_NS, N))
     y0[0] = m0
     y0[1] = P["T0"]
-    y0[2] = P["T0"] if model.th == "heat-transfer" else P["ambient"]
+    y0[2] = P["T0"] if model.tm.has_wall else P["ambient"]
     # error scales of the single-run engine (engine.run)
     sc = np.empty((_NS, N))
     mref = np.maximum(m0, 1e-9)
@@ -680,12 +650,12 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 res["tch"][idx[k]] = -1.0  # located at the end
             cont = acc & ~stop
             cold = np.zeros(idx.size, dtype=bool)
-            if cont.any() and model.th != "isothermal":
+            if cont.any():
                 k = np.flatnonzero(cont)
                 Tn, Tn1 = model.state(y, S)[1][k], model.state(y_new, S)[1][k]
                 if np.any(Tn1 < COLD_CHECK_K):  # the engine refuses liquid / condensing states
                     cold[k] = _condensing(model.fluid, p_new[k], Tn1)
-                if model.th == "polytropic":
+                if model.tm.fixed_T:  # an imposed T(ρ) is monotone over a step: its ends bound it
                     lo, hi = np.minimum(Tn, Tn1), np.maximum(Tn, Tn1)
                 else:
                     lo, hi = _hermite_extrema(Tn, Tn1, f[1, k], f_new[1, k], h[k])
@@ -729,15 +699,13 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             res["yend"][:, ci] = ys
             _p, T_s, _r = model.state(ys, Sl)
             res["status"][ci] = np.where(_condensing(model.fluid, _p, T_s), 4, 1)
-            if model.th != "isothermal":
-                fs = model.rhs(ys, Sl)
-                Tn, Ts = model.state(yn, Sl)[1], model.state(ys, Sl)[1]
-                if model.th == "polytropic":
-                    lo, hi = np.minimum(Tn, Ts), np.maximum(Tn, Ts)
-                else:
-                    lo, hi = _hermite_extrema(Tn, Ts, Kn[0, 1], fs[1], s)
-                res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
-                res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
+            Tn, Ts = model.state(yn, Sl)[1], model.state(ys, Sl)[1]
+            if model.tm.fixed_T:
+                lo, hi = np.minimum(Tn, Ts), np.maximum(Tn, Ts)
+            else:
+                lo, hi = _hermite_extrema(Tn, Ts, Kn[0, 1], model.rhs(ys, Sl)[1], s)
+            res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
+            res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
         if pend_ch:
             ci, tn, yn, yn1, Kn, hn = (np.concatenate(x, axis=-1) for x in zip(*pend_ch, strict=True))
             Sl = _take(P, ci)
@@ -807,20 +775,12 @@ def _dense_root(rk: _RK, model: _Batch, yn: np.ndarray, yn1: np.ndarray, K: np.n
 def _table(P: dict[str, Any], res: dict[str, np.ndarray]) -> Any:
     import pandas as pd
 
-    meta = P["_meta"]
-    g = meta["gas"]
-    th = meta["thermal"]
-    R, cv = g.R, g.cv
+    model = _Batch(P)
+    cv = model.cv
     y = res["yend"]
-    rho = y[0] / P["V"]
-    if th == "isothermal":
-        T = P["T0"].copy()
-    elif th == "polytropic":
-        T = P["p0"] * (rho / P["rho0"]) ** P["n"] / (rho * R)
-    else:
-        T = y[1]
-    p = rho * R * T
-    Tw = y[2] if th == "heat-transfer" else T
+    p, T, _rho = model.state(y, P)
+    T = np.broadcast_to(T, p.shape).copy()
+    Tw = y[2] if model.tm.has_wall else T
     U0 = P["m0"] * cv * P["T0"]
     U1 = y[0] * cv * T
     e_err = U1 - U0 - (y[3] - y[4] + y[5])

@@ -42,6 +42,7 @@ import numpy as np
 from ..constants import KAPPA_AIR, R_AIR, RHO_ANR, T_AMB_DEFAULT, T_ANR
 from ..errors import InputError
 from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow, phi
+from ..sim.thermal import names as _thermal_names
 from ..units import pressure, quantity, temperature
 from .fitting import least_squares_ci
 from .log import Log
@@ -50,7 +51,8 @@ from .signal import local_poly, noise_sigma
 
 __all__ = ["fit_flow", "jis_effective_area", "tank_pressure"]
 
-THERMAL_FIT = ("isothermal", "adiabatic", "polytropic", "measured", "heat-transfer")
+#: the fits' thermal models: the registry's (context "fit") and the log's measured temperature
+THERMAL_FIT = (*_thermal_names("fit"), "measured")
 _NGRID = 4000
 
 
@@ -134,14 +136,13 @@ def _closing(t: np.ndarray, p: np.ndarray, direction: float, i0: int) -> int:
 
 
 def _thermal_name(thermal: Any) -> str:
-    if thermal is None:
-        return "isothermal"
-    t = str(thermal).strip().lower().replace("_", "-")
-    t = {"iso": "isothermal", "ht": "heat-transfer", "heat": "heat-transfer", "measured-t": "measured",
-         "temperature": "measured"}.get(t, t)
-    if t not in THERMAL_FIT:
-        raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(THERMAL_FIT)}", param="thermal")
-    return t
+    """The fit's thermal model: one of the registry's (:mod:`airtank.sim.thermal`, context
+    "fit", default isothermal) or ``measured`` (the log's own temperature column)."""
+    from ..sim import thermal as _th
+
+    if thermal is not None and str(thermal).strip().lower() in ("measured-t", "temperature"):
+        return "measured"
+    return _th.resolve(thermal, context="fit", extra=("measured",))
 
 
 def _p_opt(v: Any, param: str, p_atm: float) -> float | None:

@@ -53,6 +53,13 @@ class ThermalModel:
     has_wall: ClassVar[bool] = False
     fixed_T: ClassVar[bool] = False
     contexts: ClassVar[frozenset[str]] = frozenset()
+    closed_form: ClassVar[bool] = False
+
+    @staticmethod
+    def polytropic_index(kappa: Any, n: Any) -> Any:
+        """The index of the polytrope p/ρⁿ the model follows in a discharge, the exponent of
+        the closed forms (:mod:`airtank.sim.closed`); closed_form models only."""
+        raise NotImplementedError
 
     # -- hooks into the kernel (airtank.sim.physics); floats or arrays, same code --------
     @staticmethod
@@ -91,8 +98,10 @@ CONTEXTS = ("engine", "vehicle", "apps", "fit")
 #: physically right one (the review's point: isothermal and adiabatic assumptions mislead);
 #: the applications' receivers and the flow fits default to isothermal, the assumption of
 #: the review's and the standards' own methods there (eqs. 1-5, 18-35; ISO 6358-2's
-#: isothermal tank).
-DEFAULTS: dict[str, str] = {"engine": "heat-transfer", "vehicle": "heat-transfer", "apps": "isothermal",
+#: isothermal tank); the vehicle's tank to isothermal, the review's HTB calculation (§8:
+#: travel time from the tank's discharge between two pressures) — over a ride of minutes
+#: to hours the tank gas stays near ambient.
+DEFAULTS: dict[str, str] = {"engine": "heat-transfer", "vehicle": "isothermal", "apps": "isothermal",
                             "fit": "isothermal"}
 
 _REGISTRY: dict[str, type[ThermalModel]] = {}
@@ -120,6 +129,11 @@ class Isothermal(ThermalModel):
     summary = "gas at its initial temperature throughout (the heat that keeps it so is reported)"
     fixed_T = True
     contexts = frozenset(CONTEXTS)
+    closed_form = True
+
+    @staticmethod
+    def polytropic_index(kappa: Any, n: Any) -> Any:
+        return 1.0 + 0.0 * kappa
 
     @staticmethod
     def imposed_T(gas: Any, rho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
@@ -140,6 +154,11 @@ class Adiabatic(ThermalModel):
     name = "adiabatic"
     summary = "no heat exchanged: the full energy balance of the open tank"
     contexts = frozenset(CONTEXTS)
+    closed_form = True
+
+    @staticmethod
+    def polytropic_index(kappa: Any, n: Any) -> Any:
+        return kappa
 
     @staticmethod
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
@@ -156,6 +175,11 @@ class Polytropic(ThermalModel):
     needs_n = True
     fixed_T = True
     contexts = frozenset({"engine", "fit"})
+    closed_form = True
+
+    @staticmethod
+    def polytropic_index(kappa: Any, n: Any) -> Any:
+        return n
 
     @staticmethod
     def imposed_T(gas: Any, rho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:

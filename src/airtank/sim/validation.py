@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError, ModelRangeError
+from .thermal import names as _thermal_names
 
 __all__ = ["MODELS", "POLYTROPIC_N", "Dataset", "datasets", "errors", "load", "main", "simulate",
            "validate"]
@@ -44,7 +45,7 @@ __all__ = ["MODELS", "POLYTROPIC_N", "Dataset", "datasets", "errors", "load", "m
 POLYTROPIC_N = 1.2
 
 #: thermal models validated, in table order
-MODELS = ("isothermal", "adiabatic", "polytropic", "heat-transfer")
+MODELS = _thermal_names("engine")
 
 
 @dataclass

@@ -40,14 +40,10 @@ __all__ = ["OUTPUTS", "boxes", "case_kwargs", "evaluate_block", "is_batchable", 
            "word_values"]
 
 OUTPUTS = ("time_s", "p_end_Pa", "T_end_K", "m_end_kg", "T_min_K", "T_max_K")
-_THERMAL_ALIASES = {"heat_transfer": "heat-transfer", "heattransfer": "heat-transfer", "ht": "heat-transfer",
-                    "iso": "isothermal"}
-
-
 def _thermal_name(t: str | None) -> str:
-    if t is None:
-        return "heat-transfer"
-    return _THERMAL_ALIASES.get(t, t)
+    from ..sim import thermal
+
+    return thermal.resolve(t, context="engine")
 
 
 def _port(scenario: str) -> str | None:
@@ -57,7 +53,9 @@ def _port(scenario: str) -> str | None:
 def is_closed_form(sw: Sweep, thermal: str | None, gas: str | None) -> bool:
     """Whether cases with this thermal model and gas choice have a closed form."""
     port = _port(sw.scenario)
-    if port is None or _thermal_name(thermal) not in ("isothermal", "adiabatic", "polytropic"):
+    from ..sim import thermal as _th
+
+    if port is None or not _th.get(_thermal_name(thermal)).closed_form:
         return False
     if gas not in (None, "auto", "ideal"):
         return False
@@ -85,7 +83,9 @@ def is_batchable(sw: Sweep, thermal: str | None, gas: str | None) -> bool:
     port = _port(sw.scenario)
     if port is None or gas not in (None, "auto", "ideal"):
         return False
-    if _thermal_name(thermal) not in ("isothermal", "adiabatic", "polytropic", "heat-transfer"):
+    from ..sim import thermal as _th
+
+    if _thermal_name(thermal) not in _th.names("engine"):
         return False
     varied = {a.name for a in sw.axes} | {d.name for d in sw.dists}
     if sw.params.get("until") is None and "until" not in varied:
@@ -316,18 +316,19 @@ class _Closed:
 
     def _common(self, vals: dict[str, Any], d: dict[str, Any], T0: Any, amb: Any,
                 has: dict[str, bool]) -> dict[str, Any]:
+        from ..sim import thermal as _th
+
         sc = self.scen
-        if self.thermal == "isothermal":
-            n: Any = np.float64(1.0)
-        elif self.thermal == "adiabatic":
-            n = np.float64(self.kappa)
-        elif self.thermal == "polytropic":
+        tm = _th.get(self.thermal)
+        n: Any = np.float64(1.0)  # not used without a closed form (heat-transfer)
+        if tm.needs_n:
             if "n" not in vals and self.consts["n"] is None:
-                raise InputError("thermal model 'polytropic' needs the polytropic index: add n = 1.3 to the case",
+                raise InputError(f"thermal model '{tm.name}' needs the polytropic index: add n = 1.3 to the case",
                                  param="n")
             n = self._get(vals, "n")
-        else:
-            n = np.float64(1.0)  # not used (heat-transfer)
+        if tm.closed_form:  # the closed forms' exponent: 1 isothermal, κ adiabatic, n polytropic
+            n = tm.polytropic_index(self.kappa, n)
+            n = np.float64(n) if np.ndim(n) == 0 else n
         if "volume" in vals or self.consts["volume"] is not None or self.sw.params.get("vessel") is None:
             V = self._get(vals, "volume")
         else:
@@ -346,6 +347,9 @@ class _Closed:
     def checks(self) -> list[tuple[tuple[str, ...], Callable[..., Any], Callable[..., str]]]:
         """(inputs, valid(...), message(...)) — the API's validations, in its words."""
         from ..gas.base import P_MAX, P_MIN, T_MAX, T_MIN
+        from ..sim.thermal import Polytropic
+
+        _N_RANGE = Polytropic.N_RANGE
 
         def rng_p(nm: str) -> tuple[tuple[str, ...], Callable[..., Any], Callable[..., str]]:
             return ((nm,), lambda p: (p >= P_MIN) & (p <= P_MAX),
@@ -361,8 +365,9 @@ class _Closed:
             (("C",), lambda C: np.isfinite(C) & (C > 0),
              lambda C: f"sonic conductance C must be positive, got {C:g} m3/(s*Pa)"),
             (("b",), lambda b: (b > 0) & (b < 1), lambda b: f"critical pressure ratio b = {b:g} is outside (0, 1)"),
-            (("n",), lambda n: (n >= 1.0) & (n <= 2.0),
-             lambda n: f"polytropic index n = {n:g} is outside [1, 2] (1 isothermal, 1.4 adiabatic air)"),
+            (("n",), lambda n: (n >= _N_RANGE[0]) & (n <= _N_RANGE[1]),
+             lambda n: f"polytropic index n = {n:g} is outside [{_N_RANGE[0]:g}, {_N_RANGE[1]:g}] (1 isothermal, "
+                       "1.4 adiabatic air)"),
             rng_T("T0"), rng_T("ambient"), rng_p("p0"), rng_p("until"),
         ]
         if self.scen == "discharge":

@@ -51,6 +51,7 @@ import numpy as np
 
 from ..constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from ..errors import InputError, ModelRangeError
+from ..sim import thermal as _thermal
 from ..sim.tank import Vessel, vessel_for_volume
 from .motor import AirMotor, compressed_air_power
 from .profile import SpeedProfile
@@ -60,7 +61,8 @@ from .transmission import Transmission
 __all__ = ["BufferTank", "HighPressureTank", "Regulator", "VehicleBody", "VehicleResult",
            "ebike_comparison", "max_speed", "range_vs_speed", "simulate", "simulate_vehicle"]
 
-THERMAL = ("isothermal", "adiabatic", "heat-transfer")
+#: the vehicle tank's thermal models, from the registry (:mod:`airtank.sim.thermal`)
+THERMAL = _thermal.names("vehicle")
 
 
 @dataclass(frozen=True)
@@ -130,7 +132,7 @@ class HighPressureTank:
     T0: float | None = None
     count: int = 1
     vessel: Vessel | None = None
-    thermal: str = "isothermal"
+    thermal: str = _thermal.DEFAULTS["vehicle"]
     gas: str = "real"
     h_out: float = 5.0
 
@@ -139,8 +141,7 @@ class HighPressureTank:
             raise InputError(f"tank volume must be positive, got {self.volume!r} m3", param="volume")
         if not (isinstance(self.count, int) and self.count >= 1):
             raise InputError(f"tank count must be a whole number ≥ 1, got {self.count!r}", param="count")
-        if self.thermal not in THERMAL:
-            raise InputError(f"unknown thermal model {self.thermal!r}: use {', '.join(THERMAL)}", param="thermal")
+        self.thermal = _thermal.resolve(self.thermal, context="vehicle")
         if not (math.isfinite(self.p0) and self.p0 > 0):
             raise InputError(f"tank pressure must be positive, got {self.p0!r} Pa", param="pressure")
 
@@ -233,7 +234,8 @@ class _Model:
                 f"valves in series replaced by their fitted ISO 6358 equivalent C = "
                 f"{self.valve.C / 1e-8:.4g} dm3/(s*bar), b = {self.valve.b:.3g} (flow.network.Series.equivalent)")
         self.vessel: Vessel | None = tank.vessel
-        if tank.thermal == "heat-transfer" and self.vessel is None:
+        self.tm = _thermal.get(tank.thermal)
+        if self.tm.needs_vessel and self.vessel is None:
             self.vessel = vessel_for_volume(tank.volume)
             self.assumptions += self.vessel.assumed
         self.Vb = buffer.volume if buffer is not None else 0.0
@@ -316,15 +318,16 @@ class _Model:
         self.calls += 1
         tk, g = self.tank, self.gas
         m, T, Tw, mb = y[IM], y[IT], y[ITW], y[IMB]
-        if self.tank.thermal == "isothermal":
-            T = self.T0
+        tm = self.tm
+        if tm.fixed_T:
+            T = tm.imposed_T(g, m / tk.V, self.T0, tk.p0, self.m_ref / tk.V, None)
         if not T > 1.0:
             raise ModelRangeError(f"tank state left the physical range (m = {m:g} kg, T = {T:g} K)")
         # a trial stage of the integrator beyond the stop event may overshoot the mass: keep the
         # property call valid (the event ends the run before such states are accepted)
         m = max(m, 1e-9 * self.m_ref)
         rho = m / tk.V
-        p, u, h, cv, dudrho = g.props(rho, T)
+        p, u, h, cv, dudrho, cp = g.props_cp(rho, T)
         p_s = self.reg.set_pressure if mode == "hold" else self.buffer_p(mb)
         o = self.op(t, p_s)
         dy = np.zeros(NSTATE)
@@ -336,21 +339,17 @@ class _Model:
             dmb = q_reg - o.qm
         dy[IM] = -q_reg
         dy[IMB] = dmb
-        Q = 0.0
-        if tk.thermal == "isothermal":
-            Q = -q_reg * u + m * dudrho * (-q_reg / tk.V) + q_reg * h
-        elif tk.thermal == "heat-transfer":
-            from ..thermo.heat import h_inner
-
+        # the count tanks in parallel are one gas node: their wall areas and masses add
+        wall = None
+        if tm.has_wall:
             ves = self.vessel
             assert ves is not None
-            cp = g.kappa(p, T) * cv if g.name != "ideal" else g.cp
-            hi = h_inner(T, Tw, rho, cp, ves.L_char, g.fluid)
-            Q = hi * ves.A_inner * tk.count * (Tw - T)
-            dy[ITW] = (tk.h_out * ves.A_outer * tk.count * (self.T_amb - Tw) - Q) / (
-                ves.wall_mass * tk.count * ves.wall_cp)
-        if tk.thermal != "isothermal":
-            dy[IT] = (-q_reg * (h - u) + m * dudrho * q_reg / tk.V + Q) / (m * cv)
+            c = tk.count
+            wall = (ves.L_char, ves.D, ves.A_inner * c, ves.A_outer * c, ves.wall_mass * c * ves.wall_cp)
+        dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, -q_reg, -q_reg * h, 0.0, 0.0, wall,
+                              tk.h_out, self.T_amb, g.fluid)
+        dy[IT] = dT
+        dy[ITW] = dTw
         dy[IX] = o.v
         dy[IEW] = o.P_wheel
         dy[IES] = o.P_shaft
@@ -538,14 +537,14 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
     m_stop_iso = g.rho(regulator.p_stop, md.T0) * tank.V
 
     def p_of(yy: np.ndarray) -> float:
-        T = md.T0 if tank.thermal == "isothermal" else yy[IT]
+        T = md.T0 if md.tm.fixed_T else yy[IT]
         return md.tank_p(yy[IM], T)
 
     def ev_tank(t: float, yy: np.ndarray, mode: str) -> float:
         return p_of(yy) - regulator.p_stop
 
     def ev_cap(t: float, yy: np.ndarray, mode: str) -> float:  # hold mode: capacity vs demand
-        T = md.T0 if tank.thermal == "isothermal" else yy[IT]
+        T = md.T0 if md.tm.fixed_T else yy[IT]
         p = md.tank_p(yy[IM], T)
         q = md.op(t, regulator.set_pressure).qm
         cap = md.capacity(p, T, regulator.set_pressure)
@@ -666,7 +665,7 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
         Y[:, i] = sol(min(max(t, a), b))
     Y[:, -1] = y_end
     tk = md.tank
-    iso = tk.thermal == "isothermal"
+    iso = md.tm.fixed_T
     T_t = np.full(points, md.T0) if iso else Y[IT]
     p_t = np.array([md.tank_p(Y[IM, i], T_t[i]) for i in range(points)])
     p_b = np.array([md.buffer_p(Y[IMB, i]) for i in range(points)])

@@ -7,6 +7,7 @@ pseudo-pure fluid (Lemmon et al. 2000); nitrogen is Span et al. (2000).
 
 from __future__ import annotations
 
+import threading
 from functools import lru_cache
 from typing import Any
 
@@ -51,17 +52,28 @@ class RealGas:
         name, self.R, *_ = FLUIDS[self.fluid]
         CP = _cp()
         self._CP = CP
+        self.backend = self.backend_name = backend
         if backend.startswith(("BICUBIC", "TTSE")):
             CP.set_config_string(CP.ALTERNATIVE_TABLES_DIRECTORY, _tables_dir())
-        self._as = CP.AbstractState(backend, name)
+        self._name = name
+        # CoolProp's AbstractState is scratch space written by every update: one per thread,
+        # so that the backend object itself is never written during a run and runs can go
+        # in parallel (a shared state gave threads each other's properties)
+        self._local = threading.local()
+        self._state()
         self._DT = CP.DmassT_INPUTS
         self._PT = CP.PT_INPUTS
         self._DP = CP.DmassP_INPUTS
         self._iU, self._iD, self._iT = CP.iUmass, CP.iDmass, CP.iT
-        self.backend = backend
+
+    def _state(self) -> Any:
+        s = getattr(self._local, "state", None)
+        if s is None:
+            s = self._local.state = self._CP.AbstractState(self.backend_name, self._name)
+        return s
 
     def _update(self, inputs: int, a: float, b: float) -> Any:
-        s = self._as
+        s = getattr(self._local, "state", None) or self._state()
         try:
             s.update(inputs, a, b)
         except ValueError as exc:

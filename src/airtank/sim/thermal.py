@@ -25,7 +25,7 @@ from typing import Any, ClassVar
 from ..errors import InputError
 from . import physics
 
-__all__ = ["CONTEXTS", "DEFAULTS", "ThermalModel", "check_n", "describe", "get", "names", "register", "resolve"]
+__all__ = ["CONTEXTS", "DEFAULTS", "ThermalModel", "check_n", "describe", "get", "names", "register", "resolve", "unregister"]
 
 
 class ThermalModel:
@@ -116,6 +116,13 @@ def register(cls: type[ThermalModel]) -> type[ThermalModel]:
     for a in (cls.name, *cls.aliases):
         _ALIASES[_key(a)] = cls.name
     return cls
+
+
+def unregister(name: str) -> None:
+    """Remove a model from the registry (plug-in models and tests; the built-in ones stay)."""
+    cls = _REGISTRY.pop(name)
+    for a in (cls.name, *cls.aliases):
+        _ALIASES.pop(_key(a), None)
 
 
 def _key(text: str) -> str:

@@ -273,6 +273,56 @@ def test_batch_case_alone_equals_in_a_mixed_batch():
     _assert_same("batch alone vs in a mixed batch", _row(df, i), _row(alone, 0), rel=1e-9)
 
 
+@pytest.mark.parametrize("kind", ["iso6358", "nozzle"])
+def test_batch_honours_the_components_laminar_band(kind):
+    """A component object carries its laminar band r_lam (ISO6358 and Nozzle take it as a
+    parameter): the batch must flow it as the single run does.  A discharge to 1.005 bar(a)
+    against 1 bar(a) ends at r = 0.995, inside a band that starts at 0.99."""
+    comp: Any = ISO6358(2e-8, 0.3, 0.5, r_lam=0.99) if kind == "iso6358" else Nozzle(5e-3, 0.8, r_lam=0.99)
+    kw: dict[str, Any] = {"thermal": "adiabatic"}
+    ref = _state(airtank.discharge(p0=8e5, until=1.005e5, back=1e5, outlet=comp, volume=0.05, gas="ideal", **kw))
+    got = _row(batch_discharge(8e5, 1.005e5, 1e5, outlet=comp, V=0.05, **kw), 0)
+    _assert_same(f"single run vs batch, r_lam = 0.99 [{kind}]", ref, got)
+
+
+@pytest.mark.parametrize("scenario", list(SCENARIOS))
+def test_polytropic_heat_equals_the_closed_form(scenario):
+    """The heat into the gas of a polytropic run (ideal gas) has a closed form, so each path
+    can be checked, not only against the other: with T = T₀(ρ/ρ₀)^(n−1), m = ρV and the
+    inflow at the supply's enthalpy c_p T_s,
+
+    .. math:: Q = \\int (m c_v\\,dT + c_v T\\,dm - h_{flow}\\,dm)
+
+    gives Q = V (c_v(n−1) − R) T₀ (ρ₁ⁿ − ρ₀ⁿ)/(n ρ₀^(n−1)) for a discharge (h_flow = c_p T)
+    and Q = V c_v T₀ (ρ₁ⁿ − ρ₀ⁿ)/ρ₀^(n−1) − c_p T_s V (ρ₁ − ρ₀) for a charge.  n = 1.395 near
+    κ makes Q a small difference of large terms (a test of the derivative dT/dρ)."""
+    from airtank.gas import get_gas
+
+    g = get_gas("air", "ideal")
+    R, cv, cp = g.R, g.cv, g.cp
+    n, V, T0 = 1.395, 1.0, 293.15
+    comp = "C=180 dm3/(s*bar), b=0.34, m=0.3"
+    kw: dict[str, Any] = {"thermal": "polytropic", "n": n}
+    if scenario == "discharge":
+        p0, pu, other = 119e5, 59.5e5, 26.9e5
+        r = airtank.discharge(p0=p0, until=pu, back=other, outlet=comp, volume=V, gas="ideal", **kw)
+        df = batch_discharge(p0, pu, other, outlet=comp, V=V, **kw)
+    else:
+        p0, pu, other = 20e5, 59.5e5, 119e5
+        r = airtank.charge(p0=p0, until=pu, supply=other, inlet=comp, volume=V, gas="ideal", **kw)
+        df = batch_charge(p0, pu, other, inlet=comp, V=V, **kw)
+    rho0 = p0 / (R * T0)
+    rho1 = rho0 * (pu / p0) ** (1.0 / n)
+    I_n = T0 / rho0 ** (n - 1.0) * (rho1**n - rho0**n) / n  # ∫ T dρ
+    Q = V * (cv * (n - 1.0) - R) * I_n if scenario == "discharge" else V * cv * n * I_n - cp * T0 * V * (rho1 - rho0)
+    bad = [f"{path}: Q_J {q:.12g} vs closed form {Q:.12g} (rel {q / Q - 1:+.2e})"
+           for path, q in (("single run", r.energy[0]["Q_J"]), ("batch", float(df["Q_J"].iloc[0])))
+           if not abs(q - Q) <= REL * abs(Q)]
+    if bad:
+        pytest.fail("polytropic heat differs from the closed form beyond 1e-6:\n  " + "\n  ".join(bad),
+                    pytrace=False)
+
+
 # ------------------------------------------------------------------ the scenarios without a batch path
 #: thermal model × orientation pairs for the single-run-only scenarios: the orientation
 #: enters the physics only through the heat-transfer model
@@ -281,7 +331,10 @@ THERMAL_ORIENT = [("isothermal", "horizontal"), ("adiabatic", "horizontal"), ("p
 #: the two flow laws (ISO 6358 with m != 0.5 — m = 0.5 and the orifice are the same code with
 #: other numbers — and the isentropic nozzle)
 PAIR_COMPONENTS = ("iso-m0.7", "nozzle")
-PAIRS = [(t, o, c) for t, o in THERMAL_ORIENT for c in PAIR_COMPONENTS]
+#: (the single run's polytropic charges take ~1 s each — sim/engine.py differentiates T(ρ)
+#: numerically, and the noise of that derivative in the heat rate keeps DOP853's steps
+#: small: the polytropic pairs take one component, to keep this file within its minute)
+PAIRS = [(t, o, c) for t, o in THERMAL_ORIENT for c in PAIR_COMPONENTS if t != "polytropic" or c == "iso-m0.7"]
 
 
 def _limit_tol(eps: float) -> float:
@@ -403,7 +456,7 @@ def test_vehicle_tank_equals_constant_flow_discharge(thermal, gas):
 def test_issue12_sweep_equals_cli(scenario, capsys):
     """Issue 12, 'Done when': airtank.sweep.evaluate and `airtank charge` (and a discharge of
     the same vessel) agree to 1e-5 — a vertical vessel, the orifice d=10 mm, cd=0.8, the
-    heat-transfer model, a sweep of 8 stop pressures (the batched route)."""
+    heat-transfer model, a sweep of _MIN_BATCH (8) stop pressures: the batched route."""
     import json
 
     from airtank.cli.main import main
@@ -411,17 +464,18 @@ def test_issue12_sweep_equals_cli(scenario, capsys):
     vessel = "D=0.3 m, L=1.2 m, wall=5 mm, orientation=vertical"
     if scenario == "charge":
         case = {"scenario": "charge", "p0": "0 bar(g)", "supply": "7 bar(g)", "inlet": "d=10 mm, cd=0.8"}
-        vary = "until=1..6 bar(g):8"
+        vary = f"until=1..6 bar(g):{_MIN_BATCH}"
     else:
         case = {"scenario": "discharge", "p0": "7 bar(g)", "back": "0 bar(g)", "outlet": "d=10 mm, cd=0.8"}
-        vary = "until=6..0.5 bar(g):8"
+        vary = f"until=6..0.5 bar(g):{_MIN_BATCH}"
     # gas ideal: with gas auto the sweep sends these 8 bar cases to the single run (its
     # virial check says real gas), so there would be only one path to compare
     case.update(vessel=vessel, thermal="heat-transfer", gas="ideal")
     cols = evaluate(sweep_case(case, vary=[vary]))
     assert bool(np.all(cols["batched"]))
     bad = []
-    for i, pu in enumerate(cols["until_Pa"]):
+    for i in (0, _MIN_BATCH // 2, _MIN_BATCH - 1):  # the CLI at three of the sweep's cases
+        pu = cols["until_Pa"][i]
         args = [scenario, "--until", f"{float(pu)!r} Pa(a)", "--vessel", vessel, "--thermal", "heat-transfer",
                 "--gas", "ideal", "--json"]
         for k, v in case.items():

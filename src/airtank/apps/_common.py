@@ -18,11 +18,13 @@ from typing import Any
 
 import numpy as np
 
-from airtank.constants import P_ATM_DEFAULT, T_AMB_DEFAULT
+from airtank import params
+from airtank.constants import T_AMB_DEFAULT
 from airtank.errors import InputError
+from airtank.sim import thermal as _thermal
 from airtank.units import mass_flow, pressure, pressure_difference, quantity, temperature
 
-THERMAL_APPS = ("isothermal", "adiabatic", "heat-transfer")
+THERMAL_APPS = _thermal.names("apps")
 
 #: Gauss–Legendre nodes/weights on [0, 1] (4 points) for integrals over solver steps
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(4)
@@ -31,10 +33,9 @@ _GL_W = 0.5 * _GL_W
 
 
 def thermal_model(thermal: Any, param: str = "thermal") -> str:
-    t = "isothermal" if thermal is None else str(thermal).strip().lower().replace("_", "-")
-    if t not in THERMAL_APPS:
-        raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(THERMAL_APPS)}", param=param)
-    return t
+    """The thermal model of an application's receiver: a name of the registry
+    :mod:`airtank.sim.thermal` offered to the applications (default isothermal)."""
+    return _thermal.resolve(thermal, context="apps", param=param)
 
 
 def p_abs(value: Any, param: str, p_atm: float, what: str | None = None) -> float:
@@ -45,23 +46,8 @@ def p_abs(value: Any, param: str, p_atm: float, what: str | None = None) -> floa
 
 
 def p_atm_of(value: Any) -> float:
-    if value is None:
-        return P_ATM_DEFAULT
-    if isinstance(value, int | float):
-        p = float(value)
-    else:
-        text = str(value).strip()
-        if re.search(r"(\(g\)|psig|gauge)\s*$", text):
-            raise InputError(f"atmospheric pressure {text!r} is absolute by definition: write e.g. "
-                             "'101.325 kPa' or '1.01325 bar(a)'", param="p_atm")
-        if re.search(r"(\(a\)|psia|bara)\s*$", text):
-            p = pressure(text, "p_atm", what="atmospheric pressure")
-        else:
-            p = quantity(text, "Pa", "p_atm", what="atmospheric pressure", positive=True)
-    if not (50e3 <= p <= 120e3):
-        raise InputError(f"atmospheric pressure {p:g} Pa is outside 50–120 kPa: give it in kPa, "
-                         "e.g. '101.325 kPa'", param="p_atm")
-    return p
+    """The atmospheric pressure [Pa abs] by the shared rule (:func:`airtank.params.parse`)."""
+    return float(params.parse("p_atm", value))
 
 
 def temp(value: Any, param: str, default: float = T_AMB_DEFAULT) -> float:

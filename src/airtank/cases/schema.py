@@ -17,9 +17,21 @@ state (pressure, temperature) where the previous one ended.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    ValidationInfo,
+    field_validator,
+)
+from pydantic_core import PydanticCustomError, PydanticKnownError
+
+from .. import params
+from ..errors import InputError
+from ..sim import thermal as _thermal
 
 __all__ = [
     "ENGINE_KINDS",
@@ -54,27 +66,83 @@ REQUIRED: dict[str, tuple[str, ...]] = {
     "transfer": ("component",),
 }
 
+#: most output samples per step of a case (a bound on the work of a case run and of the
+#: web app, narrower than the API's [2, 100000])
+MAX_CASE_POINTS = 5000
+
+
+def _d(name: str) -> str:
+    """The description of a case key: the help text of the shared parameter."""
+    return params.get(name).help
+
+
+def _refuse(exc: InputError) -> PydanticCustomError:
+    # the table's message, as is (cases.engine reports it with the key and the line)
+    return PydanticCustomError("airtank_input", "{message}", {"message": exc.message})
+
 
 class _M(BaseModel):
+    """A table of a case file.  The keys named in ``_PARAMS`` are shared parameters checked
+    here by :func:`airtank.params.parse` (the same rule and message as the API and the CLI):
+    the words and numbers of ``[model]`` and the site's atmospheric pressure, which the case
+    reads first because it converts every gauge pressure.  The other quantities (``T0``,
+    ``t_max``, ``h_out``...) are parsed by :mod:`airtank.cases.engine` field by field, so
+    that the web form lists every bad field at once."""
+
     model_config = ConfigDict(extra="forbid", strict=True)
+    #: field → shared parameter (airtank.params.TABLE)
+    _PARAMS: ClassVar[dict[str, str]] = {}
+    #: shared parameters whose value is replaced by the canonical one (words, numbers);
+    #: quantities keep the text as written (parsed again with the site's p_atm)
+    _CANONICAL: ClassVar[frozenset[str]] = frozenset({"gas", "fluid", "n", "points"})
+
+    @field_validator("*")
+    @classmethod
+    def _by_table(cls, v: Any, info: ValidationInfo) -> Any:
+        name = cls._PARAMS.get(info.field_name or "")
+        if name is None or v is None:
+            return v
+        try:
+            out = params.parse(name, v)
+        except InputError as exc:
+            raise _refuse(exc) from None
+        return out if name in cls._CANONICAL else v
 
 
 class SiteIn(_M):
     """``[site]``: the surroundings."""
 
-    atmospheric_pressure: Q | None = Field(default=None, description="absolute, e.g. '1.01325 bar(a)' or '14.7 psia'")
-    ambient: Q | None = Field(default=None, description="ambient temperature, e.g. '20 degC'")
+    _PARAMS = {"atmospheric_pressure": "p_atm"}
+    atmospheric_pressure: Q | None = Field(default=None, description=_d("p_atm"))
+    ambient: Q | None = Field(default=None, description=_d("ambient"))
 
 
 class ModelIn(_M):
     """``[model]``: thermal model and gas backend."""
 
-    thermal: Literal["isothermal", "adiabatic", "polytropic", "heat-transfer"] | None = None
-    n: float | None = Field(default=None, ge=1.0, le=2.0, description="polytropic index (polytropic only)")
-    gas: Literal["auto", "ideal", "real"] = "auto"
-    fluid: Literal["air", "nitrogen"] = "air"
-    h_out: Q | None = Field(default=None, description="outer heat-transfer coefficient, e.g. '5 W/(m^2*K)'")
-    points: int = Field(default=400, ge=20, le=5000, description="number of output samples per step")
+    _PARAMS = {"n": "n", "gas": "gas", "fluid": "fluid", "h_out": "h_out", "points": "points"}
+    thermal: str | None = Field(default=None, description="Thermal model: " + _thermal.describe("engine"),
+                                json_schema_extra={"enum": list(_thermal.names("engine"))})
+    n: float | None = Field(default=None, description=_d("n"))
+    gas: str = Field(default=params.get("gas").default, description=_d("gas"),
+                     json_schema_extra={"enum": list(params.GASES)})
+    fluid: str = Field(default=params.get("fluid").default, description=_d("fluid"),
+                       json_schema_extra={"enum": ["air", "nitrogen"]})
+    h_out: Q | None = Field(default=None, description=_d("h_out"))
+    points: int = Field(default=400, le=MAX_CASE_POINTS,
+                        description=f"{_d('points')[:-1]}; 400 in a case, at most {MAX_CASE_POINTS}.")
+
+    @field_validator("thermal")
+    @classmethod
+    def _thermal_name(cls, v: str | None) -> str | None:
+        if v is None:
+            return None
+        try:
+            return _thermal.resolve(v, context="engine")
+        except InputError:
+            names = [repr(n) for n in _thermal.names("engine")]
+            raise PydanticKnownError("literal_error",
+                                     {"expected": ", ".join(names[:-1]) + " or " + names[-1]}) from None
 
 
 class TankIn(_M):
@@ -82,23 +150,23 @@ class TankIn(_M):
 
     volume: Q | None = Field(default=None, description="e.g. '50 L'")
     vessel: Spec | None = Field(default=None, description="'D=0.3 m, L=0.7 m, wall=5 mm[, orientation=vertical]'")
-    p0: Q | None = Field(default=None, description="initial pressure, e.g. '0 bar(g)'")
-    T0: Q | None = Field(default=None, description="initial gas temperature, e.g. '20 degC'")
+    p0: Q | None = Field(default=None, description=_d("p0"))
+    T0: Q | None = Field(default=None, description=_d("T0"))
 
 
 class ScenarioIn(_M):
     """``[discharge]``, ``[charge]``, ``[charge-discharge]`` or ``[transfer]``."""
 
-    p0: Q | None = None
-    T0: Q | None = None
+    p0: Q | None = Field(default=None, description=_d("p0"))
+    T0: Q | None = Field(default=None, description=_d("T0"))
     outlet: Spec | None = Field(default=None, description="outlet component SPEC, e.g. 'd=3 mm, cd=0.8'")
     inlet: Spec | None = Field(default=None, description="inlet component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45'")
     component: Spec | None = Field(default=None, description="transfer component SPEC")
-    supply: Q | None = Field(default=None, description="supply pressure, e.g. '8 bar(g)'")
-    back: Q | None = Field(default=None, description="back pressure (default: the atmosphere)")
-    T_supply: Q | None = None
-    until: Q | None = Field(default=None, description="stop pressure")
-    t_max: Q | None = Field(default=None, description="longest simulated time, e.g. '10 min'")
+    supply: Q | None = Field(default=None, description=_d("supply"))
+    back: Q | None = Field(default=None, description=_d("back"))
+    T_supply: Q | None = Field(default=None, description=_d("T_supply"))
+    until: Q | None = Field(default=None, description=_d("until"))
+    t_max: Q | None = Field(default=None, description=_d("t_max"))
     duration: Q | None = Field(default=None, description="charge-discharge: run time")
 
 

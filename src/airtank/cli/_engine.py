@@ -6,26 +6,48 @@ from typing import Any
 
 import typer
 
+from airtank import params as _params
+from airtank.sim import thermal as _thermal
+
 from ._common import emit_json, emit_table
 
-_T = "Thermal model: isothermal | adiabatic | polytropic | heat-transfer (default)."
 _SPEC = ("Component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45[, m=0.5]', 'd=3 mm, cd=0.8', "
          "'nozzle, d=3 mm, cd=0.84', 'S=5 mm2', 'cv=0.6', 'kv=0.5'; ';' = series, '|' = parallel.")
 _GEOM = "Vessel 'D=0.2 m, L=0.515 m[, wall=8 mm][, orientation=vertical][, material=steel]'."
 
-# options shared by the run commands (one definition: same name, default and help everywhere)
-_THERMAL = typer.Option(None, "--thermal", help=_T)
-_N = typer.Option(None, "--n", help="Polytropic index (with --thermal polytropic).")
-_AMBIENT = typer.Option(None, "--ambient", help="Ambient temperature.")
-_GAS = typer.Option("auto", "--gas", help="auto | ideal | real.")
-_FLUID = typer.Option("air", "--fluid", help="air | nitrogen.")
-_H_OUT = typer.Option(5.0, "--h-out", help="Outer heat-transfer coefficient [W/(m2 K)].")
+
+def _opt(name: str, default: Any = None) -> Any:
+    """The CLI option of a shared parameter: flag and help from :data:`airtank.params.TABLE`
+    (values are read by :func:`airtank.params.parse`, the default applied there)."""
+    p = _params.get(name)
+    return typer.Option(default, p.flag, help=p.help)
+
+
+def _shared(**given: Any) -> dict[str, Any]:
+    """The shared parameters of a command parsed by the table (SI values, defaults applied)."""
+    return {k: _params.parse(k, v) for k, v in given.items()}
+
+
+# options shared by the run commands (one definition: same name, default and help everywhere;
+# the thermal models and their default come from the registry airtank.sim.thermal)
+_THERMAL = typer.Option(None, "--thermal", help=f"Thermal model: {_thermal.describe('engine')}.")
+_N = _opt("n")
+_T0 = _opt("T0")
+_AMBIENT = _opt("ambient")
+_T_SUPPLY = _opt("T_supply")
+_GAS = _opt("gas", _params.get("gas").default)
+_FLUID = _opt("fluid", _params.get("fluid").default)
+_H_OUT = _opt("h_out")
+_T_MAX = _opt("t_max")
+_P_ATM = _opt("p_atm")
+_RTOL = _opt("rtol")
+_POINTS = _opt("points")
 _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units).")
 _CSV = typer.Option(None, "--csv", help="Write the time series as CSV.")
 _PLOT = typer.Option(None, "--plot", help="Write a plot (.html).")
 
 
-def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: str) -> None:
+def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: str, p_atm: float) -> None:
     if csv:
         res.to_csv(csv)
     if plot:
@@ -36,7 +58,7 @@ def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: st
     d = res.to_dict(series=False)
     rows = [
         ("time", f"{d['time_s']:.6g} s" + ("" if d["reached"] else " (end of run, target not set)")),
-        ("final pressure", f"{d['final']['p_Pa'] / 1e5:.6g} bar(a)  ({(d['final']['p_Pa'] - 101325) / 1e5:.6g} bar(g))"),
+        ("final pressure", f"{d['final']['p_Pa'] / 1e5:.6g} bar(a)  ({(d['final']['p_Pa'] - p_atm) / 1e5:.6g} bar(g))"),
         ("final temperature", f"{d['final']['T_K']:.5g} K  ({d['final']['T_K'] - 273.15:.4g} °C)"),
         ("T min / max", f"{d['T_min_K']:.5g} K / {d['T_max_K']:.5g} K"),
         ("final mass", f"{d['final']['m_kg']:.6g} kg"),
@@ -65,13 +87,16 @@ def register(app: typer.Typer) -> None:
         volume: str = typer.Option(None, "--volume", help="Tank volume, e.g. '50 L'."),
         vessel: str = typer.Option(None, "--vessel", help=_GEOM),
         thermal: str = _THERMAL,
-        n: float = _N,
-        T0: str = typer.Option(None, "--T0", help="Initial gas temperature, e.g. '20 degC'."),
+        n: str = _N,
+        T0: str = _T0,
         ambient: str = _AMBIENT,
         gas: str = _GAS,
         fluid: str = _FLUID,
-        t_max: str = typer.Option(None, "--t-max", help="Longest simulated time, e.g. '10 min'."),
-        h_out: float = _H_OUT,
+        t_max: str = _T_MAX,
+        h_out: str = _H_OUT,
+        p_atm: str = _P_ATM,
+        rtol: str = _RTOL,
+        points: str = _POINTS,
         json_: bool = _JSON,
         csv: str = _CSV,
         plot: str = _PLOT,
@@ -79,28 +104,32 @@ def register(app: typer.Typer) -> None:
         """Discharge a tank through an outlet component (review §5.2)."""
         from airtank.sim.api import discharge
 
+        kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out, p_atm=p_atm,
+                     rtol=rtol, points=points)
         res = discharge(p0=p0, until=until, back=back, outlet=outlet, volume=volume, vessel=vessel,
-                        thermal=thermal, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max,
-                        h_out=h_out)
-        _outputs(res, json_, csv, plot, "airtank discharge")
+                        thermal=thermal, **kw)
+        _outputs(res, json_, csv, plot, "airtank discharge", kw["p_atm"])
 
     @app.command("charge")
     def charge_cmd(
         p0: str = typer.Option(..., "--p0", help="Initial tank pressure, e.g. '0 bar(g)'."),
         until: str = typer.Option(None, "--until", help="Stop pressure (below --supply)."),
         supply: str = typer.Option(..., "--supply", help="Supply pressure, e.g. '8 bar(g)'."),
-        T_supply: str = typer.Option(None, "--T-supply", help="Supply temperature (default ambient)."),
+        T_supply: str = _T_SUPPLY,
         inlet: str = typer.Option(..., "--inlet", help=_SPEC),
         volume: str = typer.Option(None, "--volume", help="Tank volume, e.g. '50 L'."),
         vessel: str = typer.Option(None, "--vessel", help=_GEOM),
         thermal: str = _THERMAL,
-        n: float = _N,
-        T0: str = typer.Option(None, "--T0", help="Initial gas temperature."),
+        n: str = _N,
+        T0: str = _T0,
         ambient: str = _AMBIENT,
         gas: str = _GAS,
         fluid: str = _FLUID,
-        t_max: str = typer.Option(None, "--t-max", help="Longest simulated time."),
-        h_out: float = _H_OUT,
+        t_max: str = _T_MAX,
+        h_out: str = _H_OUT,
+        p_atm: str = _P_ATM,
+        rtol: str = _RTOL,
+        points: str = _POINTS,
         json_: bool = _JSON,
         csv: str = _CSV,
         plot: str = _PLOT,
@@ -108,10 +137,11 @@ def register(app: typer.Typer) -> None:
         """Charge a tank from a supply through an inlet component (review §5.1)."""
         from airtank.sim.api import charge
 
-        res = charge(p0=p0, until=until, supply=supply, T_supply=T_supply, inlet=inlet, volume=volume,
-                     vessel=vessel, thermal=thermal, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid,
-                     t_max=t_max, h_out=h_out)
-        _outputs(res, json_, csv, plot, "airtank charge")
+        kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max,
+                     h_out=h_out, p_atm=p_atm, rtol=rtol, points=points)
+        res = charge(p0=p0, until=until, supply=supply, inlet=inlet, volume=volume, vessel=vessel,
+                     thermal=thermal, **kw)
+        _outputs(res, json_, csv, plot, "airtank charge", kw["p_atm"])
 
     @app.command("both")
     def both_cmd(
@@ -122,15 +152,19 @@ def register(app: typer.Typer) -> None:
         back: str = typer.Option(None, "--back", help="Back pressure (default: atmosphere)."),
         until: str = typer.Option(None, "--until", help="Stop pressure (between p0 and the steady state)."),
         duration: str = typer.Option(None, "--duration", help="Simulated time (default: to steady state)."),
-        T_supply: str = typer.Option(None, "--T-supply", help="Supply temperature."),
+        T_supply: str = _T_SUPPLY,
         volume: str = typer.Option(None, "--volume", help="Tank volume."),
         vessel: str = typer.Option(None, "--vessel", help=_GEOM),
         thermal: str = _THERMAL,
-        n: float = _N,
-        T0: str = typer.Option(None, "--T0", help="Initial gas temperature."),
+        n: str = _N,
+        T0: str = _T0,
         ambient: str = _AMBIENT,
         gas: str = _GAS,
         fluid: str = _FLUID,
+        h_out: str = _H_OUT,
+        p_atm: str = _P_ATM,
+        rtol: str = _RTOL,
+        points: str = _POINTS,
         json_: bool = _JSON,
         csv: str = _CSV,
         plot: str = _PLOT,
@@ -138,10 +172,11 @@ def register(app: typer.Typer) -> None:
         """Charge and discharge at once (supply → inlet → tank → outlet), with the steady state."""
         from airtank.sim.api import charge_discharge
 
+        kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, h_out=h_out,
+                     p_atm=p_atm, rtol=rtol, points=points)
         res = charge_discharge(p0=p0, supply=supply, back=back, inlet=inlet, outlet=outlet, volume=volume,
-                               vessel=vessel, until=until, duration=duration, T_supply=T_supply,
-                               thermal=thermal, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid)
-        _outputs(res, json_, csv, plot, "airtank both")
+                               vessel=vessel, until=until, duration=duration, thermal=thermal, **kw)
+        _outputs(res, json_, csv, plot, "airtank both", kw["p_atm"])
 
     @app.command("transfer")
     def transfer_cmd(
@@ -154,12 +189,17 @@ def register(app: typer.Typer) -> None:
         vessel_2: str = typer.Option(None, "--vessel-2", help="Vessel of tank 2."),
         until: str = typer.Option(None, "--until", help="Stop when tank 1 reaches this pressure."),
         thermal: str = _THERMAL,
-        n: float = _N,
-        T0: str = typer.Option(None, "--T0", help="Initial temperature of tank 1."),
-        T0_2: str = typer.Option(None, "--T0-2", help="Initial temperature of tank 2."),
+        n: str = _N,
+        T0: str = _T0,
+        T0_2: str = typer.Option(None, "--T0-2", help="Initial temperature of tank 2 (default: as tank 1)."),
         ambient: str = _AMBIENT,
         gas: str = _GAS,
         fluid: str = _FLUID,
+        t_max: str = _T_MAX,
+        h_out: str = _H_OUT,
+        p_atm: str = _P_ATM,
+        rtol: str = _RTOL,
+        points: str = _POINTS,
         json_: bool = _JSON,
         csv: str = _CSV,
         plot: str = _PLOT,
@@ -167,10 +207,12 @@ def register(app: typer.Typer) -> None:
         """Tank-to-tank transfer through a component, until a pressure or equalisation."""
         from airtank.sim.api import tank_to_tank
 
+        kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out, p_atm=p_atm,
+                     rtol=rtol, points=points)
+        T0_2v = None if T0_2 is None else _params.parse("T0", T0_2, param="T0_2")
         res = tank_to_tank(p0=p0, p0_2=p0_2, component=component, volume=volume, volume_2=volume_2,
-                           vessel=vessel, vessel_2=vessel_2, until=until, thermal=thermal, n=n, T0=T0,
-                           T0_2=T0_2, ambient=ambient, gas=gas, fluid=fluid)
-        _outputs(res, json_, csv, plot, "airtank transfer")
+                           vessel=vessel, vessel_2=vessel_2, until=until, thermal=thermal, T0_2=T0_2v, **kw)
+        _outputs(res, json_, csv, plot, "airtank transfer", kw["p_atm"])
 
     @app.command("flow")
     def flow_cmd(
@@ -179,14 +221,15 @@ def register(app: typer.Typer) -> None:
         p2: str = typer.Option(..., "--p2", help="Downstream pressure."),
         T1: str = typer.Option(None, "--T1", help="Upstream temperature (default 20 °C)."),
         fluid: str = _FLUID,
-        gas: str = typer.Option("ideal", "--gas", help="ideal | real | auto."),
-        p_atm: str = typer.Option(None, "--p-atm", help="Atmospheric pressure for gauge values."),
+        gas: str = _opt("gas", "ideal"),
+        p_atm: str = _P_ATM,
         json_: bool = _JSON,
     ) -> None:
         """Mass flow through a component at given pressures (ISO 6358), with its regime."""
         from airtank.sim.api import flow_rate
 
-        d = flow_rate(component, p1, p2, T1, fluid=fluid, gas=gas, p_atm=p_atm)
+        kw = _shared(fluid=fluid, gas=gas, p_atm=p_atm)
+        d = flow_rate(component, p1, p2, T1, **kw)
         if json_:
             emit_json(d)
             return

@@ -114,11 +114,15 @@ def to_si(name: str, text: Any, *, p_atm: float = P_ATM_DEFAULT, param: str = "v
     """One value of parameter ``name`` in SI (Pa abs, K, m³, m³/(s·Pa), m, s)."""
     from ..units import pressure, quantity, temperature
 
+    if name == "p_atm":  # absolute by definition: the shared rule (airtank.params)
+        from .. import params
+
+        return float(params.parse("p_atm", text.strip() if isinstance(text, str) else text, param=param))
     if isinstance(text, int | float) and not isinstance(text, bool):
         return float(text)
     s = str(text).strip()
-    kind = "pressure" if name == "p_atm" else _kind(name)
-    if kind == "pressure" or name == "p_atm":
+    kind = _kind(name)
+    if kind == "pressure":
         return pressure(s, param, p_atm=p_atm, what=name)
     if kind == "temperature":
         return temperature(s, param, what=name)
@@ -390,10 +394,9 @@ class Sweep:
 
     @property
     def p_atm(self) -> float:
-        from ..units import pressure
+        from .. import params
 
-        pa = self.params.get("p_atm")
-        return P_ATM_DEFAULT if pa is None else pressure(pa, "p_atm", what="atmospheric pressure")
+        return float(params.parse("p_atm", self.params.get("p_atm")))
 
     def uniforms(self, s0: int, s1: int) -> np.ndarray:
         """Uniform numbers (draws s0..s1-1, one column per dist), reproducible per draw."""

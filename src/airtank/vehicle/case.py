@@ -34,7 +34,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from airtank import units
+from airtank import params, units
 from airtank.constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from airtank.errors import AirtankError, InputError
 
@@ -271,17 +271,8 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     notes: list[str] = []
     p_atm = P_ATM_DEFAULT
     if c.site.atmospheric_pressure is not None:
-        key, txt = "site.atmospheric_pressure", str(c.site.atmospheric_pressure).strip()
-        if re.search(r"(\(g\)|psig|gauge)\s*$", txt):
-            raise InputError(f"{key}: {txt!r} is absolute by definition: write e.g. '1.01325 bar(a)' or "
-                             "'101.325 kPa'", param=key)
-        if re.search(r"(\(a\)|psia|bara)\s*$", txt):
-            p_atm = float(_wrap(key, units.pressure, txt, key, what="atmospheric pressure"))
-        else:
-            p_atm = _qty(key, txt, "Pa", positive=True)
-        if not 50e3 <= p_atm <= 120e3:
-            raise InputError(f"{key}: {txt!r} = {p_atm / 1e3:.6g} kPa is outside 50–120 kPa: give the site's "
-                             "barometric pressure, e.g. '101.325 kPa'", param=key)
+        key = "site.atmospheric_pressure"  # absolute by definition: the shared rule (airtank.params)
+        p_atm = float(_wrap(key, params.parse, "p_atm", str(c.site.atmospheric_pressure).strip(), param=key))
     T_amb = T_AMB_DEFAULT
     if c.site.ambient_temperature is not None:
         T_amb = float(_wrap("site.ambient_temperature", units.temperature, c.site.ambient_temperature,

@@ -43,8 +43,10 @@ from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTex
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 
+from .. import params as _params
 from ..cases.schema import EngineCaseIn
 from ..errors import AirtankError, InputError
+from ..sim import thermal as _thermal
 
 __all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "MAX_UPLOAD", "MAX_WEB_SWEEP", "RUN_TIMEOUT_S",
            "create_app"]
@@ -68,6 +70,30 @@ _ERR_413 = {"description": "Request body too large", "content": {"application/js
 
 
 MAX_WEB_SWEEP = 5_000  #: cases of a sweep run from the web app (bigger: airtank sweep)
+
+# the form fields of the engine and fit pages: the thermal models from the registry
+# (airtank.sim.thermal, default first), the shared parameters' help from airtank.params
+_FIT_THERMAL = (*_thermal.names("fit"), "measured")
+_FIT_THERMAL_HELP = ("thermal model of the fit: " + _thermal.describe("fit")
+                     + "; measured: the log's gas temperature column")
+
+
+def _thermal_options(context: str) -> list[tuple[str, str]]:
+    """(name, summary) of the thermal models of ``context``, the default first."""
+    d = _thermal.DEFAULTS[context]
+    ns = sorted(_thermal.names(context), key=lambda n: n != d)
+    return [(n, _thermal.get(n).summary) for n in ns]
+
+
+def _engine_form() -> dict[str, Any]:
+    """What the engine page's form takes from the registry and the table."""
+    return {"thermal_options": _thermal_options("engine"), "help": {k: p.help for k, p in _params.TABLE.items()},
+            "gas_options": list(_params.GASES)}
+
+
+def _fit_form() -> dict[str, Any]:
+    return {"thermal_options": [*_thermal_options("fit"), ("measured", "the log's gas temperature column")],
+            "help": {k: p.help for k, p in _params.TABLE.items()}}
 
 
 def _bound(case: Any) -> None:
@@ -271,7 +297,7 @@ def validate_fields(data: dict[str, Any]) -> list[dict[str, Any]]:
     site = data.get("site") or {}
     if isinstance(site, dict) and site.get("atmospheric_pressure"):
         try:
-            p_atm = parse_field("p0", site["atmospheric_pressure"], "site.atmospheric_pressure")
+            p_atm = _params.parse("p_atm", site["atmospheric_pressure"], param="site.atmospheric_pressure")
         except InputError as exc:
             errors.append(_detail(exc.param or "", exc.message))
 
@@ -359,7 +385,7 @@ def create_app() -> FastAPI:
         import jinja2
 
         env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("index.html").render(version=__version__))
+        return HTMLResponse(env.get_template("index.html").render(version=__version__, **_engine_form()))
 
     def _page(name: str, **ctx: Any) -> HTMLResponse:
         import jinja2
@@ -469,7 +495,7 @@ def create_app() -> FastAPI:
         import jinja2
 
         env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("fit.html").render(version=__version__))
+        return HTMLResponse(env.get_template("fit.html").render(version=__version__, **_fit_form()))
 
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js() -> FileResponse:
@@ -683,8 +709,9 @@ def create_app() -> FastAPI:
         volume: str = Form(..., max_length=200, description="tank volume, e.g. '10 L'"),
         back: str | None = Form(None, max_length=200, description="back pressure of a discharge"),
         supply: str | None = Form(None, max_length=200, description="supply pressure of a charge"),
-        thermal: Literal["isothermal", "adiabatic", "polytropic", "measured", "heat-transfer"] = Form("isothermal"),
-        n: float | None = Form(None, ge=1.0, le=2.0, description="polytropic index (polytropic only)"),
+        thermal: str = Form(_thermal.DEFAULTS["fit"], max_length=40, description=_FIT_THERMAL_HELP,
+                            json_schema_extra={"enum": list(_FIT_THERMAL)}),
+        n: float | None = Form(None, description=_params.get("n").help),
         vessel: str | None = Form(None, max_length=400, description="vessel SPEC (heat-transfer)"),
         fit_m: bool = Form(False, description="also fit the subsonic index m"),
     ) -> dict[str, Any]:
@@ -716,8 +743,8 @@ def create_app() -> FastAPI:
                 lg = read_log(src)
             except InputError as exc:
                 raise InputError(f"log: {exc.message}", param="log") from None
-            kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m}
-            for k, v in (("back", back), ("supply", supply), ("n", n), ("vessel", vessel)):
+            kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m, "n": _params.parse("n", n)}
+            for k, v in (("back", back), ("supply", supply), ("vessel", vessel)):
                 if v not in (None, ""):
                     kw[k] = v
             return _fit(lg, volume, **kw)

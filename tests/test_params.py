@@ -421,3 +421,38 @@ def test_sweep_and_vehicle_p_atm_follow_the_table():
     assert ei.value.message == f"site.atmospheric_pressure: {_message('1 bar(g)')}"
     data["site"]["atmospheric_pressure"] = "101.325 kPa"
     assert vehicle_case(data) is not None
+
+
+def test_web_form_takes_the_thermal_choices_and_the_rules_from_the_registry_and_the_table():
+    import io
+    import re
+
+    from fastapi.testclient import TestClient
+
+    from airtank.web.app import create_app
+
+    c = TestClient(create_app())
+    page = c.get("/").text
+    sel = page[page.index('<select id="f-thermal"'):]
+    sel = sel[:sel.index("</select>")]
+    assert tuple(re.findall(r'value="([^"]+)"', sel)) == (
+        thermal.DEFAULTS["engine"], *[n for n in thermal.names("engine") if n != thermal.DEFAULTS["engine"]])
+    fit = c.get("/fit").text
+    sel = fit[fit.index('<select id="f-thermal"'):]
+    assert re.findall(r'value="([^"]+)"', sel[:sel.index("</select>")])[0] == thermal.DEFAULTS["fit"]
+    case = {"kind": "discharge", "tank": {"volume": "50 L", "p0": "7 bar(g)"}, "discharge": {"outlet": C}}
+    for patch, key, name, value in ((("site", {"atmospheric_pressure": "1 bar(g)"}), "site.atmospheric_pressure",
+                                     "p_atm", "1 bar(g)"),
+                                    (("model", {"n": 0.5, "thermal": "polytropic"}), "model.n", "n", 0.5)):
+        r = c.post("/api/validate", json={**case, patch[0]: patch[1]})
+        d = r.json()["detail"][0]
+        with pytest.raises(InputError) as ref:
+            params.parse(name, value)
+        assert r.status_code == 422 and d["param"] == key and d["msg"] == f"{key}: {ref.value.message}"
+    log = io.BytesIO(b"t [s],p [bar(a)]\n0,5\n1,4\n2,3\n")
+    r = c.post("/api/fit/flow", files={"log": ("l.csv", log)}, data={"volume": "10 L", "thermal": "polytropic",
+                                                                      "n": "2.5"})
+    with pytest.raises(InputError) as ref:
+        params.parse("n", 2.5)
+    assert r.status_code == 422 and r.json()["detail"][0] == {"loc": ["body", "n"], "param": "n",
+                                                               "msg": ref.value.message, "type": "input_error"}

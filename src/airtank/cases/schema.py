@@ -76,6 +76,17 @@ def _d(name: str) -> str:
     return params.get(name).help
 
 
+def _bounds(name: str) -> dict[str, Any]:
+    """The range of a shared parameter as JSON-schema bounds (for the web app's OpenAPI)."""
+    r = params.get(name).range
+    out: dict[str, Any] = {}
+    if r is not None and r.lo is not None:
+        out["exclusiveMinimum" if r.lo_open else "minimum"] = r.lo
+    if r is not None and r.hi is not None:
+        out["exclusiveMaximum" if r.hi_open else "maximum"] = r.hi
+    return out
+
+
 def _refuse(exc: InputError) -> PydanticCustomError:
     # the table's message, as is (cases.engine reports it with the key and the line)
     return PydanticCustomError("airtank_input", "{message}", {"message": exc.message})
@@ -123,7 +134,7 @@ class ModelIn(_M):
     _PARAMS = {"n": "n", "gas": "gas", "fluid": "fluid", "h_out": "h_out", "points": "points"}
     thermal: str | None = Field(default=None, description="Thermal model: " + _thermal.describe("engine"),
                                 json_schema_extra={"enum": list(_thermal.names("engine"))})
-    n: float | None = Field(default=None, description=_d("n"))
+    n: float | None = Field(default=None, description=_d("n"), json_schema_extra=_bounds("n"))
     gas: str = Field(default=params.get("gas").default, description=_d("gas"),
                      json_schema_extra={"enum": list(params.GASES)})
     fluid: str = Field(default=params.get("fluid").default, description=_d("fluid"),

@@ -319,7 +319,7 @@ def _number(p: Param, value: Any, param: str, **_: Any) -> float:
     return x
 
 
-def _integer(p: Param, value: Any, param: str, **kw: Any) -> int:
+def _integer(p: Param, value: Any, param: str, **_: Any) -> int:
     x = _number(p, value, param)
     if x != int(x):
         raise InputError(f"{p.what} must be a whole number, got {value!r}: {p.fix}", param=param)

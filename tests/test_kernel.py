@@ -120,7 +120,7 @@ def test_a_new_thermal_model_is_one_class(plugin):
     df = batch_charge(1e5, 5e5, 8e5, V=0.02, d=3e-3, cd=0.8, thermal=plugin)
     ref = batch_charge(1e5, 5e5, 8e5, V=0.02, d=3e-3, cd=0.8, thermal="adiabatic")
     assert df["time_s"][0] == ref["time_s"][0]
-    assert plugin not in thermal.names("engine") or True
+    assert plugin in thermal.names("engine") and plugin in thermal.names("vehicle")
     thermal.unregister(plugin)
     with pytest.raises(InputError, match="unknown thermal model"):
         airtank.discharge("9 bar(a)", "2 bar(a)", "1 bar(a)", thermal=plugin, **kw)

@@ -245,7 +245,6 @@ def _via_case(capsys, tmp_path, value):
 BAD = ["1 bar(g)", "-1 bar(g)", "14.7 psig", "5 bar(a)", "40 kPa", "101325"]
 GOOD = ["101.325 kPa", "1.01325 bar(a)", "14.7 psia"]
 _CALC = pytest.mark.xfail(strict=True, reason="cli/_calc.py _p_atm is not yet params.parse('p_atm', ...)")
-_API = pytest.mark.xfail(strict=True, reason="sim/api.py _common is not yet params.parse('p_atm', ...)")
 _CASE = pytest.mark.xfail(strict=True, reason="cases/engine.py build_plan reads site.atmospheric_pressure with "
                                               "parse_field('p0', ...), not params.parse('p_atm', ...)")
 
@@ -275,7 +274,7 @@ def test_bad_p_atm_refused_alike_by_a_calculator(capsys, value):
     assert _via_calc(capsys, value) == (2, f"error: --p-atm: {_message(value)}")
 
 
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_API) for v in BAD])
+@pytest.mark.parametrize("value", BAD)
 def test_bad_p_atm_refused_alike_by_the_api(value):
     with pytest.raises(InputError) as ei:
         _via_api(value)
@@ -294,8 +293,7 @@ def test_good_p_atm_accepted_by_flow_the_engine_commands_and_a_calculator(capsys
     assert json.loads(capsys.readouterr().out)["r"] == pytest.approx(pa / 2e5, rel=1e-12)
 
 
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_API) if not v.endswith(("(a)", "psia")) else v
-                                   for v in GOOD])
+@pytest.mark.parametrize("value", GOOD)
 def test_good_p_atm_accepted_by_the_api(value):
     _via_api(value)
 

@@ -19,11 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
+from .. import params
+from ..constants import KAPPA_AIR, R_AIR, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.spec import component as parse_component
 from ..gas import get_gas
-from ..units import pressure, quantity, temperature
+from ..units import pressure, quantity
 from . import thermal as _thermal_models
 from .engine import Link, Model, Network, Reservoir, Stop, TankNode, run
 from .result import TankResult
@@ -84,16 +85,11 @@ def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumpti
         names = [None] * len(p_all)
     if hasattr(gas, "props"):
         return gas
-    g = "auto" if gas is None else str(gas).lower().strip()
-    if g not in ("auto", "ideal", "real"):
-        raise InputError(f"unknown gas model {gas!r}: use auto, ideal or real", param="gas")
-    f = "air" if fluid is None else str(fluid).lower().strip()
-    if fluid is None:
-        assumptions.append("fluid not given: air")
-    from ..gas.base import check_fluid, range_check
+    g = params.parse("gas", gas)
+    f = params.parse("fluid", fluid, assumptions=assumptions)
+    from ..gas.base import range_check
     from ..gas.select import check_gas_phase, choose_model_path
 
-    f = check_fluid(f)
     pts = [(p, T) for p in p_all for T in T_all] + list(path or [])
     for p, name in zip(p_all, names, strict=True):
         for T in T_all:
@@ -115,14 +111,19 @@ def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]
         assumptions.append("T0 and ambient not given: 293.15 K (20 °C)")
         return T_AMB_DEFAULT, T_AMB_DEFAULT
     if ambient is None:
-        t0 = temperature(T0, "T0")
+        t0 = params.parse("T0", T0)
         assumptions.append("ambient not given: equal to T0")
         return t0, t0
-    amb = temperature(ambient, "ambient")
+    amb = params.parse("ambient", ambient)
     if T0 is None:
         assumptions.append("T0 not given: equal to ambient")
         return amb, amb
-    return temperature(T0, "T0"), amb
+    return params.parse("T0", T0), amb
+
+
+def _shared(h_out: Any, rtol: Any, points: Any) -> tuple[float, float, int]:
+    """The run's h_out [W/(m² K)], rtol and output points, by the parameter table."""
+    return params.parse("h_out", h_out), params.parse("rtol", rtol), params.parse("points", points)
 
 
 def _n(n: Any, thermal: str) -> float | None:
@@ -265,15 +266,13 @@ def _tau(gas: Any, V: float, p: float, T: float, comp: Any) -> float:
 
 
 def _common(p_atm: Any) -> float:
-    if p_atm is None:
-        return P_ATM_DEFAULT
-    return pressure(p_atm, "p_atm", what="atmospheric pressure")
+    return float(params.parse("p_atm", p_atm))
 
 
 def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, volume: Any = None,
               vessel: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
               ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, t_max: Any = None,
-              h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10, points: int = 250) -> TankResult:
+              h_out: Any = 5.0, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Discharge a tank through an outlet component to a back pressure.
 
     Parameters
@@ -292,6 +291,7 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     """
     assumptions: list[str] = []
     patm = _common(p_atm)
+    h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
     P0 = pressure(p0, "p0", p_atm=patm)
@@ -339,7 +339,7 @@ def _run_until(net: Network, t_max: float, pu: float | None, rtol: float, tau: f
 
 def _tmax(t_max: Any, g: Any, V: float, p: float, T: float, comp: Any) -> float:
     if t_max is not None:
-        return quantity(t_max, "s", "t_max", what="maximum simulated time", positive=True)
+        return float(params.parse("t_max", t_max))
     return 1000.0 * _tau(g, V, p, T, comp) + 1.0
 
 
@@ -354,8 +354,8 @@ def _note_component(comp: Any, assumptions: list[str], port: str) -> None:
 def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None, inlet: Any = None,
            volume: Any = None, vessel: Any = None, thermal: str | None = None, n: Any = None,
            T0: Any = None, ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *,
-           t_max: Any = None, h_out: float = 5.0, p_atm: Any = None, rtol: float = 1e-10,
-           points: int = 250) -> TankResult:
+           t_max: Any = None, h_out: Any = 5.0, p_atm: Any = None, rtol: Any = 1e-10,
+           points: Any = 250) -> TankResult:
     """Charge a tank from a supply at fixed pressure and temperature through an inlet.
 
     Parameters as :func:`discharge`, plus ``supply`` [Pa abs] (p0 < until < supply),
@@ -363,6 +363,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     """
     assumptions: list[str] = []
     patm = _common(p_atm)
+    h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
     P0 = pressure(p0, "p0", p_atm=patm)
@@ -386,7 +387,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
         ts = tamb
         assumptions.append("T_supply not given: equal to ambient")
     else:
-        ts = temperature(T_supply, "T_supply")
+        ts = params.parse("T_supply", T_supply)
     g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, **({"until": pu} if pu else {})}, [t0, tamb, ts], assumptions)
     _note_component(comp, assumptions, "inlet")
     net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
@@ -401,8 +402,8 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
 def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any = None, outlet: Any = None,
                      volume: Any = None, vessel: Any = None, until: Any = None, duration: Any = None,
                      T_supply: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
-                     ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, h_out: float = 5.0,
-                     p_atm: Any = None, rtol: float = 1e-10, points: int = 250) -> TankResult:
+                     ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, h_out: Any = 5.0,
+                     p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Charge and discharge at once: supply → inlet → tank → outlet → back pressure.
 
     Runs until ``until`` (a pressure between p0 and the steady state), for ``duration``, or
@@ -411,6 +412,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     """
     assumptions: list[str] = []
     patm = _common(p_atm)
+    h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
     P0 = pressure(p0, "p0", p_atm=patm)
@@ -429,7 +431,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     cout = parse_component(outlet, "outlet")
     V, ves = _tank_geometry(volume, vessel, thermal_, assumptions)
     t0, tamb = _temps(T0, ambient, assumptions)
-    ts = tamb if T_supply is None else temperature(T_supply, "T_supply")
+    ts = tamb if T_supply is None else params.parse("T_supply", T_supply)
     if T_supply is None:
         assumptions.append("T_supply not given: equal to ambient")
     g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, "back": pb}, [t0, tamb, ts], assumptions,
@@ -478,8 +480,8 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
 def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_2: Any = None,
                  vessel: Any = None, vessel_2: Any = None, until: Any = None, thermal: str | None = None,
                  n: Any = None, T0: Any = None, T0_2: Any = None, ambient: Any = None, gas: Any = "auto",
-                 fluid: Any = "air", *, t_max: Any = None, h_out: float = 5.0, p_atm: Any = None,
-                 rtol: float = 1e-10, points: int = 250) -> TankResult:
+                 fluid: Any = "air", *, t_max: Any = None, h_out: Any = 5.0, p_atm: Any = None,
+                 rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Transfer air from tank 1 (p0) to tank 2 (p0_2 < p0) through a component.
 
     Stops when tank 1 reaches ``until`` (above the equalisation pressure), or at
@@ -487,6 +489,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     """
     assumptions: list[str] = []
     patm = _common(p_atm)
+    h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
     P1 = pressure(p0, "p0", p_atm=patm)
@@ -498,7 +501,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     V1, ves1 = _tank_geometry(volume, vessel, thermal_, assumptions)
     V2, ves2 = _tank_geometry(volume_2, vessel_2, thermal_, assumptions, "volume_2", "vessel_2")
     t1, tamb = _temps(T0, ambient, assumptions)
-    t2 = t1 if T0_2 is None else temperature(T0_2, "T0_2")
+    t2 = t1 if T0_2 is None else params.parse("T0", T0_2, param="T0_2")
     g = _select_gas(gas, fluid, {"p0": P1, "p0_2": P2}, [t1, t2, tamb], assumptions,
                     path=_path(P1, P2, t1, thermal_, nn))
     p_eq_iso = (P1 * V1 / t1 + P2 * V2 / t2) / (V1 / t1 + V2 / t2)
@@ -534,7 +537,7 @@ def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = 
     comp = parse_component(component, "component")
     P1 = pressure(p1, "p1", p_atm=patm)
     P2 = pressure(p2, "p2", p_atm=patm)
-    t1 = T_AMB_DEFAULT if T1 is None else temperature(T1, "T1")
+    t1 = T_AMB_DEFAULT if T1 is None else params.parse("T0", T1, param="T1")
     g = _select_gas(gas, fluid, {"p1": P1, "p2": P2}, [t1], [])
     q = comp.qm(P1, t1, P2, t1, g)
     hi, lo = max(P1, P2), min(P1, P2)

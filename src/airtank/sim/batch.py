@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import params
 from ..constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.components import ISO6358, Nozzle, critical_ratio, orifice_C, orifice_K
@@ -354,8 +355,10 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     _bad("C", noz | (C_eff > 0), lambda i: f"sonic conductance C = {C_eff[i]:g} m3/(s*Pa) must be positive")
     _bad("b", noz | ((ba > 0) & (ba < 1)), lambda i: f"critical pressure ratio b = {ba[i]:g} is outside (0, 1)")
     _bad("m", noz | ((ma > 0) & (ma <= 2)), lambda i: f"subsonic index m = {ma[i]:g} is outside (0, 2]")
-    _bad("h_out", P["h_out"] >= 0, lambda i: f"outer heat-transfer coefficient h_out = {P['h_out'][i]:g} W/(m2 K) "
-         "must be >= 0")
+    hr = params.get("h_out").range
+    assert hr is not None and hr.lo is not None and hr.hi is not None
+    _bad("h_out", (P["h_out"] >= hr.lo) & (P["h_out"] <= hr.hi),
+         lambda i: f"outer heat-transfer coefficient h_out = {P['h_out'][i]:g} W/(m2 K) {hr.words('W/(m2 K)')}")
     if tmodel.needs_n:
         na = P["n"]
         lo, hi = _thermal.Polytropic.N_RANGE
@@ -797,10 +800,8 @@ def _table(P: dict[str, Any], res: dict[str, np.ndarray]) -> Any:
 
 
 def _run(scenario: str, p0: Any, until: Any, other: Any, kw: dict[str, Any]) -> Any:
-    rtol = float(kw.pop("rtol"))
+    rtol = float(params.parse("rtol", kw.pop("rtol")))
     max_steps = int(kw.pop("max_steps"))
-    if not (1e-13 <= rtol <= 1e-3):
-        raise InputError(f"rtol = {rtol:g} is outside [1e-13, 1e-3]", param="rtol")
     P, _shape = _prepare(scenario, p0, until, other, **kw)
     res = _integrate(P, rtol, max_steps)
     return _table(P, res)

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import params
 from ..errors import ConvergenceError, InputError, ModelRangeError
 from . import physics
 from . import thermal as _thermal
@@ -157,11 +158,8 @@ class Model:
             if net.n is None:
                 raise InputError(f"thermal model '{name}' needs the polytropic index n (e.g. --n 1.3)", param="n")
             _thermal.check_n(net.n)
-        if not (math.isfinite(net.h_out) and net.h_out >= 0.0):
-            raise InputError(f"outer heat-transfer coefficient h_out = {net.h_out!r} W/(m2 K) must be a finite "
-                             "number >= 0", param="h_out")
-        if not (math.isfinite(net.T_amb) and net.T_amb > 0.0):
-            raise InputError(f"ambient temperature {net.T_amb!r} K must be positive", param="ambient")
+        params.parse("h_out", net.h_out)
+        params.parse("ambient", net.T_amb)
         self.net = net
         self.tm = tm
         self.n_poly = float(net.n) if net.n is not None else 1.0

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
+from .. import params as _params
 from ..errors import InputError
 from . import physics
 
@@ -209,9 +210,8 @@ class Polytropic(ThermalModel):
 
     rates = Isothermal.rates
 
-    #: the accepted polytropic index [-]: 1 (isothermal) to 2, bracketing κ = 1.4 of air
-    #: (the review's n = 1.03-1.13 measured in discharge, eq. 57)
-    N_RANGE = (1.0, 2.0)
+    #: the accepted polytropic index [-], the parameter table's rule (airtank.params "n")
+    N_RANGE = (_params.get("n").range.lo, _params.get("n").range.hi)  # type: ignore[union-attr]
 
 
 @register
@@ -235,16 +235,9 @@ class HeatTransfer(ThermalModel):
 
 
 def check_n(n: Any, param: str = "n") -> float:
-    """The polytropic index as a float, or InputError outside :attr:`Polytropic.N_RANGE`."""
-    lo, hi = Polytropic.N_RANGE
-    try:
-        nv = float(n)
-    except (TypeError, ValueError):
-        raise InputError(f"polytropic index n must be a number, got {n!r}", param=param) from None
-    if not (lo <= nv <= hi):
-        raise InputError(f"polytropic index n = {nv:g} is outside [{lo:g}, {hi:g}] (1 isothermal, 1.4 adiabatic "
-                         "air)", param=param)
-    return nv
+    """The polytropic index as a float, or InputError outside the parameter table's range
+    (:data:`airtank.params.TABLE` ``"n"``: [1, 2])."""
+    return float(_params.parse("n", n, param=param))
 
 
 def names(context: str = "engine") -> tuple[str, ...]:

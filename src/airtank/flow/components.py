@@ -1,9 +1,11 @@
 """Flow components: ISO 6358 (C, b, m, Δp_c), sharp orifice (review eqs. 48–52) and
 isentropic nozzle; conversions from S, Cv, Kv (approximate).
 
-Every component has ``qm(pa, Ta, pb, Tb, gas=None)`` → signed mass flow from side a to
-side b [kg/s] (negative when b is upstream: flow reverses when the pressures swap), a
-critical ratio ``b`` used for regime events, and ``to_dict()``.
+Every component implements :class:`airtank.flow.protocol.FlowComponent`:
+``qm(pa, Ta, pb, Tb, gas=None, kz=None)`` → signed mass flow from side a to side b [kg/s]
+(negative when b is upstream: flow reverses when the pressures swap), ``qm_max``,
+``critical`` and ``regime`` for the regime events, ``r_lam``, ``jet_diameter`` (inner heat
+transfer), ``batch_params()`` (batch engine) and ``to_dict()``.
 
 >>> v = ISO6358(C=2e-8, b=0.3)                  # 2 dm³/(s·bar)
 >>> round(v.qm(5e5, 293.15, 4e5, 293.15) / 1.185 * 6e4)   # dm³/min (ANR)
@@ -21,6 +23,7 @@ from typing import Any
 from ..constants import DM3_S_BAR, KAPPA_AIR, P_ANR, R_AIR, R_ANR, T_ANR
 from ..errors import InputError
 from .iso6358 import R_LAM_DEFAULT, regime, signed_mass_flow_scalar
+from .protocol import KZ, BatchParams, jet_diameter_from_C
 
 __all__ = [
     "ISO6358",
@@ -133,8 +136,9 @@ class ISO6358:
         if not (self.b < self.r_lam <= 1.0):
             self.r_lam = 1.0 if self.r_lam >= 1.0 else max(self.r_lam, self.b + 1e-9)
 
-    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
-        """Signed mass flow a → b [kg/s]."""
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
+        """Signed mass flow a → b [kg/s] (review eqs. 46–47); ``kz`` is not needed (the
+        characteristic scales with √(R_air/R) only)."""
         kR = 1.0 if gas is None else math.sqrt(R_AIR / gas.R)
         return signed_mass_flow_scalar(self.C, self.b, self.m, pa, Ta, pb, Tb, kR,
                                        self.dp_crack, self.r_lam, self.reverse)
@@ -144,10 +148,24 @@ class ISO6358:
         return self.qm(p1, T1, 0.0, T1, gas)
 
     def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Critical pressure ratio [-]: ``b``, whatever the upstream state."""
         return self.b
 
     def regime(self, p1: float, p2: float) -> str:
+        """'choked', 'subsonic', 'laminar' or 'none' (upstream seen as p1 − Δp_c)."""
         return regime(p1 - self.dp_crack, p2, self.b, self.r_lam)
+
+    @property
+    def jet_diameter(self) -> float:
+        """Inlet-jet diameter [m]: the orifice of the same C, √(4C/(πK)) (d·√C_d for an orifice)."""
+        return jet_diameter_from_C(self.C)
+
+    def batch_params(self) -> BatchParams | None:
+        """(C, b, m) for the batch engine; None with a cracking pressure (not modelled there)."""
+        if self.dp_crack:
+            return None
+        return BatchParams(float(self.C), float(self.b), float(self.m), False, r_lam=float(self.r_lam),
+                           reverse=bool(self.reverse))
 
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {"kind": self.kind, "C_m3_s_Pa": self.C, "b": self.b, "m": self.m}
@@ -199,8 +217,9 @@ def nozzle_mass_flow(A_eff: float, p1: float, T1: float, p2: float, kappa: float
 class Nozzle:
     """Isentropic nozzle (orifice) of diameter ``d`` [m] and discharge coefficient ``cd``.
 
-    Uses κ and Z of the gas backend at the upstream state (real gas if the run is real),
-    and the nozzle's own critical ratio b = (2/(κ+1))^(κ/(κ−1)).  Near p2/p1 → 1 a
+    Uses κ and Z of the upstream state — passed by the engine in ``kz`` for a real gas,
+    else computed from the gas backend (which the nozzle never writes) — and the nozzle's
+    own critical ratio b = (2/(κ+1))^(κ/(κ−1)).  Near p2/p1 → 1 a
     laminar band (r > 0.999) keeps the slope finite, as for ISO 6358.
     """
 
@@ -217,49 +236,63 @@ class Nozzle:
             raise InputError(f"discharge coefficient cd = {self.cd:g} is outside (0, 1]", param="cd")
         self.A = math.pi * self.d**2 / 4.0 * self.cd
 
-    def _kz(self, p1: float, T1: float, gas: Any) -> tuple[float, float, float]:
+    def _kz(self, p1: float, T1: float, gas: Any, kz1: tuple[float, float] | None = None) -> tuple[float, float, float]:
+        """(κ, Z, R) at the upstream state: ``kz1`` if the engine passed it, else from ``gas``."""
+        R = R_AIR if gas is None else float(gas.R)
+        if kz1 is not None:
+            return float(kz1[0]), float(kz1[1]), R
         if gas is None:
             return KAPPA_AIR, 1.0, R_AIR
         if gas.name == "ideal":
-            return gas.kappa(p1, T1), 1.0, gas.R
-        # the engine caches (κ, Z) of the states it has just evaluated (``gas.kz_cache``)
-        cache = getattr(gas, "kz_cache", None)
-        if cache is not None:
-            hit = cache.get((p1, T1))
-            if hit is not None:
-                return hit[0], hit[1], gas.R
+            return gas.kappa(p1, T1), 1.0, R
         k = gas.kappa(p1, T1)
         rho = gas.rho(p1, T1)
-        return k, p1 / (rho * gas.R * T1), gas.R
+        return k, p1 / (rho * R * T1), R
 
-    def _q(self, p1: float, T1: float, p2: float, gas: Any) -> float:
-        k, Z, R = self._kz(p1, T1, gas)
+    def _q(self, p1: float, T1: float, p2: float, gas: Any, kz1: tuple[float, float] | None = None) -> float:
+        k, Z, R = self._kz(p1, T1, gas, kz1)
         r = p2 / p1
         if self.r_lam < 1.0 and r > self.r_lam:
             ql = nozzle_mass_flow(self.A, p1, T1, self.r_lam * p1, k, R, Z)
             return ql * (1.0 - r) / (1.0 - self.r_lam)
         return nozzle_mass_flow(self.A, p1, T1, p2, k, R, Z)
 
-    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
+        """Signed mass flow a → b [kg/s]; κ and Z of the upstream side from ``kz`` (given by
+        the engine for a real gas) or else from ``gas``."""
         if pa >= pb:
-            return self._q(pa, Ta, pb, gas) if pa > pb else 0.0
+            return self._q(pa, Ta, pb, gas, None if kz is None else kz[0]) if pa > pb else 0.0
         if not self.reverse:
             return 0.0
-        return -self._q(pb, Tb, pa, gas)
+        return -self._q(pb, Tb, pa, gas, None if kz is None else kz[1])
 
     def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Choked mass flow at upstream p1, T1 [kg/s]."""
         return self._q(p1, T1, 0.0, gas)
 
     def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Critical ratio (2/(κ+1))^(κ/(κ−1)) with κ of the gas at p1, T1 [-] (review eq. 52)."""
         k = KAPPA_AIR if gas is None else self._kz(p1, T1, gas)[0]
         return critical_ratio(k)
 
     @property
     def b(self) -> float:
+        """Critical ratio of air, κ = 1.4 [-] (0.5283)."""
         return critical_ratio(KAPPA_AIR)
 
     def regime(self, p1: float, p2: float) -> str:
+        """'choked', 'subsonic', 'laminar' or 'none' (critical ratio of air)."""
         return regime(p1, p2, self.b, self.r_lam)
+
+    @property
+    def jet_diameter(self) -> float:
+        """Inlet-jet diameter [m]: d·√C_d, the vena contracta of the nozzle."""
+        return self.d * math.sqrt(self.cd)
+
+    def batch_params(self) -> BatchParams | None:
+        """Nozzle parameters for the batch engine (C = 0: its flow follows d, cd and κ)."""
+        return BatchParams(0.0, critical_ratio(), 0.5, True, float(self.d), float(self.cd),
+                           r_lam=float(self.r_lam), reverse=bool(self.reverse))
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "nozzle", "d_m": self.d, "cd": self.cd, "A_eff_m2": self.A}

@@ -15,7 +15,7 @@ fits the C and b (m fixed or fitted) of the chain to its computed characteristic
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -23,6 +23,7 @@ import numpy as np
 from ..constants import RHO_ANR, T_ANR
 from ..errors import ConvergenceError, InputError
 from .components import ISO6358
+from .protocol import KZ, BatchParams, FlowComponent, as_component, jet_diameter_from_C
 
 
 def _bisect(f: Any, lo: float, hi: float, tol: float = 1e-13, it: int = 200) -> float:
@@ -45,51 +46,85 @@ def _brent(f: Any, lo: float, hi: float, xtol: float) -> float:
     return float(brentq(f, lo, hi, xtol=xtol, rtol=1e-13, maxiter=200))
 
 
+class _Network:
+    """What Series and Parallel share: the fitted equivalent and the protocol members
+    that follow from it (:class:`airtank.flow.protocol.FlowComponent`)."""
+
+    elements: list[FlowComponent]
+    _eq: ISO6358 | None
+
+    def equivalent(self, fit_m: bool = False, T: float = T_ANR, gas: Any = None) -> ISO6358:
+        """ISO 6358 (C, b[, m]) fitted to the network's characteristic (ISO 6358-3 approach).
+
+        The default fit (m = ½, T = 293.15 K, ideal air) is computed once per network."""
+        if fit_m or T != T_ANR or gas is not None:
+            return _equivalent(self, fit_m, T, gas)
+        if self._eq is None:
+            self._eq = _equivalent(self, False, T_ANR, None)
+        return self._eq
+
+    @property
+    def b(self) -> float:
+        """Critical ratio of the fitted equivalent [-]."""
+        return self.equivalent().b
+
+    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Critical ratio of the fitted equivalent [-]."""
+        return self.b
+
+    def regime(self, p1: float, p2: float) -> str:
+        """Regime of the fitted equivalent."""
+        return self.equivalent().regime(p1, p2)
+
+    @property
+    def r_lam(self) -> float:
+        """1: the network itself declares no laminar band (its elements have theirs)."""
+        return 1.0
+
+    @property
+    def jet_diameter(self) -> float:
+        """Inlet-jet diameter [m] of the orifice with the network's equivalent C."""
+        return jet_diameter_from_C(_choked(self, T_ANR, None)[1])
+
+    def batch_params(self) -> BatchParams | None:
+        """None: the batch engine runs single components only."""
+        return None
+
+
 @dataclass
-class Series:
-    """Components in series (listed upstream → downstream)."""
+class Series(_Network):
+    """Components in series (listed upstream → downstream).
+
+    Elements that are not full :class:`~airtank.flow.protocol.FlowComponent` s are wrapped
+    by :func:`~airtank.flow.protocol.as_component`.  ``kz`` reaches the element of a
+    one-element series; in a longer chain the inner nodes' κ, Z come from the gas.
+    """
 
     elements: list[Any]
     kind: str = "series"
+    _eq: ISO6358 | None = field(default=None, init=False, repr=False, compare=False)
+    _reversed: list[FlowComponent] = field(default_factory=list, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.elements) < 1:
             raise InputError("a series needs at least one component", param="component")
+        self.elements = [as_component(e, "component") for e in self.elements]
+        self._reversed = self.elements[::-1]
 
-    def _downstream(self, el: Any, p_up: float, T: float, q: float, gas: Any) -> float:
-        """Pressure downstream of ``el`` that passes mass flow q from p_up (≥ 0)."""
-        qmax = el.qm(p_up, T, 0.0, T, gas)
-        if q >= qmax:
-            return 0.0
-        return _brent(lambda p2: el.qm(p_up, T, p2, T, gas) - q, 0.0, p_up, xtol=1e-9 * p_up)
-
-    def _end_pressure(self, q: float, p1: float, T1: float, gas: Any) -> float:
-        p = p1
-        for el in self.elements:
-            p = self._downstream(el, p, T1, q, gas)
-            if p <= 0.0:
-                return -1.0
-        return p
-
-    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
+        """Signed mass flow a → b [kg/s] through the chain."""
         if len(self.elements) == 1:
-            return float(self.elements[0].qm(pa, Ta, pb, Tb, gas))
+            return float(self.elements[0].qm(pa, Ta, pb, Tb, gas, kz=kz))
         if pa == pb:
             return 0.0
         if pa < pb:
             if not self.reverse:
                 return 0.0
-            return -Series(self.elements[::-1]).qm(pb, Tb, pa, Ta, gas)
-        qhi = min(el.qm(pa, Ta, 0.0, Ta, gas) for el in self.elements)
-        if self._end_pressure(qhi * (1 - 1e-12), pa, Ta, gas) >= pb:
-            return qhi
-        try:
-            return _brent(lambda q: self._end_pressure(q, pa, Ta, gas) - pb, 0.0, qhi * (1 - 1e-12),
-                          xtol=1e-12 * qhi)
-        except ValueError as exc:  # pragma: no cover - defensive
-            raise ConvergenceError(f"series network did not converge: {exc}") from None
+            return -_chain_qm(self._reversed, pb, Tb, pa, gas)
+        return _chain_qm(self.elements, pa, Ta, pb, gas)
 
     def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Choked mass flow of the chain at upstream p1, T1 [kg/s]."""
         return self.qm(p1, T1, 1e-6 * p1, T1, gas)
 
     @property
@@ -97,59 +132,70 @@ class Series:
         """Reverse flow is possible only if every element lets it through."""
         return all(getattr(e, "reverse", True) for e in self.elements)
 
-    @property
-    def b(self) -> float:
-        return self.equivalent().b
-
-    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
-        return self.b
-
-    def regime(self, p1: float, p2: float) -> str:
-        eq = self.equivalent()
-        return eq.regime(p1, p2)
-
-    def equivalent(self, fit_m: bool = False, T: float = T_ANR, gas: Any = None) -> ISO6358:
-        return _equivalent(self, fit_m, T, gas)
-
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "series", "elements": [e.to_dict() for e in self.elements]}
 
 
+def _downstream(el: FlowComponent, p_up: float, T: float, q: float, gas: Any) -> float:
+    """Pressure downstream of ``el`` that passes mass flow q from p_up (≥ 0)."""
+    qmax = el.qm(p_up, T, 0.0, T, gas)
+    if q >= qmax:
+        return 0.0
+    return _brent(lambda p2: el.qm(p_up, T, p2, T, gas) - q, 0.0, p_up, xtol=1e-9 * p_up)
+
+
+def _end_pressure(elements: list[FlowComponent], q: float, p1: float, T1: float, gas: Any) -> float:
+    p = p1
+    for el in elements:
+        p = _downstream(el, p, T1, q, gas)
+        if p <= 0.0:
+            return -1.0
+    return p
+
+
+def _chain_qm(elements: list[FlowComponent], p1: float, T1: float, p2: float, gas: Any) -> float:
+    """Mass flow [kg/s] through elements in series from p1, T1 to p2 < p1 (T constant along)."""
+    qhi = min(el.qm(p1, T1, 0.0, T1, gas) for el in elements)
+    if _end_pressure(elements, qhi * (1 - 1e-12), p1, T1, gas) >= p2:
+        return qhi
+    try:
+        return _brent(lambda q: _end_pressure(elements, q, p1, T1, gas) - p2, 0.0, qhi * (1 - 1e-12),
+                      xtol=1e-12 * qhi)
+    except ValueError as exc:  # pragma: no cover - defensive
+        raise ConvergenceError(f"series network did not converge: {exc}") from None
+
+
 @dataclass
-class Parallel:
-    """Components in parallel (flows add)."""
+class Parallel(_Network):
+    """Components in parallel (flows add; each element sees both end states, and ``kz``)."""
 
     elements: list[Any]
     kind: str = "parallel"
+    _eq: ISO6358 | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if len(self.elements) < 1:
             raise InputError("a parallel group needs at least one component", param="component")
+        self.elements = [as_component(e, "component") for e in self.elements]
 
-    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None) -> float:
-        return float(sum(el.qm(pa, Ta, pb, Tb, gas) for el in self.elements))
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
+        """Signed mass flow a → b [kg/s], the sum over the elements."""
+        return float(sum(el.qm(pa, Ta, pb, Tb, gas, kz=kz) for el in self.elements))
 
     def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Choked mass flow at upstream p1, T1 [kg/s]."""
         return self.qm(p1, T1, 0.0, T1, gas)
-
-    @property
-    def b(self) -> float:
-        return self.equivalent().b
-
-    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
-        return self.b
-
-    def regime(self, p1: float, p2: float) -> str:
-        return self.equivalent().regime(p1, p2)
-
-    def equivalent(self, fit_m: bool = False, T: float = T_ANR, gas: Any = None) -> ISO6358:
-        return _equivalent(self, fit_m, T, gas)
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "parallel", "elements": [e.to_dict() for e in self.elements]}
 
 
-_EQ_CACHE: dict[int, tuple[Any, ISO6358]] = {}
+def _choked(net: Any, T: float, gas: Any) -> tuple[float, float]:
+    """Choked mass flow [kg/s] at p1 = 7 bar(a), p2 → 0, and the equivalent sonic
+    conductance C [m³/(s·Pa)] it gives."""
+    p1 = 7e5
+    qmax = net.qm(p1, T, 1e-9 * p1, T, gas)
+    return qmax, float(qmax / (RHO_ANR * p1 * math.sqrt(T_ANR / T)))
 
 
 def _equivalent(net: Any, fit_m: bool, T: float, gas: Any) -> ISO6358:
@@ -158,15 +204,10 @@ def _equivalent(net: Any, fit_m: bool, T: float, gas: Any) -> ISO6358:
     C from the choked flow at p2 → 0; b (and m) by least squares on the subsonic branch
     of the computed characteristic at 60 pressure ratios.
     """
-    key = id(net)
-    hit = _EQ_CACHE.get(key)
-    if hit is not None and hit[0] is net and not fit_m:
-        return hit[1]
     from scipy.optimize import least_squares
 
     p1 = 7e5
-    qmax = net.qm(p1, T, 1e-9 * p1, T, gas)
-    C = qmax / (RHO_ANR * p1 * math.sqrt(T_ANR / T))
+    qmax, C = _choked(net, T, gas)
     r = np.linspace(0.02, 0.995, 60)
     q = np.array([net.qm(p1, T, ri * p1, T, gas) for ri in r]) / qmax
 
@@ -180,11 +221,8 @@ def _equivalent(net: Any, fit_m: bool, T: float, gas: Any) -> ISO6358:
     lo = [1e-4, 0.05] if fit_m else [1e-4]
     hi = [0.999, 2.0] if fit_m else [0.999]
     sol = least_squares(model, x0, bounds=(lo, hi))
-    eq = ISO6358(C, float(sol.x[0]), float(sol.x[1]) if fit_m else 0.5, kind="equivalent",
-                 note="equivalent C and b fitted to the network characteristic (ISO 6358-3 approach)")
-    if not fit_m:
-        _EQ_CACHE[key] = (net, eq)
-    return eq
+    return ISO6358(C, float(sol.x[0]), float(sol.x[1]) if fit_m else 0.5, kind="equivalent",
+                   note="equivalent C and b fitted to the network characteristic (ISO 6358-3 approach)")
 
 
 def series_S_approx(S: list[float]) -> float:

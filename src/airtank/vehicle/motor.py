@@ -59,17 +59,21 @@ from __future__ import annotations
 import bisect
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
 from ..errors import InputError, ModelRangeError
 
+if TYPE_CHECKING:
+    from ..flow.protocol import KZ, BatchParams
+
 __all__ = [
     "ATLAS_COPCO",
     "AirMotor",
     "CorrectionTable",
+    "MotorDemand",
     "air_consumption",
     "compressed_air_power",
     "linear_power",
@@ -437,6 +441,10 @@ class AirMotor:
         lo = self.p_atm * (1.0 + 1e-9)
         return float(brentq(lambda p: self.torque(n, p) - T, lo, p_hi, xtol=1e-3, rtol=1e-12))
 
+    def demand(self, speed: float) -> MotorDemand:
+        """The motor turning at ``speed`` [rpm] as a flow component (see :class:`MotorDemand`)."""
+        return MotorDemand(self, speed)
+
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {
             "stall_torque_Nm": self.stall_torque, "free_speed_rpm": self.free_speed_ref,
@@ -449,3 +457,79 @@ class AirMotor:
             d.update({"displacement_m3": self.displacement, "filling": self.filling,
                       "flow_efficiency": self.flow_efficiency})
         return d
+
+
+# --- the motor as a flow component ------------------------------------------------------
+@dataclass(frozen=True)
+class MotorDemand:
+    r"""An air motor held at a fixed speed, as a flow component between its supply (side
+    a) and its exhaust (side b): it draws its air consumption (eq. 98, or the data-sheet
+    consumption scaled with :math:`f_q(p)`) at the supply pressure and temperature,
+
+    .. math:: \dot m = \frac{\delta}{\eta_q} V_g \frac{n}{60}\,\rho(p_a, T_a)
+              \quad (p_a > p_b,\ p_a > p_N)
+
+    and nothing otherwise (a motor does not pump air back).  The consumption does not
+    depend on the exhaust pressure — the motor's model refers to exhaust at its own
+    ``p_atm`` — so there is no choked/subsonic switch: ``critical`` is 0 (no regime event)
+    and ``regime`` says 'subsonic' while air flows.  It blows no jet into a tank
+    (``jet_diameter`` 0) and the batch engine cannot run it (``batch_params`` None).
+
+    Implements :class:`airtank.flow.protocol.FlowComponent`, so a tank can be discharged
+    through a motor turning at constant speed with ``airtank.discharge(..., outlet=...)``.
+
+    Parameters
+    ----------
+    motor : AirMotor
+    speed : float — motor speed n [rpm], ≥ 0
+
+    >>> m = AirMotor(17.2, 555.0, displacement=4.0e-4)      # η ≈ 0.3 at 100 rpm
+    >>> q = m.demand(300.0).qm(7e5, 293.15, 1e5, 293.15)
+    >>> round(q / (0.6 / 0.9 * 4.0e-4 * 300.0 / 60.0 * 7e5 / (287.05 * 293.15)), 12)
+    1.0
+    """
+
+    motor: AirMotor
+    speed: float
+    kind: str = "air-motor"
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.speed, int | float) and math.isfinite(self.speed) and self.speed >= 0):
+            raise InputError(f"motor speed must be a finite number >= 0 rpm, got {self.speed!r}", param="speed")
+
+    def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
+        """Mass flow from the supply (a) through the motor [kg/s]; 0 when pa ≤ pb."""
+        if pa <= pb:
+            return 0.0
+        return float(self.motor.mass_flow(self.speed, pa, Ta, gas))
+
+    def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
+        """Consumption at supply p1, T1 [kg/s] (it does not grow as the exhaust pressure falls)."""
+        return float(self.motor.mass_flow(self.speed, p1, T1, gas))
+
+    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+        """0: the consumption never chokes (no regime event)."""
+        return 0.0
+
+    def regime(self, p1: float, p2: float) -> str:
+        """'subsonic' while air flows, else 'none'."""
+        if p1 <= p2 or p1 <= self.motor.p_atm or self.speed <= 0.0:
+            return "none"
+        return "subsonic"
+
+    @property
+    def r_lam(self) -> float:
+        """1: no laminar band."""
+        return 1.0
+
+    @property
+    def jet_diameter(self) -> float:
+        """0 m: the motor exhausts to the atmosphere, it blows no jet into a tank."""
+        return 0.0
+
+    def batch_params(self) -> BatchParams | None:
+        """None: the batch engine runs ISO 6358 components and nozzles only."""
+        return None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "speed_rpm": self.speed, "motor": self.motor.to_dict()}

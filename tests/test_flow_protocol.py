@@ -23,6 +23,7 @@ from airtank.flow.protocol import (
     FlowComponent,
     as_component,
     implements,
+    require_batch_params,
 )
 from airtank.flow.spec import component, register_builder, unregister_builder
 from airtank.vehicle.motor import AirMotor, MotorDemand
@@ -281,6 +282,23 @@ def test_batch_params_none_where_the_batch_engine_cannot_run():
     assert Series([ISO6358(2e-8, 0.3), ISO6358(2e-8, 0.3)]).batch_params() is None
     assert Parallel([ISO6358(2e-8, 0.3)]).batch_params() is None
     assert AirMotor(17.2, 555.0, displacement=4e-4).demand(100.0).batch_params() is None
+
+
+def test_require_batch_params_accepts_specs_and_says_why_not():
+    assert require_batch_params("nozzle, d=3 mm, cd=0.8", "inlet") == Nozzle(3e-3, 0.8).batch_params()
+    assert require_batch_params(ISO6358(2e-8, 0.3), "inlet").C == 2e-8
+    # the messages of sim.batch._component_arrays, word for word
+    with pytest.raises(InputError) as ei:
+        require_batch_params(ISO6358(1e-8, 0.5, dp_crack=1e4), "outlet")
+    assert ei.value.message == ("outlet: the batch engine has no cracking pressure (dp_crack = 10000 Pa): "
+                                "use airtank.discharge/charge for check valves")
+    assert ei.value.param == "outlet"
+    with pytest.raises(InputError) as ei:
+        require_batch_params(Leak(1e-9), "inlet")
+    assert ei.value.message == ("inlet: Leak is not supported by the batch engine (one ISO 6358 component, "
+                                "orifice or nozzle): use airtank.discharge/charge for networks")
+    with pytest.raises(InputError, match="Parallel is not supported by the batch engine"):
+        require_batch_params("C=1 dm3/(s*bar), b=0.3 | d=2 mm, cd=0.8", "inlet")
 
 
 # -------------------------------------------------------------------- nozzle κ, Z --

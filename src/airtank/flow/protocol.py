@@ -42,6 +42,7 @@ __all__ = [
     "as_component",
     "implements",
     "jet_diameter_from_C",
+    "require_batch_params",
 ]
 
 #: κ and Z of the two end states of a component, ``((kappa_a, Z_a), (kappa_b, Z_b))``
@@ -350,3 +351,32 @@ def as_component(obj: Any, port: str = "component") -> FlowComponent:
     if implements(obj):
         return obj  # type: ignore[no-any-return]
     return ComponentAdapter(obj, port)
+
+
+def require_batch_params(comp: Any, port: str = "component") -> BatchParams:
+    """Batch parameters of a component object or SPEC string, or an InputError saying why
+    the batch engine cannot run it (cracking pressure; networks and other components).
+
+    >>> require_batch_params("d=3 mm, cd=0.8", "inlet").C > 0
+    True
+    >>> require_batch_params("C=1 dm3/(s*bar), b=0.3; C=2 dm3/(s*bar), b=0.3", "outlet")
+    Traceback (most recent call last):
+    ...
+    airtank.errors.InputError: outlet: Series is not supported by the batch engine (one ISO 6358 component, orifice or nozzle): use airtank.discharge/charge for networks
+    """
+    from .components import ISO6358
+
+    if isinstance(comp, str):
+        from .spec import component
+
+        comp = component(comp, port)
+    c = as_component(comp, port)
+    bp = c.batch_params()
+    if bp is not None:
+        return bp
+    inner = c.wrapped if isinstance(c, ComponentAdapter) else c
+    if isinstance(inner, ISO6358) and inner.dp_crack:
+        raise InputError(f"{port}: the batch engine has no cracking pressure (dp_crack = {inner.dp_crack:g} Pa): "
+                         "use airtank.discharge/charge for check valves", param=port)
+    raise InputError(f"{port}: {type(inner).__name__} is not supported by the batch engine (one ISO 6358 "
+                     "component, orifice or nozzle): use airtank.discharge/charge for networks", param=port)

@@ -23,6 +23,7 @@ from airtank.flow.protocol import (
     FlowComponent,
     as_component,
     implements,
+    jet_diameter,
     require_batch_params,
 )
 from airtank.flow.spec import component, register_builder, unregister_builder
@@ -243,6 +244,16 @@ def test_jet_diameter_series_from_the_equivalent_C():
 def test_jet_diameter_parallel_from_the_summed_C():
     p = Parallel([ISO6358(1e-8, 0.3), ISO6358(2e-8, 0.5)])
     assert p.jet_diameter == pytest.approx(d_from_C(3e-8), rel=1e-9)
+
+
+def test_jet_diameter_rule_on_arrays_equals_the_components():
+    comps = [Nozzle(3e-3, 0.84), Orifice(4e-3, 0.81), ISO6358(2e-8, 0.3), Nozzle(1e-2, 0.6)]
+    bps = [c.batch_params() for c in comps]
+    d = jet_diameter(np.array([b.C for b in bps]), np.array([b.nozzle for b in bps]),
+                     np.array([b.d for b in bps]), np.array([b.cd for b in bps]))
+    np.testing.assert_allclose(d, [3e-3 * math.sqrt(0.84), 4e-3 * 0.9, d_from_C(2e-8), 1e-2 * math.sqrt(0.6)],
+                               rtol=1e-12)
+    assert list(d) == [c.jet_diameter for c in comps]  # one rule: the same floats
 
 
 # -------------------------------------------------------------- batch parameters --

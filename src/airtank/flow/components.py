@@ -23,7 +23,7 @@ from typing import Any
 from ..constants import DM3_S_BAR, KAPPA_AIR, P_ANR, R_AIR, R_ANR, T_ANR
 from ..errors import InputError
 from .iso6358 import R_LAM_DEFAULT, regime, signed_mass_flow_scalar
-from .protocol import KZ, BatchParams, jet_diameter_from_C
+from .protocol import KZ, BatchParams, jet_diameter
 
 __all__ = [
     "ISO6358",
@@ -158,7 +158,7 @@ class ISO6358:
     @property
     def jet_diameter(self) -> float:
         """Inlet-jet diameter [m]: the orifice of the same C, √(4C/(πK)) (d·√C_d for an orifice)."""
-        return jet_diameter_from_C(self.C)
+        return float(jet_diameter(self.C))
 
     def batch_params(self) -> BatchParams | None:
         """(C, b, m) for the batch engine; None with a cracking pressure (not modelled there)."""
@@ -287,7 +287,7 @@ class Nozzle:
     @property
     def jet_diameter(self) -> float:
         """Inlet-jet diameter [m]: d·√C_d, the vena contracta of the nozzle."""
-        return self.d * math.sqrt(self.cd)
+        return float(jet_diameter(0.0, True, self.d, self.cd))
 
     def batch_params(self) -> BatchParams | None:
         """Nozzle parameters for the batch engine (C = 0: its flow follows d, cd and κ)."""

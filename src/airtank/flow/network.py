@@ -23,7 +23,7 @@ import numpy as np
 from ..constants import RHO_ANR, T_ANR
 from ..errors import ConvergenceError, InputError
 from .components import ISO6358
-from .protocol import KZ, BatchParams, FlowComponent, as_component, jet_diameter_from_C
+from .protocol import KZ, BatchParams, FlowComponent, as_component, jet_diameter
 
 
 def _bisect(f: Any, lo: float, hi: float, tol: float = 1e-13, it: int = 200) -> float:
@@ -84,7 +84,7 @@ class _Network:
     @property
     def jet_diameter(self) -> float:
         """Inlet-jet diameter [m] of the orifice with the network's equivalent C."""
-        return jet_diameter_from_C(_choked(self, T_ANR, None)[1])
+        return float(jet_diameter(_choked(self, T_ANR, None)[1]))
 
     def batch_params(self) -> BatchParams | None:
         """None: the batch engine runs single components only."""

@@ -26,6 +26,8 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
+import numpy as np
+
 from ..constants import T_ANR
 from ..errors import InputError
 from .iso6358 import R_LAM_DEFAULT
@@ -41,7 +43,7 @@ __all__ = [
     "FlowComponent",
     "as_component",
     "implements",
-    "jet_diameter_from_C",
+    "jet_diameter",
     "require_batch_params",
 ]
 
@@ -143,7 +145,7 @@ class BatchParams:
     @property
     def jet_diameter(self) -> float:
         """Effective inlet-jet diameter [m], the same rule as the components' ``jet_diameter``."""
-        return self.d * math.sqrt(self.cd) if self.nozzle else jet_diameter_from_C(self.C)
+        return float(jet_diameter(self.C, self.nozzle, self.d, self.cd))
 
     def component(self) -> FlowComponent:
         """The component these parameters describe (ISO 6358 element or nozzle)."""
@@ -158,22 +160,36 @@ class BatchParams:
                 "cd": self.cd, "r_lam": self.r_lam, "reverse": self.reverse}
 
 
-def jet_diameter_from_C(C: float) -> float:
-    """Diameter [m] of the sharp orifice (C_d = 1) of sonic conductance C [m³/(s·Pa)].
+def jet_diameter(C: Any, nozzle: Any = False, d: Any = 0.0, cd: Any = 0.0) -> Any:
+    """The inlet-jet diameter rule [m], for one component or arrays of cases.
+
+    A nozzle of diameter d and discharge coefficient C_d blows a jet of d·√C_d (its vena
+    contracta); any other component the jet of the sharp orifice with the same sonic
+    conductance C [m³/(s·Pa)]:
 
     .. math:: d_{jet} = \\sqrt{4 C / (\\pi K)},\\qquad K = \\Psi_{max}\\sqrt{2 R_N T_N}/p_N
 
-    (review eqs. 48–50 solved for d; K ≈ 1.99e-3 m/(s·Pa) for κ = 1.4).  For an orifice of
-    diameter d and discharge coefficient C_d this is d·√C_d: the diameter of the jet's
-    vena contracta, which the inner heat transfer uses (:func:`airtank.thermo.heat.h_inner`).
+    (review eqs. 48–50 solved for d; K ≈ 1.99e-3 m/(s·Pa) for κ = 1.4), which is d·√C_d
+    again for an orifice.  The inner heat transfer (:func:`airtank.thermo.heat.h_inner`)
+    uses it; the components' ``jet_diameter`` and :attr:`BatchParams.jet_diameter` call it.
 
     >>> from airtank.flow.components import orifice_C
-    >>> round(jet_diameter_from_C(orifice_C(4e-3, 0.81)) * 1e3, 9)     # 4 mm · √0.81
+    >>> round(jet_diameter(orifice_C(4e-3, 0.81)) * 1e3, 9)     # 4 mm · √0.81
     3.6
+    >>> jet_diameter(np.array([0.0, orifice_C(4e-3, 0.81)]), np.array([True, False]),
+    ...              np.array([3e-3, 0.0]), np.array([0.64, 0.0])).round(9)
+    array([0.0024, 0.0036])
     """
     from .components import orifice_K
 
-    return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
+    if np.ndim(C) == 0 and np.ndim(nozzle) == 0:
+        if nozzle:
+            return float(d) * math.sqrt(float(cd))
+        return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
+    Ca, na = np.asarray(C, dtype=float), np.asarray(nozzle, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        return np.where(na, np.asarray(d, dtype=float) * np.sqrt(np.asarray(cd, dtype=float)),
+                        np.sqrt(4.0 * Ca / (math.pi * orifice_K())))
 
 
 def _static(obj: Any, name: str) -> Any:

@@ -238,7 +238,8 @@ class ComponentAdapter:
 
     * ``critical`` → the object's ``b`` if it has one, else 0.528 (:data:`CRITICAL_DEFAULT`);
     * ``regime`` → from the pressure ratio: 'none' when p1 ≤ p2, 'choked' at or below the
-      critical ratio (``critical`` evaluated at 293.15 K), 'laminar' above ``r_lam`` (if < 1), else 'subsonic';
+      critical ratio (``critical`` evaluated at 293.15 K), 'laminar' above ``r_lam`` (if
+      < 1), else 'subsonic';
     * ``r_lam`` → 1 (no laminar band);
     * ``jet_diameter`` → 0 m: no inlet-jet term in the inner heat transfer (said in ``note``,
       which the runs copy to their assumptions);

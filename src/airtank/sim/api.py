@@ -186,7 +186,7 @@ def _phases(raw: Any, model: Model, port_links: dict[str, int], t_end: float) ->
             pa, _ = model.node_pT(y, lk.a)
             pb, _ = model.node_pT(y, lk.b)
             hi, lo = max(pa, pb), min(pa, pb)
-            reg = lk.component.regime(hi, lo) if hasattr(lk.component, "regime") else "subsonic"
+            reg = lk.component.regime(hi, lo)
             if reg != "none" and model.link_flows(tm, y)[li] == 0.0:
                 reg = "none"
             if segs and segs[-1][0] == reg:
@@ -541,7 +541,7 @@ def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = 
     g = _select_gas(gas, fluid, {"p1": P1, "p2": P2}, [t1], [])
     q = comp.qm(P1, t1, P2, t1, g)
     hi, lo = max(P1, P2), min(P1, P2)
-    reg = comp.regime(hi, lo) if hasattr(comp, "regime") else "subsonic"
+    reg = comp.regime(hi, lo)
     if q == 0.0:
         reg = "none"
     assumptions: list[str] = []

@@ -38,8 +38,9 @@ import numpy as np
 from .. import params
 from ..constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from ..errors import InputError
-from ..flow.components import ISO6358, Nozzle, critical_ratio, orifice_C, orifice_K
+from ..flow.components import critical_ratio, orifice_C
 from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow
+from ..flow.protocol import jet_diameter, require_batch_params
 from ..gas.base import FLUIDS, P_MAX, P_MIN, T_MAX, T_MIN, IdealGas
 from ..gas.select import COLD_CHECK_K
 from . import physics
@@ -141,20 +142,11 @@ def _as_float(name: str, v: Any) -> np.ndarray:
     return a
 
 
-def _component_arrays(comp: Any, port: str) -> tuple[float, float, float, bool, float, float]:
-    """(C, b, m, nozzle, d, cd) of a component object or SPEC."""
-    from ..flow.spec import component as parse_component
-
-    c = parse_component(comp, port) if isinstance(comp, str) else comp
-    if isinstance(c, Nozzle):
-        return 0.0, critical_ratio(), 0.5, True, float(c.d), float(c.cd)
-    if isinstance(c, ISO6358):
-        if c.dp_crack:
-            raise InputError(f"{port}: the batch engine has no cracking pressure (dp_crack = {c.dp_crack:g} Pa): "
-                             "use airtank.discharge/charge for check valves", param=port)
-        return float(c.C), float(c.b), float(c.m), False, 0.0, 0.0
-    raise InputError(f"{port}: {type(c).__name__} is not supported by the batch engine (one ISO 6358 "
-                     "component, orifice or nozzle): use airtank.discharge/charge for networks", param=port)
+def _component_arrays(comp: Any, port: str) -> tuple[float, float, float, bool, float, float, float]:
+    """(C, b, m, nozzle, d, cd, r_lam) of a component object or SPEC (the component's own
+    batch parameters, :meth:`airtank.flow.protocol.FlowComponent.batch_params`)."""
+    bp = require_batch_params(comp, port)
+    return bp.C, bp.b, bp.m, bp.nozzle, bp.d, bp.cd, bp.r_lam
 
 
 def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: Any, wall: Any, orientation: Any,
@@ -239,6 +231,7 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
              fluid: str, t_max: Any) -> tuple[dict[str, Any], tuple[int, ...]]:
     th = _thermal_name(thermal)
     tmodel = _thermal.get(th)
+    r_lam = R_LAM_DEFAULT
     port = "outlet" if scenario == "discharge" else "inlet"
     oname = "back" if scenario == "discharge" else "supply"
     if until is None:
@@ -271,8 +264,13 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
         comps = [component] if isinstance(component, str) or not isinstance(component, Sequence) else list(component)
         rows = [_component_arrays(c, port) for c in comps]
         cols = list(zip(*rows, strict=True))
-        for nm, col in zip(("C", "b", "m", "nozzle", "d", "cd"), cols, strict=True):
+        for nm, col in zip(("C", "b", "m", "nozzle", "d", "cd"), cols[:6], strict=True):
             arrays[nm] = np.asarray(col if len(comps) > 1 else col[0])
+        bands = set(cols[6])
+        if len(bands) > 1:
+            raise InputError(f"{port}: the batch engine needs one laminar band for all cases (r_lam "
+                             f"{', '.join(f'{x:g}' for x in sorted(bands))})", param=port)
+        r_lam = bands.pop()
         arrays["nozzle"] = arrays["nozzle"].astype(bool)
     elif d is not None:
         if C is not None:
@@ -370,7 +368,8 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     P["C"] = C_eff
     P["A"] = np.where(noz, math.pi * da**2 / 4.0 * cda, 0.0)
     P["b_ch"] = np.where(noz, critical_ratio(gas.kappa(1e5, 293.15)), ba)  # choked while p2/p1 <= b_ch
-    meta = {"scenario": scenario, "thermal": th, "gas": gas, "other": oname, "any_nozzle": bool(noz.any()),
+    meta = {"scenario": scenario, "thermal": th, "gas": gas, "other": oname, "r_lam": r_lam,
+            "any_nozzle": bool(noz.any()),
             "all_nozzle": bool(noz.all()), "m_half": bool(np.all(ma == 0.5))}
     P["_meta"] = meta
     return P, shape
@@ -396,21 +395,20 @@ class _Batch:
         self.rho0 = P["p0"] / (R * P["T0"])
         P["rho0"] = self.rho0
         P["m0"] = self.rho0 * P["V"]
+        self.r_lam = meta["r_lam"]
         if self.scen == "charge":
-            # effective inlet jet diameter: d sqrt(cd) of a nozzle, else from C (the components' rule)
-            with np.errstate(invalid="ignore"):
-                P["d_in"] = np.where(P["nozzle"], P["d"] * np.sqrt(P["cd"]),
-                                     np.sqrt(4.0 * P["C"] / (math.pi * orifice_K())))
+            # the inlet jet's diameter: the components' rule (airtank.flow.protocol.jet_diameter)
+            P["d_in"] = jet_diameter(P["C"], P["nozzle"], P["d"], P["cd"])
 
     def flow(self, S: dict[str, np.ndarray], p1: np.ndarray, T1: np.ndarray, p2: np.ndarray) -> np.ndarray:
         q: np.ndarray
         if not self.all_noz:
-            q = mass_flow(S["C"], S["b"], S["m"], p1, p2, T1, R=self.R, r_lam=R_LAM_DEFAULT)
+            q = mass_flow(S["C"], S["b"], S["m"], p1, p2, T1, R=self.R, r_lam=self.r_lam)
             if self.any_noz:
-                qn = nozzle_mass_flow_array(S["A"], p1, T1, p2, self.kappa, self.R)
+                qn = nozzle_mass_flow_array(S["A"], p1, T1, p2, self.kappa, self.R, self.r_lam)
                 q = np.where(S["nozzle"], qn, q)
         else:
-            q = nozzle_mass_flow_array(S["A"], p1, T1, p2, self.kappa, self.R)
+            q = nozzle_mass_flow_array(S["A"], p1, T1, p2, self.kappa, self.R, self.r_lam)
         return np.asarray(q, dtype=float)
 
     def state(self, y: np.ndarray, S: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

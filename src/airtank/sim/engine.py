@@ -28,15 +28,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import params
 from ..errors import ConvergenceError, InputError, ModelRangeError
+from ..flow.protocol import as_component
 from . import physics
 from . import thermal as _thermal
 from .tank import Vessel
+
+if TYPE_CHECKING:
+    from ..flow.protocol import KZ, FlowComponent
 
 #: the engine's thermal models, from the registry (:mod:`airtank.sim.thermal`)
 THERMAL = _thermal.names("engine")
@@ -75,8 +79,12 @@ class Link:
 
     a: int
     b: int
-    component: Any
+    component: FlowComponent
     name: str = "link"
+
+    def __post_init__(self) -> None:
+        # any object with qm (and to_dict) works: the protocol's adapter supplies the rest
+        self.component = as_component(self.component, self.name)
 
 
 @dataclass
@@ -112,33 +120,6 @@ class RawRun:
     status: str
     net: Network
     rhs_calls: int = 0
-
-
-def jet_diameter(comp: Any) -> float:
-    """Effective diameter [m] of the jet a component blows into a downstream tank (0: no
-    jet term), from the component itself (``comp.jet_diameter``)."""
-    d = getattr(comp, "jet_diameter", None)
-    if d is not None:
-        return float(d)
-    if hasattr(comp, "d"):
-        return float(comp.d) * math.sqrt(getattr(comp, "cd", 1.0))
-    C = getattr(comp, "C", None)
-    if C is None and hasattr(comp, "equivalent"):
-        C = comp.equivalent().C
-    if C is None:
-        return 0.0
-    from ..flow.components import orifice_K
-
-    return math.sqrt(4.0 * float(C) / (math.pi * orifice_K()))
-
-
-def _accepts_kz(comp: Any) -> bool:
-    import inspect
-
-    try:
-        return "kz" in inspect.signature(comp.qm).parameters
-    except (TypeError, ValueError):
-        return False
 
 
 class Model:
@@ -180,8 +161,10 @@ class Model:
         self.calls = 0
         self.bad_trials = 0
         self.vessels = [tk.vessel for tk in net.tanks]
-        self.kz_links = [_accepts_kz(lk.component) for lk in net.links]
-        self.jet_d = [jet_diameter(lk.component) for lk in net.links] if tm.has_wall else [0.0] * len(net.links)
+        # real gas: the end states' (κ, Z) go to the components (the nozzles use them; the
+        # others ignore them); for the ideal gas they follow from the gas itself
+        self.kz_links = [self.real] * len(net.links)
+        self.jet_d = [lk.component.jet_diameter for lk in net.links] if tm.has_wall else [0.0] * len(net.links)
         # wall data per tank (heat-transfer): natural-convection length, vessel diameter (the
         # jets' length scale), inner/outer area, wall heat capacity m c
         self.wall: list[tuple[float, float, float, float, float] | None] = []
@@ -255,12 +238,8 @@ class Model:
         s_ = st[j]
         return s_[9] / s_[6], p / (s_[2] * self.net.gas.R * T)
 
-    def _qm(self, li: int, pa: float, Ta: float, pb: float, Tb: float,
-            kz: tuple[tuple[float, float], tuple[float, float]] | None) -> float:
-        comp = self.net.links[li].component
-        if kz is not None and self.kz_links[li]:
-            return float(comp.qm(pa, Ta, pb, Tb, self.net.gas, kz=kz))
-        return float(comp.qm(pa, Ta, pb, Tb, self.net.gas))
+    def _qm(self, li: int, pa: float, Ta: float, pb: float, Tb: float, kz: KZ | None) -> float:
+        return float(self.net.links[li].component.qm(pa, Ta, pb, Tb, self.net.gas, kz=kz))
 
     def link_flows(self, t: float, y: np.ndarray,
                    states: list[tuple[float, float, float, float]] | None = None) -> list[float]:
@@ -388,7 +367,7 @@ class Model:
         for li, lk in enumerate(self.net.links):
             comp = lk.component
             for kind in ("b", "lam"):
-                if kind == "lam" and getattr(comp, "r_lam", 1.0) >= 1.0:
+                if kind == "lam" and comp.r_lam >= 1.0:
                     continue
 
                 def ev(t: float, y: np.ndarray, lk: Link = lk, kind: str = kind) -> float:
@@ -396,8 +375,7 @@ class Model:
                     pb, _ = self.node_pT(y, lk.b)
                     hi, lo = (pa, pb) if pa >= pb else (pb, pa)
                     if kind == "b":
-                        bb = lk.component.critical(hi, Ta, self.net.gas) if hasattr(lk.component, "critical") else lk.component.b
-                        return lo - bb * hi
+                        return lo - lk.component.critical(hi, Ta, self.net.gas) * hi
                     return lo - lk.component.r_lam * hi
 
                 ev.terminal = False  # type: ignore[attr-defined]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from airtank.report.clidoc import EXAMPLES, _run, commands, generate
+from airtank.cli.clidoc import EXAMPLES, _run, commands, generate
 
 ROOT = Path(__file__).resolve().parents[1]
 

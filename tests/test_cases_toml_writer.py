@@ -7,8 +7,7 @@ import tomllib
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from airtank.cases._toml import locate
-from airtank.web.app import case_to_toml
+from airtank.cases._toml import case_to_toml, locate
 
 text = st.text(max_size=30)
 table = st.dictionaries(st.sampled_from(["volume", "p0", "T0", "outlet", "back", "until", "odd key", "ü"]),

@@ -11,7 +11,9 @@ A case says what it runs with a top-level ``kind``:
   system case);
 * ``brake``, ``caes``, ``recovery`` (:mod:`airtank.apps`) and ``sweep`` (:mod:`airtank.sweep`,
   a file with a ``[sweep]`` table) are adapted in :mod:`airtank.cases._areas`;
-* ``calc`` and ``fit`` cases name CLI commands and their options (:class:`airtank.cases._areas.CliPlan`);
+* ``calc`` and ``fit`` cases name commands of the CLI and their options; they run the same
+  functions (:mod:`airtank.calc.solve`, :mod:`airtank.measure.fits`; see
+  :class:`airtank.cases._areas.CliPlan` and :mod:`airtank.cases.calculators`);
 * the other areas (``vehicle``) are dispatched lazily to their package, which provides
   ``run_case(data, base_dir=...)`` (and optionally ``check_case``) in ``airtank.<area>.case``
   or ``airtank.<area>``.  A kind whose package is not installed gives a clear error.

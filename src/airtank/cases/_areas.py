@@ -5,6 +5,9 @@
 * ``sweep``: :mod:`airtank.sweep` (``scenario`` + engine parameters + ``[sweep]``), evaluated
   in memory for the report (at most :data:`MAX_SWEEP_CASES` cases; bigger sweeps belong to
   ``airtank sweep``, which writes Parquet in chunks).
+* ``calc``, ``fit`` (``measure``): the calculators of :mod:`airtank.calc.solve` (options as
+  :mod:`airtank.cases.calculators` describes them) and the fits of :mod:`airtank.measure.fits`,
+  called directly with the options of the case.
 """
 
 from __future__ import annotations
@@ -57,7 +60,7 @@ class AppPlan:
         fn = getattr(mod, f"{self.kind}_case")
         if self.source is not None and self.source.exists():
             return fn(self.source)
-        from airtank.web.app import case_to_toml
+        from ._toml import case_to_toml
 
         with tempfile.TemporaryDirectory() as d:
             p = Path(d) / "case.toml"
@@ -150,7 +153,7 @@ class SweepPlan:
         return SweepOutcome(self.sweep, evaluate(self.sweep))
 
 
-# --- calculators and fits: a case names CLI commands and their options ----------------
+# --- calculators and fits: a case names commands and their options ------------------
 CLI_KINDS = {"calc": ("size", "indicators", "leak", "cylinder", "energy", "savings"),
              "fit": ("flow", "jis", "receiving", "polytropic", "heat", "leak"),
              "measure": ("flow", "jis", "receiving", "polytropic", "heat", "leak")}
@@ -158,7 +161,7 @@ CLI_KINDS = {"calc": ("size", "indicators", "leak", "cylinder", "energy", "savin
 
 @dataclass
 class CliResult:
-    """Results of the commands of a ``calc`` or ``fit`` case (their ``--json`` output)."""
+    """Results of the commands of a ``calc`` or ``fit`` case (what their ``--json`` prints)."""
 
     kind: str
     runs: list[dict[str, Any]]
@@ -179,6 +182,24 @@ class CliResult:
         return out
 
 
+def _fit_options(fn: Any) -> dict[str, Any]:
+    """The keyword options of a fit of :mod:`airtank.measure.fits`, as calculator options
+    (name, type, default), so that a case's values are read as the CLI reads them."""
+    import inspect
+    import typing
+
+    from .calculators import Option
+
+    hints = typing.get_type_hints(fn)
+    out = {}
+    for p in inspect.signature(fn).parameters.values():
+        if p.kind is not inspect.Parameter.KEYWORD_ONLY:
+            continue
+        base = next((t for t in typing.get_args(hints[p.name]) if t is not type(None)), hints[p.name])
+        out[p.name] = Option(p.name, "", base, p.default)
+    return out
+
+
 @dataclass
 class CliPlan:
     """A ``kind = "calc"`` or ``kind = "fit"`` case.
@@ -186,8 +207,9 @@ class CliPlan:
     Each ``[[calc]]`` (or ``[calc]``) table has ``command`` (e.g. ``"size general"``,
     ``"leak decay"``; for fits ``"flow"``, ``"leak"`` …, plus ``log`` = the file, relative
     to the case file) and the command's options by name (``demand = "10 m3 FAD"``,
-    ``dp = "1 bar"``; ``true`` for flags).  They run exactly as
-    ``airtank <command> --<option> <value> ... --json`` would; a user error names the key.
+    ``dp = "1 bar"``; ``true`` for flags).  They run the functions that
+    ``airtank <command> --<option> <value> ... --json`` runs (:mod:`airtank.calc.solve`,
+    :mod:`airtank.measure.fits`) and give the same numbers; a user error names the key.
 
     >>> plan = CliPlan.build("calc", {"calc": {"command": "size general", "demand": "10 m3 FAD", "dp": "1 bar"}}, None)
     >>> round(plan.run().to_dict()["size general"]["V_m3"], 3)
@@ -215,13 +237,13 @@ class CliPlan:
                              param=sorted(unknown)[0])
         plan = cls(kind, entries, base_dir, str(data.get("title", "")) if isinstance(data.get("title"), str) else "")
         for i, e in enumerate(entries):
-            plan._argv(i, e)
+            plan._bind(i, e)
         return plan
 
     def _key(self, i: int, k: str) -> str:
         return f"{self.kind}[{i}].{k}" if len(self.entries) > 1 else f"{self.kind}.{k}"
 
-    def _argv(self, i: int, e: dict[str, Any]) -> tuple[list[str], dict[str, str]]:
+    def _words(self, i: int, e: dict[str, Any]) -> list[str]:
         cmd = e.get("command")
         if not isinstance(cmd, str) or not cmd.split():
             raise InputError(f"{self._key(i, 'command')}: say which command runs, e.g. command = "
@@ -231,70 +253,113 @@ class CliPlan:
         if words[0] not in allowed:
             raise InputError(f"{self._key(i, 'command')}: unknown command {cmd!r}: use one of {', '.join(allowed)}",
                              param=self._key(i, "command"))
-        argv = (["fit"] if self.kind != "calc" else []) + words
-        opt_key: dict[str, str] = {}
+        return words
+
+    def _log(self, i: int, e: dict[str, Any]) -> Path:
+        log = e.get("log")
+        if not isinstance(log, str) or not log:
+            raise InputError(f"{self._key(i, 'log')}: a fit needs the log file, e.g. log = \"logs/run.csv\"",
+                             param=self._key(i, "log"))
+        p = Path(log)
+        if not p.is_absolute() and self.base_dir is not None:
+            p = self.base_dir / p
+        if not p.exists():
+            raise InputError(f"{self._key(i, 'log')}: no such file {str(p)!r}", param=self._key(i, "log"))
+        return p
+
+    def _target(self, i: int, e: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+        """The calculator (or fit function) of entry ``i`` and its options by name."""
+        words = self._words(i, e)
+        if self.kind == "calc":
+            from .calculators import find
+
+            calc = find(" ".join(words))
+            if calc is None:
+                from .calculators import CALCULATORS
+
+                raise InputError(f"{self._key(i, 'command')}: unknown command {e['command']!r}: use one of "
+                                 f"{', '.join(c.path for c in CALCULATORS)}", param=self._key(i, "command"))
+            return calc.run, {o.name: o for o in calc.options}
+        if len(words) > 1:
+            raise InputError(f"{self._key(i, 'command')}: a fit is one word: use one of "
+                             f"{', '.join(CLI_KINDS[self.kind])}", param=self._key(i, "command"))
+        from airtank.measure.fits import FITS
+
+        fn = FITS[words[0]]
+        return fn, _fit_options(fn)
+
+    def _bind(self, i: int, e: dict[str, Any]) -> tuple[Any, dict[str, Any], dict[str, Any], bool]:
+        """(function, its options, the keyword arguments of entry ``i``, series); every key checked."""
+        fn, options = self._target(i, e)
+        kw: dict[str, Any] = {}
+        series = True
         if self.kind != "calc":
-            log = e.get("log")
-            if not isinstance(log, str) or not log:
-                raise InputError(f"{self._key(i, 'log')}: a fit needs the log file, e.g. log = \"logs/run.csv\"",
-                                 param=self._key(i, "log"))
-            p = Path(log)
-            if not p.is_absolute() and self.base_dir is not None:
-                p = self.base_dir / p
-            if not p.exists():
-                raise InputError(f"{self._key(i, 'log')}: no such file {str(p)!r}", param=self._key(i, "log"))
-            argv.append(str(p))
+            kw["log"] = str(self._log(i, e))
         for k, v in e.items():
             if k in ("command", "log"):
                 continue
             if k in ("json", "plot", "csv"):
                 raise InputError(f"{self._key(i, k)}: the case runs the command with --json itself; remove {k}",
                                  param=self._key(i, k))
-            opt = "--" + k.replace("_", "-")
-            opt_key[opt] = self._key(i, k)
-            if v is True:
-                argv.append(opt)
-            elif v is False:
+            name = k.replace("-", "_")
+            if self.kind != "calc" and name == "series":  # the time series in the results (--series)
+                if not isinstance(v, bool):
+                    raise InputError(f"{self._key(i, k)}: write true or false, got {v!r}", param=self._key(i, k))
+                series = v
                 continue
-            elif isinstance(v, str | int | float):
-                argv += [opt, str(v)]
-            else:
-                raise InputError(f"{self._key(i, k)}: write the value as a string with its unit, got {v!r}",
-                                 param=self._key(i, k))
-        return [*argv, "--json"], opt_key
+            opt = options.get(name)
+            if opt is None:
+                raise InputError(f"{self._key(i, k)}: {self._label(e)} has no option {k!r}: use one of "
+                                 f"{', '.join(options)}", param=self._key(i, k))
+            try:
+                value = opt.convert(v)
+            except InputError as exc:
+                raise InputError(f"{self._key(i, k)}: {exc.message}", param=self._key(i, k)) from None
+            if value is not None:
+                kw[name] = value
+        return fn, options, kw, series
+
+    def _label(self, e: dict[str, Any]) -> str:
+        return str(e["command"]) if self.kind == "calc" else "fit " + str(e["command"])
+
+    def _argv(self, i: int, e: dict[str, Any]) -> list[str]:
+        """The airtank command line that computes the same."""
+        _, options = self._target(i, e)
+        argv = (["fit"] if self.kind != "calc" else []) + self._words(i, e)
+        if self.kind != "calc":
+            argv.append(str(self._log(i, e)))
+        for k, v in e.items():
+            if k in ("command", "log"):
+                continue
+            flag = "--" + k.replace("_", "-")
+            opt = options.get(k.replace("-", "_"))
+            if v is False:  # a switch that is on unless turned off: --no-split, --no-series
+                if (opt is not None and opt.default is True) or k == "series":
+                    argv.append("--no-" + flag[2:])
+                continue
+            argv += [flag] if v is True else [flag, str(v)]
+        return [*argv, "--json"]
 
     def describe(self) -> dict[str, Any]:
         import shlex
 
-        return {"runs": [shlex.join(["airtank", *self._argv(i, e)[0]]) for i, e in enumerate(self.entries)]}
+        return {"runs": [shlex.join(["airtank", *self._argv(i, e)]) for i, e in enumerate(self.entries)]}
 
     def run(self) -> CliResult:
-        import contextlib
-        import io
-        import json
+        import shlex
 
-        from airtank.cli.main import main
+        from .._json import to_jsonable
 
         runs = []
         for i, e in enumerate(self.entries):
-            argv, opt_key = self._argv(i, e)
-            out, err = io.StringIO(), io.StringIO()
-            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                rc = main(argv)
-            if rc != 0:
-                msg = err.getvalue().strip().splitlines()[-1] if err.getvalue().strip() else f"exit code {rc}"
-                msg = msg.removeprefix("error: ")
-                key = self._key(i, "command")
-                for opt, k in opt_key.items():
-                    if msg.startswith(opt + ":"):
-                        key, msg = k, msg[len(opt) + 1:].strip()
-                        break
-                raise InputError(f"{key}: {msg}", param=key)
-            import shlex
-
-            label = " ".join(argv[: (3 if self.kind != "calc" else 2)]) if self.kind != "calc" else str(e["command"])
-            if self.kind != "calc":
-                label = "fit " + str(e["command"])
-            runs.append({"command": shlex.join(["airtank", *argv]), "label": label,
-                         "result": json.loads(out.getvalue())})
+            fn, options, kw, series = self._bind(i, e)
+            try:
+                res = fn(**kw)
+            except InputError as exc:  # the key of the option refused, else the command's
+                key = self._key(i, exc.param if exc.param in options else "command")
+                raise InputError(f"{key}: {exc.message}", param=key) from None
+            result = res if isinstance(res, dict) else res.to_dict(series=series)
+            runs.append({"command": shlex.join(["airtank", *self._argv(i, e)]), "label": self._label(e),
+                         "result": to_jsonable(result)})
         return CliResult(self.kind, runs)
+

@@ -1,4 +1,7 @@
-"""Reading TOML case files and finding the line of a key (for error messages).
+"""Reading and writing TOML case files, and finding the line of a key (for error messages).
+
+:func:`case_to_toml` writes a case dict back as TOML text (the web app's "save as TOML", the
+case runner's files for the application models).
 
 ``tomllib`` gives no positions, so :func:`locate` scans the text: it follows table
 headers (``[tank]``, ``[[step]]`` with their array index) and ``key = value`` lines.
@@ -20,7 +23,7 @@ from typing import Any
 
 from ..errors import InputError
 
-__all__ = ["format_key", "locate", "read_toml"]
+__all__ = ["case_to_toml", "format_key", "locate", "parse_toml", "read_toml", "toml_string"]
 
 _HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]+?)\s*(\]\]?)\s*(?:#.*)?$")
 _KEY = re.compile(r"""^\s*("[^"]*"|'[^']*'|[A-Za-z0-9_\-]+(?:\s*\.\s*[A-Za-z0-9_\-"']+)*)\s*=""")
@@ -135,3 +138,90 @@ def parse_toml(text: str, name: str = "case") -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{name} is not valid TOML: {exc}", param="case") from None
+
+
+# --- writing ----------------------------------------------------------------------
+_ESC = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+
+
+def toml_string(s: str) -> str:
+    r"""A TOML basic string: quotes, backslashes and control characters escaped.
+
+    >>> print(toml_string('say "hi"\tC:\\tmp' + chr(127)))
+    "say \"hi\"\tC:\\tmp\u007F"
+    """
+    out = []
+    for ch in s:
+        if ch in _ESC:
+            out.append(_ESC[ch])
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def case_to_toml(data: dict[str, Any]) -> str:
+    """Write a case dict as TOML text: strings, numbers, booleans, arrays, tables nested to any
+    depth (``[brake.compressor]``), arrays of tables (``[[step]]``, ``[[brake.circuits]]``) and
+    inline tables inside arrays; ``None`` values and empty tables are left out.
+
+    >>> print(case_to_toml({"kind": "sequence", "tank": {"p0": "0 bar(g)"}, "step": [{"scenario": "charge"}]}))
+    kind = "sequence"
+    <BLANKLINE>
+    [tank]
+    p0 = "0 bar(g)"
+    <BLANKLINE>
+    [[step]]
+    scenario = "charge"
+    <BLANKLINE>
+    >>> import tomllib
+    >>> d = {"a": {"b": {"c": 1.5, "d": [["0 h", "1 L/s"]]}, "e": [{"f": True, "g": {"h": "x"}}],
+    ...      "i": [{"j": 1}, 2]}}
+    >>> tomllib.loads(case_to_toml(d)) == d
+    True
+    """
+    def key(k: str) -> str:
+        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else toml_string(k)
+
+    def val(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, int | float):
+            return repr(v)
+        if isinstance(v, list | tuple):
+            return "[" + ", ".join(val(x) for x in v) + "]"
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{key(str(k))} = {val(x)}" for k, x in v.items() if x is not None) + "}"
+        return toml_string(str(v))
+
+    def is_table(v: Any) -> bool:
+        return isinstance(v, dict)
+
+    def is_aot(v: Any) -> bool:
+        return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
+
+    def empty(v: Any) -> bool:
+        return isinstance(v, dict) and not any(x is not None for x in v.values())
+
+    lines: list[str] = []
+
+    def table(tbl: dict[str, Any], path: list[str]) -> None:
+        for k, v in tbl.items():
+            if v is None or is_table(v) or is_aot(v):
+                continue
+            lines.append(f"{key(str(k))} = {val(v)}")
+        for k, v in tbl.items():
+            sub = [*path, key(str(k))]
+            if is_table(v) and not empty(v):
+                lines.append("")
+                lines.append(f"[{'.'.join(sub)}]")
+                table(v, sub)
+            elif is_aot(v):
+                for it in v:
+                    lines.append("")
+                    lines.append(f"[[{'.'.join(sub)}]]")
+                    table(it, sub)
+
+    table({k: v for k, v in data.items()}, [])
+    return "\n".join(lines) + "\n"

@@ -123,7 +123,7 @@ def register(app: typer.Typer) -> None:
         """Write the CLI reference (docs/cli.md) from this app, running every example."""
         from pathlib import Path
 
-        from airtank.report.clidoc import generate
+        from airtank.cli.clidoc import generate
 
         text, problems = generate(Path(out).resolve().parent.parent, run_examples=not no_run)
         Path(out).write_text(text, encoding="utf-8")

@@ -5,7 +5,8 @@ Each command reads a CSV or Excel log (units and gauge/absolute from headers suc
 short table — or with ``--json`` one JSON object in SI with ``_ci`` intervals
 (``C_m3_s_Pa``, ``C_m3_s_Pa_ci``, ``b``, ``b_ci``, ``n``, ``q_free_m3_s``, …), the
 residuals and the warnings.  ``--plot FILE.html`` draws data, fit and residuals.
-Physics is imported inside the commands.
+The reading and fitting are :mod:`airtank.measure.fits` (imported inside the commands);
+this module adds the options' help and the human tables.
 """
 
 from __future__ import annotations
@@ -19,35 +20,6 @@ from airtank.cli._common import emit_json, emit_table
 _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key, _ci = [low, high]).")
 _PLOT = typer.Option(None, "--plot", help="Write data, fit and residuals to this .html file.")
 _SERIES = typer.Option(True, "--series/--no-series", help="Include the time series (residuals, flows) in --json.")
-
-
-def _read(path: str, time_col: str | None, p_col: str | None, T_col: str | None, p1_col: str | None,
-          u_col: str | None, mark_col: str | None, t_unit: str | None, p_unit: str | None,
-          T_unit: str | None, p_atm: str | None, sheet: str | None) -> Any:
-    from airtank.constants import P_ATM_DEFAULT
-    from airtank.measure.log import read_log
-    from airtank.units import parse_number_unit, pressure, quantity
-
-    pa = P_ATM_DEFAULT
-    if p_atm is not None:
-        from airtank.errors import InputError
-
-        _, unit = parse_number_unit(p_atm, "p_atm")
-        if unit.strip().endswith(("(g)", "psig", "gauge")):
-            raise InputError(f"atmospheric pressure {p_atm!r} is absolute by definition: write e.g. "
-                             "'101.325 kPa' or '14.7 psia'", param="p_atm")
-        if unit.endswith(("(a)", "a", "abs")) and unit not in ("Pa", "kPa", "MPa", "hPa"):
-            pa = pressure(p_atm, "p_atm", what="atmospheric pressure")
-        else:
-            pa = quantity(p_atm, "Pa", "p_atm", what="atmospheric pressure", positive=True)
-        if not 50e3 <= pa <= 120e3:
-            raise InputError(f"atmospheric pressure {p_atm!r} = {pa / 1e3:.6g} kPa is outside 50–120 kPa (sea level "
-                             "to about 5500 m): give the site's barometric pressure, e.g. '101.325 kPa'", param="p_atm")
-    sh: Any = sheet
-    if sheet is not None and sheet.isdigit():
-        sh = int(sheet)
-    return read_log(path, time_col=time_col, p_col=p_col, T_col=T_col, p1_col=p1_col, u_col=u_col,
-                    mark_col=mark_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=pa, sheet=sh)
 
 
 def _write_output(write: Any, path: Any, param: str) -> None:
@@ -117,15 +89,12 @@ def register(app: typer.Typer) -> None:
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """C, b (and m) of a component from a tank discharge or charge record (ISO 6358-2 tank method)."""
-        from airtank.errors import InputError
-        from airtank.measure.flow import fit_flow
+        from airtank.measure import fits
 
-        if volume is None:
-            raise InputError("the tank volume is needed, e.g. --volume '10 L'", param="volume")
-        lg = _read(log, time_col, p_col, T_col, None, None, None, t_unit, p_unit, T_unit, p_atm, sheet)
-        r = fit_flow(lg, volume, back=back, supply=supply, T_supply=T_supply, thermal=thermal, n=n, b=b, m=m,
-                     fit_m=fit_m, T0=T0, vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
-                     fluid=fluid, gas=gas)
+        r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=T_supply, thermal=thermal, n=n, b=b,
+                      m=m, fit_m=fit_m, T0=T0, vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
+                      fluid=fluid, gas=gas, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
+                      p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
         v = r.values
         rows = [("C", _fmt_ci(v["C_m3_s_Pa"], v["C_m3_s_Pa_ci"], 1e8, "dm³/(s·bar)")),
                 ("b", _fmt_ci(v["b"], None if v["b_fixed"] else v["b_ci"]) + (" (fixed)" if v["b_fixed"] else "")),
@@ -149,13 +118,10 @@ def register(app: typer.Typer) -> None:
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Effective area S of the JIS B 8390 discharge test."""
-        from airtank.errors import InputError
-        from airtank.measure.flow import jis_effective_area
+        from airtank.measure import fits
 
-        if volume is None:
-            raise InputError("the tank volume is needed, e.g. --volume '10 L'", param="volume")
-        lg = _read(log, time_col, p_col, T_col, None, None, None, t_unit, p_unit, T_unit, p_atm, sheet)
-        r = jis_effective_area(lg, volume, p_start=p_start, p_end=p_end, T0=T0)
+        r = fits.jis(log, volume=volume, p_start=p_start, p_end=p_end, T0=T0, time_col=time_col, p_col=p_col,
+                     T_col=T_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
         v = r.values
         rows = [("S", _fmt_ci(v["S_mm2"], v["S_mm2_ci"], 1, "mm²")),
                 ("C = S/5", f"{v['C_dm3_s_bar']:.4g} dm³/(s·bar)"),
@@ -178,13 +144,11 @@ def register(app: typer.Typer) -> None:
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Flow through a valve from the pressure rise of a receiving tank (review eqs. 13–17), q = f(u)."""
-        from airtank.errors import InputError
-        from airtank.measure.receiving import receiving_flow
+        from airtank.measure import fits
 
-        if volume is None:
-            raise InputError("the receiving tank volume is needed, e.g. --volume '5 L'", param="volume")
-        lg = _read(log, time_col, p_col, None, p1_col, u_col, None, t_unit, p_unit, None, p_atm, sheet)
-        r = receiving_flow(lg, volume, p1=p1, T1=T1, kappa=kappa, method=method, window=window)
+        r = fits.receiving(log, volume=volume, p1=p1, T1=T1, method=method, window=window, kappa=kappa,
+                           time_col=time_col, p_col=p_col, p1_col=p1_col, u_col=u_col, t_unit=t_unit,
+                           p_unit=p_unit, p_atm=p_atm, sheet=sheet)
         rows = [("method", r.values["method"]), ("mean flow", f"{r.values['qm_mean_kg_s'] * 1e3:.4g} g/s")]
         if "characteristic" in r.series:
             ch = r.series["characteristic"]
@@ -207,11 +171,11 @@ def register(app: typer.Typer) -> None:
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Polytropic index n (review eqs. 56–57: slope and instantaneous)."""
-        from airtank.measure.thermo import fit_polytropic
+        from airtank.measure import fits
 
-        lg = _read(log, time_col, p_col, T_col, None, None, None, t_unit, p_unit, T_unit, p_atm, sheet)
-        r = fit_polytropic(lg, volume=volume, component=component, back=back, supply=supply, T0=T0,
-                           t_start=t_start, t_end=t_end)
+        r = fits.polytropic(log, volume=volume, component=component, back=back, supply=supply, T0=T0,
+                            t_start=t_start, t_end=t_end, time_col=time_col, p_col=p_col, T_col=T_col,
+                            t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
         v = r.values
         rows = [("n", _fmt_ci(v["n"], v["n_ci"], 1, "", 5)), ("K = n/(n−1)", f"{v['K']:.4g}"),
                 ("method", v["method"]), ("interval", v["ci_method"])]
@@ -233,11 +197,11 @@ def register(app: typer.Typer) -> None:
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Thermal time constant and inner heat-transfer coefficient from the recovery of a closed tank."""
-        from airtank.measure.thermo import fit_heat
+        from airtank.measure import fits
 
-        lg = _read(log, time_col, p_col, T_col, None, None, None, t_unit, p_unit, T_unit, p_atm, sheet)
-        r = fit_heat(lg, volume, vessel=vessel, T_wall=T_wall, law=law, sensor_lag=sensor_lag,
-                     t_start=t_start, t_end=t_end)
+        r = fits.heat(log, volume=volume, vessel=vessel, T_wall=T_wall, law=law, sensor_lag=sensor_lag,
+                      t_start=t_start, t_end=t_end, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
+                      p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
         v = r.values
         rows = [("τ (pressure)", _fmt_ci(v["tau_s"], v["tau_s_ci"], 1, "s", 4)),
                 ("h inner", _fmt_ci(v["h_W_m2K"], v["h_W_m2K_ci"], 1, "W/(m² K)", 4))]
@@ -271,22 +235,12 @@ def register(app: typer.Typer) -> None:
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Leak flow from a pressure-decay record (eqs. 18, 25–35), its power, energy, cost and CO₂."""
-        from airtank.errors import InputError
-        from airtank.measure.leak import fit_leak
+        from airtank.measure import fits
 
-        if volume is None:
-            raise InputError("the volume under test (receiver and piping) is needed, e.g. --volume '2 m3'", param="volume")
-        if two_interval and reference_flow is None:
-            raise InputError("--two-interval needs --reference-flow, e.g. '50 L/min ANR'", param="reference_flow")
-        if (interval1 is not None or interval2 is not None) and not two_interval and interval2 is not None:
-            raise InputError("--interval2 belongs to the two-interval method: add --two-interval", param="interval2")
-        lg = _read(log, time_col, p_col, T_col, None, None, mark_col, t_unit, p_unit, T_unit, p_atm, sheet)
-        if two_interval and interval2 is None and not lg.has("mark"):
-            raise InputError("--two-interval needs a mark column (0 leak only, 1 with the reference flow) or "
-                             "--interval1/--interval2", param="interval2")
-        r = fit_leak(lg, volume, n=n, T=T, reference_flow=reference_flow if two_interval else None,
-                     interval1=interval1, interval2=interval2 if two_interval else None, split=split, spc=spc,
-                     hours=hours, rate=rate, intensity=intensity)
+        r = fits.leak(log, volume=volume, n=n, T=T, two_interval=two_interval, reference_flow=reference_flow,
+                      interval1=interval1, interval2=interval2, split=split, spc=spc, hours=hours, rate=rate,
+                      intensity=intensity, time_col=time_col, p_col=p_col, T_col=T_col, mark_col=mark_col,
+                      t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
         v = r.values
         rows = [("leak (free air)", _fmt_ci(v["q_free_m3_s"], v["q_free_m3_s_ci"], 60e3, "L/min", 4)),
                 ("leak (mass)", _fmt_ci(v["qm_kg_s"], v["qm_kg_s_ci"], 1e3, "g/s", 4)),

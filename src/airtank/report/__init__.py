@@ -53,7 +53,7 @@ def _num(v: Any, digits: int = 5) -> str:
 
 def results_json(case_result: Any) -> str:
     """The case result as one JSON document (SI, units in the keys)."""
-    from ..cli._common import to_jsonable
+    from .._json import to_jsonable
 
     return json.dumps(to_jsonable(case_result.to_dict(series=True)), indent=1)
 

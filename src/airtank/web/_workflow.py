@@ -116,7 +116,7 @@ def _key(path: list[Any]) -> str:
 
 
 def _field(path: list[Any], v: Any, label: str) -> dict[str, Any]:
-    from .app import case_to_toml
+    from ..cases._toml import case_to_toml
 
     val: str | bool
     if isinstance(v, bool):

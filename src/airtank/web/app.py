@@ -4,8 +4,8 @@ The page ``/`` has a form for the engine scenarios (discharge, charge,
 charge-discharge, transfer): live validation of every field as you type, a run button,
 the plot and the numbers, downloads (results JSON, series CSV, the HTML report) and
 loading/saving the form as a TOML case file; ``/calc`` has a form for every calculator command
-of the CLI (:mod:`airtank.web._calc`: sizing, indicators, leaks, cylinders, energy, savings, run
-in-process with ``--json`` by ``/api/calc/...``); ``/workflow/{kind}`` (system, vehicle, brake,
+of the CLI (:mod:`airtank.web._calc`: sizing, indicators, leaks, cylinders, energy, savings, each
+computed by its function of :mod:`airtank.calc.solve` by ``/api/calc/...``); ``/workflow/{kind}`` (system, vehicle, brake,
 recovery, caes, sweep) turns a case file into a form (:mod:`airtank.web._workflow`), checks it
 live and runs it through the case API; ``/fit`` uploads a tank log and fits C, b (and m)
 (:func:`airtank.measure.flow.fit_flow`); ``/case`` runs a TOML case file of any kind and shows
@@ -43,6 +43,7 @@ from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTex
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 
+from ..cases._toml import case_to_toml
 from ..cases.schema import EngineCaseIn
 from ..errors import AirtankError, InputError
 
@@ -142,94 +143,6 @@ def _plotly_js() -> Path:
     import plotly
 
     return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
-
-
-_ESC = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
-
-
-def _toml_str(s: str) -> str:
-    r"""A TOML basic string: quotes, backslashes and control characters escaped.
-
-    >>> print(_toml_str('say "hi"\tC:\\tmp' + chr(127)))
-    "say \"hi\"\tC:\\tmp\u007F"
-    """
-    out = []
-    for ch in s:
-        if ch in _ESC:
-            out.append(_ESC[ch])
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def case_to_toml(data: dict[str, Any]) -> str:
-    """Write a case dict as TOML text: strings, numbers, booleans, arrays, tables nested to any
-    depth (``[brake.compressor]``), arrays of tables (``[[step]]``, ``[[brake.circuits]]``) and
-    inline tables inside arrays; ``None`` values and empty tables are left out.
-
-    >>> print(case_to_toml({"kind": "sequence", "tank": {"p0": "0 bar(g)"}, "step": [{"scenario": "charge"}]}))
-    kind = "sequence"
-    <BLANKLINE>
-    [tank]
-    p0 = "0 bar(g)"
-    <BLANKLINE>
-    [[step]]
-    scenario = "charge"
-    <BLANKLINE>
-    >>> import tomllib
-    >>> d = {"a": {"b": {"c": 1.5, "d": [["0 h", "1 L/s"]]}, "e": [{"f": True, "g": {"h": "x"}}],
-    ...      "i": [{"j": 1}, 2]}}
-    >>> tomllib.loads(case_to_toml(d)) == d
-    True
-    """
-    import re
-
-    def key(k: str) -> str:
-        return k if re.fullmatch(r"[A-Za-z0-9_\-]+", k) else _toml_str(k)
-
-    def val(v: Any) -> str:
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, int | float):
-            return repr(v)
-        if isinstance(v, list | tuple):
-            return "[" + ", ".join(val(x) for x in v) + "]"
-        if isinstance(v, dict):
-            return "{" + ", ".join(f"{key(str(k))} = {val(x)}" for k, x in v.items() if x is not None) + "}"
-        return _toml_str(str(v))
-
-    def is_table(v: Any) -> bool:
-        return isinstance(v, dict)
-
-    def is_aot(v: Any) -> bool:
-        return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
-
-    def empty(v: Any) -> bool:
-        return isinstance(v, dict) and not any(x is not None for x in v.values())
-
-    lines: list[str] = []
-
-    def table(tbl: dict[str, Any], path: list[str]) -> None:
-        for k, v in tbl.items():
-            if v is None or is_table(v) or is_aot(v):
-                continue
-            lines.append(f"{key(str(k))} = {val(v)}")
-        for k, v in tbl.items():
-            sub = [*path, key(str(k))]
-            if is_table(v) and not empty(v):
-                lines.append("")
-                lines.append(f"[{'.'.join(sub)}]")
-                table(v, sub)
-            elif is_aot(v):
-                for it in v:
-                    lines.append("")
-                    lines.append(f"[[{'.'.join(sub)}]]")
-                    table(it, sub)
-
-    table({k: v for k, v in data.items()}, [])
-    return "\n".join(lines) + "\n"
 
 
 _SKIP_SUMMARY = ("series", "table", "inputs", "assumptions", "reference", "case", "warnings")
@@ -406,7 +319,7 @@ def create_app() -> FastAPI:
     @app.post("/api/calc/{group}/{command}", summary="Run a calculator (airtank GROUP COMMAND --json)",
               responses={404: _ERR_404C, 422: _ERR_422, 413: _ERR_413})
     async def calc_group(group: str, command: str, body: CalcIn) -> Any:
-        """Runs ``airtank GROUP COMMAND --opt=value ... --json`` in-process (``size general``,
+        """Computes what ``airtank GROUP COMMAND --opt=value ... --json`` prints (``size general``,
         ``leak decay``, ``energy stored``...) and returns ``{"command": argv, "result": <the CLI's
         JSON, SI>}``; a refused value gives 422 with ``detail[0].param`` = the option
         (``p_start``) and ``detail[0].option`` = ``--p-start``."""
@@ -525,7 +438,7 @@ def create_app() -> FastAPI:
             runs[rid] = res
             while len(runs) > KEEP_RUNS:
                 runs.popitem(last=False)
-        from ..cli._common import to_jsonable
+        from .._json import to_jsonable
         from ..report.figures import figures_for
 
         figs = [json.loads(f.to_json()) for _, f in figures_for(res)]
@@ -605,7 +518,7 @@ def create_app() -> FastAPI:
             runs[rid] = res
             while len(runs) > KEEP_RUNS:
                 runs.popitem(last=False)
-        from ..cli._common import to_jsonable
+        from .._json import to_jsonable
         from ..report import series_csv
 
         base = f"/api/runs/{rid}"
@@ -728,7 +641,7 @@ def create_app() -> FastAPI:
             except TimeoutError:
                 raise InputError(f"the fit did not finish within {RUN_TIMEOUT_S:g} s: use "
                                  "'airtank fit flow LOG' for long records", param="log") from None
-        from ..cli._common import to_jsonable
+        from .._json import to_jsonable
 
         return {"result": to_jsonable(res.to_dict(series=False)), "figure": json.loads(res.figure().to_json())}
 

@@ -71,7 +71,7 @@ def commands() -> list[tuple[str, Any]]:
     """``[(path, click command), ...]`` of every leaf command of the airtank app."""
     import typer
 
-    from ..cli.main import build_app
+    from .main import build_app
 
     root = typer.main.get_command(build_app())
     out: list[tuple[str, Any]] = []
@@ -89,7 +89,7 @@ def commands() -> list[tuple[str, Any]]:
 
 
 def _run(example: str, root: Path, workdir: Path) -> tuple[int, str]:
-    from ..cli.main import main
+    from .main import main
 
     args = shlex.split(example)[1:]
     args = [str(root / a) if a.startswith("examples/") else a for a in args]
@@ -165,7 +165,7 @@ def generate(root: str | Path = ".", *, run_examples: bool = True, max_lines: in
             ex = EXAMPLES.get(path)
             lines += ["", "Example:", ""]
             if ex is None:
-                problems.append(f"{path}: no example (add one to airtank.report.clidoc.EXAMPLES)")
+                problems.append(f"{path}: no example (add one to airtank.cli.clidoc.EXAMPLES)")
                 ex = f"airtank {path} --help"
             lines += ["```console", f"$ {ex}"]
             if run_examples and path not in NOT_RUN:

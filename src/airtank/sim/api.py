@@ -136,11 +136,43 @@ def _n(n: Any, thermal: str) -> float | None:
     return _thermal_models.check_n(n)
 
 
+#: at most this many interior temperature extrema are located per tank and run
+_MAX_EXTREMA = 64
+
+
+def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
+    """Times of the interior extrema of each tank's gas temperature, located on the
+    solver's dense output (bounded Brent between the neighbours of a sampled extremum), so
+    that the reported T_min/T_max are the run's, not the nearest sample's."""
+    from scipy.optimize import minimize_scalar
+
+    if model.tm.fixed_T and not model.tm.needs_n:
+        return np.empty(0)
+    out: list[float] = []
+    Y = raw.sol(ts)
+    for i in range(model.nt):
+        T = np.array([model.tank_state(Y[:, k], i)[1] for k in range(ts.size)])
+        d1, d2 = T[1:-1] - T[:-2], T[2:] - T[1:-1]
+        floor = 1e-10 * np.abs(T[1:-1])
+        ks = np.flatnonzero((d1 * d2 < 0.0) & (np.abs(d1) > floor) & (np.abs(d2) > floor))[:_MAX_EXTREMA] + 1
+        for k in ks:
+            sign = 1.0 if T[k] < T[k - 1] else -1.0  # a minimum, else a maximum
+            a, b = float(ts[k - 1]), float(ts[k + 1])
+
+            def f(t: float, i: int = i, sign: float = sign) -> float:
+                return sign * model.tank_state(raw.sol(t), i)[1]
+
+            r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-10 * (b - a) + 1e-300})
+            out.append(float(r.x))
+    return np.asarray(out)
+
+
 def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.ndarray]:
     ts = np.union1d(raw.t[raw.t <= t_end], np.linspace(0.0, t_end, points))
     ev_times = [te for te in raw.t_events if len(te)]
     if ev_times:
         ts = np.union1d(ts, np.concatenate(ev_times)[np.concatenate(ev_times) <= t_end])
+    ts = np.union1d(ts, _temperature_extrema(raw, model, ts))
     nt = model.nt
     P = np.zeros((nt, ts.size))
     T = np.zeros_like(P)

@@ -529,23 +529,40 @@ class _RK:
         return out + y
 
 
-def _hermite_extrema(T0: np.ndarray, T1: np.ndarray, f0: np.ndarray, f1: np.ndarray,
-                     h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(min, max) of the cubic Hermite interpolant of T over each step."""
-    # T(s) = T0 + h f0 s + (3ΔT − h(2 f0 + f1)) s² + (h(f0 + f1) − 2ΔT) s³,  s ∈ [0, 1]
-    dT = T1 - T0
-    c2 = 3.0 * dT - h * (2.0 * f0 + f1)
-    c3 = h * (f0 + f1) - 2.0 * dT
-    a, bq, c = 3.0 * c3, 2.0 * c2, h * f0
+def _step_extrema(rk: _RK, model: _Batch, y0: np.ndarray, y1: np.ndarray, K: np.ndarray, h: np.ndarray,
+                  S: dict[str, Any], T0: np.ndarray, T1: np.ndarray, f0: np.ndarray, f1: np.ndarray,
+                  xhi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(min, max) of the gas temperature over the fraction [0, xhi] of each step: the ends,
+    and where dT/dt changes sign between them an interior extremum located on the step's
+    7th-order dense output (golden section), as the single-run engine locates it on its
+    own dense output.  An imposed T(ρ) (isothermal, polytropic) is monotone over a step."""
     lo, hi = np.minimum(T0, T1), np.maximum(T0, T1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = np.sqrt(np.maximum(bq * bq - 4.0 * a * c, 0.0))
-        for sgn in (1.0, -1.0):
-            s = np.where(np.abs(a) > 1e-300, (-bq + sgn * disc) / (2.0 * a), -c / bq)
-            ok = np.isfinite(s) & (s > 0.0) & (s < 1.0)
-            Ts = T0 + s * (h * f0 + s * (c2 + s * c3))
-            lo = np.where(ok, np.minimum(lo, Ts), lo)
-            hi = np.where(ok, np.maximum(hi, Ts), hi)
+    if model.tm.fixed_T:
+        return lo, hi
+    turn = np.flatnonzero(f0 * f1 < 0.0)
+    if turn.size == 0:
+        return lo, hi
+    St = _take(S, turn)
+    F = rk.dense(y0[:, turn], y1[:, turn], K[:, :, turn], h[turn], St)
+    sign = np.where(f0[turn] < 0.0, 1.0, -1.0)  # falling then rising: a minimum
+
+    def g(x: np.ndarray) -> np.ndarray:
+        return sign * model.state(rk.at(y0[:, turn], F, x), St)[1]
+
+    a, b = np.zeros(turn.size), np.asarray(xhi, dtype=float)[turn].copy()
+    r = 0.5 * (math.sqrt(5.0) - 1.0)
+    c, d = b - r * (b - a), a + r * (b - a)
+    gc, gd = g(c), g(d)
+    for _ in range(60):  # the bracket shrinks by 0.618^60 ≈ 3e-13
+        left = gc < gd
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        c2, d2 = b - r * (b - a), a + r * (b - a)
+        c, d = c2, d2
+        gc, gd = g(c), g(d)
+    ext = sign * np.minimum(gc, gd)
+    lo[turn] = np.minimum(lo[turn], ext)
+    hi[turn] = np.maximum(hi[turn], ext)
     return lo, hi
 
 
@@ -656,10 +673,8 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 Tn, Tn1 = model.state(y, S)[1][k], model.state(y_new, S)[1][k]
                 if np.any(Tn1 < COLD_CHECK_K):  # the engine refuses liquid / condensing states
                     cold[k] = _condensing(model.fluid, p_new[k], Tn1)
-                if model.tm.fixed_T:  # an imposed T(ρ) is monotone over a step: its ends bound it
-                    lo, hi = np.minimum(Tn, Tn1), np.maximum(Tn, Tn1)
-                else:
-                    lo, hi = _hermite_extrema(Tn, Tn1, f[1, k], f_new[1, k], h[k])
+                lo, hi = _step_extrema(rk, model, y[:, k], y_new[:, k], K[:, :, k], h[k], _take(S, k), Tn, Tn1,
+                                       f[1, k], f_new[1, k], np.ones(k.size))
                 ci = idx[k]
                 res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
                 res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
@@ -701,10 +716,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
             _p, T_s, _r = model.state(ys, Sl)
             res["status"][ci] = np.where(_condensing(model.fluid, _p, T_s), 4, 1)
             Tn, Ts = model.state(yn, Sl)[1], model.state(ys, Sl)[1]
-            if model.tm.fixed_T:
-                lo, hi = np.minimum(Tn, Ts), np.maximum(Tn, Ts)
-            else:
-                lo, hi = _hermite_extrema(Tn, Ts, Kn[0, 1], model.rhs(ys, Sl)[1], s)
+            lo, hi = _step_extrema(rk, model, yn, yn1, Kn, hn, Sl, Tn, Ts, Kn[0, 1], model.rhs(ys, Sl)[1], x)
             res["Tmin"][ci] = np.minimum(res["Tmin"][ci], lo)
             res["Tmax"][ci] = np.maximum(res["Tmax"][ci], hi)
         if pend_ch:

@@ -100,8 +100,90 @@ def check_gas_phase(fluid: str, p: float, T: float, param: str | None = None, wh
 _CACHE: dict[tuple[str, str], Any] = {}
 
 
+def _fast(fluid: str, range_name: str) -> Any:
+    key = (fluid, "fast-" + range_name)
+    if key not in _CACHE:
+        from .fast import FastGas
+
+        _CACHE[key] = FastGas(fluid, range_name)
+    return _CACHE[key]
+
+
+def _coolprop(fluid: str) -> Any:
+    key = (fluid, "real")
+    if key not in _CACHE:
+        import os
+
+        from .real import RealGas
+
+        _CACHE[key] = RealGas(fluid, os.environ.get("AIRTANK_REAL_GAS_BACKEND", "HEOS"))
+    return _CACHE[key]
+
+
+def real_backend(fluid: str = "air", p_max: float | None = None, T_min: float | None = None,
+                 T_max: float | None = None, *, points: list[tuple[float, float]] | None = None) -> Any:
+    """The real-gas backend for a run: the fitted EOS where it is accurate, CoolProp elsewhere.
+
+    Returns the fast backend (:class:`airtank.gas.fast.FastGas`, no CoolProp import) when the
+    whole envelope lies inside one of its fitted ranges (tried narrowest first), and
+    CoolProp's HEOS (:class:`airtank.gas.real.RealGas`) otherwise — the choice is made by the
+    range where the fit holds 0.05 % against CoolProp, never by speed alone.  With the
+    environment variable ``AIRTANK_REAL_GAS_BACKEND`` set (a CoolProp backend such as
+    ``HEOS`` or ``BICUBIC&HEOS``) CoolProp is always used.
+
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+    p_max : float, optional
+        Highest pressure of the run [Pa abs]; with ``T_min``, ``T_max`` [K] the rectangle
+        p ≤ p_max, T_min ≤ T ≤ T_max must lie in the range.
+    points : list of (p [Pa abs], T [K]), optional
+        States of the run's path (e.g. the adiabat of ``sim.api._path``): each must lie in
+        the range.  Give the rectangle, the points, or both (then both must hold).
+
+    >>> real_backend("air", 12e5, 200.0, 300.0).backend
+    'airtank fitted EOS (HEOS fit, 100–450 K, ≤ 40 bar)'
+    >>> real_backend("air", points=[(200e5, 293.15), (10e5, 150.0)]).range_name
+    'wide'
+    """
+    import os
+
+    f = check_fluid(fluid)
+    rect = p_max is not None or T_min is not None or T_max is not None
+    if rect and (p_max is None or T_min is None or T_max is None):
+        raise InputError("real_backend needs p_max, T_min and T_max together (or points=)", param="gas")
+    if not rect and not points:
+        raise InputError("real_backend needs the run's envelope: p_max, T_min, T_max or points=", param="gas")
+    if os.environ.get("AIRTANK_REAL_GAS_BACKEND"):
+        return _coolprop(f)
+    from .fast import RANGES
+
+    for r in RANGES:
+        g = _fast(f, r)
+        if rect and not g.covers(float(p_max), float(T_min), float(T_max)):  # type: ignore[arg-type]
+            continue
+        if points and not all(g.in_range(float(p), float(T)) for p, T in points):
+            continue
+        return g
+    return _coolprop(f)
+
+
+def backend_name(gas: Any) -> str:
+    """What to print in ``assumptions``: ``"ideal gas"``, ``"CoolProp HEOS"`` or the fitted
+    EOS's name with its range.
+
+    >>> backend_name(get_gas("air", "ideal"))
+    'ideal gas'
+    """
+    if gas.name == "ideal":
+        return "ideal gas"
+    b = str(getattr(gas, "backend", "HEOS"))
+    return b if b.startswith("airtank") else f"CoolProp {b}"
+
+
 def get_gas(fluid: str = "air", model: str = "ideal", *, p_max: float | None = None,
-            T_min: float = 250.0, T_max: float = 320.0) -> Any:
+            T_min: float = 250.0, T_max: float = 320.0, fast: bool = False,
+            points: list[tuple[float, float]] | None = None) -> Any:
     """Return a gas backend.
 
     Parameters
@@ -109,6 +191,10 @@ def get_gas(fluid: str = "air", model: str = "ideal", *, p_max: float | None = N
     fluid : {"air", "nitrogen"}
     model : {"ideal", "real", "auto"}
         ``auto`` needs ``p_max`` [Pa abs] and the temperature envelope [K].
+    fast : bool
+        If the model is (or ``auto`` chooses) ``real``: return :func:`real_backend` for the
+        envelope (``p_max``, ``T_min``, ``T_max`` and/or ``points``), i.e. the fitted EOS
+        where it is accurate.  Default False: CoolProp, as before.
     """
     f = check_fluid(fluid)
     m = str(model).lower().strip()
@@ -118,14 +204,13 @@ def get_gas(fluid: str = "air", model: str = "ideal", *, p_max: float | None = N
         if p_max is None:
             raise InputError("gas='auto' needs the run's maximum pressure", param="gas")
         m = choose_model(f, p_max, T_min, T_max)
-    key = (f, m)
-    if key not in _CACHE:
-        if m == "ideal":
+    if m == "ideal":
+        key = (f, m)
+        if key not in _CACHE:
             _CACHE[key] = IdealGas(f)
-        else:
-            import os
-
-            from .real import RealGas
-
-            _CACHE[key] = RealGas(f, os.environ.get("AIRTANK_REAL_GAS_BACKEND", "HEOS"))
-    return _CACHE[key]
+        return _CACHE[key]
+    if fast:
+        if p_max is None:
+            return real_backend(f, points=points)
+        return real_backend(f, p_max, T_min, T_max, points=points)
+    return _coolprop(f)

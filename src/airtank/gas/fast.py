@@ -115,6 +115,8 @@ def _compile(n: list[list[float]], tmin: int, a: list[float], Re: float, Tr: flo
         "def res(delta, tau):",
         body,
         f"    return ({z}){f}, ({d2}){f}, ({U}){f}, ({C}){f}, ({X}){f}",
+        "def b1(tau):",
+        f"    return ({_horner(n[0], 'tau')}){f}",
         "def zd(delta, tau):",
         *[f"    P{k} = {_horner(row, 'tau')}" for k, row in enumerate(n)],
         f"    return ({z}){f}, ({d2}){f}",
@@ -186,8 +188,8 @@ class FastGas:
     """
 
     name = "real"
-    __slots__ = ("R", "T_max", "T_min", "_D", "_H0R", "_Re", "_Tr", "_ideal0", "_pcp", "_res", "_rr",
-                 "_tmin", "_zd", "_zx", "backend", "fluid", "knots", "p_max", "range_name")
+    __slots__ = ("R", "T_max", "T_min", "_D", "_H0R", "_Re", "_Tr", "_b1", "_ideal0", "_pcp", "_res",
+                 "_rr", "_tmin", "_zd", "_zx", "backend", "fluid", "knots", "p_max", "range_name")
     fluid: str
     R: float
     backend: str
@@ -204,6 +206,7 @@ class FastGas:
     _tmin: int
     _res: Callable[[float, float], tuple[float, float, float, float, float]]
     _zd: Callable[[float, float], tuple[float, float]]
+    _b1: Callable[[float], float]
     _zx: Callable[[float, float], tuple[float, float]]
     _ideal0: Callable[[float], tuple[float, float]]
     _pcp: Callable[[float, float], tuple[float, float, float, float, float, float]]
@@ -231,6 +234,7 @@ class FastGas:
                        self._rr, self._H0R)
         set_(self, "_res", fns["res"])
         set_(self, "_zd", fns["zd"])
+        set_(self, "_b1", fns["b1"])
         set_(self, "_zx", fns["zx"])
         set_(self, "_ideal0", fns["ideal"])
         set_(self, "_pcp", fns["props_cp"])
@@ -306,9 +310,8 @@ class FastGas:
         tau = self._Tr / T
         RT = self._Re * T
         rho = p / RT
-        # second-virial start: Z ≈ 1 + δ·(δαʳ_δ/δ)|_{δ→0}
-        z1 = self._zd(1e-9, tau)[0] / 1e-9
-        rho = rho / max(0.3, 1.0 + z1 * rho / rr)
+        # second-virial start: Z ≈ 1 + δ·∂αʳ/∂δ|_{δ=0}
+        rho = rho / max(0.3, 1.0 + self._b1(tau) * rho / rr)
         for _ in range(50):
             z, d2 = self._zd(rho / rr, tau)
             dpdr = RT * (1.0 + 2.0 * z + d2)
@@ -316,7 +319,7 @@ class FastGas:
                 break
             step = (rho * RT * (1.0 + z) - p) / dpdr
             rho -= step
-            if abs(step) <= 1e-13 * rho:
+            if abs(step) <= 1e-9 * rho:  # Newton: the error left is ~ step² (≈ 1e-18)
                 return rho
             if rho <= 0.0:
                 break
@@ -334,7 +337,7 @@ class FastGas:
                 break
             step = (rho * Re * T * (1.0 + z) - p) / dpdT
             T -= step
-            if abs(step) <= 1e-13 * T:
+            if abs(step) <= 1e-9 * T:
                 return T
             if T <= 0.0:
                 break
@@ -353,7 +356,7 @@ class FastGas:
                 break
             step = (Re * (h0R - T + T * U) - u) / cv
             T -= step
-            if abs(step) <= 1e-13 * T:
+            if abs(step) <= 1e-9 * T:
                 return T
             if T <= 0.0:
                 T = 0.5 * (T + step)

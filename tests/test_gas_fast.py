@@ -96,7 +96,7 @@ def test_inversions_round_trip(fluid, rng, heos):
 # REFERENCE.md §3 (CoolProp HEOS, air at 293.15 K): Z to 4 digits, c_p/c_v to 3
 @pytest.mark.parametrize(("bar", "Z", "rng"), [(1, 0.9996, "std"), (10, 0.9965, "std"), (1, 0.9996, "wide"),
                                                (10, 0.9965, "wide"), (50, 0.9879, "wide"), (100, 0.9881, "wide"),
-                                               (200, 1.026, "wide")])
+                                               (200, 1.026, "wide"), (300, 1.104, "wide")])
 def test_reference_Z(bar, Z, rng):
     g = FastGas("air", rng)
     digits = len(str(Z).split(".")[1])
@@ -332,3 +332,36 @@ def test_energy_balance_follows_coolprops_isentrope(fluid, rng, p0, p1, heos):
         rho += h
     assert T == pytest.approx(T_end, rel=TOL)
     assert g.pressure(rho, T) == pytest.approx(p1, rel=TOL)
+
+
+class _Writable:
+    """Delegates to a backend but accepts attribute writes: today's engine stores
+    ``gas.kz_cache`` in the backend (issue 12 item 5 removes that; then pass the backend
+    itself)."""
+
+    def __init__(self, g):
+        self.__dict__["_g"] = g
+
+    def __getattr__(self, k):
+        return getattr(self._g, k)
+
+    def __setattr__(self, k, v):
+        self.__dict__[k] = v
+
+
+def test_readme_discharge_same_as_coolprop():
+    """The README's first case (50 L, 10 bar(g) → 2 bar(g) through C = 1.2 dm³/(s·bar),
+    b = 0.45, heat transfer) with the fitted backend gives CoolProp's answer."""
+    import airtank
+
+    kw = {"until": "2 bar(g)", "outlet": "C=1.2 dm3/(s*bar), b=0.45", "volume": "50 L"}
+    ref = airtank.discharge("10 bar(g)", gas="real", **kw)
+    g = real_backend("air", points=[(11.2e5, 293.15), (3e5, 200.0)])
+    assert g.range_name == "std"
+    got = airtank.discharge("10 bar(g)", gas=_Writable(g), **kw)
+    assert got.time_s == pytest.approx(ref.time_s, rel=1e-5)
+    for k in ("T_K", "m_kg", "Tw_K"):
+        assert got.final[k] == pytest.approx(ref.final[k], rel=1e-5)
+    e, e_ref = got.energy[0], ref.energy[0]
+    assert e["U_start_J"] == pytest.approx(e_ref["U_start_J"], rel=1e-5)  # same reference state
+    assert abs(e["energy_balance_error_J"]) < 1e-6 * e["U_start_J"]

@@ -79,11 +79,13 @@ def _horner(coeffs: list[float], x: str) -> str:
 def _compile(n: list[list[float]], tmin: int, a: list[float], Re: float, Tr: float, rr: float,
              H0R: float) -> dict[str, Any]:
     """Straight-line Python for αʳ's derivatives and the ideal part (coefficients inlined,
-    ≈ 4× faster than loops over coefficient tuples).
+    ≈ 4× faster than loops over coefficient tuples).  Only floats (``repr``) and ints go
+    into the source, so data cannot inject code.
 
-    αʳ = Σ_d δ^d τ^tmin P_d(τ), P_d = Σ_k n[d-1][k] τ^k; per row d the generated code
-    evaluates P_d, Q_d = τ dP_d/dτ·… and S_d (τ² d²/dτ² of τ^tmin P_d, divided by τ^tmin)
-    by Horner, then the δ sums by Horner in δ."""
+    Row d of αʳ is δ^d τ^tmin P_d(τ) with P_d = Σ_k n[d-1][k] τ^k and j_k = tmin + k; the
+    generated code evaluates by Horner P_d, Q_d = Σ_k j_k n_k τ^k and
+    S_d = Σ_k j_k (j_k − 1) n_k τ^k, so that τ^tmin Q_d = τ ∂/∂τ and τ^tmin S_d = τ² ∂²/∂τ²
+    of the row; then the δ sums (weights d, d(d − 1), 1) by Horner in δ."""
     src = []
     P, Q, S = [], [], []
     for k, row in enumerate(n):
@@ -175,7 +177,7 @@ class FastGas:
     T_min, T_max : float
         Temperature range [K].
     p_max : float
-        Highest pressure of the range [Pa abs] (reached for T ≥ the last knot's T).
+        Highest pressure of the range [Pa abs] (the top of the limit line).
     knots : tuple of (T [K], p [Pa]) pairs
         The upper pressure limit p_lim(T), piecewise linear in T.
 

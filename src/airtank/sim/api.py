@@ -102,8 +102,50 @@ def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumpti
         assumptions.append(f"gas={'auto' if gas is not None else 'not given, auto'}: chose {m} (ideal-gas density "
                            f"error up to {100 * worst:.2g} % over the run's pressures and temperatures, {word} 0.5 %; "
                            f"p up to {pmax / 1e5:.4g} bar(a))")
+        if m == "real":
+            # the fitted EOS where it holds CoolProp to 1e-4 over the run's states (no CoolProp
+            # import), else CoolProp; a run that leaves the fit's range is redone with CoolProp
+            from ..gas.select import backend_name, real_backend
+
+            g_ = real_backend(f, points=pts)
+            assumptions.append(f"real gas: {backend_name(g_)}")
+            return g_
         g = m
     return get_gas(f, g)
+
+
+class _LeftFitRange(Exception):
+    """A run on the fitted EOS reached a state outside its range (redone with CoolProp)."""
+
+    def __init__(self, where: str) -> None:
+        super().__init__(where)
+        self.where = where
+
+
+def _fit_range_fallback(fn: Any) -> Any:
+    """Redo a workflow with CoolProp when its run on the fitted EOS left the fit's range."""
+    import functools
+    import inspect
+
+    sig = inspect.signature(fn)
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kw: Any) -> Any:
+        try:
+            return fn(*args, **kw)
+        except _LeftFitRange as exc:
+            from ..gas.select import backend_name
+
+            bound = sig.bind(*args, **kw)
+            bound.apply_defaults()
+            fluid = params.parse("fluid", bound.arguments.get("fluid"))
+            bound.arguments["gas"] = ref = get_gas(fluid, "real")  # CoolProp HEOS
+            res = fn(*bound.args, **bound.kwargs)
+            res.assumptions.append(f"real gas: the run left the fitted EOS's range ({exc.where}): redone with "
+                                   f"{backend_name(ref)}")
+            return res
+
+    return wrapper
 
 
 def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]:
@@ -268,8 +310,17 @@ def _energy(raw: Any, model: Model, y_end: np.ndarray) -> list[dict[str, float]]
 def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
             port_links: dict[str, int], assumptions: list[str], inputs: dict[str, Any],
             points: int, extra: dict[str, Any] | None = None) -> TankResult:
+    from ..gas.select import backend_name
+
     model = Model(net)
     s = _sample(raw, model, t_end, points)
+    in_range = getattr(net.gas, "in_range", None)
+    if in_range is not None:  # the fitted EOS: every state of the run must lie in its range
+        for i in range(model.nt):
+            for j in range(s["t"].size):
+                p_, T_ = float(s["p"][i, j]), float(s["T"][i, j])
+                if not in_range(p_, T_):
+                    raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {s['t'][j]:.4g} s")
     from ..gas.select import COLD_CHECK_K, check_gas_phase
 
     for i in range(model.nt):
@@ -282,8 +333,7 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
     res = TankResult(
         scenario=scenario, t=s["t"], p=s["p"], T=s["T"], Tw=s["Tw"], m=s["m"], qm_in=s["qin"],
         qm_out=s["qout"], time_s=t_end, reached=reached, phases=phases, events=events,
-        energy=energy, gas={"model": net.gas.name, "fluid": net.gas.fluid,
-                            "backend": "CoolProp HEOS" if net.gas.name == "real" else "ideal gas"},
+        energy=energy, gas={"model": net.gas.name, "fluid": net.gas.fluid, "backend": backend_name(net.gas)},
         thermal=net.thermal, assumptions=assumptions, inputs=inputs,
         tank_names=[t.name for t in net.tanks], extra=extra or {},
     )
@@ -301,6 +351,7 @@ def _common(p_atm: Any) -> float:
     return float(params.parse("p_atm", p_atm))
 
 
+@_fit_range_fallback
 def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, volume: Any = None,
               vessel: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
               ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, t_max: Any = None,
@@ -383,6 +434,7 @@ def _note_component(comp: Any, assumptions: list[str], port: str) -> None:
         _note_component(el, assumptions, port)
 
 
+@_fit_range_fallback
 def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None, inlet: Any = None,
            volume: Any = None, vessel: Any = None, thermal: str | None = None, n: Any = None,
            T0: Any = None, ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *,
@@ -431,6 +483,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     return _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions, inputs, points)
 
 
+@_fit_range_fallback
 def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any = None, outlet: Any = None,
                      volume: Any = None, vessel: Any = None, until: Any = None, duration: Any = None,
                      T_supply: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
@@ -509,6 +562,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
                                                    "note": "isothermal steady state (inflow = outflow)"}})
 
 
+@_fit_range_fallback
 def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_2: Any = None,
                  vessel: Any = None, vessel_2: Any = None, until: Any = None, thermal: str | None = None,
                  n: Any = None, T0: Any = None, T0_2: Any = None, ambient: Any = None, gas: Any = "auto",

@@ -22,7 +22,7 @@ The rules, decided once (and why)
 ``p0``, ``supply``, ``back``, ``until`` -- pressures that may be gauge or absolute must say
     which (:func:`airtank.units.pressure`); gauge values are converted with the ``p_atm``
     given as context.  Absolute pressure > 0; the gas backends check their own range.
-``T0``, ``ambient``, ``T_supply`` -- temperatures with a unit (``'20 degC'``, ``'293.15 K'``)
+``T0``, ``ambient``, ``T_supply``, ``T_wall0`` -- temperatures with a unit (``'20 degC'``, ``'293.15 K'``)
     or a float in K; range [70, 1500] K, closed: the range of the gas models
     (:data:`T_GAS_MIN`, :data:`T_GAS_MAX`), so that a temperature is refused by the
     parameter it belongs to, not later by a pressure check.
@@ -228,6 +228,10 @@ TABLE: dict[str, Param] = {p.name: p for p in (
     Param("T_supply", "--T-supply", "temperature", "K", _TEMP_RANGE, None,
           "Supply temperature, e.g. '20 degC' (default: the ambient).", "25 degC", "supply temperature",
           None, ("K", 1.0), _TEMP_WHY, "write e.g. '20 degC' or '293.15 K'", "equal to ambient"),
+    Param("T_wall0", "--T-wall0", "temperature", "K", _TEMP_RANGE, None,
+          "Initial wall temperature with heat-transfer, e.g. '20 degC' (default: the ambient).", "20 degC",
+          "initial wall temperature", "tank.T_wall0", ("K", 1.0), _TEMP_WHY, "write e.g. '20 degC' or '293.15 K'",
+          "equal to ambient"),
     Param("n", "--n", "number", "1", Range(1.0, 2.0), None,
           "Polytropic index of the polytropic thermal model, in [1, 2] (1 isothermal, 1.4 adiabatic air).", "1.3",
           "polytropic index n", "model.n", ("", 1.0), " (1 isothermal, 1.4 adiabatic for air)", "give e.g. n = 1.3",

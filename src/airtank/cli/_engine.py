@@ -38,6 +38,7 @@ _T_SUPPLY = _opt("T_supply")
 _GAS = _opt("gas", _params.get("gas").default)
 _FLUID = _opt("fluid", _params.get("fluid").default)
 _H_OUT = _opt("h_out")
+_T_WALL0 = _opt("T_wall0")
 _T_MAX = _opt("t_max")
 _P_ATM = _opt("p_atm")
 _RTOL = _opt("rtol")
@@ -94,6 +95,7 @@ def register(app: typer.Typer) -> None:
         fluid: str = _FLUID,
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
+        T_wall0: str = _T_WALL0,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -104,8 +106,8 @@ def register(app: typer.Typer) -> None:
         """Discharge a tank through an outlet component (review §5.2)."""
         from airtank.sim.api import discharge
 
-        kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out, p_atm=p_atm,
-                     rtol=rtol, points=points)
+        kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out,
+                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
         res = discharge(p0=p0, until=until, back=back, outlet=outlet, volume=volume, vessel=vessel,
                         thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank discharge", kw["p_atm"])
@@ -127,6 +129,7 @@ def register(app: typer.Typer) -> None:
         fluid: str = _FLUID,
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
+        T_wall0: str = _T_WALL0,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -138,7 +141,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import charge
 
         kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max,
-                     h_out=h_out, p_atm=p_atm, rtol=rtol, points=points)
+                     h_out=h_out, T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
         res = charge(p0=p0, until=until, supply=supply, inlet=inlet, volume=volume, vessel=vessel,
                      thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank charge", kw["p_atm"])
@@ -162,6 +165,7 @@ def register(app: typer.Typer) -> None:
         gas: str = _GAS,
         fluid: str = _FLUID,
         h_out: str = _H_OUT,
+        T_wall0: str = _T_WALL0,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -173,7 +177,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import charge_discharge
 
         kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, h_out=h_out,
-                     p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
         res = charge_discharge(p0=p0, supply=supply, back=back, inlet=inlet, outlet=outlet, volume=volume,
                                vessel=vessel, until=until, duration=duration, thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank both", kw["p_atm"])
@@ -197,6 +201,7 @@ def register(app: typer.Typer) -> None:
         fluid: str = _FLUID,
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
+        T_wall0: str = _T_WALL0,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -207,8 +212,8 @@ def register(app: typer.Typer) -> None:
         """Tank-to-tank transfer through a component, until a pressure or equalisation."""
         from airtank.sim.api import tank_to_tank
 
-        kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out, p_atm=p_atm,
-                     rtol=rtol, points=points)
+        kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out,
+                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
         T0_2v = None if T0_2 is None else _params.parse("T0", T0_2, param="T0_2")
         res = tank_to_tank(p0=p0, p0_2=p0_2, component=component, volume=volume, volume_2=volume_2,
                            vessel=vessel, vessel_2=vessel_2, until=until, thermal=thermal, T0_2=T0_2v, **kw)

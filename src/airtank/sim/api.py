@@ -163,6 +163,19 @@ def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]
     return params.parse("T0", T0), amb
 
 
+def _wall0(T_wall0: Any, thermal: str, tamb: float, assumptions: list[str]) -> float | None:
+    """Initial wall temperature [K] of a model with a wall (default: the ambient)."""
+    if not _thermal_models.get(thermal).has_wall:
+        if T_wall0 is not None:
+            raise InputError(f"T_wall0 is only used by a thermal model with a wall (heat-transfer), not {thermal}",
+                             param="T_wall0")
+        return None
+    if T_wall0 is None:
+        assumptions.append(f"T_wall0 not given: equal to ambient, {tamb:.6g} K")
+        return tamb
+    return float(params.parse("T_wall0", T_wall0))
+
+
 def _shared(h_out: Any, rtol: Any, points: Any) -> tuple[float, float, int]:
     """The run's h_out [W/(m² K)], rtol and output points, by the parameter table."""
     return params.parse("h_out", h_out), params.parse("rtol", rtol), params.parse("points", points)
@@ -355,7 +368,7 @@ def _common(p_atm: Any) -> float:
 def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, volume: Any = None,
               vessel: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
               ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, t_max: Any = None,
-              h_out: Any = 5.0, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
+              h_out: Any = 5.0, T_wall0: Any = None, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Discharge a tank through an outlet component to a back pressure.
 
     Parameters
@@ -371,6 +384,7 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     gas : auto | ideal | real;  fluid : air | nitrogen
     t_max : longest simulated time [s] (default: 1000 time constants)
     h_out : outer heat-transfer coefficient [W/(m² K)] (heat-transfer only)
+    T_wall0 : initial wall temperature [K] or text (heat-transfer only; default: the ambient)
     """
     assumptions: list[str] = []
     patm = _common(p_atm)
@@ -399,12 +413,13 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     g = _select_gas(gas, fluid, {"p0": P0, "back": pb, **({"until": pu} if pu else {})}, [t0, tamb], assumptions,
                     path=_path(P0, pu or pb, t0, thermal_, nn))
     _note_component(comp, assumptions, "outlet")
-    net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(pb, tamb, "back")],
+    tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
+    net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(pb, tamb, "back")],
                   [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, P0, t0, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, P0, t0, comp))
     inputs = {"p0_Pa": P0, "until_Pa": pu, "back_Pa": pb, "V_m3": V, "T0_K": t0, "ambient_K": tamb,
-              "outlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None}
+              "outlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None, "T_wall0_K": tw0}
     return _finish("discharge", net, raw, t_end, reached, {"outlet": 0}, assumptions, inputs, points)
 
 
@@ -438,7 +453,7 @@ def _note_component(comp: Any, assumptions: list[str], port: str) -> None:
 def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None, inlet: Any = None,
            volume: Any = None, vessel: Any = None, thermal: str | None = None, n: Any = None,
            T0: Any = None, ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *,
-           t_max: Any = None, h_out: Any = 5.0, p_atm: Any = None, rtol: Any = 1e-10,
+           t_max: Any = None, h_out: Any = 5.0, T_wall0: Any = None, p_atm: Any = None, rtol: Any = 1e-10,
            points: Any = 250) -> TankResult:
     """Charge a tank from a supply at fixed pressure and temperature through an inlet.
 
@@ -474,12 +489,13 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
         ts = params.parse("T_supply", T_supply)
     g = _select_gas(gas, fluid, {"p0": P0, "supply": ps, **({"until": pu} if pu else {})}, [t0, tamb, ts], assumptions)
     _note_component(comp, assumptions, "inlet")
-    net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply")],
+    tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
+    net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(ps, ts, "supply")],
                   [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, ps, ts, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, ps, ts, comp))
     inputs = {"p0_Pa": P0, "until_Pa": pu, "supply_Pa": ps, "T_supply_K": ts, "V_m3": V, "T0_K": t0,
-              "ambient_K": tamb, "inlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None}
+              "ambient_K": tamb, "inlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None, "T_wall0_K": tw0}
     return _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions, inputs, points)
 
 
@@ -488,7 +504,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
                      volume: Any = None, vessel: Any = None, until: Any = None, duration: Any = None,
                      T_supply: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
                      ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, h_out: Any = 5.0,
-                     p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
+                     T_wall0: Any = None, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Charge and discharge at once: supply → inlet → tank → outlet → back pressure.
 
     Runs until ``until`` (a pressure between p0 and the steady state), for ``duration``, or
@@ -544,7 +560,8 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
                          f"{p_ss / 1e5:.6g} bar(a)", param="until")
     _note_component(cin, assumptions, "inlet")
     _note_component(cout, assumptions, "outlet")
-    net = Network([TankNode(V, P0, t0, ves, "tank")], [Reservoir(ps, ts, "supply"), Reservoir(pb, tamb, "back")],
+    tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
+    net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(ps, ts, "supply"), Reservoir(pb, tamb, "back")],
                   [Link(1, 0, cin, "inlet"), Link(0, 2, cout, "outlet")], g, thermal_, nn, tamb, h_out)
     tau = min(_tau(g, V, ps, ts, cin), _tau(g, V, max(P0, p_ss), t0, cout))
     if duration is not None:
@@ -556,7 +573,8 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     reached = bool(pu is not None and raw.stopped)
     t_end = float(raw.t[-1])
     inputs = {"p0_Pa": P0, "supply_Pa": ps, "back_Pa": pb, "until_Pa": pu, "V_m3": V, "T0_K": t0,
-              "T_supply_K": ts, "ambient_K": tamb, "inlet": cin.to_dict(), "outlet": cout.to_dict(), "n": nn}
+              "T_supply_K": ts, "ambient_K": tamb, "inlet": cin.to_dict(), "outlet": cout.to_dict(), "n": nn,
+              "T_wall0_K": tw0}
     return _finish("charge-discharge", net, raw, t_end, reached, {"inlet": 0, "outlet": 1}, assumptions, inputs,
                    points, extra={"steady_state": {"p_Pa": p_ss, "qm_kg_s": q_ss,
                                                    "note": "isothermal steady state (inflow = outflow)"}})
@@ -566,7 +584,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
 def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_2: Any = None,
                  vessel: Any = None, vessel_2: Any = None, until: Any = None, thermal: str | None = None,
                  n: Any = None, T0: Any = None, T0_2: Any = None, ambient: Any = None, gas: Any = "auto",
-                 fluid: Any = "air", *, t_max: Any = None, h_out: Any = 5.0, p_atm: Any = None,
+                 fluid: Any = "air", *, t_max: Any = None, h_out: Any = 5.0, T_wall0: Any = None, p_atm: Any = None,
                  rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Transfer air from tank 1 (p0) to tank 2 (p0_2 < p0) through a component.
 
@@ -596,12 +614,13 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
         raise InputError(f"until {pu / 1e5:.6g} bar(a) (tank 1) is not between the equalisation pressure "
                          f"{p_eq_iso / 1e5:.6g} and p0 {P1 / 1e5:.6g} bar(a)", param="until")
     _note_component(comp, assumptions, "component")
-    net = Network([TankNode(V1, P1, t1, ves1, "tank1"), TankNode(V2, P2, t2, ves2, "tank2")], [],
+    tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
+    net = Network([TankNode(V1, P1, t1, ves1, "tank1", tw0), TankNode(V2, P2, t2, ves2, "tank2", tw0)], [],
                   [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, min(V1, V2), P1, t1, comp))
     inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,
-              "ambient_K": tamb, "component": comp.to_dict(), "until_Pa": pu, "n": nn}
+              "ambient_K": tamb, "component": comp.to_dict(), "until_Pa": pu, "n": nn, "T_wall0_K": tw0}
     return _finish("transfer", net, raw, t_end, reached, {"transfer": 0}, assumptions, inputs, points,
                    extra={"equalisation_isothermal_p_Pa": p_eq_iso})
 

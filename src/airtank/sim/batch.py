@@ -228,7 +228,7 @@ def _thermal_name(thermal: str) -> str:
 def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: Any, D: Any, L: Any, wall: Any,
              orientation: Any, material: Any, C: Any, b: Any, m: Any, d: Any, cd: Any, nozzle: Any,
              component: Any, T0: Any, ambient: Any, T_supply: Any, thermal: str, n: Any, h_out: Any,
-             fluid: str, t_max: Any) -> tuple[dict[str, Any], tuple[int, ...]]:
+             fluid: str, t_max: Any, T_wall0: Any = None) -> tuple[dict[str, Any], tuple[int, ...]]:
     th = _thermal_name(thermal)
     tmodel = _thermal.get(th)
     r_lam = R_LAM_DEFAULT
@@ -250,6 +250,11 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     arrays["T0"], arrays["ambient"] = T0, ambient
     if scenario == "charge":
         arrays["T_supply"] = ambient if T_supply is None else T_supply
+    if tmodel.has_wall:
+        arrays["T_wall0"] = ambient if T_wall0 is None else T_wall0
+    elif T_wall0 is not None:
+        raise InputError(f"T_wall0 is only used by a thermal model with a wall (heat-transfer), not {th}",
+                         param="T_wall0")
     if tmodel.needs_n:
         if n is None:
             raise InputError(f"thermal model '{th}' needs the polytropic index n (e.g. n=1.3)", param="n")
@@ -328,7 +333,7 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
         a = P[nm]
         _bad(nm, (a >= P_MIN) & (a <= P_MAX), lambda i, a=a, nm=nm: f"{nm} {bar(a[i])} is outside the ideal gas "
              f"model's range {P_MIN / 1e5:g}–{P_MAX / 1e5:g} bar(a)")
-    for nm in ("T0", "ambient", "T_supply"):
+    for nm in ("T0", "ambient", "T_supply", "T_wall0"):
         if nm in P:
             a = P[nm]
             _bad(nm, (a >= T_MIN) & (a <= T_MAX), lambda i, a=a, nm=nm: f"{nm} {a[i]:.6g} K is outside the ideal "
@@ -583,7 +588,7 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
     y0 = np.zeros((_NS, N))
     y0[0] = m0
     y0[1] = P["T0"]
-    y0[2] = P["T0"] if model.tm.has_wall else P["ambient"]
+    y0[2] = P["T_wall0"] if model.tm.has_wall else P["ambient"]
     # error scales of the single-run engine (engine.run)
     sc = np.empty((_NS, N))
     mref = np.maximum(m0, 1e-9)
@@ -822,7 +827,7 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
                     C: Any = None, b: Any = None, m: Any = None, d: Any = None, cd: Any = None,
                     nozzle: Any = False, outlet: Any = None, T0: Any = None, ambient: Any = None,
                     thermal: str = "heat-transfer", n: Any = None, h_out: Any = 5.0, fluid: str = "air",
-                    t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000) -> Any:
+                    t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None) -> Any:
     """Discharge many tanks at once (ideal gas, one component each) — the batch twin of
     :func:`airtank.discharge`; every numeric argument is an SI scalar or array, and they
     broadcast together to the cases (flattened in C order).
@@ -840,6 +845,7 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
         ``nozzle=True`` (bool or per-case array), an isentropic nozzle; or ``outlet``: a component
         object / SPEC, or one per case
     T0, ambient : initial gas and ambient temperature [K] (default 293.15 K; one gives the other)
+    T_wall0 : initial wall temperature [K] (heat-transfer; default the ambient)
     thermal : isothermal | adiabatic | polytropic (with ``n`` [-], 1–2) | heat-transfer
     h_out : outer heat-transfer coefficient [W/(m² K)]
     fluid : air | nitrogen (ideal gas)
@@ -863,7 +869,8 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
     """
     kw = dict(V=V, vessel=vessel, D=D, L=L, wall=wall, orientation=orientation, material=material, C=C, b=b,
               m=m, d=d, cd=cd, nozzle=nozzle, component=outlet, T0=T0, ambient=ambient, T_supply=None,
-              thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps)
+              thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps,
+              T_wall0=T_wall0)
     return _run("discharge", p0, until, back, kw)
 
 
@@ -872,7 +879,7 @@ def batch_charge(p0: Any, until: Any, supply: Any, *, T_supply: Any = None, V: A
                  material: Any = "steel", C: Any = None, b: Any = None, m: Any = None, d: Any = None,
                  cd: Any = None, nozzle: Any = False, inlet: Any = None, T0: Any = None, ambient: Any = None,
                  thermal: str = "heat-transfer", n: Any = None, h_out: Any = 5.0, fluid: str = "air",
-                 t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000) -> Any:
+                 t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None) -> Any:
     """Charge many tanks at once from a supply — the batch twin of :func:`airtank.charge`.
 
     Parameters as :func:`batch_discharge`, with ``supply`` [Pa abs] (p0 < until < supply),
@@ -886,5 +893,6 @@ def batch_charge(p0: Any, until: Any, supply: Any, *, T_supply: Any = None, V: A
     """
     kw = dict(V=V, vessel=vessel, D=D, L=L, wall=wall, orientation=orientation, material=material, C=C, b=b,
               m=m, d=d, cd=cd, nozzle=nozzle, component=inlet, T0=T0, ambient=ambient, T_supply=T_supply,
-              thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps)
+              thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps,
+              T_wall0=T_wall0)
     return _run("charge", p0, until, supply, kw)

@@ -55,13 +55,16 @@ class _TooStiff(Exception):
 
 @dataclass
 class TankNode:
-    """A tank in the network: volume [m³], initial pressure [Pa abs] and temperature [K]."""
+    """A tank in the network: volume [m³], initial pressure [Pa abs] and gas temperature
+    [K], vessel, name, and the initial wall temperature ``Tw0`` [K] of a model with a wall
+    (default: the network's ambient temperature)."""
 
     V: float
     p0: float
     T0: float
     vessel: Vessel | None = None
     name: str = "tank"
+    Tw0: float | None = None
 
 
 @dataclass
@@ -181,7 +184,8 @@ class Model:
     def y0(self) -> np.ndarray:
         y = []
         for i, tk in enumerate(self.net.tanks):
-            y += [self.rho0[i] * tk.V, tk.T0, tk.T0 if self.tm.has_wall else self.net.T_amb]
+            Tw0 = tk.Tw0 if (tk.Tw0 is not None and self.tm.has_wall) else self.net.T_amb
+            y += [self.rho0[i] * tk.V, tk.T0, Tw0]
         y += [0.0] * (self.NC * self.nt)
         return np.array(y, dtype=float)
 

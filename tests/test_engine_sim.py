@@ -29,7 +29,8 @@ def test_discharge_matches_closed_form(thermal, n):
 
 
 @pytest.mark.parametrize(("thermal", "n", "model"), [("isothermal", None, "polytropic"),
-                                                     ("polytropic", 1.3, "polytropic"),
+                                                     ("polytropic-review", 1.3, "polytropic"),
+                                                     ("polytropic", 1.3, "control-volume"),
                                                      ("adiabatic", None, "adiabatic")])
 def test_charge_matches_closed_form(thermal, n, model):
     r = airtank.charge(p0=1e5, until=7.9e5, supply=8e5, T_supply=300.0, inlet=C1, volume=0.02,

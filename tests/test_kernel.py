@@ -67,7 +67,7 @@ def test_kernel_scalar_and_array_give_the_same_numbers():
 
 # -- registry ------------------------------------------------------------------------------
 def test_registry_names_aliases_defaults():
-    assert thermal.names("engine") == ("isothermal", "adiabatic", "polytropic", "heat-transfer")
+    assert thermal.names("engine") == ("isothermal", "adiabatic", "polytropic", "polytropic-review", "heat-transfer")
     assert "polytropic" not in thermal.names("vehicle")
     for alias in ("HT", "heat_transfer", "heat", " Heat-Transfer "):
         assert thermal.resolve(alias) == "heat-transfer"
@@ -172,3 +172,40 @@ def test_runs_in_threads_equal_runs_in_sequence():
     for i, d in out.items():
         ref = seq[i % len(cases)]
         assert d["time_s"] == ref["time_s"] and d["final"] == ref["final"]
+
+
+# -- the control-volume polytrope (issue 14 item 5) --------------------------------------------
+_CHG = dict(p0="0 bar(g)", until="7 bar(g)", supply="8 bar(g)", inlet="d=4 mm, cd=0.8", volume="50 L",
+            gas="ideal", T0="20 degC", ambient="20 degC")
+
+
+@pytest.mark.parametrize("n", [1.0, 1.1, 1.2, 1.3, 1.39, 1.4])
+def test_polytropic_charge_between_isothermal_and_adiabatic(n):
+    # dp/dt = n R T_s q/V integrates to m = p0 V/(R T0) + (p − p0) V/(n R T_s): T = p V/(R m)
+    r = airtank.charge(thermal="polytropic", n=n, **_CHG)
+    p0, p1, V, T0 = 101325.0, 801325.0, 0.05, 293.15
+    m1 = p0 * V / (R * T0) + (p1 - p0) * V / (n * R * T0)
+    assert r.final["m_kg"] == pytest.approx(m1, rel=1e-8)
+    assert r.final["T_K"] == pytest.approx(p1 * V / (R * m1), rel=1e-8)
+    assert 293.15 - 1e-9 <= r.final["T_K"] <= airtank.charge(thermal="adiabatic", **_CHG).final["T_K"] + 1e-9
+
+
+def test_polytropic_limits_are_the_adiabatic_and_isothermal_tanks():
+    a = airtank.charge(thermal="adiabatic", **_CHG)
+    k = airtank.charge(thermal="polytropic", n=1.4, **_CHG)
+    assert k.time_s == pytest.approx(a.time_s, rel=1e-9) and k.final["T_K"] == pytest.approx(a.final["T_K"], rel=1e-9)
+    i = airtank.charge(thermal="isothermal", **_CHG)
+    one = airtank.charge(thermal="polytropic", n=1.0, **_CHG)
+    assert one.time_s == pytest.approx(i.time_s, rel=1e-9)
+    # and a discharge of either form follows p/rho^n: T = T0 (p/p0)^((n-1)/n)
+    for th in ("polytropic", "polytropic-review"):
+        d = airtank.discharge("10 bar(a)", "3 bar(a)", "1 bar(a)", outlet="d=3 mm, cd=0.8", volume="50 L",
+                              thermal=th, n=1.25, gas="ideal", T0=293.15)
+        assert d.final["T_K"] == pytest.approx(293.15 * 0.3 ** (0.25 / 1.25), rel=1e-9)
+
+
+def test_review_polytrope_charge_is_hotter_than_adiabatic():
+    # the review's form keeps T = T0 (p/p0)^((n-1)/n) in the tank also while charging
+    r = airtank.charge(thermal="polytropic-review", n=1.2, **_CHG)
+    assert r.final["T_K"] == pytest.approx(293.15 * (801325.0 / 101325.0) ** (0.2 / 1.2), rel=1e-9)
+    assert r.final["T_K"] > airtank.charge(thermal="adiabatic", **_CHG).final["T_K"]

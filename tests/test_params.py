@@ -381,8 +381,8 @@ def test_case_schema_reads_the_table_and_the_registry():
         with pytest.raises(InputError) as ref:
             params.parse(name, value)
         assert ei.value.param == f"model.{name}" and ei.value.message.endswith(ref.value.message)
-    with pytest.raises(InputError, match="'warm' is not allowed: 'isothermal', 'adiabatic', 'polytropic' or "
-                                         "'heat-transfer'"):
+    with pytest.raises(InputError, match="'warm' is not allowed: 'isothermal', 'adiabatic', 'polytropic', "
+                                         "'polytropic-review' or 'heat-transfer'"):
         parse_case(_case(thermal="warm"))
 
 

@@ -285,8 +285,9 @@ def test_batch_honours_the_components_laminar_band(kind):
     _assert_same(f"single run vs batch, r_lam = 0.99 [{kind}]", ref, got)
 
 
-@pytest.mark.parametrize("scenario", list(SCENARIOS))
-def test_polytropic_heat_equals_the_closed_form(scenario):
+@pytest.mark.parametrize(("scenario", "thermal"), [("discharge", "polytropic"), ("discharge", "polytropic-review"),
+                                                   ("charge", "polytropic"), ("charge", "polytropic-review")])
+def test_polytropic_heat_equals_the_closed_form(scenario, thermal):
     """The heat into the gas of a polytropic run (ideal gas) has a closed form, so each path
     can be checked, not only against the other: with T = T₀(ρ/ρ₀)^(n−1), m = ρV and the
     inflow at the supply's enthalpy c_p T_s,
@@ -294,15 +295,18 @@ def test_polytropic_heat_equals_the_closed_form(scenario):
     .. math:: Q = \\int (m c_v\\,dT + c_v T\\,dm - h_{flow}\\,dm)
 
     gives Q = V (c_v(n−1) − R) T₀ (ρ₁ⁿ − ρ₀ⁿ)/(n ρ₀^(n−1)) for a discharge (h_flow = c_p T)
-    and Q = V c_v T₀ (ρ₁ⁿ − ρ₀ⁿ)/ρ₀^(n−1) − c_p T_s V (ρ₁ − ρ₀) for a charge.  n = 1.395 near
-    κ makes Q a small difference of large terms (a test of the derivative dT/dρ)."""
+    and Q = V c_v T₀ (ρ₁ⁿ − ρ₀ⁿ)/ρ₀^(n−1) − c_p T_s V (ρ₁ − ρ₀) for a charge of the review's
+    polytrope (``polytropic-review``).  n = 1.395 near κ makes Q a small difference of large
+    terms (a test of the derivative dT/dρ).  The control-volume polytrope (``polytropic``)
+    is the review's in a discharge; in a charge p − p₀ = n R T_s Δm/V, so with U = c_v pV/R
+    its heat is Q = ΔU − c_p T_s Δm = c_v (n − κ) T_s Δm."""
     from airtank.gas import get_gas
 
     g = get_gas("air", "ideal")
     R, cv, cp = g.R, g.cv, g.cp
     n, V, T0 = 1.395, 1.0, 293.15
     comp = "C=180 dm3/(s*bar), b=0.34, m=0.3"
-    kw: dict[str, Any] = {"thermal": "polytropic", "n": n}
+    kw: dict[str, Any] = {"thermal": thermal, "n": n}
     if scenario == "discharge":
         p0, pu, other = 119e5, 59.5e5, 26.9e5
         r = airtank.discharge(p0=p0, until=pu, back=other, outlet=comp, volume=V, gas="ideal", **kw)
@@ -314,7 +318,12 @@ def test_polytropic_heat_equals_the_closed_form(scenario):
     rho0 = p0 / (R * T0)
     rho1 = rho0 * (pu / p0) ** (1.0 / n)
     I_n = T0 / rho0 ** (n - 1.0) * (rho1**n - rho0**n) / n  # ∫ T dρ
-    Q = V * (cv * (n - 1.0) - R) * I_n if scenario == "discharge" else V * cv * n * I_n - cp * T0 * V * (rho1 - rho0)
+    if scenario == "discharge":
+        Q = V * (cv * (n - 1.0) - R) * I_n
+    elif thermal == "polytropic-review":
+        Q = V * cv * n * I_n - cp * T0 * V * (rho1 - rho0)
+    else:  # T_s = T0 here
+        Q = cv * (n - cp / cv) * T0 * V * (pu - p0) / (n * R * T0)
     bad = [f"{path}: Q_J {q:.12g} vs closed form {Q:.12g} (rel {q / Q - 1:+.2e})"
            for path, q in (("single run", r.energy[0]["Q_J"]), ("batch", float(df["Q_J"].iloc[0])))
            if not abs(q - Q) <= REL * abs(Q)]

@@ -68,7 +68,9 @@ def test_random_grid_batch_equals_scalar_loop(bs, n, nv, nc):
     for i in range(sw.n_cases):
         kw = case_kwargs(sw, i)
         comp = airtank.component(kw["inlet"], "inlet")
-        ref = closed.charge_time(1e5, 7.9e5, 8e5, kw["volume"], comp.C, comp.b, 293.15, 293.15, n)
+        # the control-volume polytrope: dp/dt = n R T_s q_in/V
+        ref = closed.charge_time(1e5, 7.9e5, 8e5, kw["volume"], comp.C, comp.b, 293.15, 293.15, n,
+                                 model="control-volume")
         assert batch["time_s"][i] == pytest.approx(ref, rel=1e-12)
 
 

@@ -42,6 +42,8 @@ import numpy as np
 from ..constants import KAPPA_AIR, R_AIR, RHO_ANR, T_AMB_DEFAULT, T_ANR
 from ..errors import InputError
 from ..flow.iso6358 import R_LAM_DEFAULT, mass_flow, phi
+from ..sim.thermal import check_n as _check_n
+from ..sim.thermal import get as _thermal_get
 from ..sim.thermal import names as _thermal_names
 from ..units import pressure, quantity, temperature
 from .fitting import least_squares_ci
@@ -75,16 +77,14 @@ def tank_pressure(t: Any, p0: float, *, V: float, C: float, b: float, m: float =
     """
     t = np.asarray(t, dtype=float)
     Ts = T0 if Ts is None else Ts
-    if thermal == "isothermal":
-        nn = 1.0
-    elif thermal == "adiabatic":
-        nn = kappa
-    elif thermal == "polytropic":
-        if n is None:
-            raise InputError("thermal 'polytropic' needs the polytropic index n", param="n")
-        nn = float(n)
-    else:
+    from ..sim import thermal as _th
+
+    tm = _th.get(_thermal_name(thermal))
+    if not tm.closed_form:
         raise InputError(f"thermal model {thermal!r} has no quadrature form", param="thermal")
+    if tm.needs_n and n is None:
+        raise InputError(f"thermal '{tm.name}' needs the polytropic index n", param="n")
+    nn = float(tm.polytropic_index(kappa, n))
     e = (nn - 1.0) / nn
     span = abs(p0 - p_ref)
     s = np.linspace(0.0, 30.0, _NGRID)  # e-folds of |p - p_ref|
@@ -96,9 +96,9 @@ def tank_pressure(t: Any, p0: float, *, V: float, C: float, b: float, m: float =
     elif scenario == "charge":
         p = p_ref - w
         qin = mass_flow(C, b, m, p_ref, p, Ts, R=R, r_lam=r_lam)
-        if thermal == "adiabatic":
-            g = kappa * R * Ts / V * qin
-        else:
+        if not tm.fixed_T:  # adiabatic, control-volume polytrope: dp/dt = n R T_s q_in/V
+            g = nn * R * Ts / V * qin
+        else:  # isothermal, the review's polytrope: the tank follows p/rho^n
             g = nn * R * T0 * (p / p0) ** e / V * qin
     else:
         raise InputError(f"scenario {scenario!r}: use discharge or charge", param="scenario")
@@ -267,13 +267,12 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         assumptions.append("initial gas temperature not given: 293.15 K")
     Ts = temperature(T_supply, "T_supply") if T_supply is not None else T0v
     nn = None
-    if th == "polytropic":
+    needs_n = th != "measured" and _thermal_get(th).needs_n
+    if needs_n:
         if n is None:
-            raise InputError("thermal 'polytropic' needs --n (e.g. 1.2); or use 'measured' with a T column",
+            raise InputError(f"thermal '{th}' needs --n (e.g. 1.2); or use 'measured' with a T column",
                              param="n")
-        nn = float(n)
-        if not 1.0 <= nn <= 1.7:
-            raise InputError(f"polytropic index n = {nn:g} is outside [1, 1.7]", param="n")
+        nn = _check_n(n)
     elif n is not None:
         raise InputError("--n is only used with --thermal polytropic", param="n")
     if th == "measured" and not has_T:
@@ -308,7 +307,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         d = dict(zip(names, x, strict=True))
         return d["C"], d.get("b", b_fix), d.get("m", m_fix), d["p0"]  # type: ignore[return-value]
 
-    if th in ("isothermal", "adiabatic", "polytropic"):
+    if th != "measured" and _thermal_get(th).closed_form:
         def model(x: np.ndarray) -> np.ndarray:
             C, bb, mm, p0 = unpack(x)
             return tank_pressure(t, p0, V=V, C=C, b=bb, m=mm, p_ref=p_ref, T0=T0v, scenario=scenario,
@@ -473,12 +472,13 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     else:
         tq, pq = tt, pp
         lp = local_poly(tq, pq)
-        ne = {"isothermal": 1.0, "adiabatic": kappa, "polytropic": nn or 1.0}.get(th, 1.0)
+        tm = _thermal_get(th)
+        ne = float(tm.polytropic_index(kappa, nn)) if tm.closed_form else 1.0
         e = (ne - 1.0) / ne
         Tq = T0v * (pq / p0f) ** e
-        if scenario == "charge" and th == "adiabatic":
-            qm = lp.dy * V / (kappa * R * Ts)
-            qse = lp.se_dy * V / (kappa * R * Ts)
+        if scenario == "charge" and tm.closed_form and not tm.fixed_T:  # dp/dt = n R T_s q_in/V
+            qm = lp.dy * V / (ne * R * Ts)
+            qse = lp.se_dy * V / (ne * R * Ts)
         else:
             qm = direction * lp.dy * V / (ne * R * Tq)
             qse = lp.se_dy * V / (ne * R * Tq)

@@ -433,14 +433,17 @@ class _Batch:
         tm = self.tm
         dy = np.zeros((_NS, y.shape[1]))
         nu_jet: Any = 0.0
+        zero = 0.0 * m
         if self.scen == "discharge":
             q = self.flow(S, p, T, S["back"])
+            qin, qout, qTin = zero, q, zero
             dm = -q
             dH = -q * (cp * T)
             dy[4] = -dH  # H_out
             dy[7] = q  # m_out
         else:
             q = self.flow(S, S["supply"], S["T_supply"], p)
+            qin, qout, qTin = q, zero, q * S["T_supply"]
             dm = q
             dH = q * (cp * S["T_supply"])
             dy[3] = dH  # H_in
@@ -453,8 +456,8 @@ class _Batch:
         if tm.fixed_T:
             dTdt = tm.imposed_T_rate(self.gas, rho, T, dm / V, S["T0"], S["p0"], S["rho0"], S.get("n"))
         wall = (S["Lc"], S["Dj"], S["Ai"], S["Ao"], S["mc"]) if tm.has_wall else None
-        dT, dTw, Q = tm.rates(m, V, T, Tw, rho, cv * T, cv, 0.0, cp, dm, dH, dTdt, nu_jet, wall,
-                              S["h_out"], S["ambient"], self.fluid)
+        dT, dTw, Q = tm.rates(m, V, T, Tw, rho, cv * T, cv, 0.0, cp, dm, dH, qin, qout, qTin, dTdt, nu_jet, wall,
+                              S["h_out"], S["ambient"], self.fluid, S.get("n"))
         dy[1] = dT
         dy[2] = dTw
         dy[5] = Q

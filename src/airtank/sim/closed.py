@@ -524,11 +524,15 @@ def discharge_time(p0: Any, p_end: Any, pb: Any, V: Any, C: Any, b: Any, T0: Any
 
 
 def _charge_model(model: str) -> bool:
-    if model not in ("polytropic", "adiabatic"):
+    """True for the charge whose pressure follows dp/dt = n R T_s q_in/V (``"adiabatic"``, n = κ,
+    and ``"control-volume"``, the control-volume polytrope of ``thermal="polytropic"``, any n);
+    False for the tank on p/ρⁿ = const (``"polytropic"``: isothermal, the review's polytrope)."""
+    if model not in ("polytropic", "adiabatic", "control-volume"):
         from ..errors import InputError
 
-        raise InputError(f"unknown closed-form charge model {model!r}: use polytropic or adiabatic", param="model")
-    return model == "adiabatic"
+        raise InputError(f"unknown closed-form charge model {model!r}: use polytropic, adiabatic or "
+                         "control-volume", param="model")
+    return model != "polytropic"
 
 
 def charge_tau(V: Any, C: Any, T0: Any, Ts: Any, *, model: str = "polytropic", R: float = R_AIR) -> Any:
@@ -568,9 +572,12 @@ def charge_time(p0: Any, p_end: Any, ps: Any, V: Any, C: Any, b: Any, T0: Any, T
                 r_lam: float = R_LAM_DEFAULT) -> Any:
     """Time [s] to charge a tank from p0 to p_end < ps [Pa abs] from a supply at ps, Ts.
 
-    ``model="polytropic"``: tank follows p/ρⁿ = const from (p0, T0) (n = 1 isothermal).
+    ``model="polytropic"``: tank follows p/ρⁿ = const from (p0, T0) (n = 1 isothermal; the
+    review's polytrope, ``thermal="polytropic-review"``).
     ``model="adiabatic"``: full energy balance, Q = 0 (dp/dt = κ R T_s q_in / V); ``n`` is
-    then κ.  ``charge_time == charge_shape(...) * charge_tau(...)``.
+    then κ.  ``model="control-volume"``: the same law with the polytropic index n,
+    dp/dt = n R T_s q_in/V (``thermal="polytropic"``).
+    ``charge_time == charge_shape(...) * charge_tau(...)``.
 
     >>> round(charge_time(1e5, 6e5, 7e5, 0.05, 1e-8, 0.5, 293.15, 293.15, 1.4, model="adiabatic"), 3)
     27.039

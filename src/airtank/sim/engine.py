@@ -306,6 +306,7 @@ class Model:
         Win = [0.0] * nt
         Wout = [0.0] * nt
         nu_jet = [0.0] * nt
+        qTin = [0.0] * nt
         for li, lk in enumerate(net.links):
             if lk.a < nt:
                 sa = st[lk.a]
@@ -327,6 +328,7 @@ class Model:
                 continue
             hup = ha if q > 0 else hb
             pvup = pva if q > 0 else pvb
+            Tup = Ta if q > 0 else Tb
             src, dst = (lk.a, lk.b) if q > 0 else (lk.b, lk.a)
             aq = abs(q)
             if src < nt:
@@ -340,6 +342,7 @@ class Model:
                 dH[dst] += aq * hup
                 Hin[dst] += aq * hup
                 qin[dst] += aq
+                qTin[dst] += aq * Tup
                 Win[dst] += aq * pvup
                 if self.jet_d[li] > 0.0:
                     nu_jet[dst] += physics.jet_nusselt(aq, self.jet_d[li], st[dst][1], g.fluid)
@@ -350,8 +353,8 @@ class Model:
             dTdt = 0.0
             if tm.fixed_T:
                 dTdt = tm.imposed_T_rate(g, rho, T, dm[i] / tk.V, tk.T0, tk.p0, self.rho0[i], self.n_poly)
-            dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, dm[i], dH[i], dTdt, nu_jet[i],
-                                  self.wall[i], net.h_out, net.T_amb, g.fluid)
+            dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, dm[i], dH[i], qin[i], qout[i], qTin[i],
+                                  dTdt, nu_jet[i], self.wall[i], net.h_out, net.T_amb, g.fluid, self.n_poly)
             dy[3 * i] = dm[i]
             dy[3 * i + 1] = dT
             dy[3 * i + 2] = dTw

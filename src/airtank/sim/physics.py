@@ -42,6 +42,7 @@ __all__ = [
     "h_inner_jets",
     "heat_for_temperature_rate",
     "jet_nusselt",
+    "polytropic_cv_temperature_rate",
     "polytropic_temperature",
     "polytropic_temperature_rate",
     "wall_heat",
@@ -87,6 +88,18 @@ def polytropic_temperature(p0: Any, rho0: Any, rho: Any, n: Any, R: Any) -> Any:
 def polytropic_temperature_rate(n: Any, T: Any, rho: Any, drho: Any) -> Any:
     """dT/dt along the ideal-gas polytrope [K/s]: (n − 1) T/ρ · dρ/dt."""
     return (n - 1.0) * T / rho * drho
+
+
+def polytropic_cv_temperature_rate(m: Any, T: Any, qin: Any, qout: Any, qTin: Any, n: Any) -> Any:
+    """dT/dt of the control-volume polytrope [K/s] (ideal-gas form of the pneumatics
+    literature): m dT/dt = Σ q_in (n T_in − T) − q_out (n − 1) T, with ``qTin`` = Σ q_in T_in
+    [kg K/s]; n = κ is the adiabatic energy balance of the ideal gas, n = 1 the isothermal tank.
+
+    >>> kappa, m, T, Tin, q = 1.4, 0.5, 280.0, 310.0, 0.02     # = the adiabatic rate at n = κ
+    >>> round(polytropic_cv_temperature_rate(m, T, q, 0.0, q * Tin, kappa), 9), round(q * (kappa * Tin - T) / m, 9)
+    (6.16, 6.16)
+    """
+    return (n * qTin - qin * T - (n - 1.0) * T * qout) / m
 
 
 def wall_heat(h_i: Any, A_i: Any, Tw: Any, T: Any) -> Any:

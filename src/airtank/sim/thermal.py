@@ -11,7 +11,7 @@ see docs/architecture.md.
 This module imports nothing heavy (it is read by ``airtank --help``).
 
 >>> names()
-('isothermal', 'adiabatic', 'polytropic', 'heat-transfer')
+('isothermal', 'adiabatic', 'polytropic', 'polytropic-review', 'heat-transfer')
 >>> resolve("ht"), resolve(None), resolve(None, context="apps")
 ('heat-transfer', 'heat-transfer', 'isothermal')
 >>> get("polytropic").needs_n, get("heat-transfer").needs_vessel
@@ -55,6 +55,9 @@ class ThermalModel:
     fixed_T: ClassVar[bool] = False
     contexts: ClassVar[frozenset[str]] = frozenset()
     closed_form: ClassVar[bool] = False
+    #: a form kept to reproduce the review's numbers, not a physical model of its own
+    #: (left out of the validation against measurements)
+    review_form: ClassVar[bool] = False
 
     @staticmethod
     def polytropic_index(kappa: Any, n: Any) -> Any:
@@ -81,12 +84,15 @@ class ThermalModel:
 
     @staticmethod
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
-              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+              qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
+              fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
         """(dT/dt [K/s], dT_w/dt [K/s], Q̇ [W]) of a tank: gas mass m [kg], volume V [m³],
         state T, T_w, ρ and properties u, c_v, (∂u/∂ρ)_T, c_p; the links' net mass and
-        enthalpy rates dm [kg/s], dH [W]; dTdt the imposed rate (fixed-T models, else 0);
+        enthalpy rates dm [kg/s], dH [W], the inflow and outflow qin, qout [kg/s] and the
+        inflows' Σ q T_up [kg K/s]; dTdt the imposed rate (fixed-T models, else 0);
         nu_jet the inlet jets' Nusselt number; wall = (L_nat, D, A_i, A_o, m_w c_w) [m, m, m²,
-        m², J/K] (heat-transfer only, else None); h_out [W/(m² K)], T_amb [K]."""
+        m², J/K] (heat-transfer only, else None); h_out [W/(m² K)], T_amb [K]; n the
+        polytropic index (models that need it)."""
         raise NotImplementedError
 
 
@@ -153,7 +159,8 @@ class Isothermal(ThermalModel):
 
     @staticmethod
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
-              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+              qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
+              fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
         return 0.0 * dm, 0.0 * dm, physics.heat_for_temperature_rate(m, V, u, cv, dudrho, dm, dH, dTdt)
 
 
@@ -170,20 +177,66 @@ class Adiabatic(ThermalModel):
 
     @staticmethod
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
-              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+              qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
+              fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
         Q = 0.0 * dm
         return physics.gas_temperature_rate(m, V, u, cv, dudrho, dm, dH, Q), 0.0 * dm, Q
 
 
 @register
 class Polytropic(ThermalModel):
+    r"""The polytropic tank as the pneumatics literature writes it for a control volume
+    (ideal-gas form; e.g. Richer & Hurmuzlu 2000, Beater 2007):
+
+    .. math:: \frac{dp}{dt} = \frac{R}{V}\bigl(n\,T_{in}\,\dot m_{in} - n\,T\,\dot m_{out}\bigr),
+        \qquad m\,\dot T = \dot m_{in}(n T_{in} - T) - \dot m_{out}(n - 1) T
+
+    n = κ is the adiabatic energy balance, n = 1 the isothermal tank (with T_in = T), and a
+    discharge follows p/ρⁿ = const; in a charge the gas stays between the isothermal and the
+    adiabatic temperature for 1 ≤ n ≤ κ.  The heat that makes the balance hold is reported.
+    The review's literal form (p/ρⁿ = const of the gas in the tank also while charging,
+    eqs. 41–45, 53–54), which is hotter than the adiabatic charge for every n < κ, is
+    ``polytropic-review``."""
+
     name = "polytropic"
     aliases = ("poly",)
-    summary = "p/rho^n = const in each tank (the review's eqs. 41-45, 53; needs n)"
+    summary = ("control-volume polytrope m dT/dt = q_in (n T_in - T) - q_out (n - 1) T: n = kappa adiabatic, "
+               "n = 1 isothermal (needs n)")
+    needs_n = True
+    contexts = frozenset({"engine", "fit"})
+    closed_form = True
+
+    @staticmethod
+    def polytropic_index(kappa: Any, n: Any) -> Any:
+        return n
+
+    @staticmethod
+    def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
+              qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
+              fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
+        dT = physics.polytropic_cv_temperature_rate(m, T, qin, qout, qTin, n)
+        return dT, 0.0 * dm, physics.heat_for_temperature_rate(m, V, u, cv, dudrho, dm, dH, dT)
+
+    #: the accepted polytropic index [-], the parameter table's rule (airtank.params "n")
+    N_RANGE = (_params.get("n").range.lo, _params.get("n").range.hi)  # type: ignore[union-attr]
+
+
+@register
+class PolytropicReview(ThermalModel):
+    """The review's polytropic tank (eqs. 41–45, 53–55): p/ρⁿ = const of the gas in the tank
+    through its initial state, charging and discharging alike (T follows
+    T0 (p/p0)^((n−1)/n)).  In a discharge it equals ``polytropic``; in a charge it ignores
+    the enthalpy the inflow brings, so it is hotter than the adiabatic energy balance for
+    every n < κ (docs/seed-equations.md, eq. 54).  Kept to reproduce the review's numbers."""
+
+    name = "polytropic-review"
+    aliases = ("review-polytropic",)
+    summary = "the review's p/rho^n = const of the tank gas, also while charging (eqs. 41-45, 53; needs n)"
     needs_n = True
     fixed_T = True
     contexts = frozenset({"engine", "fit"})
     closed_form = True
+    review_form = True
 
     @staticmethod
     def polytropic_index(kappa: Any, n: Any) -> Any:
@@ -210,8 +263,6 @@ class Polytropic(ThermalModel):
 
     rates = Isothermal.rates
 
-    #: the accepted polytropic index [-], the parameter table's rule (airtank.params "n")
-    N_RANGE = (_params.get("n").range.lo, _params.get("n").range.hi)  # type: ignore[union-attr]
 
 
 @register
@@ -226,7 +277,8 @@ class HeatTransfer(ThermalModel):
 
     @staticmethod
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
-              dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any, fluid: str) -> tuple[Any, Any, Any]:
+              qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
+              fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
         L_nat, D, A_i, A_o, mc = wall
         h_i = physics.h_inner_jets(T, Tw, rho, cp, L_nat, fluid, nu_jet, D)
         Q = physics.wall_heat(h_i, A_i, Tw, T)

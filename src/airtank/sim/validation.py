@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError, ModelRangeError
+from .thermal import get as _thermal_get
 from .thermal import names as _thermal_names
 
 __all__ = ["MODELS", "POLYTROPIC_N", "Dataset", "datasets", "errors", "load", "main", "simulate",
@@ -45,7 +46,7 @@ __all__ = ["MODELS", "POLYTROPIC_N", "Dataset", "datasets", "errors", "load", "m
 POLYTROPIC_N = 1.2
 
 #: thermal models validated, in table order
-MODELS = _thermal_names("engine")
+MODELS = tuple(m for m in _thermal_names("engine") if not _thermal_get(m).review_form)
 
 
 @dataclass

@@ -438,8 +438,14 @@ class _Closed:
                     p0, pu, p_other = (np.where(good, x, y) for x, y in ((p0, 1e5), (pu, 2e5), (p_other, 3e5)))
                 b, n = np.where(good, b, 0.5), np.where(good, n, 1.0)
             rlam = float(self.comp.r_lam)
-            adi = sc == "charge" and self.thermal == "adiabatic"
-            model = "adiabatic" if adi else "polytropic"
+            from ..sim import thermal as _th
+
+            # a charge whose temperature comes from the balance (adiabatic, control-volume
+            # polytropic) has dp/dt = n R T_s q_in/V: the closed forms' "adiabatic" charge with
+            # the model's index; a fixed-T model (isothermal, the review's polytrope) follows
+            # p/rho^n in the tank: their "polytropic" charge
+            adi = sc == "charge" and not _th.get(self.thermal).fixed_T
+            model = "control-volume" if adi else "polytropic"
             if sc == "discharge":
                 shape = closed.discharge_shape(p0, pu, p_other, b, n, r_lam=rlam)
                 tau = closed.discharge_tau(d["V"], d["C"], d["T0"], R=self.R)
@@ -452,8 +458,8 @@ class _Closed:
             np.copyto(dest["p_end_Pa"], pu)
             T_end, m_end = dest["T_end_K"], dest["m_end_kg"]
             if adi:
-                # m = p0 V/(R T0) + (p − p0) V/(κ R Ts);  T = p V/(R m)
-                k = (d["p0"] / (R * T0) + (pu - d["p0"]) / (self.kappa * R * d["T_supply"]))
+                # m = p0 V/(R T0) + (p − p0) V/(n R Ts) (n = κ adiabatic);  T = p V/(R m)
+                k = (d["p0"] / (R * T0) + (pu - d["p0"]) / (d["n"] * R * d["T_supply"]))
                 np.multiply(V, k, out=m_end)
                 np.divide(pu / (R * k), 1.0, out=T_end)
             else:

@@ -346,8 +346,8 @@ class _Model:
             assert ves is not None
             c = tk.count
             wall = (ves.L_char, ves.D, ves.A_inner * c, ves.A_outer * c, ves.wall_mass * c * ves.wall_cp)
-        dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, -q_reg, -q_reg * h, 0.0, 0.0, wall,
-                              tk.h_out, self.T_amb, g.fluid)
+        dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, -q_reg, -q_reg * h, 0.0, q_reg, 0.0, 0.0,
+                              0.0, wall, tk.h_out, self.T_amb, g.fluid)
         dy[IT] = dT
         dy[ITW] = dTw
         dy[IX] = o.v

@@ -27,7 +27,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "airtank"
 #: the same position may import each other, but not in a circle.
 PLACES: dict[str, tuple[int, int]] = {
     # foundation
-    "constants": (0, 0), "errors": (0, 0), "units": (0, 0), "_json": (0, 0), "params": (0, 0),
+    "constants": (0, 0), "errors": (0, 0), "units": (0, 0), "_json": (0, 0), "params": (0, 0), "_check": (0, 0),
     # models: flow components and gases; thermodynamics; the calculators (which use both)
     "gas": (1, 0), "flow": (1, 0), "thermo": (1, 1), "calc": (1, 2),
     # workflows: the engine, then what composes it
@@ -40,12 +40,7 @@ LAYERS = ("foundation", "models", "workflows", "interfaces")
 
 #: known violations, as "importing file -> imported module" (without line numbers, so that
 #: edits elsewhere in the file do not matter).  Fix them and delete their entry.
-KNOWN_VIOLATIONS: set[str] = {
-    # thermo (position 1) takes the calculators' argument checks from calc (position 2),
-    # while calc uses thermo.energy: move calc/_check.py down (into thermo/ or the foundation)
-    # and import it from there in calc/ and thermo/energy.py.
-    "thermo/energy.py -> airtank.calc._check",
-}
+KNOWN_VIOLATIONS: set[str] = set()
 
 
 @dataclass(frozen=True)

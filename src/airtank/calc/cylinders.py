@@ -30,10 +30,9 @@ from typing import Any
 
 import numpy as np
 
+from airtank._check import arr, out, pa_check
 from airtank.constants import KAPPA_AIR, P_ATM_DEFAULT
 from airtank.errors import InputError
-
-from ._check import arr, out, pa_check
 
 __all__ = [
     "cylinder_air",

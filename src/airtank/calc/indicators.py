@@ -18,10 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from airtank._check import arr, out, pa_check
 from airtank.constants import KAPPA_AIR, KWH, P_ATM_DEFAULT, RHO_NORMAL, RHO_SCF
 from airtank.errors import InputError
-
-from ._check import arr, out, pa_check
 
 __all__ = [
     "EI_EU_2016",

@@ -29,10 +29,9 @@ from typing import Any
 
 import numpy as np
 
+from airtank._check import arr, below, out, pa_check
 from airtank.constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
 from airtank.errors import InputError
-
-from ._check import arr, below, out, pa_check
 
 __all__ = [
     "PRACTICE_FACTOR",

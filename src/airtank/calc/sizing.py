@@ -27,10 +27,9 @@ from typing import Any
 
 import numpy as np
 
+from airtank._check import arr, below, out, pa_check
 from airtank.constants import P_ATM_DEFAULT
 from airtank.errors import InputError
-
-from ._check import arr, below, out, pa_check
 
 __all__ = [
     "bridging_volume",

@@ -1,19 +1,37 @@
-"""Argument checks shared by the calculators (private)."""
+"""Argument checks of array-capable functions (private, foundation).
+
+Used by the calculators (:mod:`airtank.calc`) and the energy balances
+(:mod:`airtank.thermo.energy`): a value is turned into a float array, checked finite and
+of the right sign, and an out-of-place value is refused with an
+:class:`~airtank.errors.InputError` that names the quantity.  This module is foundation:
+it imports :mod:`airtank.errors` and, when a check runs, NumPy.
+"""
 
 from __future__ import annotations
 
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from airtank.errors import InputError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 ArrayLike = Any
 
 
 def arr(x: ArrayLike, name: str, *, what: str | None = None, unit: str = "",
         positive: bool = False, nonnegative: bool = False) -> np.ndarray:
-    """Return ``x`` as a float array after checking finiteness and sign."""
+    """Return ``x`` as a float array after checking finiteness and sign.
+
+    >>> float(arr("2.5", "d"))
+    2.5
+    >>> arr(-1.0, "d", what="diameter", unit="m", positive=True)
+    Traceback (most recent call last):
+    ...
+    airtank.errors.InputError: diameter must be positive, got -1 m
+    """
+    import numpy as np
+
     what = what or name
     try:
         a = np.asarray(x, dtype=float)
@@ -29,12 +47,16 @@ def arr(x: ArrayLike, name: str, *, what: str | None = None, unit: str = "",
 
 
 def _show(a: np.ndarray) -> str:
+    import numpy as np
+
     bad = a.ravel()
     return f"{bad[0]:g}" if bad.size == 1 else np.array2string(bad, precision=6)
 
 
 def out(a: np.ndarray) -> Any:
     """Return a Python float for 0-d results, else the array."""
+    import numpy as np
+
     a = np.asarray(a, dtype=float)
     if not np.all(np.isfinite(a)):
         raise InputError("the inputs give a non-finite result; check them for extreme values")
@@ -44,6 +66,8 @@ def out(a: np.ndarray) -> Any:
 def below(lower: np.ndarray, upper: np.ndarray, lname: str, uname: str, *, param: str,
           hint: str) -> None:
     """Require ``lower < upper`` elementwise (pressures in Pa absolute)."""
+    import numpy as np
+
     bad = np.broadcast_to(lower >= upper, np.broadcast(lower, upper).shape)
     if np.any(bad):
         lo = float(np.broadcast_to(lower, bad.shape)[bad][0])

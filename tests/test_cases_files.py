@@ -128,8 +128,12 @@ def test_atmospheric_pressure_must_be_absolute_and_plausible():
     with pytest.raises(InputError, match="atmospheric") as ei:
         parse_case({**case, "site": {"atmospheric_pressure": "3 bar(a)"}})
     assert ei.value.param == "site.atmospheric_pressure"
-    with pytest.raises(InputError, match="gauge or absolute"):
-        parse_case({**case, "site": {"atmospheric_pressure": "1 bar"}})
+    # the shared rule (airtank.params): absolute by definition, so a bare unit is absolute
+    # and a gauge value is refused
+    with pytest.raises(InputError, match="absolute by definition") as ei:
+        parse_case({**case, "site": {"atmospheric_pressure": "1 bar(g)"}})
+    assert ei.value.param == "site.atmospheric_pressure"
+    assert parse_case({**case, "site": {"atmospheric_pressure": "1 bar"}}).plan.steps[0].kwargs["p_atm"] == 1e5
 
 
 # ------------------------------------------------------------------- values -----

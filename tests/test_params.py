@@ -244,9 +244,6 @@ def _via_case(capsys, tmp_path, value):
 
 BAD = ["1 bar(g)", "-1 bar(g)", "14.7 psig", "5 bar(a)", "40 kPa", "101325"]
 GOOD = ["101.325 kPa", "1.01325 bar(a)", "14.7 psia"]
-_CALC = pytest.mark.xfail(strict=True, reason="cli/_calc.py _p_atm is not yet params.parse('p_atm', ...)")
-_CASE = pytest.mark.xfail(strict=True, reason="cases/engine.py build_plan reads site.atmospheric_pressure with "
-                                              "parse_field('p0', ...), not params.parse('p_atm', ...)")
 
 
 def _message(value: str) -> str:
@@ -269,7 +266,7 @@ def test_bad_p_atm_refused_alike_by_a_case_file(capsys, tmp_path, value):
     assert code == 2 and err.endswith(f": site.atmospheric_pressure: {_message(value)}"), err
 
 
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_CALC) for v in BAD])
+@pytest.mark.parametrize("value", BAD)
 def test_bad_p_atm_refused_alike_by_a_calculator(capsys, value):
     assert _via_calc(capsys, value) == (2, f"error: --p-atm: {_message(value)}")
 
@@ -298,8 +295,7 @@ def test_good_p_atm_accepted_by_the_api(value):
     _via_api(value)
 
 
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_CASE) if not v.endswith(("(a)", "psia")) else v
-                                   for v in GOOD])
+@pytest.mark.parametrize("value", GOOD)
 def test_good_p_atm_accepted_by_a_case_file(capsys, tmp_path, value):
     code, err = _via_case(capsys, tmp_path, value)
     assert code == 0, err
@@ -335,7 +331,9 @@ _ENGINE_COMMANDS = ("discharge", "charge", "both", "transfer", "flow")
 def _options(command: str) -> dict[str, str]:
     import typer
 
-    cmd = typer.main.get_command(build_app()).commands[command]  # type: ignore[attr-defined]
+    cmd = typer.main.get_command(build_app())
+    for word in command.split():  # "size general": the group, then its command
+        cmd = cmd.commands[word]  # type: ignore[attr-defined]
     return {o: (p.help or "") for p in cmd.params for o in getattr(p, "opts", [])}
 
 
@@ -352,7 +350,6 @@ def test_cli_help_of_each_shared_option_is_the_table_help(command):
         assert opts["--thermal"] == f"Thermal model: {thermal.describe('engine')}."
 
 
-@pytest.mark.xfail(strict=True, reason="cli/_calc.py _PATM is not yet built from params.get('p_atm')")
 def test_calculators_help_of_p_atm_is_the_table_help():
     assert _options("size general")["--p-atm"] == params.get("p_atm").help
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from airtank.constants import P_ATM_DEFAULT, R_AIR, RHO_NORMAL, T_AMB_DEFAULT
+from airtank import params
+from airtank.constants import R_AIR, RHO_NORMAL, T_AMB_DEFAULT
 from airtank.errors import InputError
 from airtank.units import (
     air_mass,
@@ -20,7 +21,6 @@ from airtank.units import (
     pressure,
     pressure_difference,
     quantity,
-    temperature,
 )
 
 from . import leaks
@@ -38,19 +38,16 @@ def need(value: Any, param: str, example: str) -> Any:
 
 
 def atm_pressure(text: str | None) -> float:
-    if text is None:
-        return P_ATM_DEFAULT
-    _, unit = parse_number_unit(text, "p_atm")
-    if re.search(r"(\(g\)|g|gauge)\s*$", unit) and unit not in ("kg", "g"):
-        raise refuse(f"atmospheric pressure {text!r} is absolute by definition: write e.g. "
-                     "'101.325 kPa' or '14.7 psia'", "p_atm")
-    if re.search(r"(\(a\)|a|abs)\s*$", unit) and unit not in ("Pa", "kPa", "MPa", "hPa", "atm"):
-        return pressure(text, "p_atm", what="atmospheric pressure")
-    return quantity(text, "Pa", "p_atm", what="atmospheric pressure", positive=True)
+    """Atmospheric pressure [Pa abs] by the shared rule (:func:`airtank.params.parse`):
+    absolute by definition (a bare unit is absolute, a gauge value is refused), 50–120 kPa;
+    None gives 101.325 kPa."""
+    return float(params.parse("p_atm", text))
 
 
 def air_temperature(text: str | None) -> float:
-    return T_AMB_DEFAULT if text is None else temperature(text, "temperature")
+    """Air (ambient) temperature [K] by the shared rule of ``ambient`` (a unit, 70–1500 K);
+    None gives 20 °C."""
+    return T_AMB_DEFAULT if text is None else float(params.parse("ambient", text, param="temperature"))
 
 
 def abs_pressure(text: str | None, param: str, p_atm: float, example: str = "7 bar(g)") -> float:

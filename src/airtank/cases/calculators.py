@@ -35,6 +35,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from .. import params
 from ..errors import InputError
 
 __all__ = ["CALCULATORS", "GROUPS", "Calculator", "Option", "find"]
@@ -160,7 +161,7 @@ def find(path: str) -> Calculator | None:
     return _BY_PATH.get(" ".join(path.split()))
 
 
-P_ATM = Option("p_atm", "Atmospheric pressure, e.g. '101.325 kPa' or '14.7 psia' (default 101.325 kPa).")
+P_ATM = Option("p_atm", params.get("p_atm").help)
 TEMPERATURE = Option("temperature", "Air (ambient) temperature, e.g. '20 degC' (default 20 °C); also the "
                      "free-air reference temperature.")
 SPC = Option("spc", "Specific power for the leak cost, e.g. '0.2 kW/scfm' or '0.1 kWh/Nm3' (default: the "

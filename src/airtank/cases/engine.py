@@ -24,6 +24,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from .. import params
 from ..constants import P_ATM_DEFAULT
 from ..errors import AirtankError, InputError
 from .schema import REQUIRED, SCENARIO_FIELDS, EngineCaseIn
@@ -40,16 +41,15 @@ _EXAMPLES = {
 
 
 # --------------------------------------------------------------- field parsing -----
-def _pressure(v: str, key: str, p_atm: float) -> float:
-    from ..units import pressure
+def _shared(name: str) -> Callable[[str, str, float], Any]:
+    """The reader of the shared parameter ``name``: :func:`airtank.params.parse` (the rule
+    and message of the API and the CLI), gauge pressures converted with the site's p_atm."""
 
-    return pressure(v, key, p_atm=p_atm, what=key)
+    def read(v: str, key: str, p_atm: float) -> Any:
+        return params.parse(name, v, p_atm=p_atm, param=key)
 
-
-def _temperature(v: str, key: str, p_atm: float) -> float:
-    from ..units import temperature
-
-    return temperature(v, key, what=key)
+    read.__name__ = f"_{name}"
+    return read
 
 
 def _time(v: str, key: str, p_atm: float) -> float:
@@ -76,18 +76,14 @@ def _vessel(v: str, key: str, p_atm: float) -> Any:
     return parse_vessel(v, key)
 
 
-def _h(v: str, key: str, p_atm: float) -> float:
-    from ..units import quantity
-
-    return quantity(v, "W/(m^2*K)", key, what=key, positive=True)
-
+#: the shared parameters among the keys of a case (airtank.params.TABLE)
+_SHARED = ("p0", "until", "back", "supply", "T0", "T_supply", "ambient", "t_max", "h_out")
 
 #: how each key of a case is read (the same function checks the web form's fields live)
 FIELD_PARSERS: dict[str, Callable[[str, str, float], Any]] = {
-    "p0": _pressure, "until": _pressure, "back": _pressure, "supply": _pressure,
-    "T0": _temperature, "T_supply": _temperature, "ambient": _temperature,
-    "t_max": _time, "duration": _time, "volume": _volume, "vessel": _vessel,
-    "outlet": _component, "inlet": _component, "component": _component, "h_out": _h,
+    **{name: _shared(name) for name in _SHARED},
+    "duration": _time, "volume": _volume, "vessel": _vessel,
+    "outlet": _component, "inlet": _component, "component": _component,
 }
 
 
@@ -218,10 +214,7 @@ def build_plan(data: dict[str, Any]) -> EnginePlan:
     notes: list[str] = []
     p_atm = P_ATM_DEFAULT
     if case.site.atmospheric_pressure is not None:
-        p_atm = parse_field("p0", case.site.atmospheric_pressure, "site.atmospheric_pressure")
-        if not 0.3e5 <= p_atm <= 1.2e5:
-            raise InputError(f"site.atmospheric_pressure {case.site.atmospheric_pressure!r} is not an "
-                             "atmospheric pressure (0.3 to 1.2 bar(a))", param="site.atmospheric_pressure")
+        p_atm = params.parse("p_atm", case.site.atmospheric_pressure, param="site.atmospheric_pressure")
     common: dict[str, Any] = {}
     keys: dict[str, str] = {}
 

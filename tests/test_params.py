@@ -354,6 +354,70 @@ def test_calculators_help_of_p_atm_is_the_table_help():
     assert _options("size general")["--p-atm"] == params.get("p_atm").help
 
 
+def _via_fit(capsys, value):
+    return _err(capsys, "fit", "jis", str(ROOT / "examples" / "logs" / "jis.csv"), "--volume", "10 L",
+                "--p-atm", value, "--json")
+
+
+@pytest.mark.parametrize("value", BAD)
+def test_bad_p_atm_refused_alike_by_the_fits(capsys, value):
+    assert _via_fit(capsys, value) == (2, f"error: --p-atm: {_message(value)}")
+
+
+@pytest.mark.parametrize("value", GOOD)
+def test_good_p_atm_accepted_by_the_fits(capsys, value):
+    code, err = _via_fit(capsys, value)
+    assert code == 0, err
+
+
+@pytest.mark.parametrize("command", ["size general", "leak decay", "fit jis", "fit flow", "fit leak", "brake",
+                                     "recovery", "caes"])
+def test_help_of_p_atm_is_the_table_help_everywhere(command):
+    assert _options(command)["--p-atm"] == params.get("p_atm").help
+
+
+def _vehicle_case(section: str, key: str, value):
+    import copy
+    import tomllib
+
+    d = copy.deepcopy(tomllib.loads((ROOT / "examples" / "vehicle-airpod.toml").read_text()))
+    d.setdefault(section, {})[key] = value
+    return d
+
+
+@pytest.mark.parametrize("section, key, value, name", [
+    ("site", "atmospheric_pressure", "1 bar(g)", "p_atm"), ("site", "ambient_temperature", "2000 K", "ambient"),
+    ("tank", "temperature", "20 K", "T0"), ("tank", "outer_heat_transfer", "1e6 W/(m^2*K)", "h_out"),
+    ("tank", "gas", "vdw", "gas"), ("simulation", "t_max", "-1 s", "t_max"), ("simulation", "points", 1, "points"),
+])
+def test_vehicle_case_refuses_with_the_table_message(section, key, value, name):
+    from airtank.vehicle.case import parse_case
+
+    with pytest.raises(InputError) as want:
+        params.parse(name, value)
+    with pytest.raises(InputError) as ei:
+        parse_case(_vehicle_case(section, key, value))
+    assert ei.value.param == f"{section}.{key}"
+    assert ei.value.message == f"{section}.{key}: {want.value.message}"
+
+
+def test_vehicle_case_reads_the_shared_parameters_by_the_table():
+    from airtank.vehicle.case import parse_case
+
+    c = parse_case(_vehicle_case("site", "atmospheric_pressure", "101.325 kPa"))
+    assert c.p_atm == 101325.0
+    c = parse_case(_vehicle_case("tank", "gas", "IDEAL"))
+    assert c.tank.gas == "ideal"
+
+
+@pytest.mark.parametrize("option, value, name", [("--ambient", "2000 K", "ambient"), ("--ambient", "20", "ambient")])
+def test_apps_options_refuse_with_the_table_message(capsys, option, value, name):
+    with pytest.raises(InputError) as want:
+        params.parse(name, value)
+    code, err = _err(capsys, "brake", "--case", str(ROOT / "examples" / "brake-truck.toml"), option, value)
+    assert (code, err) == (2, f"error: {option}: {want.value.message}")
+
+
 # ------------------------------------------------------------ case schema and apps -----
 def _case(**model):
     return {"kind": "discharge", "tank": {"volume": "50 L", "p0": "7 bar(g)"}, "discharge": {"outlet": C},

@@ -174,3 +174,29 @@ def test_review_upsizing_claim_idle_period():
     rows = volume_study(case(simulation={"duration": "20 h"}), [2.5, 4.2])
     assert rows[1]["mean_idle_period_s_change"] == pytest.approx(4.2 / 2.5 - 1, abs=0.01)
     assert rows[1]["idle_time_s_change"] == pytest.approx(0.0, abs=0.01)
+
+
+@pytest.mark.parametrize("value", ["101.325 kPa", "1.01325 bar(a)", "14.7 psia", "95 kPa"])
+def test_site_atmospheric_pressure_by_the_shared_rule(value):
+    """The system case reads p_atm by airtank.params: a bare unit is absolute, and the gauge
+    pressures of the case are measured from it."""
+    from airtank import params
+
+    pa = params.parse("p_atm", value)
+    c = parse_case(case(site={"atmospheric_pressure": value}))
+    assert c.plant.compressors[0].load_pressure == pytest.approx(6.5e5 + pa, rel=1e-12)
+
+
+@pytest.mark.parametrize("key, value, name", [
+    ("atmospheric_pressure", "1 bar(g)", "p_atm"), ("atmospheric_pressure", "14.7 psig", "p_atm"),
+    ("atmospheric_pressure", "5 bar(a)", "p_atm"), ("atmospheric_pressure", "40 kPa", "p_atm"),
+    ("ambient_temperature", "2000 K", "ambient"), ("ambient_temperature", "20", "ambient"),
+])
+def test_site_parameters_refused_with_the_table_message(key, value, name):
+    from airtank import params
+
+    with pytest.raises(InputError) as want:
+        params.parse(name, value, param=f"site.{key}")
+    with pytest.raises(InputError) as ei:
+        parse_case(case(site={key: value}))
+    assert (ei.value.param, ei.value.message) == (f"site.{key}", want.value.message)

@@ -51,7 +51,13 @@ def p_atm_of(value: Any) -> float:
 
 
 def temp(value: Any, param: str, default: float = T_AMB_DEFAULT) -> float:
-    return default if value is None else temperature(value, param)
+    """A temperature [K]: ``ambient`` and ``T_supply`` by the shared rule
+    (:func:`airtank.params.parse`: a unit, 70–1500 K), any other by its unit only."""
+    if value is None:
+        return default
+    if param in params.TABLE:
+        return float(params.parse(param, value))
+    return temperature(value, param)
 
 
 def volume(value: Any, param: str, *, allow_zero: bool = False) -> float:

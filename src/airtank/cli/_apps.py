@@ -11,11 +11,12 @@ from typing import Any
 
 import typer
 
+from airtank import params
 from airtank.cli._common import emit_json, emit_table
 
 _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key).")
 _CASE = typer.Option(None, "--case", help="TOML case file ([brake], [recovery] or [caes] table).")
-_PATM = typer.Option(None, "--p-atm", help="Atmospheric pressure, e.g. '101.325 kPa' (default).")
+_PATM = typer.Option(None, "--p-atm", help=params.get("p_atm").help)
 _AMB = typer.Option(None, "--ambient", help="Ambient temperature, e.g. '20 degC' (default).")
 
 

@@ -15,11 +15,24 @@ from typing import Any
 
 import typer
 
+from airtank import params
 from airtank.cli._common import emit_json, emit_table
 
 _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key, _ci = [low, high]).")
 _PLOT = typer.Option(None, "--plot", help="Write data, fit and residuals to this .html file.")
 _SERIES = typer.Option(True, "--series/--no-series", help="Include the time series (residuals, flows) in --json.")
+_P_ATM = typer.Option(None, "--p-atm", help=params.get("p_atm").help)
+
+
+def _shared(name: str, value: Any) -> Any:
+    """An option that is a shared parameter (``--p-atm``, ``--T0``, ``--T-supply``,
+    ``--fluid``) checked by its rule in :func:`airtank.params.parse` (p_atm absolute by
+    definition and 50–120 kPa, temperatures 70–1500 K), so that the fits refuse what every
+    command refuses, with the same message; the value goes on to
+    :mod:`airtank.measure.fits` as given."""
+    if value is not None:
+        params.parse(name, value)
+    return value
 
 
 def _write_output(write: Any, path: Any, param: str) -> None:
@@ -84,17 +97,17 @@ def register(app: typer.Typer) -> None:
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
         p_unit: str = typer.Option(None, "--p-unit", help="Pressure unit when the header has none, e.g. 'bar(g)'."),
-        T_unit: str = typer.Option(None, "--T-unit"), p_atm: str = typer.Option(None, "--p-atm"),
+        T_unit: str = typer.Option(None, "--T-unit"), p_atm: str = _P_ATM,
         sheet: str = typer.Option(None, "--sheet", help="Excel sheet (name or index)."),
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """C, b (and m) of a component from a tank discharge or charge record (ISO 6358-2 tank method)."""
         from airtank.measure import fits
 
-        r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=T_supply, thermal=thermal, n=n, b=b,
-                      m=m, fit_m=fit_m, T0=T0, vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
-                      fluid=fluid, gas=gas, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
-                      p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
+        r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=_shared("T_supply", T_supply), thermal=thermal, n=n, b=b,
+                      m=m, fit_m=fit_m, T0=_shared("T0", T0), vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
+                      fluid=_shared("fluid", fluid), gas=gas, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
+                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         v = r.values
         rows = [("C", _fmt_ci(v["C_m3_s_Pa"], v["C_m3_s_Pa_ci"], 1e8, "dm³/(s·bar)")),
                 ("b", _fmt_ci(v["b"], None if v["b_fixed"] else v["b_ci"]) + (" (fixed)" if v["b_fixed"] else "")),
@@ -114,14 +127,14 @@ def register(app: typer.Typer) -> None:
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
         p_unit: str = typer.Option(None, "--p-unit"), T_unit: str = typer.Option(None, "--T-unit"),
-        p_atm: str = typer.Option(None, "--p-atm"), sheet: str = typer.Option(None, "--sheet"),
+        p_atm: str = _P_ATM, sheet: str = typer.Option(None, "--sheet"),
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Effective area S of the JIS B 8390 discharge test."""
         from airtank.measure import fits
 
-        r = fits.jis(log, volume=volume, p_start=p_start, p_end=p_end, T0=T0, time_col=time_col, p_col=p_col,
-                     T_col=T_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
+        r = fits.jis(log, volume=volume, p_start=p_start, p_end=p_end, T0=_shared("T0", T0), time_col=time_col, p_col=p_col,
+                     T_col=T_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         v = r.values
         rows = [("S", _fmt_ci(v["S_mm2"], v["S_mm2_ci"], 1, "mm²")),
                 ("C = S/5", f"{v['C_dm3_s_bar']:.4g} dm³/(s·bar)"),
@@ -140,7 +153,7 @@ def register(app: typer.Typer) -> None:
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         p1_col: str = typer.Option(None, "--p1-col"), u_col: str = typer.Option(None, "--u-col"),
         t_unit: str = typer.Option(None, "--t-unit"), p_unit: str = typer.Option(None, "--p-unit"),
-        p_atm: str = typer.Option(None, "--p-atm"), sheet: str = typer.Option(None, "--sheet"),
+        p_atm: str = _P_ATM, sheet: str = typer.Option(None, "--sheet"),
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Flow through a valve from the pressure rise of a receiving tank (review eqs. 13–17), q = f(u)."""
@@ -148,7 +161,7 @@ def register(app: typer.Typer) -> None:
 
         r = fits.receiving(log, volume=volume, p1=p1, T1=T1, method=method, window=window, kappa=kappa,
                            time_col=time_col, p_col=p_col, p1_col=p1_col, u_col=u_col, t_unit=t_unit,
-                           p_unit=p_unit, p_atm=p_atm, sheet=sheet)
+                           p_unit=p_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         rows = [("method", r.values["method"]), ("mean flow", f"{r.values['qm_mean_kg_s'] * 1e3:.4g} g/s")]
         if "characteristic" in r.series:
             ch = r.series["characteristic"]
@@ -167,15 +180,15 @@ def register(app: typer.Typer) -> None:
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
         p_unit: str = typer.Option(None, "--p-unit"), T_unit: str = typer.Option(None, "--T-unit"),
-        p_atm: str = typer.Option(None, "--p-atm"), sheet: str = typer.Option(None, "--sheet"),
+        p_atm: str = _P_ATM, sheet: str = typer.Option(None, "--sheet"),
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Polytropic index n (review eqs. 56–57: slope and instantaneous)."""
         from airtank.measure import fits
 
-        r = fits.polytropic(log, volume=volume, component=component, back=back, supply=supply, T0=T0,
+        r = fits.polytropic(log, volume=volume, component=component, back=back, supply=supply, T0=_shared("T0", T0),
                             t_start=t_start, t_end=t_end, time_col=time_col, p_col=p_col, T_col=T_col,
-                            t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
+                            t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         v = r.values
         rows = [("n", _fmt_ci(v["n"], v["n_ci"], 1, "", 5)), ("K = n/(n−1)", f"{v['K']:.4g}"),
                 ("method", v["method"]), ("interval", v["ci_method"])]
@@ -193,7 +206,7 @@ def register(app: typer.Typer) -> None:
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
         p_unit: str = typer.Option(None, "--p-unit"), T_unit: str = typer.Option(None, "--T-unit"),
-        p_atm: str = typer.Option(None, "--p-atm"), sheet: str = typer.Option(None, "--sheet"),
+        p_atm: str = _P_ATM, sheet: str = typer.Option(None, "--sheet"),
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
         """Thermal time constant and inner heat-transfer coefficient from the recovery of a closed tank."""
@@ -201,7 +214,7 @@ def register(app: typer.Typer) -> None:
 
         r = fits.heat(log, volume=volume, vessel=vessel, T_wall=T_wall, law=law, sensor_lag=sensor_lag,
                       t_start=t_start, t_end=t_end, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
-                      p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
+                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         v = r.values
         rows = [("τ (pressure)", _fmt_ci(v["tau_s"], v["tau_s_ci"], 1, "s", 4)),
                 ("h inner", _fmt_ci(v["h_W_m2K"], v["h_W_m2K_ci"], 1, "W/(m² K)", 4))]
@@ -230,7 +243,7 @@ def register(app: typer.Typer) -> None:
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), mark_col: str = typer.Option(None, "--mark-col"),
         t_unit: str = typer.Option(None, "--t-unit"), p_unit: str = typer.Option(None, "--p-unit"),
-        T_unit: str = typer.Option(None, "--T-unit"), p_atm: str = typer.Option(None, "--p-atm"),
+        T_unit: str = typer.Option(None, "--T-unit"), p_atm: str = _P_ATM,
         sheet: str = typer.Option(None, "--sheet"),
         json_out: bool = _JSON, plot: str = _PLOT, series: bool = _SERIES,
     ) -> None:
@@ -240,7 +253,7 @@ def register(app: typer.Typer) -> None:
         r = fits.leak(log, volume=volume, n=n, T=T, two_interval=two_interval, reference_flow=reference_flow,
                       interval1=interval1, interval2=interval2, split=split, spc=spc, hours=hours, rate=rate,
                       intensity=intensity, time_col=time_col, p_col=p_col, T_col=T_col, mark_col=mark_col,
-                      t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=p_atm, sheet=sheet)
+                      t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         v = r.values
         rows = [("leak (free air)", _fmt_ci(v["q_free_m3_s"], v["q_free_m3_s_ci"], 60e3, "L/min", 4)),
                 ("leak (mass)", _fmt_ci(v["qm_kg_s"], v["qm_kg_s_ci"], 1e3, "g/s", 4)),

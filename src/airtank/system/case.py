@@ -58,8 +58,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from airtank import units
-from airtank.constants import P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
+from airtank import params, units
+from airtank.constants import R_AIR, T_AMB_DEFAULT
 from airtank.errors import InputError
 
 from .compressors import LOADED, OFF, UNLOADED, Compressor
@@ -263,18 +263,14 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
     def F(v: str, key: str) -> float:
         return units.mass_flow(v, key, p_atm=p_atm, T_amb=T_amb, what=key)
 
-    p_atm = P_ATM_DEFAULT
-    if ci.site.atmospheric_pressure is not None:
-        _, u_atm = units.parse_number_unit(str(ci.site.atmospheric_pressure), "site.atmospheric_pressure")
-        if re.search(r"(\(g\)|psig|gauge)\s*$", u_atm.strip()):
-            raise InputError(f"site.atmospheric_pressure {ci.site.atmospheric_pressure!r} is absolute by "
-                             "definition: write e.g. '1.01325 bar(a)' or '101.325 kPa(a)'",
-                             param="site.atmospheric_pressure")
-        p_atm = units.pressure(ci.site.atmospheric_pressure, "site.atmospheric_pressure",
-                               what="site.atmospheric_pressure")
+    # the shared parameters by the shared rules (airtank.params): p_atm absolute by
+    # definition, 50-120 kPa; temperatures with a unit, in the gas models' 70-1500 K
+    p_atm = float(params.parse("p_atm", ci.site.atmospheric_pressure, param="site.atmospheric_pressure"))
     T_amb = T_AMB_DEFAULT
     if ci.site.ambient_temperature is not None:
-        T_amb = units.temperature(ci.site.ambient_temperature, "site.ambient_temperature")
+        T_amb = float(params.parse("ambient", ci.site.ambient_temperature, param="site.ambient_temperature"))
+    T_rec = (float(params.parse("T0", ci.receiver.temperature, param="receiver.temperature"))
+             if ci.receiver.temperature else T_amb)
     V = Qty(ci.receiver.volume, "m^3", "receiver.volume", positive=True)
     T_rec = (units.temperature(ci.receiver.temperature, "receiver.temperature")
              if ci.receiver.temperature else T_amb)

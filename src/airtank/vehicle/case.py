@@ -275,8 +275,8 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
         p_atm = float(_wrap(key, params.parse, "p_atm", str(c.site.atmospheric_pressure).strip(), param=key))
     T_amb = T_AMB_DEFAULT
     if c.site.ambient_temperature is not None:
-        T_amb = float(_wrap("site.ambient_temperature", units.temperature, c.site.ambient_temperature,
-                            "site.ambient_temperature"))
+        key = "site.ambient_temperature"
+        T_amb = float(_wrap(key, params.parse, "ambient", c.site.ambient_temperature, param=key))
     # vehicle
     v = c.vehicle
     if v.drag_area is not None and (v.drag_coefficient is not None or v.frontal_area is not None):
@@ -364,12 +364,13 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
         if abs(vessel.V - _qty("tank.volume", t.volume, "m^3", positive=True)) > 0.05 * vessel.V:
             notes.append(f"tank.vessel inner volume {vessel.V * 1e3:.3g} L differs from tank.volume; "
                          "the volume is used for the gas, the vessel for heat transfer")
-    T0 = float(_wrap("tank.temperature", units.temperature, t.temperature, "tank.temperature")) \
+    T0 = float(_wrap("tank.temperature", params.parse, "T0", t.temperature, param="tank.temperature")) \
         if t.temperature is not None else None
+    h_out = float(_wrap("tank.outer_heat_transfer", params.parse, "h_out", t.outer_heat_transfer,
+                        param="tank.outer_heat_transfer"))
     tank = _wrap("tank", HighPressureTank, _qty("tank.volume", t.volume, "m^3", positive=True),
-                 _pressure("tank.pressure", t.pressure, p_atm), T0, t.count, vessel, t.thermal, t.gas,
-                 _qty("tank.outer_heat_transfer", t.outer_heat_transfer, "W/(m^2*K)", positive=True)
-                 if t.outer_heat_transfer is not None else 5.0)
+                 _pressure("tank.pressure", t.pressure, p_atm), T0, t.count, vessel, t.thermal,
+                 _wrap("tank.gas", params.parse, "gas", t.gas, param="tank.gas"), h_out)
     # regulator, buffer, valve
     rg = c.regulator
     cap = None
@@ -418,12 +419,11 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
               "efficiency": _num("ebike.efficiency", c.ebike.efficiency, 0.0, 1.0)}
         if c.ebike.speed is not None:
             eb["speed"] = _qty("ebike.speed", c.ebike.speed, "m/s", positive=True)
-    t_max = _qty("simulation.t_max", c.simulation.t_max, "s", positive=True) if c.simulation.t_max else 86400.0
-    if not 2 <= c.simulation.points <= 100_000:
-        raise InputError(f"simulation.points: must be a whole number 2–100000 (output samples), got "
-                         f"{c.simulation.points}", param="simulation.points")
+    t_max = (float(_wrap("simulation.t_max", params.parse, "t_max", c.simulation.t_max, param="simulation.t_max"))
+             if c.simulation.t_max else 86400.0)
+    points = int(_wrap("simulation.points", params.parse, "points", c.simulation.points, param="simulation.points"))
     return VehicleCase(c.title or "vehicle", body, tr, motor, tank, reg, profile, valve, buffer, eb, T_amb,
-                       p_atm, t_max, c.simulation.points, notes, speed_override=speed is not None)
+                       p_atm, t_max, points, notes, speed_override=speed is not None)
 
 
 #: simulation parameter names → the TOML keys they come from (for error messages)

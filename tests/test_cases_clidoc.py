@@ -5,6 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
 from airtank.cli.clidoc import EXAMPLES, _run, commands, generate
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -34,3 +36,12 @@ def test_case_examples_in_the_page_run(tmp_path):
         assert rc == 0, out
     assert (tmp_path / "demo-out" / "report.html").exists()
     assert (tmp_path / "demo-out" / "results.json").exists()
+
+
+@pytest.mark.slow
+def test_every_example_of_the_page_runs():
+    """Each command's example runs (exit 0) when the page is generated: a stale example
+    (such as ``fit polytropic`` with the pressure-only options on a log with T) fails here,
+    not when docs/cli.md is next regenerated (about 10 s: every example runs once)."""
+    _, problems = generate(ROOT)
+    assert not problems, "\n".join(problems)

@@ -4,7 +4,8 @@ Used by the calculators (:mod:`airtank.calc`) and the energy balances
 (:mod:`airtank.thermo.energy`): a value is turned into a float array, checked finite and
 of the right sign, and an out-of-place value is refused with an
 :class:`~airtank.errors.InputError` that names the quantity.  This module is foundation:
-it imports :mod:`airtank.errors` and, when a check runs, NumPy.
+it imports :mod:`airtank.errors` and, when a check runs, NumPy (and
+:mod:`airtank.params` for the rule of the atmospheric pressure).
 """
 
 from __future__ import annotations
@@ -77,5 +78,24 @@ def below(lower: np.ndarray, upper: np.ndarray, lname: str, uname: str, *, param
 
 
 def pa_check(p_atm: ArrayLike) -> np.ndarray:
-    """Atmospheric pressure: positive [Pa abs]."""
-    return arr(p_atm, "p_atm", what="atmospheric pressure", unit="Pa", positive=True)
+    """Atmospheric pressure [Pa abs] by the shared rule of :mod:`airtank.params`: every
+    element in 50–120 kPa, refused with the table's message.
+
+    >>> float(pa_check(101325.0))
+    101325.0
+    >>> pa_check([101325.0, 40e3])
+    Traceback (most recent call last):
+    ...
+    airtank.errors.InputError: atmospheric pressure = 40 kPa is outside 50–120 kPa (sea level to about 5500 m): give the site's barometric pressure, e.g. '101.325 kPa'
+    """
+    import numpy as np
+
+    from airtank import params
+
+    a = arr(p_atm, "p_atm", what="atmospheric pressure", unit="Pa", positive=True)
+    rng = params.get("p_atm").range
+    assert rng is not None and rng.lo is not None and rng.hi is not None
+    bad = (a < rng.lo) | (a > rng.hi)
+    if np.any(bad):
+        params.parse("p_atm", float(a[bad].ravel()[0]) if a.ndim else float(a))
+    return a

@@ -186,7 +186,14 @@ def test_vehicle_points_error_names_the_case_key(tmp_path, capsys):
     f = _mutate(tmp_path, "vehicle-htb.toml", "points = 300", "points = 1")
     code = main(["vehicle", f])
     err = capsys.readouterr().err.strip()
-    assert code == 2 and err == f"error: {f}: simulation.points: must be a whole number 2–100000 (output samples), got 1"
+    # the table's rule and message (airtank.params), after the case key
+    from airtank import params
+    from airtank.errors import InputError
+
+    with pytest.raises(InputError) as want:
+        params.parse("points", 1)
+    assert code == 2 and err == f"error: {f}: simulation.points: {want.value.message}"
+    assert want.value.message == "number of output samples (points) = 1 is outside 2–100000: give e.g. 400"
 
 
 def test_energy_usable_adiabatic_free_air_follows_the_isentrope(capsys):

@@ -244,9 +244,6 @@ def _via_case(capsys, tmp_path, value):
 
 BAD = ["1 bar(g)", "-1 bar(g)", "14.7 psig", "5 bar(a)", "40 kPa", "101325"]
 GOOD = ["101.325 kPa", "1.01325 bar(a)", "14.7 psia"]
-_CALC = pytest.mark.xfail(strict=True, reason="cli/_calc.py _p_atm is not yet params.parse('p_atm', ...)")
-_CASE = pytest.mark.xfail(strict=True, reason="cases/engine.py build_plan reads site.atmospheric_pressure with "
-                                              "parse_field('p0', ...), not params.parse('p_atm', ...)")
 
 
 def _message(value: str) -> str:
@@ -269,7 +266,7 @@ def test_bad_p_atm_refused_alike_by_a_case_file(capsys, tmp_path, value):
     assert code == 2 and err.endswith(f": site.atmospheric_pressure: {_message(value)}"), err
 
 
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_CALC) for v in BAD])
+@pytest.mark.parametrize("value", BAD)
 def test_bad_p_atm_refused_alike_by_a_calculator(capsys, value):
     assert _via_calc(capsys, value) == (2, f"error: --p-atm: {_message(value)}")
 
@@ -298,8 +295,7 @@ def test_good_p_atm_accepted_by_the_api(value):
     _via_api(value)
 
 
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_CASE) if not v.endswith(("(a)", "psia")) else v
-                                   for v in GOOD])
+@pytest.mark.parametrize("value", GOOD)
 def test_good_p_atm_accepted_by_a_case_file(capsys, tmp_path, value):
     code, err = _via_case(capsys, tmp_path, value)
     assert code == 0, err
@@ -335,7 +331,9 @@ _ENGINE_COMMANDS = ("discharge", "charge", "both", "transfer", "flow")
 def _options(command: str) -> dict[str, str]:
     import typer
 
-    cmd = typer.main.get_command(build_app()).commands[command]  # type: ignore[attr-defined]
+    cmd = typer.main.get_command(build_app())
+    for word in command.split():  # "size general": the group, then its command
+        cmd = cmd.commands[word]  # type: ignore[attr-defined]
     return {o: (p.help or "") for p in cmd.params for o in getattr(p, "opts", [])}
 
 
@@ -352,9 +350,72 @@ def test_cli_help_of_each_shared_option_is_the_table_help(command):
         assert opts["--thermal"] == f"Thermal model: {thermal.describe('engine')}."
 
 
-@pytest.mark.xfail(strict=True, reason="cli/_calc.py _PATM is not yet built from params.get('p_atm')")
 def test_calculators_help_of_p_atm_is_the_table_help():
     assert _options("size general")["--p-atm"] == params.get("p_atm").help
+
+
+def _via_fit(capsys, value):
+    return _err(capsys, "fit", "jis", str(ROOT / "examples" / "logs" / "jis.csv"), "--volume", "10 L",
+                "--p-atm", value, "--json")
+
+
+@pytest.mark.parametrize("value", BAD)
+def test_bad_p_atm_refused_alike_by_the_fits(capsys, value):
+    assert _via_fit(capsys, value) == (2, f"error: --p-atm: {_message(value)}")
+
+
+@pytest.mark.parametrize("value", GOOD)
+def test_good_p_atm_accepted_by_the_fits(capsys, value):
+    code, err = _via_fit(capsys, value)
+    assert code == 0, err
+
+
+@pytest.mark.parametrize("command", ["size general", "leak decay", "fit jis", "fit flow", "fit leak", "brake",
+                                     "recovery", "caes"])
+def test_help_of_p_atm_is_the_table_help_everywhere(command):
+    assert _options(command)["--p-atm"] == params.get("p_atm").help
+
+
+def _vehicle_case(section: str, key: str, value):
+    import copy
+    import tomllib
+
+    d = copy.deepcopy(tomllib.loads((ROOT / "examples" / "vehicle-airpod.toml").read_text()))
+    d.setdefault(section, {})[key] = value
+    return d
+
+
+@pytest.mark.parametrize("section, key, value, name", [
+    ("site", "atmospheric_pressure", "1 bar(g)", "p_atm"), ("site", "ambient_temperature", "2000 K", "ambient"),
+    ("tank", "temperature", "20 K", "T0"), ("tank", "outer_heat_transfer", "1e6 W/(m^2*K)", "h_out"),
+    ("tank", "gas", "vdw", "gas"), ("simulation", "t_max", "-1 s", "t_max"), ("simulation", "points", 1, "points"),
+])
+def test_vehicle_case_refuses_with_the_table_message(section, key, value, name):
+    from airtank.vehicle.case import parse_case
+
+    with pytest.raises(InputError) as want:
+        params.parse(name, value)
+    with pytest.raises(InputError) as ei:
+        parse_case(_vehicle_case(section, key, value))
+    assert ei.value.param == f"{section}.{key}"
+    assert ei.value.message == f"{section}.{key}: {want.value.message}"
+
+
+def test_vehicle_case_reads_the_shared_parameters_by_the_table():
+    from airtank.vehicle.case import parse_case
+
+    c = parse_case(_vehicle_case("site", "atmospheric_pressure", "101.325 kPa"))
+    assert c.p_atm == 101325.0
+    c = parse_case(_vehicle_case("tank", "gas", "IDEAL"))
+    assert c.tank.gas == "ideal"
+
+
+@pytest.mark.parametrize("option, value, name", [("--ambient", "2000 K", "ambient"), ("--ambient", "20", "ambient")])
+def test_apps_options_refuse_with_the_table_message(capsys, option, value, name):
+    with pytest.raises(InputError) as want:
+        params.parse(name, value)
+    code, err = _err(capsys, "brake", "--case", str(ROOT / "examples" / "brake-truck.toml"), option, value)
+    assert (code, err) == (2, f"error: {option}: {want.value.message}")
 
 
 # ------------------------------------------------------------ case schema and apps -----

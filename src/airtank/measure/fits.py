@@ -38,23 +38,10 @@ def read(path: Any, *, time_col: str | None = None, p_col: str | None = None, T_
          p_atm: str | None = None, sheet: str | None = None) -> Any:
     """Read a log; ``p_atm`` is the site's barometric pressure as text (absolute, 50–120 kPa),
     ``sheet`` an Excel sheet name or index."""
-    from ..constants import P_ATM_DEFAULT
-    from ..units import parse_number_unit, pressure, quantity
+    from .. import params
     from .log import read_log
 
-    pa = P_ATM_DEFAULT
-    if p_atm is not None:
-        _, unit = parse_number_unit(p_atm, "p_atm")
-        if unit.strip().endswith(("(g)", "psig", "gauge")):
-            raise InputError(f"atmospheric pressure {p_atm!r} is absolute by definition: write e.g. "
-                             "'101.325 kPa' or '14.7 psia'", param="p_atm")
-        if unit.endswith(("(a)", "a", "abs")) and unit not in ("Pa", "kPa", "MPa", "hPa"):
-            pa = pressure(p_atm, "p_atm", what="atmospheric pressure")
-        else:
-            pa = quantity(p_atm, "Pa", "p_atm", what="atmospheric pressure", positive=True)
-        if not 50e3 <= pa <= 120e3:
-            raise InputError(f"atmospheric pressure {p_atm!r} = {pa / 1e3:.6g} kPa is outside 50–120 kPa (sea level "
-                             "to about 5500 m): give the site's barometric pressure, e.g. '101.325 kPa'", param="p_atm")
+    pa = float(params.parse("p_atm", p_atm))
     sh: Any = sheet
     if sheet is not None and sheet.isdigit():
         sh = int(sheet)

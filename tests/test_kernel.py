@@ -209,3 +209,27 @@ def test_review_polytrope_charge_is_hotter_than_adiabatic():
     r = airtank.charge(thermal="polytropic-review", n=1.2, **_CHG)
     assert r.final["T_K"] == pytest.approx(293.15 * (801325.0 / 101325.0) ** (0.2 / 1.2), rel=1e-9)
     assert r.final["T_K"] > airtank.charge(thermal="adiabatic", **_CHG).final["T_K"]
+
+
+def test_the_architecture_page_example_of_a_new_thermal_model_runs():
+    # docs/architecture.md shows how to add a thermal model: its code block runs as written, and
+    # the model it registers works in a single run and a batch, which agree
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "architecture.md").read_text()
+    block = next(b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "@thermal.register" in b)
+    ns: dict = {}
+    exec(compile(block, "docs/architecture.md", "exec"), ns)  # the page's own example
+    try:
+        r = airtank.discharge("10 bar(g)", "2 bar(g)", outlet="d=3 mm, cd=0.8", volume="50 L",
+                              thermal="constant-h", gas="ideal")
+        d = batch_discharge(11.01325e5, 3.01325e5, V=0.05, d=3e-3, cd=0.8, thermal="constant-h")
+        assert d["time_s"][0] == pytest.approx(r.time_s, rel=1e-8)
+        # a fixed 10 W/(m2 K) lies between the adiabatic and the isothermal tank
+        kw = dict(outlet="d=3 mm, cd=0.8", volume="50 L", gas="ideal")
+        ta = airtank.discharge("10 bar(g)", "2 bar(g)", thermal="adiabatic", **kw).time_s
+        ti = airtank.discharge("10 bar(g)", "2 bar(g)", thermal="isothermal", **kw).time_s
+        assert ta < r.time_s < ti
+    finally:
+        thermal.unregister("constant-h")

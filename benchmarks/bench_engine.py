@@ -15,7 +15,10 @@ Both codes run a real-gas (CoolProp HEOS air) mass and energy balance with a lum
 
 HydDown is a benchmark-only dependency (its own venv, see benchmarks/README.md); without
 it the peer comparison is skipped.  Timings: best of several runs after a warm-up (the
-CoolProp import and table set-up are excluded for both codes).
+CoolProp import and table set-up are excluded for both codes), in CPU seconds of this
+process (the machine is shared).  airtank also runs the same
+case on its fitted real-gas EOS (:mod:`airtank.gas.fast`, what ``gas="auto"`` uses where it
+covers the run's states) against its own CoolProp run.
 
     python benchmarks/bench_engine.py [--json]
 """
@@ -38,13 +41,15 @@ ORIFICE_D, CD = 0.003, 0.84
 HD_STEP = 0.05
 
 
-def run_airtank(thermal: str, rtol: float = 1e-10) -> Any:
+def run_airtank(thermal: str, rtol: float = 1e-10, gas: Any = "real") -> Any:
+    """``airtank.discharge`` of the case; ``gas="real"`` is CoolProp HEOS, or a backend object
+    (e.g. the fitted EOS, :class:`airtank.gas.fast.FastGas`)."""
     import airtank
 
     return airtank.discharge(
         p0=P0, until=P_END, back=PB, outlet=f"nozzle, d={ORIFICE_D} m, cd={CD}",
         vessel=f"D={D} m, L={L} m, wall={WALL} m, orientation=horizontal, material=steel",
-        thermal=thermal, T0=T0, ambient=T0, gas="real", fluid="air", h_out=H_OUT, rtol=rtol)
+        thermal=thermal, T0=T0, ambient=T0, gas=gas, fluid="air", h_out=H_OUT, rtol=rtol)
 
 
 def run_engine_only(thermal: str, rtol: float = 1e-10) -> Any:
@@ -61,11 +66,12 @@ def run_engine_only(thermal: str, rtol: float = 1e-10) -> Any:
     return run(net, 1e4, Stop(0, P_END), rtol=rtol)
 
 
-def geankoplis_h_inner(T: float, Tw: float, rho: float, cp: float, Lc: float, fluid: str = "air",
-                       qm_in: float = 0.0, d_in: float = 0.0, D: float | None = None) -> float:
+def geankoplis_h_inner_jets(T: float, Tw: float, rho: float, cp: float, Lc: float, fluid: str = "air",
+                            nu_jet: float = 0.0, D: float = 1.0) -> float:
     """HydDown 0.50's free-convection law (Geankoplis Table 4.7-1, piecewise in Ra) on
-    airtank's dilute transport properties: patched into the engine for the
-    "same correlation" comparison only (discharge: no jet term)."""
+    airtank's dilute transport properties, with the signature of the kernel's
+    ``airtank.sim.physics.h_inner_jets``: patched into the engine for the "same
+    correlation" comparison only (a discharge has no inlet jet, nu_jet = 0)."""
     from airtank.constants import G0
     from airtank.thermo.heat import conductivity, viscosity
 
@@ -73,7 +79,7 @@ def geankoplis_h_inner(T: float, Tw: float, rho: float, cp: float, Lc: float, fl
     mu, k = viscosity(Tm, fluid), conductivity(Tm, fluid)
     Ra = G0 * abs(Tw - T) / Tm * Lc**3 * rho * rho * cp / (mu * k)
     Nu = 0.13 * Ra**0.333 if Ra >= 1e9 else (0.59 * Ra**0.25 if Ra > 1e4 else 1.36 * Ra**0.20)
-    return Nu * k / Lc
+    return Nu * k / Lc + nu_jet * k / D
 
 
 def hyddown_input(end_time: float, h_inner: Any) -> dict[str, Any]:
@@ -98,11 +104,14 @@ def run_hyddown(end_time: float, h_inner: Any) -> Any:
 
 
 def best_time(f: Any, repeat: int) -> tuple[float, Any]:
+    """Best CPU seconds of this process (``time.process_time``) over ``repeat`` calls of
+    ``f`` and its last result.  CPU, not wall time: the machine is shared, and both codes
+    run in this process, so the ratio is not skewed by other jobs' load."""
     best, out = math.inf, None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         out = f()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, time.process_time() - t)
     return best, out
 
 
@@ -126,6 +135,22 @@ def compare(r: Any, hd: Any) -> dict[str, float]:
     }
 
 
+def fitted_eos(thermal: str, r_ref: Any, t_ref: float) -> dict[str, Any]:
+    """The same discharge on the fitted real-gas EOS (``std`` range, no CoolProp), timed
+    like the CoolProp run and compared with it (``r_ref``, ``t_ref``)."""
+    from airtank.gas.fast import FastGas
+
+    g = FastGas("air", "std")
+    run_airtank(thermal, gas=g)  # warm-up
+    t, r = best_time(lambda: run_airtank(thermal, gas=g), 5)
+    p_ref = np.interp(r.t, r_ref.t, r_ref.p[0])
+    T_ref = np.interp(r.t, r_ref.t, r_ref.T[0])
+    return {"backend": g.backend, "airtank_s": t, "ratio_coolprop_over_fitted": t_ref / t,
+            "time_rel_diff": (r.time_s - r_ref.time_s) / r_ref.time_s,
+            "p_max_rel_diff": float(np.max(np.abs(r.p[0] - p_ref) / p_ref)),
+            "T_max_diff_K": float(np.max(np.abs(r.T[0] - T_ref)))}
+
+
 def bench_closed_form() -> dict[str, float]:
     from airtank.flow.components import Orifice
     from airtank.sim.closed import discharge_time
@@ -137,10 +162,10 @@ def bench_closed_form() -> dict[str, float]:
     n = 20000
     best = math.inf
     for _ in range(5):
-        t = time.perf_counter()
+        t = time.process_time()
         for _ in range(n):
             discharge_time(*args)
-        best = min(best, (time.perf_counter() - t) / n)
+        best = min(best, (time.process_time() - t) / n)
     N = 1_000_000
     rng = np.random.default_rng(1)
     p0 = rng.uniform(5e5, 50e5, N)
@@ -176,24 +201,33 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         res[thermal] = (t_at, r)
         out[thermal] = {"airtank_s": t_at, "airtank_rtol1e-6_s": t_at6, "engine_run_only_s": t_run,
                         "rhs_calls": raw.rhs_calls, "time_to_until_s": r.time_s}
-        print(f"  airtank {thermal:13s}: {t_at * 1e3:8.1f} ms (rtol 1e-10), {t_at6 * 1e3:8.1f} ms (rtol 1e-6), "
+        print(f"  airtank {thermal:13s}: {t_at * 1e3:8.1f} ms CPU (rtol 1e-10), {t_at6 * 1e3:8.1f} ms (rtol 1e-6), "
               f"integration alone {t_run * 1e3:.1f} ms ({raw.rhs_calls} rhs calls); "
               f"1.5 bar(a) at t = {r.time_s:.3f} s, T_min {r.T[0].min():.2f} K")
+        fe = fitted_eos(thermal, r, t_at)
+        out[thermal]["fitted_eos"] = fe
+        print(f"      on the fitted EOS ({fe['backend']}): {fe['airtank_s'] * 1e3:8.1f} ms = "
+              f"{fe['ratio_coolprop_over_fitted']:.2f}x the CoolProp run's speed; time to 1.5 bar(a) "
+              f"{fe['time_rel_diff']:+.1e} rel., max |dp|/p {fe['p_max_rel_diff']:.1e}, max |dT| {fe['T_max_diff_K']:.1e} K")
     try:
         import hyddown  # noqa: F401
     except ImportError:
         print("HydDown not installed: skipping the peer comparison")
         out["hyddown"] = None
     else:
-        import airtank.thermo.heat as heat
+        import airtank.sim.physics as physics
 
         hd_ht: Any = None
-        orig = heat.h_inner
-        heat.h_inner = geankoplis_h_inner
+        # the heat-transfer model computes h_i through the kernel's physics.h_inner_jets
+        orig = physics.h_inner_jets
+        physics.h_inner_jets = geankoplis_h_inner_jets  # type: ignore[assignment]
         try:
-            res["heat-transfer, HydDown's correlation"] = (math.nan, run_airtank("heat-transfer"))
+            r_gk = run_airtank("heat-transfer")
         finally:
-            heat.h_inner = orig
+            physics.h_inner_jets = orig  # type: ignore[assignment]
+        # a patch the kernel no longer reads would silently repeat the heat-transfer row
+        assert abs(r_gk.time_s - res["heat-transfer"][1].time_s) > 1e-4 * r_gk.time_s, "patch not applied"
+        res["heat-transfer, HydDown's correlation"] = (math.nan, r_gk)
         for thermal, h_inner in (("heat-transfer", "calc"), ("adiabatic", 0.0),
                                  ("heat-transfer, HydDown's correlation", "calc")):
             t_at, r = res[thermal]
@@ -215,7 +249,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                 del cmp_["Tw_max_diff_K"]  # airtank has no wall state without heat transfer
             wall = f", wall = {cmp_['Tw_max_diff_K']:.2f} K" if "Tw_max_diff_K" in cmp_ else ""
             out[thermal].update({"hyddown_s": t_hd, "speed_ratio": t_hd / t_at, **cmp_})
-            print(f"  HydDown {thermal:13s}: {t_hd * 1e3:8.1f} ms at its {HD_STEP} s step "
+            print(f"  HydDown {thermal:13s}: {t_hd * 1e3:8.1f} ms CPU at its {HD_STEP} s step "
                   f"-> airtank is {t_hd / t_at:.0f}x faster (integration alone: "
                   f"{t_hd / out[thermal]['engine_run_only_s']:.0f}x)")
             print(f"      traces: max |dp|/p = {100 * cmp_['p_max_rel_diff']:.2f} %, max |dT| gas = "

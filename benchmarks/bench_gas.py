@@ -2,7 +2,7 @@
 in the same run: µs per call of what the engine calls, the cost of getting a backend in a
 fresh process (import + construction), and the largest errors against CoolProp.
 
-    .venv/bin/python benchmarks/bench_gas.py               # ~30 s
+    .venv/bin/python benchmarks/bench_gas.py               # ~1 min (43 s at load 2 on 2 cores)
     .venv/bin/python benchmarks/bench_gas.py --json
     .venv/bin/python benchmarks/bench_gas.py --quick       # fewer repeats, no accuracy grid
 

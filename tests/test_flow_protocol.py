@@ -346,26 +346,37 @@ def test_nozzle_without_kz_is_unchanged():
 
 
 class _PoisonedGas:
-    """An ideal-gas stand-in with a real name and a wrong ``kz_cache`` (must not be read)."""
+    """The fitted real-gas EOS behind a wrapper with a wrong ``kz_cache`` (must not be read)."""
 
     name, fluid, R = "real", "air", R_AIR
 
     def __init__(self):
+        from airtank.gas.fast import FastGas
+
+        self._g = FastGas("air")
         self.kz_cache = {(8e5, 250.0): (9.0, 9.0)}
 
     def kappa(self, p, T):
-        return 1.39
+        return self._g.kappa(p, T)
 
     def rho(self, p, T):
-        return p / (0.95 * self.R * T)  # Z = 0.95
+        return self._g.rho(p, T)
+
+    def props_cp(self, rho, T):
+        return self._g.props_cp(rho, T)
 
 
-def test_nozzle_reads_kappa_and_Z_from_the_gas_not_a_cache():
+def test_nozzle_reads_the_gas_not_a_cache():
+    # a real-gas backend: since issue 14 the nozzle expands the gas along its isentrope
+    # (airtank.flow.isentropic) instead of the perfect-gas formula with κ = 1.39, Z = 0.95
+    from airtank.flow.isentropic import critical_state, isentropic_flux
+
     n = Nozzle(3e-3, 0.84, r_lam=1.0)
     A = math.pi * 9e-6 / 4 * 0.84
-    q = n.qm(8e5, 250.0, 1e5, 250.0, _PoisonedGas())
-    assert q == pytest.approx(nozzle_by_hand(A, 8e5, 250.0, 1e5, 1.39, 0.95, R_AIR), rel=1e-13)
-    assert n.critical(8e5, 250.0, _PoisonedGas()) == pytest.approx((2 / 2.39) ** (1.39 / 0.39), rel=1e-14)
+    g = _PoisonedGas()
+    q = n.qm(8e5, 250.0, 1e5, 250.0, g)
+    assert q == pytest.approx(A * isentropic_flux(g._g, 8e5, 250.0, 1e5).G, rel=1e-13)
+    assert n.critical(8e5, 250.0, g) == pytest.approx(critical_state(g._g, 8e5, 250.0).p / 8e5, rel=1e-13)
 
 
 @pytest.mark.parametrize("mod", [components_mod, iso6358_mod, network_mod, protocol_mod, spec_mod])

@@ -217,10 +217,16 @@ def nozzle_mass_flow(A_eff: float, p1: float, T1: float, p2: float, kappa: float
 class Nozzle:
     """Isentropic nozzle (orifice) of diameter ``d`` [m] and discharge coefficient ``cd``.
 
-    Uses κ and Z of the upstream state — passed by the engine in ``kz`` for a real gas,
-    else computed from the gas backend (which the nozzle never writes) — and the nozzle's
-    own critical ratio b = (2/(κ+1))^(κ/(κ−1)).  Near p2/p1 → 1 a
-    laminar band (r > 0.999) keeps the slope finite, as for ISO 6358.
+    Ideal gas (``gas`` None or ``gas.name == "ideal"``): the perfect-gas formula
+    :func:`nozzle_mass_flow` with κ and Z = 1 of the upstream state (κ and Z from ``kz``
+    when given) and the critical ratio b = (2/(κ+1))^(κ/(κ−1)).  Real gas: the isentropic
+    expansion of the backend's own equation of state
+    (:func:`airtank.flow.isentropic.isentropic_flux`), ṁ = C_d·A·G with G = ρ√(2(h₁ − h))
+    at the throat — subsonic at the downstream pressure, choked at the sonic state — whose
+    low-pressure limit is the perfect-gas formula; the upstream density comes from Z in
+    ``kz`` (no (p, T) flash) when the engine passes it.  Near p2/p1 → 1 a laminar band
+    (r > ``r_lam``, 0.999) keeps the slope finite, as for ISO 6358: the flow at r_lam
+    times (1 − r)/(1 − r_lam).  The nozzle never writes into the gas backend.
     """
 
     d: float
@@ -249,17 +255,33 @@ class Nozzle:
         rho = gas.rho(p1, T1)
         return k, p1 / (rho * R * T1), R
 
+    @staticmethod
+    def _rho1(p1: float, T1: float, gas: Any, kz1: tuple[float, float] | None) -> float | None:
+        """Upstream density [kg/m³] from Z of ``kz1`` (Z = p/(ρRT)), None to flash (p, T)."""
+        if kz1 is None:
+            return None
+        return p1 / (float(kz1[1]) * float(gas.R) * T1)
+
+    def _G(self, p1: float, T1: float, p2: float, gas: Any, kz1: tuple[float, float] | None) -> float:
+        """Mass flow for p1 > p2 ≥ 0 without the laminar band [kg/s]."""
+        if gas is None or gas.name == "ideal":
+            k, Z, R = self._kz(p1, T1, gas, kz1)
+            return nozzle_mass_flow(self.A, p1, T1, p2, k, R, Z)
+        from .isentropic import isentropic_flux
+
+        return self.A * isentropic_flux(gas, p1, T1, p2, self._rho1(p1, T1, gas, kz1)).G
+
     def _q(self, p1: float, T1: float, p2: float, gas: Any, kz1: tuple[float, float] | None = None) -> float:
-        k, Z, R = self._kz(p1, T1, gas, kz1)
         r = p2 / p1
         if self.r_lam < 1.0 and r > self.r_lam:
-            ql = nozzle_mass_flow(self.A, p1, T1, self.r_lam * p1, k, R, Z)
+            ql = self._G(p1, T1, self.r_lam * p1, gas, kz1)
             return ql * (1.0 - r) / (1.0 - self.r_lam)
-        return nozzle_mass_flow(self.A, p1, T1, p2, k, R, Z)
+        return self._G(p1, T1, p2, gas, kz1)
 
     def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
-        """Signed mass flow a → b [kg/s]; κ and Z of the upstream side from ``kz`` (given by
-        the engine for a real gas) or else from ``gas``."""
+        """Signed mass flow a → b [kg/s]: the perfect-gas formula for the ideal gas (κ and Z
+        of the upstream side from ``kz`` or ``gas``), the real-gas isentropic expansion for a
+        real-gas backend (the upstream density from Z in ``kz``)."""
         if pa >= pb:
             return self._q(pa, Ta, pb, gas, None if kz is None else kz[0]) if pa > pb else 0.0
         if not self.reverse:
@@ -271,9 +293,16 @@ class Nozzle:
         return self._q(p1, T1, 0.0, gas)
 
     def critical(self, p1: float, T1: float, gas: Any = None) -> float:
-        """Critical ratio (2/(κ+1))^(κ/(κ−1)) with κ of the gas at p1, T1 [-] (review eq. 52)."""
-        k = KAPPA_AIR if gas is None else self._kz(p1, T1, gas)[0]
-        return critical_ratio(k)
+        """Critical pressure ratio p*/p1 [-] at the upstream state p1, T1: (2/(κ+1))^(κ/(κ−1))
+        with κ of the ideal gas (review eq. 52); for a real gas the sonic state of the
+        isentropic expansion (:func:`airtank.flow.isentropic.critical_state`; 0.410 for air
+        at 500 bar(a), 300 K, where the perfect-gas value with κ = c_p/c_v is 0.481)."""
+        if gas is None or gas.name == "ideal":
+            k = KAPPA_AIR if gas is None else self._kz(p1, T1, gas)[0]
+            return critical_ratio(k)
+        from .isentropic import critical_state
+
+        return critical_state(gas, p1, T1).p / p1
 
     @property
     def b(self) -> float:

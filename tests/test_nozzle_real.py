@@ -148,15 +148,17 @@ def test_perfect_gas_formula_misses_by_percent_at_high_pressure():
     g = real("air")
     nz = Nozzle(2e-3, 0.84, r_lam=1.0)
 
-    def ratio(p1, T1):
+    def formula_error(p1, T1):
+        """choked flux of the formula relative to the expansion, minus 1"""
         k, Z = engine_kz(g, p1, T1)
-        return nz.qm(p1, T1, 1e5, T1, g, kz=((k, Z), (k, Z))) / nozzle_mass_flow(nz.A, p1, T1, 1e5, k, g.R, Z)
+        return nozzle_mass_flow(nz.A, p1, T1, 1e5, k, g.R, Z) / nz.qm(p1, T1, 1e5, T1, g, kz=((k, Z), (k, Z))) - 1
 
-    assert ratio(50e5, 250.0) - 1 == pytest.approx(-0.0173, abs=2e-4)
-    assert ratio(100e5, 250.0) - 1 == pytest.approx(-0.0227, abs=2e-4)
-    assert ratio(150e5, 350.0) - 1 == pytest.approx(0.0080, abs=2e-4)
-    assert ratio(300e5, 300.0) - 1 == pytest.approx(0.0542, abs=2e-4)
-    assert ratio(500e5, 250.0) - 1 == pytest.approx(0.2029, abs=2e-4)
+    assert formula_error(50e5, 250.0) == pytest.approx(0.0176, abs=2e-4)
+    assert formula_error(100e5, 250.0) == pytest.approx(0.0232, abs=2e-4)
+    assert formula_error(150e5, 350.0) == pytest.approx(-0.0080, abs=2e-4)
+    assert formula_error(300e5, 300.0) == pytest.approx(-0.0514, abs=2e-4)
+    assert formula_error(500e5, 300.0) == pytest.approx(-0.1222, abs=2e-4)
+    assert formula_error(500e5, 250.0) == pytest.approx(-0.1687, abs=2e-4)
     # and the critical ratio: 0.410 for 0.481 with κ = cp/cv at 500 bar(a), 300 K
     assert nz.critical(500e5, 300.0, g) == pytest.approx(0.4103, abs=1e-4)
     assert critical_ratio(engine_kz(g, 500e5, 300.0)[0]) == pytest.approx(0.4812, abs=1e-4)

@@ -17,8 +17,8 @@ from airtank.sim import validation as v
 
 #: documented values (docs/validation.md, heat-transfer rows)
 DOCUMENTED = {
-    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.268, "p_rel_max": 0.388, "p_span_rms": 0.024,
-                                 "T_gas_rms_K": 11.7, "T_gas_max_K": 21.5, "T_wall_rms_K": 3.2,
+    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.242, "p_rel_max": 0.365, "p_span_rms": 0.021,
+                                 "T_gas_rms_K": 11.4, "T_gas_max_K": 19.6, "T_wall_rms_K": 3.2,
                                  "T_wall_max_K": 5.9},
     "thorncroft2007-air-fill-vacuum": {"p_rel_rms": 0.585, "p_rel_max": 2.187, "p_span_rms": 0.024,
                                        "T_gas_rms_K": 10.9, "T_gas_max_K": 15.9},

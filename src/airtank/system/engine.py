@@ -34,6 +34,7 @@ booked as ``unserved`` (the result reports it instead of a wrong average).
 
 from __future__ import annotations
 
+import bisect
 import math
 import time as _time
 from collections.abc import Callable
@@ -45,7 +46,7 @@ from numpy.typing import NDArray
 
 from airtank.errors import ConvergenceError
 
-from .compressors import LOADED, UNLOADED, Compressor, Machine
+from .compressors import LOADED, STARTING, UNLOADED, Compressor, Machine
 from .demand import Demand
 
 F64 = NDArray[np.float64]
@@ -192,6 +193,40 @@ def _scan(p0: float, beta: float, h: F64, alpha: F64, uniform: bool = False) -> 
     return out
 
 
+def _one_pole(x: F64, bh: float, out: F64) -> None:
+    """``out[n] = w out[n-1] + x[n]`` from rest, ``w = e^-bh`` (a one-pole filter).
+
+    In blocks of ``bh m <= 30``: ``out[s+j] = w^j (w out[s-1] + sum_{i<=j} x[s+i] w^-i)``,
+    a cumulative sum with factors up to e^30 (the error is that of a cumulative sum: about
+    1e-16 x the block length relative).  No SciPy import (``scipy.signal`` costs ~0.5 s).
+    """
+    n = x.size
+    if bh <= 0.0:
+        np.cumsum(x, out=out)
+        return
+    if bh * 64 > 30.0:  # short memory: the truncated sum of the last K inputs (w^K < 1e-17)
+        w = math.exp(-bh)
+        out[:] = x
+        wk = 1.0
+        for k in range(1, min(math.ceil(39.0 / bh), n)):
+            wk *= w
+            out[k:] += wk * x[:-k]
+        return
+    L = min(n, int(30.0 / bh))
+    e = bh * np.arange(L, dtype=float)
+    up, dn = np.exp(e), np.exp(-e)
+    w = math.exp(-bh)
+    carry = 0.0
+    for s in range(0, n, L):
+        m = min(L, n - s)
+        blk = out[s: s + m]
+        np.multiply(x[s: s + m], up[:m], out=blk)
+        np.cumsum(blk, out=blk)
+        blk += w * carry
+        blk *= dn[:m]
+        carry = float(blk[-1])
+
+
 class _UniformScan:
     """Affine recurrence on uniform steps with cached growth factors.
 
@@ -335,8 +370,6 @@ class _FastGrid:
 
     def __init__(self, grid_src: tuple[float, F64, bool], duration: float, cst: float,
                  beta: float) -> None:
-        from scipy.signal import lfilter
-
         h, fl, repeat = grid_src
         N = max(math.ceil(duration / h - 1e-9), 1) + 1
         if repeat:
@@ -349,10 +382,7 @@ class _FastGrid:
         x = -cst * self.hphi * d
         y = np.empty(N + 1)
         y[0] = 0.0
-        if beta > 0.0:
-            y[1:] = lfilter([1.0], [1.0, -self.w], x)
-        else:
-            np.cumsum(x, out=y[1:])
+        _one_pole(x, beta * h, y[1:])
         self.y = y
         self.Dc = np.concatenate(([0.0], np.cumsum(d * h)))
         self.wpow = np.empty(0)
@@ -569,6 +599,320 @@ class _LazySamples:
         self._clear()
 
 
+def _snapshot(machines: list[Machine], acc: tuple[float, ...]) -> tuple[float, ...]:
+    """Run totals ``acc`` then, per machine, everything that a repeated span adds to."""
+    out = list(acc)
+    for m in machines:
+        out += [m.E_J, m.m_kg, m.blow_extra_J, *m.t_state, float(m.loads), float(m.starts),
+                float(len(m.load_times))]
+    return tuple(out)
+
+
+_NACC = 5  #: run totals in a snapshot: t, int_p, demand_kg, below_s, n_events
+
+
+def _repeat_span(machines: list[Machine], n: int, P: float, s0: tuple[float, ...],
+                 s1: tuple[float, ...]) -> tuple[float, ...]:
+    """Add ``n`` more copies of the span between snapshots s0 and s1 (length P [s]) to the
+    machines (totals, counts, load instants, timers); return the run totals' increments."""
+    inc = tuple(b - a for a, b in zip(s0[:_NACC], s1[:_NACC], strict=True))
+    shift = n * P
+    for i, m in enumerate(machines):
+        o = _NACC + 10 * i
+        d = [s1[o + j] - s0[o + j] for j in range(10)]
+        m.E_J += n * d[0]
+        m.m_kg += n * d[1]
+        m.blow_extra_J += n * d[2]
+        for s in range(4):
+            m.t_state[s] += n * d[3 + s]
+        m.loads += n * round(d[7])
+        m.starts += n * round(d[8])
+        lt0, lt1 = round(s0[o + 9]), round(s1[o + 9])
+        if lt1 > lt0:
+            base = np.asarray(m.load_times[lt0:lt1])
+            reps = (base[None, :] + P * np.arange(1, n + 1)[:, None]).ravel()
+            m.load_times.extend(reps.tolist())
+        for name in ("t_loaded", "t_unl", "t_last_start", "t_timer"):
+            v = getattr(m, name)
+            if math.isfinite(v) and v > -1e299:
+                setattr(m, name, v + shift)
+    return inc
+
+
+def _signature(machines: list[Machine], caps: list[tuple[float, float, float]],
+               t: float) -> tuple[tuple[Any, ...], list[float]]:
+    """State of the controls at t: discrete states, and the times since the instants the
+    timers count from, capped where the timer no longer matters [s]."""
+    disc: list[Any] = []
+    rel: list[float] = []
+    for m, (c_load, c_unl, c_start) in zip(machines, caps, strict=True):
+        disc.append(m.state)
+        disc.append(m.seg)
+        rel.append(min(t - m.t_loaded, c_load) if m.state == LOADED else 0.0)
+        rel.append(min(t - m.t_unl, c_unl) if m.state == UNLOADED else 0.0)
+        rel.append(min(t - m.t_last_start, c_start))
+        rel.append(m.t_timer - t if m.state == STARTING else 0.0)
+    return tuple(disc), rel
+
+
+def _timer_caps(machines: list[Machine]) -> list[tuple[float, float, float]]:
+    caps = []
+    for m in machines:
+        c = m.c
+        ro = c.run_on_time if math.isfinite(c.run_on_time) else 0.0
+        caps.append((c.min_load_time, max(ro, c.blowdown_time), m.min_start_interval))
+    return caps
+
+
+_TOL_S = 1e-6  #: relative times equal to this [s] (their rounding at t ~ 3e7 s is ~1e-8 s)
+
+
+class _Periods:
+    """Whole periods of a periodic demand (a weekly schedule), skipped once they repeat.
+
+    The demand repeats with period ``T_d``; if the state of the controls after the first
+    pressure event of a period (its phase in the period, the switching pressure, the
+    discrete states, the relative timer times) equals the one of the period before, the
+    whole trajectory repeats with period ``T_d`` to the end of the run: every total grows
+    by the previous period's increment per period, and the samples of the skipped periods
+    are those of the reference period (from the chunk records kept for it).
+    """
+
+    def __init__(self, fg: _FastGrid, period: float, machines: list[Machine],
+                 duration: float) -> None:
+        self.fg = fg
+        self.T = period
+        self.machines = machines
+        self.duration = duration
+        self.caps = _timer_caps(machines)
+        self.next_b = period
+        self.ref: tuple[float, tuple[Any, ...], list[float], tuple[float, ...]] | None = None
+        self.rec: list[tuple[float, float, float, tuple[tuple[float, ...], ...]]] = []
+        self.rec_arr: list[tuple[F64, F64, F64, list[F64]]] = []
+
+    def invalidate(self) -> None:
+        self.ref = None
+        self.rec.clear()
+        self.rec_arr.clear()
+
+    def record_chunk(self, t: float, p: float, a0: float) -> None:
+        if self.ref is None:
+            return
+        self.rec.append((t, p - self.fg.y_scalar(t), a0, _chunk_info(self.machines)))
+
+    def record_cycles(self, chunks: list[tuple[float, float, float, tuple[tuple[float, ...], ...]]],
+                      n: int, P: float) -> None:
+        """The chunks of n skipped copies of a cycle (records of the cycle: t, p, a0, info)."""
+        if self.ref is None or not chunks:
+            return
+        self._pack()
+        sh = (P * np.arange(1, n + 1))[:, None]
+        t0 = (np.array([c[0] for c in chunks])[None, :] + sh).ravel()
+        p0 = np.tile(np.array([c[1] for c in chunks]), n)
+        a0 = np.tile(np.array([c[2] for c in chunks]), n)
+        info = [np.tile(np.array([c[3][i] for c in chunks]), (n, 1)) for i in range(len(self.machines))]
+        for x in info:  # t_unl of the copies
+            x[:, 3] += np.repeat(P * np.arange(1, n + 1), len(chunks))
+        self.rec_arr.append((t0, p0 - self.fg.y_at(t0), a0, info))
+
+    def _pack(self) -> None:
+        if self.rec:
+            r = self.rec
+            info = [np.array([c[3][i] for c in r]) for i in range(len(self.machines))]
+            self.rec_arr.append((np.array([c[0] for c in r]), np.array([c[1] for c in r]),
+                                 np.array([c[2] for c in r]), info))
+            self.rec = []
+
+    def at_event(self, t: float, p: float, acc: tuple[float, ...]) -> tuple[int, tuple[float, ...]] | None:
+        """At a pressure event after the controls settled; returns (periods skipped,
+        increments of the run totals per period) after applying the skip, or None."""
+        if t < self.next_b:
+            return None
+        k = math.floor(t / self.T)
+        self.next_b = (k + 1) * self.T
+        disc, rel = _signature(self.machines, self.caps, t)
+        phase = t - k * self.T
+        snap = _snapshot(self.machines, acc)
+        ref = self.ref
+        if (ref is not None and ref[1] == (p, *disc) and abs(ref[0] - phase) <= _TOL_S
+                and all(abs(a - b) <= _TOL_S for a, b in zip(rel, ref[2], strict=True))
+                and math.isclose(t - ref[3][0], self.T, rel_tol=0.0, abs_tol=2 * _TOL_S)):
+            n = math.floor((self.duration - t) / self.T) - 1
+            if n >= 1:
+                self._pack()
+                self._t_ref = ref[3][0]
+                return n, _repeat_span(self.machines, n, self.T, ref[3], snap)
+        self.invalidate()
+        self.ref = (phase, (p, *disc), rel, snap)
+        return None
+
+    def samples(self, samples: _Samples, t_j: float, n: int) -> None:
+        """Samples of the skipped span [t_j, t_j + n T_d) from the reference period."""
+        step = samples.step
+        t_end = t_j + n * self.T
+        j0 = samples.j
+        j1 = math.floor(t_end / step)
+        if j1 * step >= t_end:
+            j1 -= 1
+        if j1 < j0:
+            return
+        samples.j = j1 + 1
+        fg = self.fg
+        ts = np.arange(j0, j1 + 1, dtype=float) * step
+        tr = self._t_ref + np.mod(ts - t_j, self.T)
+        t0 = np.concatenate([r[0] for r in self.rec_arr])
+        order = np.argsort(t0, kind="stable")
+        t0 = t0[order]
+        z0 = np.concatenate([r[1] for r in self.rec_arr])[order]
+        a0 = np.concatenate([r[2] for r in self.rec_arr])[order]
+        k = np.clip(np.searchsorted(t0, tr, side="right") - 1, 0, t0.size - 1)
+        dt = tr - t0[k]
+        if fg.beta > 0.0:
+            B = a0[k] / fg.beta
+            z = B + (z0[k] - B) * np.exp(-fg.beta * dt)
+        else:
+            z = z0[k] + a0[k] * dt
+        samples.t.append(ts)
+        samples.p.append(fg.y_at(tr) + z)
+        samples.d.append(fg.d[np.minimum((tr // fg.h).astype(np.int64), fg.N - 1)])
+        for i in range(len(self.machines)):
+            arr = np.concatenate([r[3][i] for r in self.rec_arr])[order][k]
+            samples.states[i].append(arr[:, 0])
+            samples.flow[i].append(arr[:, 1])
+            ramp = np.clip(1.0 - (tr - arr[:, 3]) / arr[:, 5], 0.0, 1.0)
+            samples.power[i].append(arr[:, 2] + arr[:, 4] * ramp)
+        self.invalidate()
+
+
+def _chunk_info(machines: list[Machine]) -> tuple[tuple[float, ...], ...]:
+    """Per machine (state, q0, P0, t_unl, blow-down power step, blow-down time) of a chunk."""
+    info = []
+    for m in machines:
+        q0, _, w0, _ = m.coeffs()
+        bd = m.c.blowdown_time
+        dP = m.p_at_unload_W - m.c.power_unloaded if (m.state == UNLOADED and bd > 0) else 0.0
+        info.append((float(m.state), q0, w0, m.t_unl, dP, bd if bd > 0 else 1.0))
+    return tuple(info)
+
+
+class _Cycles:
+    """Exact periodic cycles of the controls, skipped in closed form.
+
+    While the demand is constant and only constant-flow states run, the plant is an
+    autonomous hybrid system whose state at a pressure-switching event is the switching
+    pressure (exact: it is the threshold), the machines' discrete states and the times
+    since their timer-relevant instants.  When the state after an event equals the state
+    after an earlier event in the same constant-demand run, and no timer ended between
+    the two, the trajectory repeats that cycle exactly until the demand steps: the engine
+    adds whole cycles at once (each total grows by its increment over the cycle, load
+    instants and samples are the cycle's, shifted) and steps the last cycle or two before
+    the demand step as usual.  Relative times are compared to ``_TOL_S``.
+    """
+
+    _MAX_ENTRIES = 48
+
+    def __init__(self, fg: _FastGrid, machines: list[Machine], duration: float) -> None:
+        d = fg.d
+        self.h = fg.h
+        self.N = fg.N
+        self.duration = duration
+        # starts of the runs of equal demand (grid indices)
+        self.chg = (np.flatnonzero(d[1:] != d[:-1]) + 1).tolist()
+        self.machines = machines
+        self.caps = _timer_caps(machines)
+        self.run = -1
+        self.entries: list[tuple[tuple[Any, ...], tuple[float, ...], list[float], int]] = []
+        self.chunks: list[tuple[float, float, float, tuple[tuple[float, ...], ...]]] = []
+        self.cycle_chunks: list[tuple[float, float, float, tuple[tuple[float, ...], ...]]] = []
+        self._t_ref = 0.0
+
+    @staticmethod
+    def worth_it(fg: _FastGrid) -> bool:
+        """Only demands with long constant runs (schedules, constants) repeat cycles."""
+        if fg.N > 2_000_000:
+            return False
+        return int(np.count_nonzero(fg.d[1:] != fg.d[:-1])) <= 0.5 * fg.N
+
+    def clear(self) -> None:
+        self.entries.clear()
+        self.chunks.clear()
+
+    def _run_of(self, t: float) -> tuple[int, float]:
+        i = min(int(t // self.h), self.N - 1)
+        r = bisect.bisect_right(self.chg, i)
+        end = self.chg[r] * self.h if r < len(self.chg) else math.inf
+        return r, min(end, self.duration)
+
+    def record_chunk(self, t: float, p: float, a0: float) -> None:
+        if self.entries:
+            self.chunks.append((t, p, a0, _chunk_info(self.machines)))
+
+    def at_event(self, t: float, p: float, acc: tuple[float, ...]) -> tuple[int, float, tuple[float, ...]] | None:
+        """Called after the controls settled at a pressure event (t, p); ``acc`` are the
+        run totals (t, int_p, demand_kg, below_s, n_events).
+
+        Returns (cycles skipped, period [s], increments of ``acc`` per cycle) after
+        applying the skip to the machines, or None."""
+        r, t_lim = self._run_of(t)
+        if r != self.run:
+            self.run = r
+            self.clear()
+        disc, rel = _signature(self.machines, self.caps, t)
+        key = (p, *disc)
+        snap = _snapshot(self.machines, acc)
+        for k in range(len(self.entries) - 1, -1, -1):
+            key_k, snap_k, rel_k, ci = self.entries[k]
+            if key_k != key or any(abs(a - b) > _TOL_S for a, b in zip(rel, rel_k, strict=True)):
+                continue
+            P = t - snap_k[0]
+            if not P > 0.0:
+                continue
+            n = math.floor((t_lim - t) / P) - 1
+            if n < 1:
+                return None
+            inc = _repeat_span(self.machines, n, P, snap_k, snap)
+            self.cycle_chunks = self.chunks[ci:]
+            self._t_ref = snap_k[0]
+            self.clear()
+            return n, P, inc
+        if len(self.entries) >= self._MAX_ENTRIES:
+            self.clear()
+        self.entries.append((key, snap, rel, len(self.chunks)))
+        return None
+
+    def samples(self, samples: _Samples, t_j: float, n: int, P: float, d_run: float,
+                beta: float, cst: float) -> None:
+        """Record the samples of the skipped span [t_j, t_j + n P) from the reference cycle."""
+        step = samples.step
+        t_end = t_j + n * P
+        j0 = samples.j
+        j1 = math.floor(t_end / step)
+        if j1 * step >= t_end:
+            j1 -= 1
+        if j1 < j0:
+            return
+        samples.j = j1 + 1
+        ts = np.arange(j0, j1 + 1, dtype=float) * step
+        ch = self.cycle_chunks
+        t0 = np.array([c[0] for c in ch])
+        p0 = np.array([c[1] for c in ch])
+        a0 = np.array([c[2] for c in ch])
+        tr = self._t_ref + np.mod(ts - t_j, P)
+        k = np.clip(np.searchsorted(t0, tr, side="right") - 1, 0, t0.size - 1)
+        dt = tr - t0[k]
+        al = a0[k] - cst * d_run
+        ps = p0[k] + (al - beta * p0[k]) * dt * _phi(beta * dt)
+        samples.t.append(ts)
+        samples.p.append(ps)
+        samples.d.append(np.full(ts.size, d_run))
+        for i in range(len(self.machines)):
+            arr = np.array([c[3][i] for c in ch])[k]
+            samples.states[i].append(arr[:, 0])
+            samples.flow[i].append(arr[:, 1])
+            ramp = np.clip(1.0 - (tr - arr[:, 3]) / arr[:, 5], 0.0, 1.0)
+            samples.power[i].append(arr[:, 2] + arr[:, 4] * ramp)
+
+
 def uniform_grid_of(demand: Demand, duration: float) -> tuple[float, F64, bool] | None:
     """The demand as (step h [s], flows per step, repeat) on a uniform grid, if it is one.
 
@@ -612,8 +956,14 @@ def uniform_grid_of(demand: Demand, duration: float) -> tuple[float, F64, bool] 
 
 
 def run(plant: Plant, duration: float, output_step: float,
-        progress: Callable[[float], None] | None = None, *, fast: bool = True) -> RawRun:
-    """Integrate ``plant`` over ``[0, duration]`` event to event (see module docstring)."""
+        progress: Callable[[float], None] | None = None, *, fast: bool = True,
+        skip_cycles: bool = True) -> RawRun:
+    """Integrate ``plant`` over ``[0, duration]`` event to event (see module docstring).
+
+    ``fast`` uses the whole-run demand response on a uniform demand grid
+    (:class:`_FastGrid`); ``skip_cycles`` adds exactly repeating control cycles at once
+    while the demand is constant (:class:`_Cycles`).  Both change only the rounding of
+    the results; ``False`` gives the plain event-by-event reference."""
     V, T, R = plant.volume, plant.temperature, plant.R
     cst = R * T / V  # Pa per kg
     kL = plant.leak_coefficient
@@ -655,6 +1005,13 @@ def run(plant: Plant, duration: float, output_step: float,
     lazy = _LazySamples(fg, len(machines)) if fg is not None else None
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)
+    cyc = (_Cycles(fg, machines, duration)
+           if fg is not None and skip_cycles and not has_bps and _Cycles.worth_it(fg) else None)
+    per: _Periods | None = None
+    if cyc is not None and src is not None and src[2] and src[0] * src[1].size <= duration / 3.0:
+        assert fg is not None
+        per = _Periods(fg, src[0] * src[1].size, machines, duration)
+    pending = False  # the last fast chunk ended at a pressure event: look for a cycle
     uscan = _UniformScan()
     varying = getattr(demand, "_varying", None)
     uniform_demand = bool(getattr(demand, "uniform", False)) or (
@@ -707,7 +1064,51 @@ def run(plant: Plant, duration: float, output_step: float,
         if t_end <= t:
             t_end = min(duration, math.nextafter(t, _INF))
         if fg is not None and not starved and q1s == 0.0 and all(cf[3] == 0.0 for cf in coeffs):
+            if cyc is not None:
+                if pending:
+                    pending = False
+                    acc = (t, int_p, demand_kg, below_s, float(n_events))
+                    pskip = per.at_event(t, p, acc) if per is not None else None
+                    if pskip is not None and per is not None:
+                        n_c, inc = pskip
+                        if lazy is not None:
+                            lazy.flush(samples)
+                        per.samples(samples, t, n_c)
+                        per.invalidate()
+                        cyc.clear()
+                        int_p += n_c * inc[1]
+                        demand_kg += n_c * inc[2]
+                        below_s += n_c * inc[3]
+                        n_events += n_c * round(inc[4])
+                        t += n_c * per.T
+                        last_event_t = t
+                        continue
+                    skip = cyc.at_event(t, p, acc)
+                    if skip is not None:
+                        n_c, P_c, inc = skip
+                        if lazy is not None:
+                            lazy.flush(samples)
+                        if samples.j * output_step < t + n_c * P_c:
+                            d_run = float(fg.d[min(int(t // fg.h), fg.N - 1)])
+                            cyc.samples(samples, t, n_c, P_c, d_run, fg.beta, cst)
+                        if per is not None:
+                            per.record_cycles(cyc.cycle_chunks, n_c, P_c)
+                        int_p += n_c * inc[1]
+                        demand_kg += n_c * inc[2]
+                        below_s += n_c * inc[3]
+                        n_events += n_c * round(inc[4])
+                        t += n_c * P_c
+                        last_event_t = t
+                        continue
+                cyc.record_chunk(t, p, a0)
+                if per is not None:
+                    per.record_chunk(t, p, a0)
             t_new, p_new, event, p_lo_c, p_hi_c, Ip, Dm, build = fg.chunk(t, p, t_end, a0, lo, hi)
+            if cyc is not None and event:
+                if t_new == t_timer:
+                    cyc.clear()
+                else:
+                    pending = True
             event = event or t_new == t_timer
             T_c = t_new - t
             int_p += Ip
@@ -758,6 +1159,11 @@ def run(plant: Plant, duration: float, output_step: float,
             continue
         if lazy is not None:
             lazy.flush(samples)
+        if cyc is not None:
+            cyc.clear()
+            pending = False
+        if per is not None:
+            per.invalidate()
         grid, d, uniform = demand.chunk(t, t_end)
         h = np.diff(grid)
         alpha = a0 - cst * d

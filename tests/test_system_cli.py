@@ -102,3 +102,47 @@ def test_bad_case_file_exit_2(tmp_path, capsys):
     p.write_text("[receiver\nvolume=")
     assert main(["system", str(p)]) == 2
     assert "not valid TOML" in capsys.readouterr().err
+
+
+def test_progress_bar_only_for_a_wait_on_a_terminal(monkeypatch):
+    # issue 13 item 5: a bar only once the wait passes the delay, on a terminal, never --json
+    import io
+
+    from rich.console import Console
+
+    from airtank.cli import _system as cs
+
+    out = io.StringIO()
+    bar = cs._LazyBar(delay=0.0, console=Console(file=out, force_terminal=True, width=80))
+    bar(0.25)
+    assert bar.bar is not None
+    bar(0.5)
+    bar.close()
+    assert bar.bar is None
+    quick = cs._LazyBar(delay=3600.0)
+    quick(0.5)
+    assert quick.bar is None
+    quick.close()
+    made: list[object] = []
+
+    class Recorder:
+        def __init__(self) -> None:
+            made.append(self)
+
+        def __call__(self, f: float) -> None:
+            pass
+
+        def close(self) -> None:
+            pass
+
+    monkeypatch.setattr(cs, "_stderr_is_terminal", lambda: True)
+    monkeypatch.setattr(cs, "_LazyBar", Recorder)
+    assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d", "--json"]) == 0
+    assert made == []  # --json: no bar
+    assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d", "--no-progress"]) == 0
+    assert made == []
+    assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d"]) == 0
+    assert len(made) == 1  # a terminal, no --json: the bar is armed (it shows after its delay)
+    monkeypatch.setattr(cs, "_stderr_is_terminal", lambda: False)
+    assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d"]) == 0
+    assert len(made) == 1  # stderr not a terminal: no bar

@@ -8,6 +8,7 @@ a month of constant demand, where all but the last cycles are skipped.
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -83,3 +84,16 @@ def test_eq1_month_of_constant_demand():
     assert m.m_kg / (c.fad * dur) == pytest.approx(0.5, abs=120.0 / dur)
     assert m.t_state[LOADED] / dur == pytest.approx(0.5, abs=120.0 / dur)
     _compare(run(pl, dur, 3600.0, skip_cycles=False), b)
+
+
+def test_study_reuses_the_main_run_and_progress_covers_it():
+    from airtank.system import simulate
+
+    seen: list[float] = []
+    r = simulate(EXAMPLE, duration="21 d", progress=seen.append)
+    assert seen and seen[-1] == 1.0 and all(b >= a for a, b in itertools.pairwise(seen))
+    row = next(v for v in r.volume_study if v["receiver_volume_m3"] == 2.0)
+    assert row["energy_kWh"] == r["energy_kWh"] and row["cycles_per_hour"] == r["cycles_per_hour"]
+    other = simulate(EXAMPLE, duration="21 d", receiver_volume="4 m3", study=False)
+    row4 = next(v for v in r.volume_study if v["receiver_volume_m3"] == 4.0)
+    assert row4["energy_kWh"] == pytest.approx(other["energy_kWh"], rel=1e-12)

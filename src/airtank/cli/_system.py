@@ -30,7 +30,7 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key)."),
         csv: Path | None = typer.Option(None, "--csv", help="Write the pressure/compressor time series to this CSV file."),
         plot: Path | None = typer.Option(None, "--plot", help="Write an interactive HTML plot to this file."),
-        progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar on long runs (stderr)."),
+        progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar on stderr when a run takes more than a second (never with --json or when stderr is not a terminal)."),
     ) -> None:
         """Simulate a compressed-air plant (compressors, controls, receiver, demand, leaks)
         and report cycles, load factor, energy, SPC, cost, CO2 and pressure figures."""
@@ -52,13 +52,14 @@ def register(app: typer.Typer) -> None:
         if volumes is not None:
             vols = [units.quantity(v.strip(), "m^3", "volumes", positive=True)
                     for v in volumes.split(",") if v.strip()]
-        long_run = progress and sc.duration > 7 * 86400.0
-        if long_run:
-            res = _with_progress(sc, simulate, study=vols is None)
-        else:
-            res = simulate(sc, study=vols is None)
-        if vols:
-            res.volume_study = volume_study(sc, vols)
+        bar = _LazyBar() if progress and not as_json and _stderr_is_terminal() else None
+        try:
+            res = simulate(sc, study=vols is None, progress=bar)
+            if vols:
+                res.volume_study = volume_study(sc, vols, progress=bar)
+        finally:
+            if bar is not None:
+                bar.close()
         if csv is not None:
             _write_output(res.to_csv, csv, "csv")
         if plot is not None:
@@ -80,14 +81,54 @@ def _write_output(write: Any, path: Any, param: str) -> None:
                          "writable directory", param=param) from None
 
 
-def _with_progress(sc: Any, simulate: Any, study: bool) -> Any:
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+def _stderr_is_terminal() -> bool:
+    import sys
 
-    with Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
-        task = bar.add_task("sim", total=1.0)
-        return simulate(sc, study=study, progress=lambda f: bar.update(task, completed=f))
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _LazyBar:
+    """A progress callback (completed fraction 0..1) that shows a rich bar on stderr only
+    once the work has taken ``delay`` seconds and is not nearly done: a run that answers at
+    once prints nothing and does not import rich."""
+
+    def __init__(self, delay: float = 1.0, console: Any = None) -> None:
+        import time
+
+        self._clock = time.perf_counter
+        self._t0 = self._clock()
+        self.delay = delay
+        self.console = console
+        self.bar: Any = None
+        self.task: Any = None
+
+    def __call__(self, f: float) -> None:
+        if self.bar is None:
+            if f >= 0.9 or self._clock() - self._t0 < self.delay:
+                return
+            from rich.console import Console
+            from rich.progress import (
+                BarColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
+
+            self.bar = Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                                TimeElapsedColumn(), TimeRemainingColumn(),
+                                console=self.console or Console(stderr=True), transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task("sim", total=1.0)
+        self.bar.update(self.task, completed=min(max(f, 0.0), 1.0))
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+            self.bar = None
 
 
 def _print_human(d: dict[str, Any]) -> None:

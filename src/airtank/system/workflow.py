@@ -161,30 +161,51 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
     if receiver_volume is not None:
         V = units.quantity(receiver_volume, "m^3", "receiver_volume", positive=True)
         case = replace(case, plant=replace(case.plant, volume=V))
-    res = _run_case(case, progress)
+    n_runs = 1 + (len(case.study_volumes) if study else 0)
+    res = _run_case(case, _part(progress, 0, n_runs))
     if study and case.study_volumes:
-        res.volume_study = volume_study(case, case.study_volumes)
+        study_progress = None if progress is None else (
+            lambda f: progress((1.0 + f * (n_runs - 1)) / n_runs))
+        res.volume_study = volume_study(case, case.study_volumes, progress=study_progress, _known=res)
+    elif progress is not None:
+        progress(1.0)
     return res
+
+
+def _part(progress: Callable[[float], None] | None, i: int,
+          n: int) -> Callable[[float], None] | None:
+    """Progress of run i of n as a fraction of the whole (the runs taken as equal)."""
+    if progress is None:
+        return None
+    return lambda f: progress((i + f) / n)
 
 
 simulate_system = simulate  #: the name under which :func:`simulate` is exported as ``airtank.simulate_system``
 
 
-def volume_study(case_or_path: Any, volumes: list[float]) -> list[dict[str, Any]]:
+def volume_study(case_or_path: Any, volumes: list[float], *,
+                 progress: Callable[[float], None] | None = None,
+                 _known: SystemResult | None = None) -> list[dict[str, Any]]:
     """Run the case for each receiver volume [m³]; the review's "bigger tank, fewer cycles".
 
     Returns one row per volume with the main figures and their change against the first
     (``*_change``, a fraction).  ``mean_idle_period_s`` is the idle (unloaded or stopped)
     time per load cycle: the length of one idle period, which grows with V, while the total
-    idle time is set by the demand.
+    idle time is set by the demand.  ``progress`` is called with the completed fraction of
+    the study (0..1).  A volume equal to the case's own is not run again when its result is
+    given (``_known``: the figures do not depend on the output step).
     """
     case = _as_case(case_or_path)
     rows: list[dict[str, Any]] = []
-    for V in volumes:
+    nv = max(len(volumes), 1)
+    for iv, V in enumerate(volumes):
         c = replace(case, plant=replace(case.plant, volume=float(V)),
                     output_step=max(case.duration / 1000.0, 1.0))
         try:
-            r = _run_case(c, None)
+            if _known is not None and float(V) == case.plant.volume:
+                r = _known
+            else:
+                r = _run_case(c, _part(progress, iv, nv))
         except InputError as exc:
             if exc.param != "receiver.volume":
                 raise
@@ -204,6 +225,8 @@ def volume_study(case_or_path: Any, volumes: list[float]) -> list[dict[str, Any]
             for key in ("cycles_per_hour", "energy_kWh", "idle_time_s", "mean_idle_period_s"):
                 b = base[key]
                 r_[f"{key}_change"] = (r_[key] / b - 1.0) if b else 0.0
+    if progress is not None:
+        progress(1.0)
     return rows
 
 
@@ -235,6 +258,8 @@ def _run_case(case: SystemCase, progress: Callable[[float], None] | None) -> Sys
         from .network import run_network
 
         raw = run_network(plant, case.secondary, dur, step)
+        if progress is not None:
+            progress(1.0)
     else:
         raw = run(plant, dur, step, progress)
     return _summarise(case, raw)

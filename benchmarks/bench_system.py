@@ -1,12 +1,18 @@
-"""Speed of the system simulation (issue 6): event-to-event analytic vs fixed-step.
+"""Speed of the system simulation (issues 6, 13): event-to-event analytic vs its baselines.
 
-One load/unload screw compressor (7.5 m³/min FAD, 45/12 kW, 6.5-7.5 bar(g), run-on
-timer 10 min, blow-down 40 s), one isothermal receiver, leaks of about 10 %, and a demand
-given every second for a year (31.5 million values: a two-shift weekly profile plus
-noise).  The event-analytic engine runs the whole year; the plain fixed-step reference
-(:func:`airtank.system.simulate_fixed_step`, Heun, controls checked every step) runs the
-first ``--ref-days`` days at the same 1 s resolution (and a finer step for accuracy),
-and the ratio is taken per simulated time in the same run.
+1. One load/unload screw compressor (7.5 m³/min FAD, 45/12 kW, 6.5-7.5 bar(g), run-on
+   timer 10 min, blow-down 40 s), one isothermal receiver, leaks of about 10 %, and a
+   demand given every second for a year (31.5 million values: a two-shift weekly profile
+   plus noise).  The event-analytic engine runs the whole year (the CPU time counted
+   includes generating the demand); the plain fixed-step reference
+   (:func:`airtank.system.simulate_fixed_step`, Heun, controls checked every step) runs the
+   first ``--ref-days`` days at the same 1 s resolution (and a finer step for accuracy),
+   and the ratio is taken per simulated time in the same run.
+2. ``examples/system-plant.toml`` (two machines in cascade, a weekly schedule): the year
+   with cycle and period skipping against the same engine event by event
+   (``skip_cycles=False``, the engine before issue 13) in the same run, and the whole
+   command ``airtank system examples/system-plant.toml --duration "365 d" --json``
+   (with its 4-volume study) as a process, CPU time best of ``--repeat``.
 
     .venv/bin/python benchmarks/bench_system.py            # a year (about a minute in all)
     .venv/bin/python benchmarks/bench_system.py --days 7   # quick
@@ -32,14 +38,19 @@ RHO = P_ATM / (R_AIR * T)
 
 
 def demand_series(days: int, seed: int = 1) -> SeriesDemand:
+    """Mon-Fri 6-22 h 4.5 m³/min FAD, else 1 m³/min, +-25 % (1 sigma) noise every second."""
     n = days * 86400
-    t = np.arange(n, dtype=np.float64)
-    hour = (t / 3600.0) % 168.0
-    day, hod = hour // 24, hour % 24
-    shift = np.where((day < 5) & (hod >= 6) & (hod < 22), 4.5, 1.0)  # m³/min FAD
-    rng = np.random.default_rng(seed)
-    q = shift * (1.0 + 0.25 * rng.standard_normal(n))
-    return SeriesDemand(t, np.abs(q) / 60.0 * RHO, repeat=True)
+    hour = np.arange(168)
+    week = np.where((hour < 120) & (hour % 24 >= 6) & (hour % 24 < 22), 4.5, 1.0)  # m³/min FAD
+    shift = np.resize(np.repeat(week, 3600), n)
+    q = np.random.default_rng(seed).standard_normal(n)
+    q *= 0.25
+    q += 1.0
+    q *= shift
+    np.abs(q, out=q)
+    q /= 60.0
+    q *= RHO
+    return SeriesDemand.regular(1.0, q, repeat=True)
 
 
 def plant(demand: SeriesDemand, V: float) -> Plant:
@@ -108,22 +119,23 @@ def main() -> None:
     ap.add_argument("--ref-days", type=float, default=1.0)
     ap.add_argument("--volume", type=float, default=3.0, help="receiver volume [m³]")
     ap.add_argument("--eq1", action="store_true", help="print the eq. (1) comparison table and exit")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of the CLI process (best CPU time)")
     a = ap.parse_args()
     if a.eq1:
         eq1_table()
         return
 
-    import scipy.signal  # noqa: F401  (import once, outside the timings)
-
+    dur = a.days * 86400.0
+    c0 = time.process_time()
     dem, t_gen, _ = timed(lambda: demand_series(a.days))
     pl = plant(dem, a.volume)
-    dur = a.days * 86400.0
-
     raw, t_ev, w_ev = timed(lambda: run(pl, dur, max(1.0, dur / 1e5)))
+    t_total = time.process_time() - c0
     m = raw.machines[0]
     print(f"demand series: {dem.times.size:,} steps of 1 s ({t_gen:.2f} s CPU to generate)")
-    print(f"event-analytic, {a.days} d: {t_ev:.2f} s CPU ({w_ev:.2f} s wall), {raw.n_events:,} events, "
-          f"{m.loads / (dur / 3600):.1f} cycles/h, {m.E_J / 3.6e6:,.0f} kWh")
+    print(f"event-analytic, {a.days} d: {t_ev:.2f} s CPU ({w_ev:.2f} s wall), {raw.n_events:,} events "
+          f"({t_ev / raw.n_events * 1e6:.1f} us each), {m.loads / (dur / 3600):.1f} cycles/h, "
+          f"{m.E_J / 3.6e6:,.0f} kWh; with the demand generation {t_total:.2f} s CPU")
 
     ref_dur = a.ref_days * 86400.0
     raw_s, t_ev_s, _ = timed(lambda: run(pl, ref_dur, 60.0))
@@ -143,19 +155,52 @@ def main() -> None:
     e_h = sum(x.E_J for x in raw_h.machines) / 3.6e6
     print(f"fine reference dt = 0.01 s over {short / 3600:g} h ({t_f:.1f} s CPU): energy rel. diff "
           f"{ref_f['energy_kWh'] / e_h - 1:+.1e}, loads {raw_h.machines[0].loads} vs {ref_f['loads'][0]}")
-    from pathlib import Path
-
-    from airtank.system import simulate
-
-    ex = Path(__file__).resolve().parents[1] / "examples" / "system-plant.toml"
-    res, t_pl, w_pl = timed(lambda: simulate(ex, duration=f"{a.days} d", study=False))
-    print(f"example plant (2 compressors, weekly schedule, leaks, pipe drop), {a.days} d: "
-          f"{t_pl:.2f} s CPU ({w_pl:.2f} s wall), {res['n_events']:,} events, "
-          f"{res['energy_kWh']:,.0f} kWh, SPC {res['spc_kWh_per_m3']:.4f} kWh/m3")
     per_s_fine = t_f / short
     print(f"fixed-step at the accuracy of dt = 0.01 s for the {a.days} d extrapolated: "
           f"{per_s_fine * dur:,.0f} s CPU -> ratio {per_s_fine * dur / t_ev:,.0f}")
+    example_plant(a.days, a.repeat)
 
+
+def example_plant(days: int, repeat: int) -> None:
+    """The example plant: skipping vs event by event in the same run, and the CLI command."""
+    import json
+    import os
+    import resource
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from airtank.system import load_case, simulate
+
+    root = Path(__file__).resolve().parents[1]
+    ex = root / "examples" / "system-plant.toml"
+    pl = load_case(ex).plant
+    dur = days * 86400.0
+    base, t_base, _ = timed(lambda: run(pl, dur, dur / 1000.0, skip_cycles=False))
+    new, t_new, _ = timed(lambda: run(pl, dur, dur / 1000.0))
+    e0 = sum(x.E_J for x in base.machines)
+    e1 = sum(x.E_J for x in new.machines)
+    same = [(x.loads, x.starts) for x in base.machines] == [(x.loads, x.starts) for x in new.machines]
+    print(f"example plant, {days} d, engine only: event by event {t_base:.2f} s CPU, with cycle and period "
+          f"skipping {t_new:.3f} s -> ratio {t_base / t_new:.0f}; {base.n_events:,} events; energy rel. diff "
+          f"{e1 / e0 - 1:+.1e}, loads and starts {'identical' if same else 'DIFFERENT'}")
+    res, t_pl, _ = timed(lambda: simulate(ex, duration=f"{days} d", study=False))
+    print(f"example plant through simulate() (no study): {t_pl:.3f} s CPU, {res['energy_kWh']:,.0f} kWh, "
+          f"SPC {res['spc_kWh_per_m3']:.4f} kWh/m3")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(root / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    cmd = [sys.executable, "-m", "airtank", "system", str(ex), "--duration", f"{days} d", "--json"]
+    cpu = []
+    out = ""
+    for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+    d = json.loads(out)
+    print(f"process `airtank system examples/system-plant.toml --duration \"{days} d\" --json` "
+          f"(main run + {len(d.get('volume_study', []))}-volume study): CPU best {min(cpu):.2f} s, "
+          f"all {', '.join(f'{c:.2f}' for c in cpu)} s; {d['n_events']:,} events, {d['energy_kWh']:,.0f} kWh")
 
 if __name__ == "__main__":
     main()

@@ -198,6 +198,36 @@ class SeriesDemand(Demand):
         self.period = float(t[-1] + self.dt)
         self.step_hint = float(np.min(dt))
 
+    @classmethod
+    def regular(cls, step: float, flows: ArrayLike, *, repeat: bool = True) -> SeriesDemand:
+        """A series sampled every ``step`` [s] from t = 0: the same as
+        ``SeriesDemand(step * arange(n), flows)`` without building and checking the times
+        (a year at 1 s is 31.5 million samples).
+
+        >>> SeriesDemand.regular(60.0, [0.1, 0.2]).values_at([30.0, 90.0, 150.0]).tolist()
+        [0.1, 0.2, 0.1]
+        """
+        f = np.asarray(flows, dtype=float)
+        if f.ndim != 1 or f.size < 2:
+            raise InputError("a demand time series needs at least two samples with a flow each",
+                             param="csv")
+        if not (math.isfinite(step) and step > 0):
+            raise InputError(f"demand time series: the sampling step must be positive, got {step!r} s",
+                             param="csv")
+        if not (bool(np.all(f >= 0.0)) and math.isfinite(float(f.max()))):  # NaN fails f >= 0
+            i = int(np.flatnonzero(~np.isfinite(f) | ~(f >= 0))[0])
+            raise InputError(f"demand time series: flow at sample {i} is {float(f[i])!r}: flows must be "
+                             "non-negative numbers", param="csv")
+        self = cls.__new__(cls)
+        self.times = np.arange(f.size, dtype=float) * step
+        self.flows = f
+        self.uniform = True
+        self.dt = float(step)
+        self.repeat = repeat
+        self.period = float(f.size * step)
+        self.step_hint = float(step)
+        return self
+
     def boundaries(self, ta: float, tb: float) -> F64:
         P = self.period
         if self.uniform:

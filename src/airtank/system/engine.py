@@ -759,6 +759,9 @@ class _Periods:
         samples.j = j1 + 1
         fg = self.fg
         ts = np.arange(j0, j1 + 1, dtype=float) * step
+        per = self.T / step
+        if per == round(per) and self._copy(samples, j0, j1, round(per)):
+            return
         tr = self._t_ref + np.mod(ts - t_j, self.T)
         t0 = np.concatenate([r[0] for r in self.rec_arr])
         order = np.argsort(t0, kind="stable")
@@ -782,6 +785,28 @@ class _Periods:
             ramp = np.clip(1.0 - (tr - arr[:, 3]) / arr[:, 5], 0.0, 1.0)
             samples.power[i].append(arr[:, 2] + arr[:, 4] * ramp)
         self.invalidate()
+
+
+    @staticmethod
+    def _copy(samples: _Samples, j0: int, j1: int, per: int) -> bool:
+        """A whole number of samples per period: the skipped span's samples are the last
+        period's, copied (the trajectory repeats with the period)."""
+        tt = np.concatenate(samples.t) if samples.t else np.empty(0)
+        if tt.size < per or tt[-per] != (j0 - per) * samples.step:
+            return False
+        take = tt.size - per + (np.arange(j1 - j0 + 1) % per)
+
+        def extend(lst: list[F64]) -> None:
+            a = np.concatenate(lst)
+            lst[:] = [a, a[take]]
+
+        samples.t[:] = [tt, np.arange(j0, j1 + 1, dtype=float) * samples.step]
+        extend(samples.p)
+        extend(samples.d)
+        for group in (samples.states, samples.flow, samples.power):
+            for lst in group:
+                extend(lst)
+        return True
 
 
 def _chunk_info(machines: list[Machine]) -> tuple[tuple[float, ...], ...]:

@@ -53,7 +53,7 @@ def _compare(a, b):
         np.testing.assert_allclose(y, x, rtol=0, atol=0.01)  # W
 
 
-@pytest.mark.parametrize("days, step", [(3.0, 60.0), (16.0, 317.0), (22.0, 20.0), (36.5, 601.0)])
+@pytest.mark.parametrize("days, step", [(3.0, 60.0), (16.0, 317.0), (29.0, 20.0), (36.5, 601.0)])
 def test_example_plant_skipping_equals_event_by_event(days, step):
     plant = load_case(EXAMPLE).plant
     dur = days * 86400.0

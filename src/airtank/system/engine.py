@@ -212,7 +212,7 @@ def _one_pole(x: F64, bh: float, out: F64) -> None:
             wk *= w
             out[k:] += wk * x[:-k]
         return
-    L = min(n, int(30.0 / bh))
+    L = n if bh * n <= 30.0 else int(30.0 / bh)
     e = bh * np.arange(L, dtype=float)
     up, dn = np.exp(e), np.exp(-e)
     w = math.exp(-bh)
@@ -363,8 +363,10 @@ class _FastGrid:
     With only constant-flow compressor states the decay rate ``beta = R T k_L / V`` is the
     same in every control state, so the pressure is the sum of the response to the demand
     alone, ``y`` (one linear filter over the whole run), and a state-dependent part
-    ``z_n = B + (z_m - B) w^(n-m)`` (``w = e^(-beta h)``, ``B = alpha_0 / beta``) that
-    restarts at each event: ``p_n = y_n + z_n``.  A chunk then costs a few array
+    ``z_n = z_m w^k + alpha_0 k h phi(beta k h)`` (``k = n - m``, ``w = e^(-beta h)``; the
+    closed form ``B + (z_m - B) w^k`` with ``B = alpha_0 / beta`` written without ``B``,
+    which loses all digits for a tiny leak) that restarts at each event:
+    ``p_n = y_n + z_n``.  A chunk then costs a few array
     operations; the demand mass comes from a prefix sum.
     """
 
@@ -407,8 +409,9 @@ class _FastGrid:
         if self.wpow.size < K:
             n = max(K, 2 * self.wpow.size, 1024)
             k = np.arange(n, dtype=float)
-            self.wpow = np.exp(-self.beta * self.h * k)
-            self.ramp = k * self.h
+            x = self.beta * self.h * k
+            self.wpow = np.exp(-x)
+            self.ramp = k * self.h * _phi(x)  # (1 - w^k) / beta, stable as beta -> 0
         return self.wpow[:K]
 
     def demand_mass(self, t0: float, t1: float) -> float:
@@ -450,12 +453,8 @@ class _FastGrid:
                 j_end -= 1
             K = j_end - m + 1
             y = self.y
-            if beta > 0.0:
-                B = a0 / beta
-                blk = y[m: m + K] + (B + (p1 - y[m] - B) * self._pow(K))
-            else:
-                self._pow(K)
-                blk = y[m: m + K] + ((p1 - y[m]) + a0 * self.ramp[:K])
+            # z_n = z w^k + a0 (1 - w^k) / beta (no a0 / beta: it cancels for a tiny leak)
+            blk = y[m: m + K] + ((p1 - y[m]) * self._pow(K) + a0 * self.ramp[:K])
             blk[0] = p1
             bmax = float(blk.max())
             bmin = float(blk.min())
@@ -580,11 +579,7 @@ class _LazySamples:
         dt = ts - np.asarray(self.t0)[rec]
         a0 = np.asarray(self.a0)[rec]
         z0 = np.asarray(self.z0)[rec]
-        if fg.beta > 0.0:
-            B = a0 / fg.beta
-            z = B + (z0 - B) * np.exp(-fg.beta * dt)
-        else:
-            z = z0 + a0 * dt
+        z = z0 + (a0 - fg.beta * z0) * dt * _phi(fg.beta * dt)
         ps = fg.y_at(ts) + z
         k = np.minimum((ts // fg.h).astype(np.int64), fg.N - 1)
         samples.t.append(ts)
@@ -770,11 +765,7 @@ class _Periods:
         a0 = np.concatenate([r[2] for r in self.rec_arr])[order]
         k = np.clip(np.searchsorted(t0, tr, side="right") - 1, 0, t0.size - 1)
         dt = tr - t0[k]
-        if fg.beta > 0.0:
-            B = a0[k] / fg.beta
-            z = B + (z0[k] - B) * np.exp(-fg.beta * dt)
-        else:
-            z = z0[k] + a0[k] * dt
+        z = z0[k] + (a0[k] - fg.beta * z0[k]) * dt * _phi(fg.beta * dt)
         samples.t.append(ts)
         samples.p.append(fg.y_at(tr) + z)
         samples.d.append(fg.d[np.minimum((tr // fg.h).astype(np.int64), fg.N - 1)])

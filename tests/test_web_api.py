@@ -22,7 +22,8 @@ CASE = {"kind": "discharge", "model": {"gas": "ideal", "thermal": "isothermal"},
 
 @pytest.fixture(scope="module")
 def client():
-    return TestClient(create_app())
+    app = create_app()
+    return TestClient(app, headers={"X-Airtank-Token": app.state.token})  # as the fit page sends it
 
 
 @pytest.fixture(scope="module")

@@ -37,8 +37,20 @@ def browser():
 @pytest.fixture(scope="module")
 def context(browser):
     ctx = browser.new_context(viewport={"width": 1280, "height": 900}, accept_downloads=True)
+    ctx.csp_violations = []  # the app's Content-Security-Policy is on: nothing it serves may break it
+    ctx.on("console", lambda m: ctx.csp_violations.append(m.text)
+           if "Content Security Policy" in m.text or "Refused to" in m.text else None)
     yield ctx          # one context: plotly.js is loaded once and cached
     ctx.close()
+
+
+@pytest.fixture(autouse=True)
+def _no_csp_violation(request):
+    yield
+    if "context" in request.fixturenames:
+        ctx = request.getfixturevalue("context")
+        v, ctx.csp_violations[:] = list(ctx.csp_violations), []
+        assert not v, v
 
 
 @pytest.fixture

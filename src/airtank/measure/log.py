@@ -196,7 +196,6 @@ def _role_of(name: str, unit: str) -> str | None:
 
 def _read_table(src: Any, sheet: Any) -> tuple[list[str], list[list[str]], str, int, str | None]:
     """Return (headers, rows of strings, source name, line offset of the first data row)."""
-    import pandas as pd
 
     name = "<memory>"
     if isinstance(src, str | Path):
@@ -207,17 +206,20 @@ def _read_table(src: Any, sheet: Any) -> tuple[list[str], list[list[str]], str, 
         if path.is_dir():
             raise InputError(f"log {name!r} is a directory: give a CSV or Excel file", param="log")
         if path.suffix.lower() in (".xlsx", ".xlsm", ".xls", ".ods"):
-            try:
-                df = pd.read_excel(path, sheet_name=0 if sheet is None else sheet, dtype=object, header=0)
-            except ValueError as exc:
-                raise InputError(f"cannot read sheet {sheet!r} of {name}: {exc}", param="sheet") from None
-            headers = [str(c) for c in df.columns]
-            rows = [["" if (v is None or (isinstance(v, float) and math.isnan(v))) else str(v) for v in r]
-                    for r in df.itertuples(index=False)]
-            return headers, rows, name, 2, None
+            return _excel_table(path, sheet, name)
         text = path.read_text(encoding="utf-8-sig", errors="replace")
-    elif hasattr(src, "read"):
-        text = src.read()
+    elif isinstance(src, bytes | bytearray | memoryview) or hasattr(src, "read"):
+        raw = src.read() if hasattr(src, "read") else bytes(src)
+        if isinstance(raw, bytes | bytearray):  # the bytes of a file (an upload): a workbook or text
+            if bytes(raw[:4]) in (b"PK\x03\x04", b"\xd0\xcf\x11\xe0"):  # zip (.xlsx, .ods) or OLE (.xls)
+                return _excel_table(io.BytesIO(bytes(raw)), sheet, "the workbook")
+            try:
+                text = bytes(raw).decode("utf-8-sig")
+            except UnicodeDecodeError:
+                raise InputError("the log is neither UTF-8 text (CSV) nor an Excel workbook (.xlsx)",
+                                 param="log") from None
+        else:
+            text = raw
     else:
         raise InputError(f"cannot read a log from {type(src).__name__}: give a file name", param="log")
     lines = [ln for ln in text.splitlines()]
@@ -236,6 +238,22 @@ def _read_table(src: Any, sheet: Any) -> tuple[list[str], list[list[str]], str, 
     headers = [h.strip() for h in table[0]]
     rows = [r for r in table[1:]]
     return headers, rows, name, skip + 2, sep
+
+
+def _excel_table(src: Any, sheet: Any, name: str) -> tuple[list[str], list[list[str]], str, int, str | None]:
+    """The first (or ``sheet``) sheet of a workbook (a path or a binary stream) as header and rows."""
+    import pandas as pd
+
+    try:
+        df = pd.read_excel(src, sheet_name=0 if sheet is None else sheet, dtype=object, header=0)
+    except ValueError as exc:
+        raise InputError(f"cannot read sheet {sheet!r} of {name}: {exc}", param="sheet") from None
+    except Exception as exc:  # a damaged workbook: openpyxl / zipfile errors
+        raise InputError(f"cannot read {name} as an Excel workbook ({type(exc).__name__})", param="log") from None
+    headers = [str(c) for c in df.columns]
+    rows = [["" if (v is None or (isinstance(v, float) and math.isnan(v))) else str(v) for v in r]
+            for r in df.itertuples(index=False)]
+    return headers, rows, name, 2, None
 
 
 def _parse_float(cell: str, decimal_comma: bool) -> float:
@@ -279,7 +297,8 @@ def read_log(
 
     Parameters
     ----------
-    src : path (``.csv``, ``.txt``, ``.xlsx``) or a text stream
+    src : path (``.csv``, ``.txt``, ``.xlsx``), a text stream, or the bytes of a file (an upload:
+        an Excel workbook is recognised by its signature, else UTF-8 text)
     time_col, p_col, T_col, p1_col, u_col, mark_col : header of each column when the
         automatic recognition (``t``/``time``, ``p``/``pressure``, ``T``/``temperature``,
         ``p1``/``p_supply``, ``u``/``signal``, ``mark``/``interval``) is not enough

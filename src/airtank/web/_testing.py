@@ -34,7 +34,7 @@ def serve(host: str = "127.0.0.1", port: int | None = None) -> Iterator[str]:
     from .app import create_app
 
     port = port or free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(), host=host, port=port, log_level="warning",
+    server = uvicorn.Server(uvicorn.Config(create_app(port=port), host=host, port=port, log_level="warning",
                                            lifespan="off"))
     th = threading.Thread(target=server.run, daemon=True)
     th.start()

@@ -30,7 +30,9 @@ download.  Bad input gives 422 with ``detail[0].param`` = the case key (``"tank.
 from __future__ import annotations
 
 import asyncio
+import functools
 import json
+import secrets
 import threading
 import uuid
 from collections import OrderedDict
@@ -48,6 +50,7 @@ from ..cases._toml import case_to_toml
 from ..cases.schema import EngineCaseIn
 from ..errors import AirtankError, InputError
 from ..sim import thermal as _thermal
+from ._guard import REPORT_CSP, Guard, check_data, check_text_depth
 
 __all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "MAX_UPLOAD", "MAX_WEB_SWEEP", "RUN_TIMEOUT_S",
            "create_app"]
@@ -171,6 +174,21 @@ def _plotly_js() -> Path:
     return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
 
 
+@functools.lru_cache(maxsize=1)
+def _plotly_style_ids() -> tuple[str, ...]:
+    """The ids of the ``<style>`` blocks plotly.js injects unless an element with that id exists
+    (the MapLibre CSS: the app draws no maps): the pages hold an empty placeholder of each, so
+    the strict CSP has nothing to block."""
+    import re
+
+    try:
+        js = _plotly_js().read_text(encoding="utf-8", errors="replace")
+    except OSError:  # pragma: no cover - plotly is a dependency of the web app
+        return ()
+    pat = r'getElementById\("([0-9A-Za-z_-]{8,80})"\)\)\{var \w+=document\.createElement\("style"\)'
+    return tuple(dict.fromkeys(re.findall(pat, js)))
+
+
 _SKIP_SUMMARY = ("series", "table", "inputs", "assumptions", "reference", "case", "warnings")
 
 
@@ -241,8 +259,49 @@ def validate_fields(data: dict[str, Any]) -> list[dict[str, Any]]:
     return errors
 
 
-def create_app() -> FastAPI:
-    """Build the FastAPI application (``uvicorn.run(create_app())``)."""
+def _parser_exceptions() -> tuple[type[Exception], ...]:
+    """What a unit or TOML parser may raise on bad text besides InputError (pint's tokenizer
+    raises :class:`tokenize.TokenError` on an unbalanced bracket)."""
+    import tokenize
+
+    out: list[type[Exception]] = [tokenize.TokenError, RecursionError, OverflowError]
+    try:
+        import pint
+
+        out.append(pint.errors.PintError)
+    except ImportError:  # pragma: no cover - pint is a dependency
+        pass
+    return tuple(out)
+
+
+def _text_case(text: str, name: str, files: dict[str, bytes] | None = None) -> Any:
+    """A TOML case text received by the app, bounded (depth, value lengths) and validated."""
+    from ..cases import parse_case
+    from ..cases._toml import parse_toml
+
+    check_text_depth(text)
+    data = parse_toml(text, name)
+    check_data(data)
+    return parse_case(data, source=name, text=text)
+
+
+def _toml_data(text: str, name: str) -> dict[str, Any]:
+    from ..cases._toml import parse_toml
+
+    check_text_depth(text)
+    data = parse_toml(text, name)
+    check_data(data)
+    return data
+
+
+def create_app(port: int | None = None, *, token_required: bool | None = None) -> FastAPI:
+    """Build the FastAPI application (``uvicorn.run(create_app(port=8000))``).
+
+    ``port`` is the port served: the ``Host`` header must carry it.  None: the app is used
+    in-process (a TestClient), any port of this machine's names and TestClient's
+    ``testserver`` are accepted, and uploads (non-JSON posts) need the token only if
+    ``token_required`` says so (the default: when a port is served).  Cross-site origins are
+    refused either way."""
     from .. import __version__
 
     app = FastAPI(title="airtank", version=__version__,
@@ -252,20 +311,21 @@ def create_app() -> FastAPI:
     runs: OrderedDict[str, Any] = OrderedDict()
     lock = threading.Lock()
     sem = asyncio.Semaphore(MAX_CONCURRENT)
+    token = secrets.token_urlsafe(24)
+    app.state.token = token
+    app.add_middleware(Guard, token=token, port=port, max_body=MAX_BODY, max_upload=MAX_UPLOAD,
+                       token_required=port is not None if token_required is None else token_required,
+                       case_paths=frozenset({"/api/validate", "/api/run", "/api/case/toml"}))
 
-    @app.middleware("http")
-    async def _limit_body(request: Request, call_next: Any) -> Any:
-        cl = request.headers.get("content-length")
-        if cl is not None:
-            try:
-                n = int(cl)
-            except ValueError:
-                return JSONResponse(status_code=400, content={"detail": [_detail("body", "bad Content-Length")]})
-            limit = MAX_UPLOAD if request.url.path.startswith("/api/fit/") else MAX_BODY
-            if n > limit:
-                return JSONResponse(status_code=413, content={"detail": [_detail(
-                    "body", f"request body of {n} bytes is larger than the limit of {limit} bytes")]})
-        return await call_next(request)
+    async def _unreadable(request: Request, exc: Exception) -> JSONResponse:
+        """A parser failed on a value in a way it should have worded (a bug to report, not a 500)."""
+        what = "a value is nested too deeply" if isinstance(exc, RecursionError) else \
+            f"a value could not be read ({type(exc).__name__})"
+        return JSONResponse(status_code=422, content={"detail": [_detail(
+            "body", f"{what}: check the units and brackets of the values (e.g. '10 L', 'C=1 dm3/(s*bar)')")]})
+
+    for exc_type in _parser_exceptions():
+        app.add_exception_handler(exc_type, _unreadable)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -293,18 +353,19 @@ def create_app() -> FastAPI:
 
     app.mount("/static", StaticFiles(directory=_HERE / "static"), name="static")
 
+    import jinja2
+
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
+
+    def _page(name: str, status_code: int = 200, **ctx: Any) -> HTMLResponse:
+        """A page of the app (autoescaped: whatever it echoes is text, not markup)."""
+        return HTMLResponse(env.get_template(name).render(version=__version__, token=token,
+                                                          plotly_style_ids=_plotly_style_ids(), **ctx),
+                            status_code=status_code)
+
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def index() -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("index.html").render(version=__version__, **_engine_form()))
-
-    def _page(name: str, **ctx: Any) -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template(name).render(version=__version__, **ctx))
+        return _page("index.html", **_engine_form())
 
     @app.get("/calc", response_class=HTMLResponse, include_in_schema=False)
     def calc_page() -> HTMLResponse:
@@ -323,6 +384,7 @@ def create_app() -> FastAPI:
 
         from ._calc import CalcError, find, run_calc
 
+        check_data(body.options)
         if find(group, command) is None:
             name = f"{group} {command}" if group else command
             return JSONResponse(status_code=404, content={"detail": [_detail(
@@ -362,9 +424,8 @@ def create_app() -> FastAPI:
         from ._workflow import TITLES, WORKFLOW_KINDS
 
         if kind not in WORKFLOW_KINDS:
-            return HTMLResponse(f"<h1>404</h1><p>no workflow page {kind!r}: try "
-                                + ", ".join(f'<a href="/workflow/{k}">{k}</a>' for k in WORKFLOW_KINDS) + "</p>",
-                                status_code=404)
+            return _page("404.html", status_code=404, what=f"no workflow page {kind[:100]!r}",
+                         links=[(f"/workflow/{k}", k) for k in WORKFLOW_KINDS])
         return _page("workflow.html", kind=kind, title=TITLES[kind])
 
     @app.get("/api/workflow/{kind}", summary="The form of a workflow, generated from its example case file",
@@ -379,18 +440,15 @@ def create_app() -> FastAPI:
             return JSONResponse(status_code=404, content={"detail": [_detail(
                 "kind", f"no workflow {kind!r}: one of {', '.join(WORKFLOW_KINDS)}")]})
         name, text = example_text(kind, example)
-        from ..cases._toml import parse_toml
-
         return {"kind": kind, "title": TITLES[kind], "examples": examples_for(kind), "example": name,
-                "toml": text, "form": form_from_case(parse_toml(text, name))}
+                "toml": text, "form": form_from_case(_toml_data(text, name))}
 
     @app.post("/api/workflow/form", summary="Read a TOML case file into a workflow form (the page's 'load')",
               responses={422: _ERR_422, 413: _ERR_413})
     def workflow_load(body: CaseFileIn) -> dict[str, Any]:
-        from ..cases._toml import parse_toml
         from ._workflow import case_kind, form_from_case
 
-        data = parse_toml(body.toml, Path(body.name or "case.toml").name or "case.toml")
+        data = _toml_data(body.toml, Path(body.name or "case.toml").name or "case.toml")
         return {"kind": case_kind(data), "toml": body.toml, "form": form_from_case(data)}
 
     @app.post("/api/workflow/toml", summary="Assemble the fields of a workflow form into a TOML case file",
@@ -400,15 +458,17 @@ def create_app() -> FastAPI:
         naming its key.  Check the case with ``/api/case/check``, run it with ``/api/case/run``."""
         from ._workflow import assemble
 
-        data = assemble([f.model_dump() for f in body.fields])
+        fields = [f.model_dump() for f in body.fields]
+        for f in fields:
+            if f["type"] in ("array", "toml") and isinstance(f["value"], str):
+                check_text_depth(f["value"], "fields")
+        data = assemble(fields)
+        check_data(data)
         return {"toml": case_to_toml(data), "case": data}
 
     @app.get("/fit", response_class=HTMLResponse, include_in_schema=False)
     def fit_page() -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("fit.html").render(version=__version__, **_fit_form()))
+        return _page("fit.html", **_fit_form())
 
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js() -> FileResponse:
@@ -434,6 +494,7 @@ def create_app() -> FastAPI:
         from ..cases import parse_case
 
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        check_data(data)
         errors = validate_fields(data)
         plan = None
         if not errors:
@@ -450,6 +511,7 @@ def create_app() -> FastAPI:
         from ..cases import parse_case, run_case
 
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        check_data(data)
         c = parse_case(data)
         c.text = case_to_toml(data)
         async with sem:
@@ -518,7 +580,8 @@ def create_app() -> FastAPI:
             return _missing(run_id)
         disp = "inline" if inline else "attachment"
         return HTMLResponse(render_html(res, links=False),
-                            headers={"Content-Disposition": f'{disp}; filename="report.html"'})
+                            headers={"Content-Disposition": f'{disp}; filename="report.html"',
+                                     "Content-Security-Policy": REPORT_CSP, "X-Frame-Options": "SAMEORIGIN"})
 
     @app.post("/api/case/run", summary="Run a TOML case file of any kind (engine, system, vehicle, apps, sweep)",
               responses={422: _ERR_422, 413: _ERR_413})
@@ -528,10 +591,10 @@ def create_app() -> FastAPI:
         :data:`MAX_WEB_SWEEP` cases, runs up to :data:`RUN_TIMEOUT_S` seconds."""
         from starlette.concurrency import run_in_threadpool
 
-        from ..cases import loads_case, run_case
+        from ..cases import run_case
 
         name = Path(body.name or "case.toml").name or "case.toml"
-        c = loads_case(body.toml, name)
+        c = _text_case(body.toml, name)
         _bound(c)
         async with sem:
             try:
@@ -563,12 +626,10 @@ def create_app() -> FastAPI:
         with ``detail[0].param`` = the case key and the message with its line."""
         from starlette.concurrency import run_in_threadpool
 
-        from ..cases import loads_case
-
         name = Path(body.name or "case.toml").name or "case.toml"
         async with sem:
             try:
-                c = await asyncio.wait_for(run_in_threadpool(loads_case, body.toml, name), RUN_TIMEOUT_S)
+                c = await asyncio.wait_for(run_in_threadpool(_text_case, body.toml, name), RUN_TIMEOUT_S)
             except TimeoutError:
                 raise InputError(f"checking the case took longer than {RUN_TIMEOUT_S:g} s: use "
                                  f"'airtank check {name}'", param="case") from None
@@ -577,10 +638,7 @@ def create_app() -> FastAPI:
 
     @app.get("/case", response_class=HTMLResponse, include_in_schema=False)
     def case_page() -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("case.html").render(version=__version__))
+        return _page("case.html")
 
     @app.get("/api/runs/{run_id}/case.toml", summary="Download the case of a run as a TOML case file",
              responses={404: _ERR_404})
@@ -595,6 +653,7 @@ def create_app() -> FastAPI:
               response_class=PlainTextResponse, responses={422: _ERR_422, 413: _ERR_413})
     def to_toml(case: EngineCaseIn) -> PlainTextResponse:
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        check_data(data)
         return PlainTextResponse(case_to_toml(data), media_type="application/toml",
                                  headers={"Content-Disposition": 'attachment; filename="case.toml"'})
 
@@ -602,16 +661,13 @@ def create_app() -> FastAPI:
               responses={422: _ERR_422, 413: _ERR_413})
     def parse(body: TomlIn) -> dict[str, Any]:
         from ..cases import ENGINE_KINDS
-        from ..cases._toml import parse_toml
 
-        data = parse_toml(body.toml, "case.toml")
+        data = _toml_data(body.toml, "case.toml")
         kind = data.get("kind")
         if kind not in ENGINE_KINDS:
             raise InputError(f"the web app runs engine cases (kind = {', '.join(ENGINE_KINDS)}); this file has "
                              f"kind = {kind!r}: run it with 'airtank run'", param="kind")
-        from ..cases import loads_case
-
-        loads_case(body.toml)  # validates, errors with the line
+        _text_case(body.toml, "case.toml")  # validates, errors with the line
         return {"case": data}
 
     @app.post("/api/fit/flow", summary="Fit C, b (and m) of a component from an uploaded tank log",
@@ -631,29 +687,20 @@ def create_app() -> FastAPI:
         """The ISO 6358-2 tank method (airtank.measure.flow.fit_flow) on an uploaded record:
         the identified values with confidence intervals, warnings, assumptions and the plot of
         data, fit and residuals."""
-        import io
 
         from starlette.concurrency import run_in_threadpool
 
         data = await log.read(MAX_UPLOAD + 1)
         if len(data) > MAX_UPLOAD:
             raise InputError(f"log: the file is larger than {MAX_UPLOAD // 1_000_000} MB", param="log")
-        name = (log.filename or "log.csv").lower()
+        check_data({"volume": volume, "back": back, "supply": supply, "thermal": thermal, "vessel": vessel})
 
         def work() -> Any:
             from ..measure.flow import fit_flow as _fit
             from ..measure.log import read_log
 
-            if name.endswith((".xlsx", ".xlsm")):
-                src: Any = io.BytesIO(data)
-            else:
-                try:
-                    src = io.StringIO(data.decode("utf-8-sig"))
-                except UnicodeDecodeError:
-                    raise InputError("log: the file is not UTF-8 text (CSV) or an .xlsx workbook",
-                                     param="log") from None
             try:
-                lg = read_log(src)
+                lg = read_log(data)
             except InputError as exc:
                 raise InputError(f"log: {exc.message}", param="log") from None
             kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m, "n": _params.parse("n", n)}

@@ -34,7 +34,8 @@
       if (v !== "") fd.append(k, v);
     });
     statusEl.textContent = "fitting…";
-    const r = await fetch("/api/fit/flow", { method: "POST", body: fd });
+    const token = document.querySelector('meta[name="airtank-token"]').content;
+    const r = await fetch("/api/fit/flow", { method: "POST", body: fd, headers: { "X-Airtank-Token": token } });
     const data = await r.json();
     if (r.status !== 200) {
       showErrors(Array.isArray(data.detail) ? data.detail : [{ param: "", msg: JSON.stringify(data) }]);

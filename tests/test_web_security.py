@@ -258,3 +258,139 @@ def test_chunked_body_over_a_real_socket_is_cut_at_the_limit():
         s.close()
         assert got.startswith(b"HTTP/1.1 413"), got[:100]
         assert n < 250  # refused before the 30 MB were sent (what is in flight: the socket buffers)
+
+
+# --- no server-side paths, no command-line text from a request ------------------------
+
+FIT_CASE = 'kind = "fit"\n[fit]\ncommand = "flow"\nlog = "{log}"\nvolume = "10 L"\n'
+
+
+@pytest.fixture
+def secret(tmp_path, monkeypatch):
+    """A file on the server the request names: it must be neither opened nor looked up."""
+    p = tmp_path / "secret.csv"
+    p.write_text("t [s],p [bar(a)]\nSECRET-CONTENT,1\n", encoding="utf-8")
+    touched: list[str] = []
+    import builtins
+    import pathlib
+
+    real_open, real_stat = builtins.open, pathlib.Path.stat
+
+    def spy_open(file, *a, **k):
+        if "secret" in str(file) or str(file).endswith("passwd"):
+            touched.append(str(file))
+        return real_open(file, *a, **k)
+
+    def spy_stat(self, *a, **k):
+        if "secret" in str(self) or str(self).endswith("passwd"):
+            touched.append(str(self))
+        return real_stat(self, *a, **k)
+
+    monkeypatch.setattr(builtins, "open", spy_open)
+    monkeypatch.setattr(pathlib.Path, "stat", spy_stat)  # exists(), is_file(), read_text() go through it
+    return p, touched
+
+
+@pytest.mark.parametrize("endpoint", ["/api/case/check", "/api/case/run"])
+def test_a_fit_log_path_is_not_read(client, secret, endpoint):
+    p, touched = secret
+    answers = []
+    for log in (str(p), "/etc/passwd", "../" * 8 + "etc/passwd", str(p.parent / "missing.csv"), "secret.csv"):
+        r = client.post(endpoint, json={"toml": FIT_CASE.format(log=log), "name": "c.toml"})
+        assert r.status_code == 422, r.text
+        d = r.json()["detail"][0]
+        assert d["param"] == "fit.log" and "not one of the files sent with the case" in d["msg"]
+        assert "SECRET" not in r.text and "root:" not in r.text
+        answers.append(d["msg"].replace(repr(log[:100]), "LOG"))
+    assert len(set(answers)) == 1  # an existing and a missing path get the same answer
+    assert touched == []
+    p.exists()
+    assert touched  # (the spy sees a look-up)
+
+
+def test_a_system_demand_csv_path_is_not_read(client, secret):
+    p, touched = secret
+    text = (ROOT / "examples" / "system-vsd-csv.toml").read_text(encoding="utf-8")
+    assert 'csv = "system-demand-day.csv"' in text
+    for path in (str(p), "/etc/passwd", "system-demand-day.csv", "../examples/system-demand-day.csv"):
+        bad = text.replace('csv = "system-demand-day.csv"', f"csv = {json.dumps(path)}")
+        r = client.post("/api/case/check", json={"toml": bad})
+        assert r.status_code == 422 and r.json()["detail"][0]["param"] == "demand[0].csv", r.text
+        assert "SECRET" not in r.text
+    assert touched == []
+
+
+def test_side_files_come_with_the_case(client):
+    from airtank.cases import load_case, run_case
+
+    # a fit case and its log, sent together: the same numbers as the case file run on the CLI
+    r = client.post("/api/case/run", json={"toml": FIT_CASE.format(log="run.csv"),
+                                           "files": {"run.csv": LOG.read_text(encoding="utf-8")}})
+    assert r.status_code == 200, r.text
+    ref = run_case(load_case(ROOT / "examples" / "case-fit-flow.toml")).to_dict()["result"]["fit flow"]
+    assert r.json()["summary"]["fit flow.C_dm3_s_bar"] == pytest.approx(ref["C_dm3_s_bar"], rel=1e-12)
+    # a system case and its demand profile
+    text = (ROOT / "examples" / "system-vsd-csv.toml").read_text(encoding="utf-8")
+    csv_text = (ROOT / "examples" / "system-demand-day.csv").read_text(encoding="utf-8")
+    r = client.post("/api/case/check", json={"toml": text, "files": {"system-demand-day.csv": csv_text}})
+    assert r.status_code == 200 and r.json()["kind"] == "system", r.text
+    # an .xlsx log as base64
+    import base64
+
+    openpyxl = pytest.importorskip("openpyxl")
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    rows = [ln.split(",") for ln in LOG.read_text(encoding="utf-8").splitlines() if ln and not ln.startswith("#")]
+    ws.append(rows[0])
+    for row in rows[1:]:
+        ws.append([float(x) for x in row])
+    buf = io.BytesIO()
+    wb.save(buf)
+    r = client.post("/api/case/run", json={"toml": FIT_CASE.format(log="run.xlsx"),
+                                           "files": {"run.xlsx": "base64:" + base64.b64encode(buf.getvalue()).decode()}})
+    assert r.status_code == 200, r.text
+    assert r.json()["summary"]["fit flow.C_dm3_s_bar"] == pytest.approx(ref["C_dm3_s_bar"], rel=1e-9)
+    # names only: no path, no bad base64
+    r = client.post("/api/case/check", json={"toml": FIT_CASE.format(log="run.csv"), "files": {"../run.csv": "x"}})
+    assert r.status_code == 422
+    r = client.post("/api/case/check", json={"toml": FIT_CASE.format(log="run.xlsx"), "files": {"run.xlsx": "base64:%%"}})
+    assert r.status_code == 422 and r.json()["detail"][0]["param"] == "files.run.xlsx"
+
+
+@pytest.mark.parametrize("command", ["flow --plot {out}", "flow --json --plot={out}", "flow; touch {out}"])
+def test_a_fit_command_is_not_a_command_line(client, tmp_path, command):
+    out = tmp_path / "out.html"
+    text = FIT_CASE.format(log="run.csv").replace('command = "flow"', f"command = {json.dumps(command.format(out=out))}")
+    for ep in ("/api/case/check", "/api/case/run"):
+        r = client.post(ep, json={"toml": text, "files": {"run.csv": LOG.read_text(encoding="utf-8")}})
+        assert r.status_code == 422 and r.json()["detail"][0]["param"] == "fit.command", r.text
+    # an option that would write a file is not an option of the case either
+    text = FIT_CASE.format(log="run.csv") + f"plot = {json.dumps(str(out))}\n"
+    r = client.post("/api/case/run", json={"toml": text, "files": {"run.csv": LOG.read_text(encoding="utf-8")}})
+    assert r.status_code == 422 and r.json()["detail"][0]["param"] == "fit.plot", r.text
+    assert not out.exists()
+
+
+def test_a_calc_command_takes_no_extra_arguments(client, tmp_path):
+    out = tmp_path / "x.json"
+    for cmd in (f"size general --out {out}", "size general --demand 1", "size"):
+        text = f'kind = "calc"\n[calc]\ncommand = {json.dumps(cmd)}\ndemand = "10 m3 FAD"\ndp = "1 bar"\n'
+        r = client.post("/api/case/run", json={"toml": text})
+        assert r.status_code == 422 and r.json()["detail"][0]["param"] == "calc.command", r.text
+    text = 'kind = "calc"\n[calc]\ncommand = "size general"\ndemand = "10 m3 FAD"\ndp = "1 bar"\nout = "x"\n'
+    r = client.post("/api/case/run", json={"toml": text})
+    assert r.status_code == 422 and r.json()["detail"][0]["param"] == "calc.out", r.text
+    assert not out.exists()
+
+
+def test_the_case_name_is_not_a_path_to_read(client, tmp_path, monkeypatch):
+    """An app case (brake) sent as text runs that text, not a file of the same name on the server."""
+    text = (ROOT / "examples" / "brake-truck.toml").read_text(encoding="utf-8")
+    other = (ROOT / "examples" / "brake-trailer.toml").read_text(encoding="utf-8")
+    (tmp_path / "case.toml").write_text(other, encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    r = client.post("/api/case/check", json={"toml": text, "name": "case.toml"})
+    assert r.status_code == 200, r.text
+    from airtank.cases import loads_case
+
+    assert r.json()["title"] == loads_case(text).title != loads_case(other).title

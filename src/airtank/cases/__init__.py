@@ -215,13 +215,55 @@ def available_kinds() -> list[str]:
     return out
 
 
+#: the keys that name a side file of a case (``[fit] log``, ``[[demand]] csv``)
+SIDE_FILE_KEYS = ("log", "csv")
+
+
+def _side_files(data: Any, path: tuple[Any, ...] = ()) -> list[tuple[str, Any]]:
+    """(key, value) of every side-file reference in a case, at any depth."""
+    out: list[tuple[str, Any]] = []
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if k in SIDE_FILE_KEYS and not isinstance(v, dict | list):
+                out.append((format_key([*path, k]), v))
+            else:
+                out += _side_files(v, (*path, k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            out += _side_files(v, (*path, i))
+    return out
+
+
+def _check_side_files(data: dict[str, Any], files: dict[str, bytes]) -> None:
+    """A case that came with its side files (a web request) names only those files."""
+    import re
+
+    for key, v in _side_files(data):
+        if not isinstance(v, str) or v not in files:
+            shown = repr(v[:100]) if isinstance(v, str) else repr(v)[:100]
+            raise InputError(f"{key}: {shown} is not one of the files sent with the case "
+                             f"({', '.join(map(repr, files)) or 'none was sent'}): send the file with the case and "
+                             "name it here (a case run by the web app reads no file of the server)", param=key)
+        if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9._ -]{0,99}", v):
+            raise InputError(f"{key}: name the file sent with the case by a plain file name (letters, digits, "
+                             "'.', '_', '-'), not a path", param=key)
+
+
 def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | None = None,
-               base_dir: Path | None = None) -> Case:
-    """Validate a case given as a dict (read from TOML, or the web app's JSON)."""
+               base_dir: Path | None = None, files: dict[str, bytes] | None = None) -> Case:
+    """Validate a case given as a dict (read from TOML, or the web app's JSON).
+
+    ``files``: the side files that came with the case (a web request), by name; when given,
+    the case's ``log`` / ``csv`` keys must name one of them, no path is opened, ``base_dir`` and
+    ``source`` are not looked up on disk.  None (the CLI): they are paths relative to ``base_dir``.
+    """
     if not isinstance(data, dict):
         raise InputError("a case must be a table of keys (a TOML document / JSON object)", param="case")
     notes: list[str] = []
     try:
+        if files is not None:
+            _check_side_files(data, files)
+            base_dir = None
         kind = _infer_kind(data, notes)
         pkg = KINDS[kind]
         title = data.get("title") if isinstance(data.get("title"), str) else ""
@@ -233,12 +275,20 @@ def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | N
         elif pkg == "airtank.system":
             from ._system import SystemPlan
 
-            plan = SystemPlan.build(data, base_dir)
+            if files is not None and _side_files(data):  # the demand CSVs sent with the case, in a private directory
+                import tempfile
+
+                with tempfile.TemporaryDirectory(prefix="airtank-case-") as d:
+                    for _, name in _side_files(data):
+                        (Path(d) / name).write_bytes(files[name])
+                    plan = SystemPlan.build(data, Path(d))
+            else:
+                plan = SystemPlan.build(data, base_dir)
             title = plan.title
         elif kind in ("brake", "caes", "recovery"):
             from ._areas import AppPlan
 
-            plan = AppPlan.build(kind, data, source)
+            plan = AppPlan.build(kind, data, source if files is None else None)
             title = plan.title
         elif kind == "sweep":
             from ._areas import SweepPlan
@@ -248,7 +298,7 @@ def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | N
         elif kind in ("calc", "fit", "measure"):
             from ._areas import CliPlan
 
-            plan = CliPlan.build(kind, data, base_dir)
+            plan = CliPlan.build(kind, data, base_dir, files)
             title = plan.title
         else:
             mod = _area_module(kind)
@@ -306,10 +356,11 @@ def load_case(path: str | Path) -> Case:
     return parse_case(data, source=str(path), text=text, base_dir=p.resolve().parent)
 
 
-def loads_case(text: str, name: str = "case.toml") -> Case:
-    """Validate a case given as TOML text (the web app's upload)."""
+def loads_case(text: str, name: str = "case.toml", files: dict[str, bytes] | None = None) -> Case:
+    """Validate a case given as TOML text (the web app's upload; ``files``: its side files, see
+    :func:`parse_case`)."""
     data = parse_toml(text, name)
-    return parse_case(data, source=name, text=text)
+    return parse_case(data, source=name, text=text, files=files)
 
 
 def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:

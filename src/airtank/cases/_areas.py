@@ -220,9 +220,13 @@ class CliPlan:
     entries: list[dict[str, Any]]
     base_dir: Path | None
     title: str = ""
+    #: the side files that came with the case (a web request): ``log`` names one of them and no
+    #: path is opened; None (the CLI): ``log`` is a path relative to the case file
+    files: dict[str, bytes] | None = None
 
     @classmethod
-    def build(cls, kind: str, data: dict[str, Any], base_dir: Path | None) -> CliPlan:
+    def build(cls, kind: str, data: dict[str, Any], base_dir: Path | None,
+              files: dict[str, bytes] | None = None) -> CliPlan:
         table = data.get(kind)
         if isinstance(table, dict):
             entries = [table]
@@ -235,7 +239,8 @@ class CliPlan:
         if unknown:
             raise InputError(f"{sorted(unknown)[0]}: unknown key in a {kind} case (use title and [{kind}])",
                              param=sorted(unknown)[0])
-        plan = cls(kind, entries, base_dir, str(data.get("title", "")) if isinstance(data.get("title"), str) else "")
+        plan = cls(kind, entries, base_dir, str(data.get("title", "")) if isinstance(data.get("title"), str) else "",
+                   files=files)
         for i, e in enumerate(entries):
             plan._bind(i, e)
         return plan
@@ -260,6 +265,13 @@ class CliPlan:
         if not isinstance(log, str) or not log:
             raise InputError(f"{self._key(i, 'log')}: a fit needs the log file, e.g. log = \"logs/run.csv\"",
                              param=self._key(i, "log"))
+        if self.files is not None:  # only the names of the files sent with the case: no path on this machine
+            if log not in self.files:
+                raise InputError(f"{self._key(i, 'log')}: {log[:100]!r} is not one of the files sent with the case "
+                                 f"({', '.join(map(repr, self.files)) or 'none was sent'}): send the log with the "
+                                 "case and name it here (a case run by the web app reads no file of the server)",
+                                 param=self._key(i, "log"))
+            return Path(log)
         p = Path(log)
         if not p.is_absolute() and self.base_dir is not None:
             p = self.base_dir / p
@@ -294,7 +306,8 @@ class CliPlan:
         kw: dict[str, Any] = {}
         series = True
         if self.kind != "calc":
-            kw["log"] = str(self._log(i, e))
+            log = self._log(i, e)
+            kw["log"] = self.files[str(log)] if self.files is not None else str(log)
         for k, v in e.items():
             if k in ("command", "log"):
                 continue

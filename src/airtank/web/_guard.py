@@ -226,11 +226,11 @@ class Guard:
     """ASGI middleware: Host check, cross-site refusal, bounded body, security headers."""
 
     def __init__(self, app: Any, *, token: str, port: int | None, max_body: int, max_upload: int,
-                 upload_prefix: str = "/api/fit/", token_required: bool = True,
+                 upload_prefixes: tuple[str, ...] = ("/api/fit/",), token_required: bool = True,
                  case_paths: frozenset[str] = frozenset()) -> None:
         self.app, self.token, self.port, self.token_required = app, token, port, token_required
         self.case_paths = case_paths  #: routes whose JSON body is a case: bounded before the schema reads it
-        self.max_body, self.max_upload, self.upload_prefix = max_body, max_upload, upload_prefix
+        self.max_body, self.max_upload, self.upload_prefixes = max_body, max_upload, upload_prefixes
 
     @staticmethod
     async def _reply(send: Send, status: int, param: str, msg: str) -> None:
@@ -273,7 +273,7 @@ class Guard:
                                   "send JSON (Content-Type: application/json), or the app's token in "
                                   "X-Airtank-Token (the pages carry it) for uploads")
                 return
-            limit = self.max_upload if scope.get("path", "").startswith(self.upload_prefix) else self.max_body
+            limit = self.max_upload if scope.get("path", "").startswith(self.upload_prefixes) else self.max_body
             cl = headers.get("content-length")
             if cl is not None:
                 try:

@@ -114,12 +114,39 @@ def _bound(case: Any) -> None:
                              "'airtank system CASE'", param="simulation.duration")
 
 
+_FILE_NAME = r"^[A-Za-z0-9][A-Za-z0-9._ -]{0,99}$"
+
+
 class CaseFileIn(BaseModel):
-    """A TOML case file of any kind, as text."""
+    """A TOML case file of any kind, as text, with the side files it names (``[fit] log``,
+    ``[[demand]] csv``): the app opens no file of its own machine for a request."""
 
     model_config = ConfigDict(extra="forbid")
     toml: str = Field(..., max_length=MAX_BODY)
     name: str | None = Field(None, max_length=200, description="file name (for messages)")
+    files: dict[Annotated[str, Field(pattern=_FILE_NAME)], Annotated[str, Field(max_length=MAX_UPLOAD)]] = Field(
+        default_factory=dict, max_length=8,
+        description="side files by the name the case gives them: the text of a CSV log or demand profile, "
+                    "or 'base64:' and the base64 of a binary file (.xlsx)",
+        examples=[{"run.csv": "t [s],p [bar(a)]\n0,8\n1,6.5\n"}])
+
+    def side_files(self) -> dict[str, bytes]:
+        """The side files as bytes (a bad base64 text is refused with the file named)."""
+        import base64
+        import binascii
+
+        out: dict[str, bytes] = {}
+        for k, v in self.files.items():
+            if v.startswith("base64:"):
+                try:
+                    out[k] = base64.b64decode(v[7:], validate=True)
+                except (binascii.Error, ValueError):
+                    raise InputError(f"files.{k}: not valid base64 after 'base64:'", param=f"files.{k}") from None
+            else:
+                out[k] = v.encode("utf-8")
+        if sum(map(len, out.values())) > MAX_UPLOAD:
+            raise InputError(f"files: more than {MAX_UPLOAD // 1_000_000} MB of side files", param="files")
+        return out
 
 
 class CalcIn(BaseModel):
@@ -275,14 +302,15 @@ def _parser_exceptions() -> tuple[type[Exception], ...]:
 
 
 def _text_case(text: str, name: str, files: dict[str, bytes] | None = None) -> Any:
-    """A TOML case text received by the app, bounded (depth, value lengths) and validated."""
+    """A TOML case text received by the app, bounded (depth, value lengths) and validated; its
+    side files are those sent with it (``files``), never paths of this machine."""
     from ..cases import parse_case
     from ..cases._toml import parse_toml
 
     check_text_depth(text)
     data = parse_toml(text, name)
     check_data(data)
-    return parse_case(data, source=name, text=text)
+    return parse_case(data, source=name, text=text, files=files or {})
 
 
 def _toml_data(text: str, name: str) -> dict[str, Any]:
@@ -314,6 +342,7 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
     token = secrets.token_urlsafe(24)
     app.state.token = token
     app.add_middleware(Guard, token=token, port=port, max_body=MAX_BODY, max_upload=MAX_UPLOAD,
+                       upload_prefixes=("/api/fit/", "/api/case/run", "/api/case/check"),
                        token_required=port is not None if token_required is None else token_required,
                        case_paths=frozenset({"/api/validate", "/api/run", "/api/case/toml"}))
 
@@ -594,7 +623,7 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
         from ..cases import run_case
 
         name = Path(body.name or "case.toml").name or "case.toml"
-        c = _text_case(body.toml, name)
+        c = _text_case(body.toml, name, body.side_files())
         _bound(c)
         async with sem:
             try:
@@ -629,7 +658,8 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
         name = Path(body.name or "case.toml").name or "case.toml"
         async with sem:
             try:
-                c = await asyncio.wait_for(run_in_threadpool(_text_case, body.toml, name), RUN_TIMEOUT_S)
+                c = await asyncio.wait_for(run_in_threadpool(_text_case, body.toml, name, body.side_files()),
+                                           RUN_TIMEOUT_S)
             except TimeoutError:
                 raise InputError(f"checking the case took longer than {RUN_TIMEOUT_S:g} s: use "
                                  f"'airtank check {name}'", param="case") from None

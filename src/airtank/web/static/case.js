@@ -3,6 +3,14 @@
 (function () {
   const form = document.getElementById("case-file-form");
   const statusEl = document.getElementById("status");
+  function base64(file) {  // a binary side file (.xlsx) travels in the JSON as base64
+    return new Promise(function (resolve, reject) {
+      const rd = new FileReader();
+      rd.onload = function () { resolve(String(rd.result).split(",", 2)[1] || ""); };
+      rd.onerror = reject;
+      rd.readAsDataURL(file);
+    });
+  }
   function show(msg) { document.getElementById("general-error").textContent = msg; }
   form.addEventListener("submit", async function (ev) {
     ev.preventDefault();
@@ -10,8 +18,12 @@
     if (!file) { show("choose a .toml case file"); return; }
     show("");
     statusEl.textContent = "running " + file.name + "…";
+    const files = {};
+    for (const f of Array.from(document.getElementById("f-side").files)) {
+      files[f.name] = /\.(xlsx|xlsm|xls|ods)$/i.test(f.name) ? "base64:" + (await base64(f)) : await f.text();
+    }
     const r = await fetch("/api/case/run", { method: "POST", headers: { "Content-Type": "application/json" },
-                                             body: JSON.stringify({ toml: await file.text(), name: file.name }) });
+                                             body: JSON.stringify({ toml: await file.text(), name: file.name, files: files }) });
     const data = await r.json();
     if (r.status !== 200) {
       show((data.detail || []).map(function (d) { return d.msg; }).join(" · ") || JSON.stringify(data));

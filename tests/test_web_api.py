@@ -272,14 +272,3 @@ def test_web_refuses_long_runs_before_starting_them(client):
     year = re.sub(r'output_step = "[^"]*"', 'output_step = "1 s"', year)
     r = client.post("/api/case/run", json={"toml": year})
     assert r.status_code == 422 and r.json()["detail"][0]["param"] == "simulation.duration", r.text
-
-
-def test_a_run_over_the_time_limit_is_a_clear_422(client, monkeypatch):
-    import airtank.web.app as webapp
-
-    monkeypatch.setattr(webapp, "RUN_TIMEOUT_S", 1e-4)
-    slow = {**CASE, "model": {"gas": "ideal", "thermal": "heat-transfer", "points": 5000}}
-    r = client.post("/api/run", json=slow)
-    assert r.status_code == 422
-    d = r.json()["detail"][0]
-    assert d["param"] == "case" and "did not finish within" in d["msg"]

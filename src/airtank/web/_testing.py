@@ -20,6 +20,12 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-backg
                  "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
+class _URL(str):
+    """The base URL of a served app; ``.app`` is the app (its ``state.pool``, ``state.runs``)."""
+
+    app: Any = None
+
+
 def free_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))
@@ -27,14 +33,16 @@ def free_port() -> int:
 
 
 @contextlib.contextmanager
-def serve(host: str = "127.0.0.1", port: int | None = None) -> Iterator[str]:
-    """Run the app with uvicorn in a daemon thread; yields its base URL."""
+def serve(host: str = "127.0.0.1", port: int | None = None, **app_options: Any) -> Iterator[str]:
+    """Run the app with uvicorn in a daemon thread; yields its base URL (``app_options``: of
+    :func:`~airtank.web.app.create_app`, e.g. ``workers``, ``timeout_s``)."""
     import uvicorn
 
     from .app import create_app
 
     port = port or free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(port=port), host=host, port=port, log_level="warning",
+    app = create_app(port=port, **app_options)
+    server = uvicorn.Server(uvicorn.Config(app, host=host, port=port, log_level="warning",
                                            lifespan="off"))
     th = threading.Thread(target=server.run, daemon=True)
     th.start()
@@ -44,10 +52,13 @@ def serve(host: str = "127.0.0.1", port: int | None = None) -> Iterator[str]:
             raise RuntimeError("the airtank web app did not start")
         time.sleep(0.05)
     try:
-        yield f"http://{host}:{port}"
+        url = _URL(f"http://{host}:{port}")
+        url.app = app
+        yield url
     finally:
         server.should_exit = True
         th.join(10)
+        app.state.pool.close()
 
 
 @contextlib.contextmanager

@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import asyncio
 import functools
-import json
+import gzip
+import io
 import secrets
 import threading
 import uuid
@@ -41,7 +42,14 @@ from typing import Annotated, Any, Literal
 
 from fastapi import FastAPI, File, Form, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse, Response
+from fastapi.responses import (
+    FileResponse,
+    HTMLResponse,
+    JSONResponse,
+    PlainTextResponse,
+    Response,
+    StreamingResponse,
+)
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -52,14 +60,18 @@ from ..errors import AirtankError, InputError
 from ..sim import thermal as _thermal
 from ._guard import REPORT_CSP, Guard, check_data, check_text_depth
 
-__all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "MAX_UPLOAD", "MAX_WEB_SWEEP", "RUN_TIMEOUT_S",
-           "create_app"]
+__all__ = ["CHECK_TIMEOUT_S", "KEEP_BYTES", "KEEP_RUNS", "MAX_BODY", "MAX_RUN_BYTES", "MAX_UPLOAD",
+           "MAX_WEB_SWEEP", "QUEUE_MAX", "QUEUE_WAIT_S", "RUN_TIMEOUT_S", "create_app"]
 
 MAX_BODY = 256_000
-MAX_UPLOAD = 4_000_000  #: measurement logs (POST /api/fit/...)
-RUN_TIMEOUT_S = 60.0
-MAX_CONCURRENT = 1  # the gas backends (CoolProp states) are shared
-KEEP_RUNS = 32
+MAX_UPLOAD = 4_000_000  #: measurement logs (POST /api/fit/...) and case files with their side files
+RUN_TIMEOUT_S = 60.0  #: a run or fit past this is stopped (its worker killed): airtank serve --timeout
+CHECK_TIMEOUT_S = 30.0  #: validation and calculators (threads, beside the workers)
+QUEUE_MAX = 8  #: runs waiting for a worker; more: 429
+QUEUE_WAIT_S = 30.0  #: a run that waited this long for a worker: 503
+KEEP_RUNS = 32  #: runs kept for download, and at most KEEP_BYTES (compressed) together
+KEEP_BYTES = 256_000_000
+MAX_RUN_BYTES = 32_000_000  #: the kept files of one run (compressed); past it the series and report are not kept
 
 _HERE = Path(__file__).parent
 
@@ -71,6 +83,48 @@ _ERR_404 = {"description": "Unknown run id (runs are kept in memory, the last 32
 _ERR_404C = {"description": "Unknown calculator (GET /api/calc lists them)",
              "content": {"application/json": {"schema": {"type": "object"}}}}
 _ERR_413 = {"description": "Request body too large", "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_BUSY = {"description": "Every worker is busy: 429 the queue is full, 503 no worker within the wait limit "
+                            "(Retry-After says when to try again)",
+             "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_TIMEOUT = {"description": "The run passed the time limit and was stopped (its worker killed)",
+                "content": {"application/json": {"schema": {"type": "object"}}}}
+
+
+class _Store:
+    """The kept runs: their files, compressed, the last :data:`KEEP_RUNS` and at most
+    :data:`KEEP_BYTES` together (the oldest go first)."""
+
+    def __init__(self) -> None:
+        self._runs: OrderedDict[str, dict[str, Any]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    @staticmethod
+    def _size(files: dict[str, Any]) -> int:
+        return sum(len(v) if isinstance(v, bytes) else sum(len(x) for x in v if x) for v in files.values())
+
+    def add(self, kept: dict[str, Any]) -> str:
+        rid = uuid.uuid4().hex[:12]
+        with self._lock:
+            self._runs[rid] = kept["files"]
+            while len(self._runs) > KEEP_RUNS or (len(self._runs) > 1 and self.bytes() > KEEP_BYTES):
+                self._runs.popitem(last=False)
+        return rid
+
+    def bytes(self) -> int:
+        return sum(self._size(f) for f in self._runs.values())
+
+    def get(self, rid: str) -> dict[str, Any] | None:
+        with self._lock:
+            return self._runs.get(rid)
+
+    def links(self, rid: str) -> dict[str, str]:
+        base = f"/api/runs/{rid}"
+        names = {"json": "results.json", "csv": "series.csv", "report": "report.html", "toml": "case.toml"}
+        files = self.get(rid) or {}
+        return {k: f"{base}/{n}" for k, n in names.items() if n in files}
+
+    def __len__(self) -> int:
+        return len(self._runs)
 
 
 MAX_WEB_SWEEP = 5_000  #: cases of a sweep run from the web app (bigger: airtank sweep)
@@ -322,8 +376,12 @@ def _toml_data(text: str, name: str) -> dict[str, Any]:
     return data
 
 
-def create_app(port: int | None = None, *, token_required: bool | None = None) -> FastAPI:
+def create_app(port: int | None = None, *, workers: int | None = None, timeout_s: float = RUN_TIMEOUT_S,
+               token_required: bool | None = None) -> FastAPI:
     """Build the FastAPI application (``uvicorn.run(create_app(port=8000))``).
+
+    ``workers``: the worker processes of the runs and fits (default 1 on one core, else 2);
+    ``timeout_s``: the time limit of a run, past which its worker is killed.
 
     ``port`` is the port served: the ``Host`` header must carry it.  None: the app is used
     in-process (a TestClient), any port of this machine's names and TestClient's
@@ -336,10 +394,34 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
                   description="Local web app and JSON API of airtank: run the valve–tank–valve engine "
                               "from a case (the same document as a TOML case file).  Quantities are "
                               "strings with units; pressures say gauge or absolute ('7 bar(g)').")
-    runs: OrderedDict[str, Any] = OrderedDict()
-    lock = threading.Lock()
-    sem = asyncio.Semaphore(MAX_CONCURRENT)
+    from ._pool import Busy, Pool, RunTimeout, WorkerFailed, default_workers
+
+    pool = Pool(workers or default_workers(), queue=QUEUE_MAX, wait_s=QUEUE_WAIT_S, timeout_s=timeout_s)
+    app.state.pool = pool
+    app.router.on_startup.append(pool.prestart)
+    app.router.on_shutdown.append(pool.close)
+    store = _Store()
+    app.state.runs = store
+    checks = asyncio.Semaphore(4)  # validation in threads: bounded, never behind a run
     token = secrets.token_urlsafe(24)
+
+    async def _work(job: str, *args: Any, what: str, fix: str) -> Any:
+        """Run ``job`` in a worker; busy, timed out or failed: the JSON answer saying what to change."""
+        try:
+            return await pool.submit(job, *args)
+        except Busy as exc:
+            return JSONResponse(status_code=exc.status, headers={"Retry-After": "5"},
+                                content={"detail": [_detail("case", exc.message, "busy")]})
+        except RunTimeout:
+            return JSONResponse(status_code=504, content={"detail": [_detail(
+                "case", f"the {what} did not finish within the web app's limit of {pool.timeout_s:g} s and was "
+                        f"stopped: {fix} (or start the app with a longer --timeout)", "timeout")]})
+        except WorkerFailed as exc:
+            return JSONResponse(status_code=503, content={"detail": [_detail(
+                "case", f"the {what} stopped its worker ({exc}): {fix}", "worker_failed")]})
+        except (OSError, RuntimeError, AssertionError) as exc:  # no worker could be started
+            return JSONResponse(status_code=503, content={"detail": [_detail(
+                "case", f"no worker process could be started ({type(exc).__name__}): {fix}", "worker_failed")]})
     app.state.token = token
     app.add_middleware(Guard, token=token, port=port, max_body=MAX_BODY, max_upload=MAX_UPLOAD,
                        upload_prefixes=("/api/fit/", "/api/case/run", "/api/case/check"),
@@ -419,12 +501,12 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
             return JSONResponse(status_code=404, content={"detail": [_detail(
                 "command", f"no calculator 'airtank {name}': see GET /api/calc")]})
         try:
-            async with sem:  # --gas real shares the CoolProp states with the engine runs
+            async with checks:  # closed forms and small solves: threads, beside the runs' workers
                 try:
                     return await asyncio.wait_for(run_in_threadpool(run_calc, group, command, body.options, body.units),
-                                                  RUN_TIMEOUT_S)
+                                                  CHECK_TIMEOUT_S)
                 except TimeoutError:
-                    raise CalcError(f"the calculator did not finish within {RUN_TIMEOUT_S:g} s",
+                    raise CalcError(f"the calculator did not finish within {CHECK_TIMEOUT_S:g} s",
                                     param="body") from None
         except CalcError as exc:
             param = exc.param or "body"
@@ -531,137 +613,107 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
         return {"valid": not errors, "errors": errors, "plan": plan}
 
     @app.post("/api/run", summary="Run a case with the engine",
-              responses={422: _ERR_422, 413: _ERR_413})
-    async def run(case: EngineCaseIn) -> dict[str, Any]:
-        """Runs the case (the same document as a TOML case file) and returns the results in SI
-        (units in the keys), the plotly figure, and links to download JSON, CSV and the report."""
-        from starlette.concurrency import run_in_threadpool
-
-        from ..cases import parse_case, run_case
+              responses={422: _ERR_422, 413: _ERR_413, 429: _ERR_BUSY, 503: _ERR_BUSY, 504: _ERR_TIMEOUT})
+    async def run(case: EngineCaseIn) -> Any:
+        """Runs the case (the same document as a TOML case file) in a worker process and returns
+        the results in SI (units in the keys), the plotly figure, and links to download JSON, CSV
+        and the report."""
+        from ..cases import parse_case
 
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
         check_data(data)
-        c = parse_case(data)
-        c.text = case_to_toml(data)
-        async with sem:
-            try:
-                res = await asyncio.wait_for(run_in_threadpool(run_case, c), RUN_TIMEOUT_S)
-            except TimeoutError:
-                raise InputError(f"the run did not finish within the web app's limit of {RUN_TIMEOUT_S:g} s: "
-                                 "use fewer points or a stop pressure (until), or run it with "
-                                 "'airtank run CASE.toml'", param="case") from None
-        rid = uuid.uuid4().hex[:12]
-        with lock:
-            runs[rid] = res
-            while len(runs) > KEEP_RUNS:
-                runs.popitem(last=False)
-        from .._json import to_jsonable
-        from ..report.figures import figures_for
+        parse_case(data)  # the input errors at once, before waiting for a worker
+        kept = await _work("run_engine", data, MAX_RUN_BYTES, what="run",
+                           fix="use fewer points or a stop pressure (until), or run it with 'airtank run CASE.toml'")
+        if isinstance(kept, JSONResponse):
+            return kept
+        rid = store.add(kept)
+        return {"run_id": rid, **kept["response"], "links": store.links(rid), "notes": kept["notes"]}
 
-        figs = [json.loads(f.to_json()) for _, f in figures_for(res)]
-        body = to_jsonable(res.to_dict(series=True))
-        base = f"/api/runs/{rid}"
-        return {"run_id": rid, **body, "figure": figs[0] if figs else None,
-                "links": {"json": f"{base}/results.json", "csv": f"{base}/series.csv",
-                          "report": f"{base}/report.html", "toml": f"{base}/case.toml"}}
+    def _missing(rid: str, name: str = "") -> JSONResponse:
+        what = f"no {name} kept for run {rid[:40]!r}" if name else f"no run {rid[:40]!r}"
+        return JSONResponse(status_code=404, content={"detail": [_detail("run_id", f"{what} (the app keeps the "
+                            f"last {KEEP_RUNS} runs, at most {KEEP_BYTES // 1_000_000} MB, in memory)")]})
 
-    def _get(rid: str) -> Any:
-        with lock:
-            res = runs.get(rid)
-        if res is None:
-            return None
-        return res
+    def _download(rid: str, name: str, media: str, request: Request, inline: bool = False) -> Response:
+        files = store.get(rid)
+        if files is None or name not in files:
+            return _missing(rid, name if files is not None else "")
+        disp = "inline" if inline else "attachment"
+        headers = {"Content-Disposition": f'{disp}; filename="{name}"'}
+        blob = files[name]
+        if name == "report.html":  # streamed: the kept page around the installed plotly.js
+            head, tail = blob
+            headers.update({"Content-Security-Policy": REPORT_CSP, "X-Frame-Options": "SAMEORIGIN"})
 
-    def _missing(rid: str) -> JSONResponse:
-        return JSONResponse(status_code=404, content={"detail": [_detail("run_id", f"no run {rid!r} (the app keeps "
-                                                                          f"the last {KEEP_RUNS} runs in memory)")]})
+            def parts() -> Any:
+                yield gzip.decompress(head)
+                if tail is not None:
+                    with _plotly_js().open("rb") as fh:
+                        while chunk := fh.read(1 << 20):
+                            yield chunk
+                    yield gzip.decompress(tail)
+
+            return StreamingResponse(parts(), media_type="text/html; charset=utf-8", headers=headers)
+        if "gzip" in request.headers.get("accept-encoding", ""):
+            headers["Content-Encoding"] = "gzip"
+            return Response(blob, media_type=media, headers=headers)
+
+        def plain() -> Any:
+            with gzip.GzipFile(fileobj=io.BytesIO(blob)) as fh:
+                while chunk := fh.read(1 << 20):
+                    yield chunk
+
+        return StreamingResponse(plain(), media_type=media, headers=headers)
 
     @app.get("/api/runs/{run_id}/results.json", summary="Download the results (JSON, SI)",
              responses={404: _ERR_404})
-    def results_json(run_id: str) -> Response:
-        from ..report import results_json as rj
-
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        return Response(rj(res), media_type="application/json",
-                        headers={"Content-Disposition": 'attachment; filename="results.json"'})
+    def results_json(run_id: str, request: Request) -> Response:
+        return _download(run_id, "results.json", "application/json", request)
 
     @app.get("/api/runs/{run_id}/series.csv", summary="Download the time series (CSV)",
              responses={404: _ERR_404})
-    def series(run_id: str) -> Response:
-        from ..report import series_csv
-
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        return Response(series_csv(res) or "", media_type="text/csv",
-                        headers={"Content-Disposition": 'attachment; filename="series.csv"'})
+    def series(run_id: str, request: Request) -> Response:
+        return _download(run_id, "series.csv", "text/csv", request)
 
     @app.get("/api/runs/{run_id}/report.html", summary="Download the self-contained HTML report",
              responses={404: _ERR_404})
-    def report(run_id: str, inline: bool = False) -> Response:
+    def report(run_id: str, request: Request, inline: bool = False) -> Response:
         """The report; ``?inline=true`` shows it in the page instead of downloading it."""
-        from ..report import render_html
-
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        disp = "inline" if inline else "attachment"
-        return HTMLResponse(render_html(res, links=False),
-                            headers={"Content-Disposition": f'{disp}; filename="report.html"',
-                                     "Content-Security-Policy": REPORT_CSP, "X-Frame-Options": "SAMEORIGIN"})
+        return _download(run_id, "report.html", "text/html", request, inline=inline)
 
     @app.post("/api/case/run", summary="Run a TOML case file of any kind (engine, system, vehicle, apps, sweep)",
-              responses={422: _ERR_422, 413: _ERR_413})
-    async def run_toml_case(body: CaseFileIn) -> dict[str, Any]:
-        """Validates and runs the case like ``airtank run``; returns the summary (SI) and the
-        links to the report, results.json and series.csv.  Bounded: sweeps up to
-        :data:`MAX_WEB_SWEEP` cases, runs up to :data:`RUN_TIMEOUT_S` seconds."""
-        from starlette.concurrency import run_in_threadpool
-
-        from ..cases import run_case
-
+              responses={422: _ERR_422, 413: _ERR_413, 429: _ERR_BUSY, 503: _ERR_BUSY, 504: _ERR_TIMEOUT})
+    async def run_toml_case(body: CaseFileIn) -> Any:
+        """Validates and runs the case like ``airtank run`` in a worker process, with the side files
+        sent with it (``files``); returns the summary (SI) and the links to the report,
+        results.json and series.csv.  Bounded: sweeps up to :data:`MAX_WEB_SWEEP` cases, runs up
+        to the app's time limit (``airtank serve --timeout``)."""
         name = Path(body.name or "case.toml").name or "case.toml"
-        c = _text_case(body.toml, name, body.side_files())
-        _bound(c)
-        async with sem:
-            try:
-                res = await asyncio.wait_for(run_in_threadpool(run_case, c), RUN_TIMEOUT_S)
-            except TimeoutError:
-                raise InputError(f"the run did not finish within the web app's limit of {RUN_TIMEOUT_S:g} s: "
-                                 f"run it with 'airtank run {name} --out DIR'", param="case") from None
-        rid = uuid.uuid4().hex[:12]
-        with lock:
-            runs[rid] = res
-            while len(runs) > KEEP_RUNS:
-                runs.popitem(last=False)
-        from .._json import to_jsonable
-        from ..report import series_csv
-
-        base = f"/api/runs/{rid}"
-        links = {"json": f"{base}/results.json", "report": f"{base}/report.html", "toml": f"{base}/case.toml"}
-        if series_csv(res) is not None:
-            links["csv"] = f"{base}/series.csv"
-        return {"run_id": rid, "kind": res.kind, "title": res.case.title, "elapsed_s": res.elapsed_s,
-                "assumptions": to_jsonable(res.case.describe()["assumptions"]), "links": links,
-                "summary": _summary(to_jsonable(res.to_dict(series=False)["result"]))}
+        kept = await _work("run_text", body.toml, name, body.side_files(), MAX_RUN_BYTES, _bound, what="run",
+                           fix=f"run it with 'airtank run {name} --out DIR'")
+        if isinstance(kept, JSONResponse):
+            return kept
+        rid = store.add(kept)
+        links = store.links(rid)
+        return {"run_id": rid, **kept["response"], "links": links, "notes": kept["notes"]}
 
     @app.post("/api/case/check", summary="Check a TOML case file of any kind without running it (airtank check)",
               responses={422: _ERR_422, 413: _ERR_413})
     async def check_toml_case(body: CaseFileIn) -> dict[str, Any]:
         """Validates the case like ``airtank check`` (brake, recovery and CAES cases run their fast
         model to check it) and the web app's bounds: ``{"valid": true, "kind", "title"}``, or 422
-        with ``detail[0].param`` = the case key and the message with its line."""
+        with ``detail[0].param`` = the case key and the message with its line.  It does not wait
+        for the workers of the runs."""
         from starlette.concurrency import run_in_threadpool
 
         name = Path(body.name or "case.toml").name or "case.toml"
-        async with sem:
+        async with checks:
             try:
                 c = await asyncio.wait_for(run_in_threadpool(_text_case, body.toml, name, body.side_files()),
-                                           RUN_TIMEOUT_S)
+                                           CHECK_TIMEOUT_S)
             except TimeoutError:
-                raise InputError(f"checking the case took longer than {RUN_TIMEOUT_S:g} s: use "
+                raise InputError(f"checking the case took longer than {CHECK_TIMEOUT_S:g} s: use "
                                  f"'airtank check {name}'", param="case") from None
         _bound(c)
         return {"valid": True, "kind": c.kind, "title": c.title}
@@ -672,12 +724,8 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
 
     @app.get("/api/runs/{run_id}/case.toml", summary="Download the case of a run as a TOML case file",
              responses={404: _ERR_404})
-    def run_toml(run_id: str) -> Response:
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        return PlainTextResponse(res.case.text or case_to_toml(res.case.data),
-                                 headers={"Content-Disposition": 'attachment; filename="case.toml"'})
+    def run_toml(run_id: str, request: Request) -> Response:
+        return _download(run_id, "case.toml", "application/toml", request)
 
     @app.post("/api/case/toml", summary="Write a case as a TOML case file (the page's 'save case')",
               response_class=PlainTextResponse, responses={422: _ERR_422, 413: _ERR_413})
@@ -718,35 +766,14 @@ def create_app(port: int | None = None, *, token_required: bool | None = None) -
         the identified values with confidence intervals, warnings, assumptions and the plot of
         data, fit and residuals."""
 
-        from starlette.concurrency import run_in_threadpool
-
         data = await log.read(MAX_UPLOAD + 1)
         if len(data) > MAX_UPLOAD:
             raise InputError(f"log: the file is larger than {MAX_UPLOAD // 1_000_000} MB", param="log")
         check_data({"volume": volume, "back": back, "supply": supply, "thermal": thermal, "vessel": vessel})
-
-        def work() -> Any:
-            from ..measure.flow import fit_flow as _fit
-            from ..measure.log import read_log
-
-            try:
-                lg = read_log(data)
-            except InputError as exc:
-                raise InputError(f"log: {exc.message}", param="log") from None
-            kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m, "n": _params.parse("n", n)}
-            for k, v in (("back", back), ("supply", supply), ("vessel", vessel)):
-                if v not in (None, ""):
-                    kw[k] = v
-            return _fit(lg, volume, **kw)
-
-        async with sem:
-            try:
-                res = await asyncio.wait_for(run_in_threadpool(work), RUN_TIMEOUT_S)
-            except TimeoutError:
-                raise InputError(f"the fit did not finish within {RUN_TIMEOUT_S:g} s: use "
-                                 "'airtank fit flow LOG' for long records", param="log") from None
-        from .._json import to_jsonable
-
-        return {"result": to_jsonable(res.to_dict(series=False)), "figure": json.loads(res.figure().to_json())}
+        kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m, "n": _params.parse("n", n)}
+        for k, v in (("back", back), ("supply", supply), ("vessel", vessel)):
+            if v not in (None, ""):
+                kw[k] = v
+        return await _work("fit_flow", data, volume, kw, what="fit", fix="use 'airtank fit flow LOG' for long records")
 
     return app

@@ -156,3 +156,29 @@ def test_kept_runs_are_bounded_in_bytes(monkeypatch):
         assert "report.html" not in kept["files"] and any("not kept" in n for n in kept["notes"])
     finally:
         app.state.pool.close()
+
+
+def test_serve_help_states_what_it_does_and_the_limits():
+    import subprocess
+    import sys
+
+    from airtank.cli._web import HELP
+    from airtank.web import _pool
+
+    text = " ".join(HELP.split())
+    assert "does not open a browser unless --open" in text
+    for fact in (f"request bodies {webapp.MAX_BODY // 1000} kB", f"{webapp.MAX_UPLOAD // 1_000_000} MB)",
+                 f"at most {webapp.QUEUE_MAX} runs wait", f"at most {webapp.QUEUE_WAIT_S:g} s (then 503)",
+                 f"sweeps up to {webapp.MAX_WEB_SWEEP} cases", f"the last {webapp.KEEP_RUNS} runs",
+                 f"at most {webapp.KEEP_BYTES // 1_000_000} MB compressed together",
+                 f"{webapp.MAX_RUN_BYTES // 1_000_000} MB each"):
+        assert fact in text, fact
+    assert _pool.default_workers() in (1, 2)
+    code = ("import sys; from airtank.cli.main import main\n"
+            "try:\n    main(['serve', '--help'])\nexcept SystemExit:\n    pass\n"
+            "assert 'fastapi' not in sys.modules and 'uvicorn' not in sys.modules, 'heavy import'")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                       env={**os.environ, "COLUMNS": "200"})
+    assert r.returncode == 0, r.stderr
+    for opt in ("--workers", "--timeout", "--open"):
+        assert opt in r.stdout

@@ -284,3 +284,35 @@ def test_system_workflow_page_runs_the_example(context, app_url):
     assert pg.get_attribute("#dl-report", "href").endswith("/report.html")
     assert not errors, errors
     pg.close()
+
+
+def test_api_docs_load_offline_from_the_package(context, app_url):
+    """/docs is Swagger UI from the package: no request leaves the app, nothing breaks the CSP, and
+    "try it out" reaches the API (the page's token goes with it)."""
+    pg = context.new_page()
+    outside, errors = [], []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+
+    def only_local(route):
+        if route.request.url.startswith(app_url):
+            route.continue_()
+        else:
+            outside.append(route.request.url)
+            route.abort()
+
+    pg.route("**/*", only_local)
+    pg.goto(app_url + "/docs")
+    pg.wait_for_selector(".swagger-ui .opblock", timeout=30000)
+    assert pg.locator(".opblock-summary-path", has_text="/api/validate").count() >= 1
+    assert pg.locator(".opblock-summary-path", has_text="/api/fit/flow").count() == 1
+    # try GET /api/version from the page
+    op = pg.locator(".opblock-get", has=pg.locator(".opblock-summary-path", has_text="/api/version")).first
+    op.locator(".opblock-summary").click()
+    op.locator("button.try-out__btn").click()
+    op.locator("button.execute").click()
+    status = op.locator(".live-responses-table tbody .response-col_status").first
+    status.wait_for(timeout=20000)
+    assert status.text_content().strip().startswith("200")
+    assert not outside, outside
+    assert not errors, errors
+    pg.close()

@@ -21,10 +21,49 @@ from typing import Any
 
 from ..errors import AirtankError, InputError
 
-__all__ = ["CalcError", "catalogue", "find", "run_calc"]
+__all__ = ["EXAMPLES", "CalcError", "catalogue", "find", "run_calc"]
 
 _EXAMPLE = re.compile(r"e\.g\.\s*'([^']+)'")
 _OPT_IN_MSG = re.compile(r"'(--[A-Za-z0-9][A-Za-z0-9-]*)'")
+
+
+#: a complete example of every calculator: the values a form can run with as they are (the help
+#: texts' "e.g." values name one option each and may leave a required one out); each is run by
+#: tests/test_web_calc.py
+EXAMPLES: dict[str, dict[str, str]] = {
+    "size/general": {"demand": "150 scf", "dp": "1 bar"},
+    "size/dedicated": {"flow": "100 scfm", "duration": "2 min", "p_start": "7 bar(g)", "p_end": "5.5 bar(g)"},
+    "size/metered": {"flow": "100 scfm", "metered_flow": "40 scfm", "duration": "2 min", "p_start": "7 bar(g)",
+                     "p_end": "5.5 bar(g)"},
+    "size/bridging": {"flow": "100 scfm", "distance": "250 ft", "velocity": "25 ft/s", "dp": "1 bar"},
+    "size/cycle": {"capacity": "100 scfm", "dp": "1 bar", "load_time": "10 min", "unload_time": "10 min"},
+    "size/loadunload": {"capacity": "100 scfm", "demand": "60 scfm", "cycles": "30/h", "p_max": "8 bar(g)",
+                        "p_min": "7 bar(g)"},
+    "size/usable": {"volume": "1000 gal", "p_start": "110 psig", "p_end": "90 psig"},
+    "leak/decay": {"volume": "500 L", "p_start": "7 bar(g)", "p_end": "5 bar(g)", "duration": "5 min",
+                   "spc": "0.2 kW/scfm", "hours": "8760 h", "rate": "0.15 EUR/kWh", "ei": "0.2958 kg/kWh"},
+    "leak/timing": {"capacity": "100 scfm", "load_time": "20 s", "unload_time": "60 s", "spc": "0.2 kW/scfm",
+                    "hours": "8760 h", "rate": "0.15 EUR/kWh", "ei": "0.2958 kg/kWh"},
+    "leak/two-interval": {"reference_flow": "100 scfm", "volume": "500 L", "p_start1": "7 bar(g)",
+                          "p_end1": "6 bar(g)", "duration1": "60 s", "p_start2": "7 bar(g)", "p_end2": "6 bar(g)",
+                          "duration2": "30 s"},
+    "leak/orifice": {"diameter": "3 mm", "pressure": "100 psig", "spc": "0.2 kW/scfm", "hours": "8760 h",
+                     "rate": "0.15 EUR/kWh", "ei": "0.2958 kg/kWh"},
+    "leak/bag": {"diameter": "10 in", "height": "20 in", "fill_time": "12 s", "spc": "0.2 kW/scfm",
+                 "hours": "8760 h", "rate": "0.15 EUR/kWh", "ei": "0.2958 kg/kWh"},
+    "leak/cost": {"flow": "20 scfm", "spc": "0.1 kWh/Nm3", "hours": "8760 h", "rate": "0.15 EUR/kWh",
+                  "ei": "0.2958 kg/kWh"},
+    "energy/stored": {"volume": "500 L", "pressure": "300 bar(g)"},
+    "energy/usable": {"volume": "500 L", "p_start": "7 bar(g)"},
+    "energy/density": {"pressure": "300 bar(g)", "stress": "300 MPa", "material_density": "1600 kg/m3"},
+    "indicators": {"power": "75 kW", "flow": "12 Nm3/min", "pressure": "7 bar(g)", "hours": "6000 h",
+                   "rate": "0.15 EUR/kWh", "ei": "0.667 kg/kWh"},
+    "savings": {"power": "90 kW", "p_old": "7 bar(g)", "p_new": "6 bar(g)", "hours": "8760 h",
+                "rate": "0.15 EUR/kWh", "ei": "0.2958 kg/kWh"},
+    "cylinder": {"bore": "50 mm", "rod": "20 mm", "stroke": "200 mm", "p_extend": "6 bar(g)", "rate": "10/min",
+                 "dead_volume": "5 cm3", "spc": "0.2 kW/scfm", "hours": "8760 h", "rate_price": "0.15 EUR/kWh",
+                 "ei": "0.2958 kg/kWh"},
+}
 
 
 class CalcError(InputError):
@@ -43,16 +82,21 @@ def catalogue() -> list[dict[str, Any]]:
     out: list[dict[str, Any]] = []
     for calc in CALCULATORS:
         opts = []
+        example = EXAMPLES.get(calc.path.replace(" ", "/"), {})
         for o in calc.options:
             ex = _EXAMPLE.search(o.help)
+            if example:  # the placeholder of a field: its value in the complete example, else none
+                ex = None
+                shown = example.get(o.name)
             is_flag = o.type is bool
             opts.append({"name": o.name, "flag": o.cli_flag, "help": o.help, "flag_option": is_flag,
                          "default": (bool(o.default) if is_flag else (None if o.default is None else str(o.default))),
-                         "example": ex.group(1) if ex else None})
+                         "example": (shown if example else (ex.group(1) if ex else None))})
         path = calc.path.replace(" ", "/")
         out.append({"group": calc.group, "command": calc.command, "path": path, "id": path.replace("/", "-"),
                     "title": f"airtank {calc.path}", "help": _doc_first(calc.help),
-                    "group_help": _doc_first(GROUPS[calc.group]) if calc.group else "", "options": opts})
+                    "group_help": _doc_first(GROUPS[calc.group]) if calc.group else "", "options": opts,
+                    "example": dict(example)})
     out.sort(key=lambda c: c["group"] is None)  # the groups first (size, leak, energy), then the single commands
     return out
 

@@ -19,6 +19,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import math
 import tomllib
 from pathlib import Path
@@ -63,11 +64,32 @@ def _needs_files(text: str) -> bool:
     return bool(re.search(r"^\s*(csv|log|file|path)\s*=", text, re.MULTILINE))
 
 
+def _within_limits(data: dict[str, Any]) -> bool:
+    """A case the web app would run (sweeps and system runs have bounds: :func:`airtank.web.app._bound`)."""
+    if case_kind(data) not in ("sweep", "system"):
+        return True
+    from ..cases import parse_case
+    from ..errors import AirtankError
+    from .app import _bound
+
+    try:
+        _bound(parse_case(data))
+    except AirtankError:
+        return False
+    return True
+
+
 def examples_for(kind: str) -> list[str]:
-    """The example files of a workflow that run from their text alone (default first)."""
+    """The example files of a workflow that run from their text alone and within the web app's
+    limits (default first)."""
+    return list(_examples_for(kind))
+
+
+@functools.lru_cache(maxsize=16)
+def _examples_for(kind: str) -> tuple[str, ...]:
     d = examples_dir()
     if d is None:
-        return []
+        return ()
     out = []
     for p in sorted(d.glob("*.toml")):
         try:
@@ -75,13 +97,13 @@ def examples_for(kind: str) -> list[str]:
             data = tomllib.loads(text)
         except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
             continue
-        if case_kind(data) == kind and not _needs_files(text):
+        if case_kind(data) == kind and not _needs_files(text) and _within_limits(data):
             out.append(p.name)
     dflt = DEFAULT_EXAMPLE.get(kind)
     if dflt in out:
         out.remove(dflt)
         out.insert(0, dflt)
-    return out
+    return tuple(out)
 
 
 def example_text(kind: str, name: str | None) -> tuple[str, str]:

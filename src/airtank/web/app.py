@@ -393,7 +393,8 @@ def create_app(port: int | None = None, *, workers: int | None = None, timeout_s
     app = FastAPI(title="airtank", version=__version__,
                   description="Local web app and JSON API of airtank: run the valve–tank–valve engine "
                               "from a case (the same document as a TOML case file).  Quantities are "
-                              "strings with units; pressures say gauge or absolute ('7 bar(g)').")
+                              "strings with units; pressures say gauge or absolute ('7 bar(g)').",
+                  docs_url=None, redoc_url=None)  # /docs is served below from the package (no CDN)
     from ._pool import Busy, Pool, RunTimeout, WorkerFailed, default_workers
 
     pool = Pool(workers or default_workers(), queue=QUEUE_MAX, wait_s=QUEUE_WAIT_S, timeout_s=timeout_s)
@@ -477,6 +478,11 @@ def create_app(port: int | None = None, *, workers: int | None = None, timeout_s
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def index() -> HTMLResponse:
         return _page("index.html", **_engine_form())
+
+    @app.get("/docs", response_class=HTMLResponse, include_in_schema=False)
+    def docs() -> HTMLResponse:
+        """Swagger UI of the API, from ``static/swagger-ui/`` (swagger-ui-dist, Apache-2.0)."""
+        return _page("docs.html")
 
     @app.get("/calc", response_class=HTMLResponse, include_in_schema=False)
     def calc_page() -> HTMLResponse:

@@ -90,6 +90,22 @@ _ERR_TIMEOUT = {"description": "The run passed the time limit and was stopped (i
                 "content": {"application/json": {"schema": {"type": "object"}}}}
 
 
+_JSON_OBJ = {"application/json": {"schema": {"type": "object"}}}
+#: what the guard at the edge may answer on any route (airtank.web._guard)
+_ERR_EDGE: dict[int | str, dict[str, Any]] = {
+    400: {"description": "The body cannot be read (not UTF-8 JSON, a bad Content-Length)", "content": _JSON_OBJ},
+    403: {"description": "A cross-site request, or a post that is neither JSON nor carries the page's token",
+          "content": _JSON_OBJ},
+    413: {"description": "Request body too large", "content": _JSON_OBJ},
+    421: {"description": "The Host header does not name this machine (localhost or an IP address, the port "
+                         "served)", "content": _JSON_OBJ},
+}
+
+
+def _file(media: str) -> dict[str, Any]:
+    return {"description": f"the file ({media})", "content": {media: {"schema": {"type": "string"}}}}
+
+
 class _Store:
     """The kept runs: their files, compressed, the last :data:`KEEP_RUNS` and at most
     :data:`KEEP_BYTES` together (the oldest go first)."""
@@ -394,7 +410,8 @@ def create_app(port: int | None = None, *, workers: int | None = None, timeout_s
                   description="Local web app and JSON API of airtank: run the valve–tank–valve engine "
                               "from a case (the same document as a TOML case file).  Quantities are "
                               "strings with units; pressures say gauge or absolute ('7 bar(g)').",
-                  docs_url=None, redoc_url=None)  # /docs is served below from the package (no CDN)
+                  docs_url=None, redoc_url=None,  # /docs is served below from the package (no CDN)
+                  responses=_ERR_EDGE)
     from ._pool import Busy, Pool, RunTimeout, WorkerFailed, default_workers
 
     pool = Pool(workers or default_workers(), queue=QUEUE_MAX, wait_s=QUEUE_WAIT_S, timeout_s=timeout_s)
@@ -673,17 +690,17 @@ def create_app(port: int | None = None, *, workers: int | None = None, timeout_s
         return StreamingResponse(plain(), media_type=media, headers=headers)
 
     @app.get("/api/runs/{run_id}/results.json", summary="Download the results (JSON, SI)",
-             responses={404: _ERR_404})
+             responses={200: _file("application/json"), 404: _ERR_404})
     def results_json(run_id: str, request: Request) -> Response:
         return _download(run_id, "results.json", "application/json", request)
 
     @app.get("/api/runs/{run_id}/series.csv", summary="Download the time series (CSV)",
-             responses={404: _ERR_404})
+             responses={200: _file("text/csv"), 404: _ERR_404})
     def series(run_id: str, request: Request) -> Response:
         return _download(run_id, "series.csv", "text/csv", request)
 
     @app.get("/api/runs/{run_id}/report.html", summary="Download the self-contained HTML report",
-             responses={404: _ERR_404})
+             responses={200: _file("text/html"), 404: _ERR_404})
     def report(run_id: str, request: Request, inline: bool = False) -> Response:
         """The report; ``?inline=true`` shows it in the page instead of downloading it."""
         return _download(run_id, "report.html", "text/html", request, inline=inline)
@@ -729,12 +746,13 @@ def create_app(port: int | None = None, *, workers: int | None = None, timeout_s
         return _page("case.html")
 
     @app.get("/api/runs/{run_id}/case.toml", summary="Download the case of a run as a TOML case file",
-             responses={404: _ERR_404})
+             responses={200: _file("application/toml"), 404: _ERR_404})
     def run_toml(run_id: str, request: Request) -> Response:
         return _download(run_id, "case.toml", "application/toml", request)
 
     @app.post("/api/case/toml", summary="Write a case as a TOML case file (the page's 'save case')",
-              response_class=PlainTextResponse, responses={422: _ERR_422, 413: _ERR_413})
+              response_class=PlainTextResponse, responses={200: _file("application/toml"), 422: _ERR_422,
+                                                           413: _ERR_413})
     def to_toml(case: EngineCaseIn) -> PlainTextResponse:
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
         check_data(data)

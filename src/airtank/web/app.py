@@ -12,12 +12,21 @@ live and runs it through the case API; ``/fit`` uploads a tank log and fits C, b
 its report.  The pages only talk to the JSON API under
 ``/api/`` (OpenAPI schema at ``/openapi.json``, docs at ``/docs``); the case JSON is the
 same document as a TOML case file.  Everything is served locally: plotly.js comes from
-the installed plotly package, so the app works offline.
+the installed plotly package and Swagger UI from ``static/swagger-ui/``, so the app works offline.
 
-Limits: request bodies above :data:`MAX_BODY` bytes get 413; a run is bounded by the
-schema (at most 20 steps, 5000 points per step) and by :data:`RUN_TIMEOUT_S`; at most
-:data:`MAX_CONCURRENT` runs at a time; the last :data:`KEEP_RUNS` results are kept for
-download.  Bad input gives 422 with ``detail[0].param`` = the case key (``"tank.p0"``).
+Safety (issue 15, :mod:`airtank.web._guard`): the ``Host`` must name this machine (421),
+posts need JSON or the page's token and no foreign origin (403), bodies are bounded on the
+bytes read (413), every response has a strict Content-Security-Policy and the other browser
+headers; a request never names a file of the server (side files come with it, see
+:class:`CaseFileIn`); input is bounded before any parser sees it, so no input gives a 5xx.
+
+Limits: request bodies above :data:`MAX_BODY` bytes (:data:`MAX_UPLOAD` for logs and case
+files with side files) get 413; runs and fits execute in worker processes
+(:mod:`airtank.web._pool`, ``create_app(workers=...)``), each stopped after ``timeout_s``
+(504); at most :data:`QUEUE_MAX` wait, each at most :data:`QUEUE_WAIT_S` s (429/503); the
+last :data:`KEEP_RUNS` runs are kept for download, compressed, at most :data:`KEEP_BYTES`
+together and :data:`MAX_RUN_BYTES` each.  Bad input gives 422 with ``detail[0].param`` = the
+case key (``"tank.p0"``).
 
 >>> from fastapi.testclient import TestClient
 >>> c = TestClient(create_app())

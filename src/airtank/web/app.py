@@ -12,12 +12,21 @@ live and runs it through the case API; ``/fit`` uploads a tank log and fits C, b
 its report.  The pages only talk to the JSON API under
 ``/api/`` (OpenAPI schema at ``/openapi.json``, docs at ``/docs``); the case JSON is the
 same document as a TOML case file.  Everything is served locally: plotly.js comes from
-the installed plotly package, so the app works offline.
+the installed plotly package and Swagger UI from ``static/swagger-ui/``, so the app works offline.
 
-Limits: request bodies above :data:`MAX_BODY` bytes get 413; a run is bounded by the
-schema (at most 20 steps, 5000 points per step) and by :data:`RUN_TIMEOUT_S`; at most
-:data:`MAX_CONCURRENT` runs at a time; the last :data:`KEEP_RUNS` results are kept for
-download.  Bad input gives 422 with ``detail[0].param`` = the case key (``"tank.p0"``).
+Safety (issue 15, :mod:`airtank.web._guard`): the ``Host`` must name this machine (421),
+posts need JSON or the page's token and no foreign origin (403), bodies are bounded on the
+bytes read (413), every response has a strict Content-Security-Policy and the other browser
+headers; a request never names a file of the server (side files come with it, see
+:class:`CaseFileIn`); input is bounded before any parser sees it, so no input gives a 5xx.
+
+Limits: request bodies above :data:`MAX_BODY` bytes (:data:`MAX_UPLOAD` for logs and case
+files with side files) get 413; runs and fits execute in worker processes
+(:mod:`airtank.web._pool`, ``create_app(workers=...)``), each stopped after ``timeout_s``
+(504); at most :data:`QUEUE_MAX` wait, each at most :data:`QUEUE_WAIT_S` s (429/503); the
+last :data:`KEEP_RUNS` runs are kept for download, compressed, at most :data:`KEEP_BYTES`
+together and :data:`MAX_RUN_BYTES` each.  Bad input gives 422 with ``detail[0].param`` = the
+case key (``"tank.p0"``).
 
 >>> from fastapi.testclient import TestClient
 >>> c = TestClient(create_app())
@@ -30,7 +39,10 @@ download.  Bad input gives 422 with ``detail[0].param`` = the case key (``"tank.
 from __future__ import annotations
 
 import asyncio
-import json
+import functools
+import gzip
+import io
+import secrets
 import threading
 import uuid
 from collections import OrderedDict
@@ -39,7 +51,14 @@ from typing import Annotated, Any, Literal
 
 from fastapi import FastAPI, File, Form, Request, UploadFile
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, PlainTextResponse, Response
+from fastapi.responses import (
+    FileResponse,
+    HTMLResponse,
+    JSONResponse,
+    PlainTextResponse,
+    Response,
+    StreamingResponse,
+)
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -48,15 +67,20 @@ from ..cases._toml import case_to_toml
 from ..cases.schema import EngineCaseIn
 from ..errors import AirtankError, InputError
 from ..sim import thermal as _thermal
+from ._guard import REPORT_CSP, Guard, check_data, check_text_depth
 
-__all__ = ["KEEP_RUNS", "MAX_BODY", "MAX_CONCURRENT", "MAX_UPLOAD", "MAX_WEB_SWEEP", "RUN_TIMEOUT_S",
-           "create_app"]
+__all__ = ["CHECK_TIMEOUT_S", "KEEP_BYTES", "KEEP_RUNS", "MAX_BODY", "MAX_RUN_BYTES", "MAX_UPLOAD",
+           "MAX_WEB_SWEEP", "QUEUE_MAX", "QUEUE_WAIT_S", "RUN_TIMEOUT_S", "create_app"]
 
 MAX_BODY = 256_000
-MAX_UPLOAD = 4_000_000  #: measurement logs (POST /api/fit/...)
-RUN_TIMEOUT_S = 60.0
-MAX_CONCURRENT = 1  # the gas backends (CoolProp states) are shared
-KEEP_RUNS = 32
+MAX_UPLOAD = 4_000_000  #: measurement logs (POST /api/fit/...) and case files with their side files
+RUN_TIMEOUT_S = 60.0  #: a run or fit past this is stopped (its worker killed): airtank serve --timeout
+CHECK_TIMEOUT_S = 30.0  #: validation and calculators (threads, beside the workers)
+QUEUE_MAX = 8  #: runs waiting for a worker; more: 429
+QUEUE_WAIT_S = 30.0  #: a run that waited this long for a worker: 503
+KEEP_RUNS = 32  #: runs kept for download, and at most KEEP_BYTES (compressed) together
+KEEP_BYTES = 256_000_000
+MAX_RUN_BYTES = 32_000_000  #: the kept files of one run (compressed); past it the series and report are not kept
 
 _HERE = Path(__file__).parent
 
@@ -68,6 +92,64 @@ _ERR_404 = {"description": "Unknown run id (runs are kept in memory, the last 32
 _ERR_404C = {"description": "Unknown calculator (GET /api/calc lists them)",
              "content": {"application/json": {"schema": {"type": "object"}}}}
 _ERR_413 = {"description": "Request body too large", "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_BUSY = {"description": "Every worker is busy: 429 the queue is full, 503 no worker within the wait limit "
+                            "(Retry-After says when to try again)",
+             "content": {"application/json": {"schema": {"type": "object"}}}}
+_ERR_TIMEOUT = {"description": "The run passed the time limit and was stopped (its worker killed)",
+                "content": {"application/json": {"schema": {"type": "object"}}}}
+
+
+_JSON_OBJ = {"application/json": {"schema": {"type": "object"}}}
+#: what the guard at the edge may answer on any route (airtank.web._guard)
+_ERR_EDGE: dict[int | str, dict[str, Any]] = {
+    400: {"description": "The body cannot be read (not UTF-8 JSON, a bad Content-Length)", "content": _JSON_OBJ},
+    403: {"description": "A cross-site request, or a post that is neither JSON nor carries the page's token",
+          "content": _JSON_OBJ},
+    413: {"description": "Request body too large", "content": _JSON_OBJ},
+    421: {"description": "The Host header does not name this machine (localhost or an IP address, the port "
+                         "served)", "content": _JSON_OBJ},
+}
+
+
+def _file(media: str) -> dict[str, Any]:
+    return {"description": f"the file ({media})", "content": {media: {"schema": {"type": "string"}}}}
+
+
+class _Store:
+    """The kept runs: their files, compressed, the last :data:`KEEP_RUNS` and at most
+    :data:`KEEP_BYTES` together (the oldest go first)."""
+
+    def __init__(self) -> None:
+        self._runs: OrderedDict[str, dict[str, Any]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    @staticmethod
+    def _size(files: dict[str, Any]) -> int:
+        return sum(len(v) if isinstance(v, bytes) else sum(len(x) for x in v if x) for v in files.values())
+
+    def add(self, kept: dict[str, Any]) -> str:
+        rid = uuid.uuid4().hex[:12]
+        with self._lock:
+            self._runs[rid] = kept["files"]
+            while len(self._runs) > KEEP_RUNS or (len(self._runs) > 1 and self.bytes() > KEEP_BYTES):
+                self._runs.popitem(last=False)
+        return rid
+
+    def bytes(self) -> int:
+        return sum(self._size(f) for f in self._runs.values())
+
+    def get(self, rid: str) -> dict[str, Any] | None:
+        with self._lock:
+            return self._runs.get(rid)
+
+    def links(self, rid: str) -> dict[str, str]:
+        base = f"/api/runs/{rid}"
+        names = {"json": "results.json", "csv": "series.csv", "report": "report.html", "toml": "case.toml"}
+        files = self.get(rid) or {}
+        return {k: f"{base}/{n}" for k, n in names.items() if n in files}
+
+    def __len__(self) -> int:
+        return len(self._runs)
 
 
 MAX_WEB_SWEEP = 5_000  #: cases of a sweep run from the web app (bigger: airtank sweep)
@@ -111,12 +193,39 @@ def _bound(case: Any) -> None:
                              "'airtank system CASE'", param="simulation.duration")
 
 
+_FILE_NAME = r"^[A-Za-z0-9][A-Za-z0-9._ -]{0,99}$"
+
+
 class CaseFileIn(BaseModel):
-    """A TOML case file of any kind, as text."""
+    """A TOML case file of any kind, as text, with the side files it names (``[fit] log``,
+    ``[[demand]] csv``): the app opens no file of its own machine for a request."""
 
     model_config = ConfigDict(extra="forbid")
     toml: str = Field(..., max_length=MAX_BODY)
     name: str | None = Field(None, max_length=200, description="file name (for messages)")
+    files: dict[Annotated[str, Field(pattern=_FILE_NAME)], Annotated[str, Field(max_length=MAX_UPLOAD)]] = Field(
+        default_factory=dict, max_length=8,
+        description="side files by the name the case gives them: the text of a CSV log or demand profile, "
+                    "or 'base64:' and the base64 of a binary file (.xlsx)",
+        examples=[{"run.csv": "t [s],p [bar(a)]\n0,8\n1,6.5\n"}])
+
+    def side_files(self) -> dict[str, bytes]:
+        """The side files as bytes (a bad base64 text is refused with the file named)."""
+        import base64
+        import binascii
+
+        out: dict[str, bytes] = {}
+        for k, v in self.files.items():
+            if v.startswith("base64:"):
+                try:
+                    out[k] = base64.b64decode(v[7:], validate=True)
+                except (binascii.Error, ValueError):
+                    raise InputError(f"files.{k}: not valid base64 after 'base64:'", param=f"files.{k}") from None
+            else:
+                out[k] = v.encode("utf-8")
+        if sum(map(len, out.values())) > MAX_UPLOAD:
+            raise InputError(f"files: more than {MAX_UPLOAD // 1_000_000} MB of side files", param="files")
+        return out
 
 
 class CalcIn(BaseModel):
@@ -169,6 +278,21 @@ def _plotly_js() -> Path:
     import plotly
 
     return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+
+
+@functools.lru_cache(maxsize=1)
+def _plotly_style_ids() -> tuple[str, ...]:
+    """The ids of the ``<style>`` blocks plotly.js injects unless an element with that id exists
+    (the MapLibre CSS: the app draws no maps): the pages hold an empty placeholder of each, so
+    the strict CSP has nothing to block."""
+    import re
+
+    try:
+        js = _plotly_js().read_text(encoding="utf-8", errors="replace")
+    except OSError:  # pragma: no cover - plotly is a dependency of the web app
+        return ()
+    pat = r'getElementById\("([0-9A-Za-z_-]{8,80})"\)\)\{var \w+=document\.createElement\("style"\)'
+    return tuple(dict.fromkeys(re.findall(pat, js)))
 
 
 _SKIP_SUMMARY = ("series", "table", "inputs", "assumptions", "reference", "case", "warnings")
@@ -241,31 +365,105 @@ def validate_fields(data: dict[str, Any]) -> list[dict[str, Any]]:
     return errors
 
 
-def create_app() -> FastAPI:
-    """Build the FastAPI application (``uvicorn.run(create_app())``)."""
+def _parser_exceptions() -> tuple[type[Exception], ...]:
+    """What a unit or TOML parser may raise on bad text besides InputError (pint's tokenizer
+    raises :class:`tokenize.TokenError` on an unbalanced bracket)."""
+    import tokenize
+
+    out: list[type[Exception]] = [tokenize.TokenError, RecursionError, OverflowError]
+    try:
+        import pint
+
+        out.append(pint.errors.PintError)
+    except ImportError:  # pragma: no cover - pint is a dependency
+        pass
+    return tuple(out)
+
+
+def _text_case(text: str, name: str, files: dict[str, bytes] | None = None) -> Any:
+    """A TOML case text received by the app, bounded (depth, value lengths) and validated; its
+    side files are those sent with it (``files``), never paths of this machine."""
+    from ..cases import parse_case
+    from ..cases._toml import parse_toml
+
+    check_text_depth(text)
+    data = parse_toml(text, name)
+    check_data(data)
+    return parse_case(data, source=name, text=text, files=files or {})
+
+
+def _toml_data(text: str, name: str) -> dict[str, Any]:
+    from ..cases._toml import parse_toml
+
+    check_text_depth(text)
+    data = parse_toml(text, name)
+    check_data(data)
+    return data
+
+
+def create_app(port: int | None = None, *, workers: int | None = None, timeout_s: float = RUN_TIMEOUT_S,
+               token_required: bool | None = None) -> FastAPI:
+    """Build the FastAPI application (``uvicorn.run(create_app(port=8000))``).
+
+    ``workers``: the worker processes of the runs and fits (default 1 on one core, else 2);
+    ``timeout_s``: the time limit of a run, past which its worker is killed.
+
+    ``port`` is the port served: the ``Host`` header must carry it.  None: the app is used
+    in-process (a TestClient), any port of this machine's names and TestClient's
+    ``testserver`` are accepted, and uploads (non-JSON posts) need the token only if
+    ``token_required`` says so (the default: when a port is served).  Cross-site origins are
+    refused either way."""
     from .. import __version__
 
     app = FastAPI(title="airtank", version=__version__,
                   description="Local web app and JSON API of airtank: run the valve–tank–valve engine "
                               "from a case (the same document as a TOML case file).  Quantities are "
-                              "strings with units; pressures say gauge or absolute ('7 bar(g)').")
-    runs: OrderedDict[str, Any] = OrderedDict()
-    lock = threading.Lock()
-    sem = asyncio.Semaphore(MAX_CONCURRENT)
+                              "strings with units; pressures say gauge or absolute ('7 bar(g)').",
+                  docs_url=None, redoc_url=None,  # /docs is served below from the package (no CDN)
+                  responses=_ERR_EDGE)
+    from ._pool import Busy, Pool, RunTimeout, WorkerFailed, default_workers
 
-    @app.middleware("http")
-    async def _limit_body(request: Request, call_next: Any) -> Any:
-        cl = request.headers.get("content-length")
-        if cl is not None:
-            try:
-                n = int(cl)
-            except ValueError:
-                return JSONResponse(status_code=400, content={"detail": [_detail("body", "bad Content-Length")]})
-            limit = MAX_UPLOAD if request.url.path.startswith("/api/fit/") else MAX_BODY
-            if n > limit:
-                return JSONResponse(status_code=413, content={"detail": [_detail(
-                    "body", f"request body of {n} bytes is larger than the limit of {limit} bytes")]})
-        return await call_next(request)
+    pool = Pool(workers or default_workers(), queue=QUEUE_MAX, wait_s=QUEUE_WAIT_S, timeout_s=timeout_s)
+    app.state.pool = pool
+    app.router.on_startup.append(pool.prestart)
+    app.router.on_shutdown.append(pool.close)
+    store = _Store()
+    app.state.runs = store
+    checks = asyncio.Semaphore(4)  # validation in threads: bounded, never behind a run
+    token = secrets.token_urlsafe(24)
+
+    async def _work(job: str, *args: Any, what: str, fix: str) -> Any:
+        """Run ``job`` in a worker; busy, timed out or failed: the JSON answer saying what to change."""
+        try:
+            return await pool.submit(job, *args)
+        except Busy as exc:
+            return JSONResponse(status_code=exc.status, headers={"Retry-After": "5"},
+                                content={"detail": [_detail("case", exc.message, "busy")]})
+        except RunTimeout:
+            return JSONResponse(status_code=504, content={"detail": [_detail(
+                "case", f"the {what} did not finish within the web app's limit of {pool.timeout_s:g} s and was "
+                        f"stopped: {fix} (or start the app with a longer --timeout)", "timeout")]})
+        except WorkerFailed as exc:
+            return JSONResponse(status_code=503, content={"detail": [_detail(
+                "case", f"the {what} stopped its worker ({exc}): {fix}", "worker_failed")]})
+        except (OSError, RuntimeError, AssertionError) as exc:  # no worker could be started
+            return JSONResponse(status_code=503, content={"detail": [_detail(
+                "case", f"no worker process could be started ({type(exc).__name__}): {fix}", "worker_failed")]})
+    app.state.token = token
+    app.add_middleware(Guard, token=token, port=port, max_body=MAX_BODY, max_upload=MAX_UPLOAD,
+                       upload_prefixes=("/api/fit/", "/api/case/run", "/api/case/check"),
+                       token_required=port is not None if token_required is None else token_required,
+                       case_paths=frozenset({"/api/validate", "/api/run", "/api/case/toml"}))
+
+    async def _unreadable(request: Request, exc: Exception) -> JSONResponse:
+        """A parser failed on a value in a way it should have worded (a bug to report, not a 500)."""
+        what = "a value is nested too deeply" if isinstance(exc, RecursionError) else \
+            f"a value could not be read ({type(exc).__name__})"
+        return JSONResponse(status_code=422, content={"detail": [_detail(
+            "body", f"{what}: check the units and brackets of the values (e.g. '10 L', 'C=1 dm3/(s*bar)')")]})
+
+    for exc_type in _parser_exceptions():
+        app.add_exception_handler(exc_type, _unreadable)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
@@ -293,18 +491,24 @@ def create_app() -> FastAPI:
 
     app.mount("/static", StaticFiles(directory=_HERE / "static"), name="static")
 
+    import jinja2
+
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
+
+    def _page(name: str, status_code: int = 200, **ctx: Any) -> HTMLResponse:
+        """A page of the app (autoescaped: whatever it echoes is text, not markup)."""
+        return HTMLResponse(env.get_template(name).render(version=__version__, token=token,
+                                                          plotly_style_ids=_plotly_style_ids(), **ctx),
+                            status_code=status_code)
+
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def index() -> HTMLResponse:
-        import jinja2
+        return _page("index.html", **_engine_form())
 
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("index.html").render(version=__version__, **_engine_form()))
-
-    def _page(name: str, **ctx: Any) -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template(name).render(version=__version__, **ctx))
+    @app.get("/docs", response_class=HTMLResponse, include_in_schema=False)
+    def docs() -> HTMLResponse:
+        """Swagger UI of the API, from ``static/swagger-ui/`` (swagger-ui-dist, Apache-2.0)."""
+        return _page("docs.html")
 
     @app.get("/calc", response_class=HTMLResponse, include_in_schema=False)
     def calc_page() -> HTMLResponse:
@@ -323,17 +527,18 @@ def create_app() -> FastAPI:
 
         from ._calc import CalcError, find, run_calc
 
+        check_data(body.options)
         if find(group, command) is None:
             name = f"{group} {command}" if group else command
             return JSONResponse(status_code=404, content={"detail": [_detail(
                 "command", f"no calculator 'airtank {name}': see GET /api/calc")]})
         try:
-            async with sem:  # --gas real shares the CoolProp states with the engine runs
+            async with checks:  # closed forms and small solves: threads, beside the runs' workers
                 try:
                     return await asyncio.wait_for(run_in_threadpool(run_calc, group, command, body.options, body.units),
-                                                  RUN_TIMEOUT_S)
+                                                  CHECK_TIMEOUT_S)
                 except TimeoutError:
-                    raise CalcError(f"the calculator did not finish within {RUN_TIMEOUT_S:g} s",
+                    raise CalcError(f"the calculator did not finish within {CHECK_TIMEOUT_S:g} s",
                                     param="body") from None
         except CalcError as exc:
             param = exc.param or "body"
@@ -362,9 +567,8 @@ def create_app() -> FastAPI:
         from ._workflow import TITLES, WORKFLOW_KINDS
 
         if kind not in WORKFLOW_KINDS:
-            return HTMLResponse(f"<h1>404</h1><p>no workflow page {kind!r}: try "
-                                + ", ".join(f'<a href="/workflow/{k}">{k}</a>' for k in WORKFLOW_KINDS) + "</p>",
-                                status_code=404)
+            return _page("404.html", status_code=404, what=f"no workflow page {kind[:100]!r}",
+                         links=[(f"/workflow/{k}", k) for k in WORKFLOW_KINDS])
         return _page("workflow.html", kind=kind, title=TITLES[kind])
 
     @app.get("/api/workflow/{kind}", summary="The form of a workflow, generated from its example case file",
@@ -379,18 +583,15 @@ def create_app() -> FastAPI:
             return JSONResponse(status_code=404, content={"detail": [_detail(
                 "kind", f"no workflow {kind!r}: one of {', '.join(WORKFLOW_KINDS)}")]})
         name, text = example_text(kind, example)
-        from ..cases._toml import parse_toml
-
         return {"kind": kind, "title": TITLES[kind], "examples": examples_for(kind), "example": name,
-                "toml": text, "form": form_from_case(parse_toml(text, name))}
+                "toml": text, "form": form_from_case(_toml_data(text, name))}
 
     @app.post("/api/workflow/form", summary="Read a TOML case file into a workflow form (the page's 'load')",
               responses={422: _ERR_422, 413: _ERR_413})
     def workflow_load(body: CaseFileIn) -> dict[str, Any]:
-        from ..cases._toml import parse_toml
         from ._workflow import case_kind, form_from_case
 
-        data = parse_toml(body.toml, Path(body.name or "case.toml").name or "case.toml")
+        data = _toml_data(body.toml, Path(body.name or "case.toml").name or "case.toml")
         return {"kind": case_kind(data), "toml": body.toml, "form": form_from_case(data)}
 
     @app.post("/api/workflow/toml", summary="Assemble the fields of a workflow form into a TOML case file",
@@ -400,15 +601,17 @@ def create_app() -> FastAPI:
         naming its key.  Check the case with ``/api/case/check``, run it with ``/api/case/run``."""
         from ._workflow import assemble
 
-        data = assemble([f.model_dump() for f in body.fields])
+        fields = [f.model_dump() for f in body.fields]
+        for f in fields:
+            if f["type"] in ("array", "toml") and isinstance(f["value"], str):
+                check_text_depth(f["value"], "fields")
+        data = assemble(fields)
+        check_data(data)
         return {"toml": case_to_toml(data), "case": data}
 
     @app.get("/fit", response_class=HTMLResponse, include_in_schema=False)
     def fit_page() -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("fit.html").render(version=__version__, **_fit_form()))
+        return _page("fit.html", **_fit_form())
 
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js() -> FileResponse:
@@ -434,6 +637,7 @@ def create_app() -> FastAPI:
         from ..cases import parse_case
 
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        check_data(data)
         errors = validate_fields(data)
         plan = None
         if not errors:
@@ -441,160 +645,126 @@ def create_app() -> FastAPI:
         return {"valid": not errors, "errors": errors, "plan": plan}
 
     @app.post("/api/run", summary="Run a case with the engine",
-              responses={422: _ERR_422, 413: _ERR_413})
-    async def run(case: EngineCaseIn) -> dict[str, Any]:
-        """Runs the case (the same document as a TOML case file) and returns the results in SI
-        (units in the keys), the plotly figure, and links to download JSON, CSV and the report."""
-        from starlette.concurrency import run_in_threadpool
-
-        from ..cases import parse_case, run_case
+              responses={422: _ERR_422, 413: _ERR_413, 429: _ERR_BUSY, 503: _ERR_BUSY, 504: _ERR_TIMEOUT})
+    async def run(case: EngineCaseIn) -> Any:
+        """Runs the case (the same document as a TOML case file) in a worker process and returns
+        the results in SI (units in the keys), the plotly figure, and links to download JSON, CSV
+        and the report."""
+        from ..cases import parse_case
 
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
-        c = parse_case(data)
-        c.text = case_to_toml(data)
-        async with sem:
-            try:
-                res = await asyncio.wait_for(run_in_threadpool(run_case, c), RUN_TIMEOUT_S)
-            except TimeoutError:
-                raise InputError(f"the run did not finish within the web app's limit of {RUN_TIMEOUT_S:g} s: "
-                                 "use fewer points or a stop pressure (until), or run it with "
-                                 "'airtank run CASE.toml'", param="case") from None
-        rid = uuid.uuid4().hex[:12]
-        with lock:
-            runs[rid] = res
-            while len(runs) > KEEP_RUNS:
-                runs.popitem(last=False)
-        from .._json import to_jsonable
-        from ..report.figures import figures_for
+        check_data(data)
+        parse_case(data)  # the input errors at once, before waiting for a worker
+        kept = await _work("run_engine", data, MAX_RUN_BYTES, what="run",
+                           fix="use fewer points or a stop pressure (until), or run it with 'airtank run CASE.toml'")
+        if isinstance(kept, JSONResponse):
+            return kept
+        rid = store.add(kept)
+        return {"run_id": rid, **kept["response"], "links": store.links(rid), "notes": kept["notes"]}
 
-        figs = [json.loads(f.to_json()) for _, f in figures_for(res)]
-        body = to_jsonable(res.to_dict(series=True))
-        base = f"/api/runs/{rid}"
-        return {"run_id": rid, **body, "figure": figs[0] if figs else None,
-                "links": {"json": f"{base}/results.json", "csv": f"{base}/series.csv",
-                          "report": f"{base}/report.html", "toml": f"{base}/case.toml"}}
+    def _missing(rid: str, name: str = "") -> JSONResponse:
+        what = f"no {name} kept for run {rid[:40]!r}" if name else f"no run {rid[:40]!r}"
+        return JSONResponse(status_code=404, content={"detail": [_detail("run_id", f"{what} (the app keeps the "
+                            f"last {KEEP_RUNS} runs, at most {KEEP_BYTES // 1_000_000} MB, in memory)")]})
 
-    def _get(rid: str) -> Any:
-        with lock:
-            res = runs.get(rid)
-        if res is None:
-            return None
-        return res
+    def _download(rid: str, name: str, media: str, request: Request, inline: bool = False) -> Response:
+        files = store.get(rid)
+        if files is None or name not in files:
+            return _missing(rid, name if files is not None else "")
+        disp = "inline" if inline else "attachment"
+        headers = {"Content-Disposition": f'{disp}; filename="{name}"'}
+        blob = files[name]
+        if name == "report.html":  # streamed: the kept page around the installed plotly.js
+            head, tail = blob
+            headers.update({"Content-Security-Policy": REPORT_CSP, "X-Frame-Options": "SAMEORIGIN"})
 
-    def _missing(rid: str) -> JSONResponse:
-        return JSONResponse(status_code=404, content={"detail": [_detail("run_id", f"no run {rid!r} (the app keeps "
-                                                                          f"the last {KEEP_RUNS} runs in memory)")]})
+            def parts() -> Any:
+                yield gzip.decompress(head)
+                if tail is not None:
+                    with _plotly_js().open("rb") as fh:
+                        while chunk := fh.read(1 << 20):
+                            yield chunk
+                    yield gzip.decompress(tail)
+
+            return StreamingResponse(parts(), media_type="text/html; charset=utf-8", headers=headers)
+        if "gzip" in request.headers.get("accept-encoding", ""):
+            headers["Content-Encoding"] = "gzip"
+            return Response(blob, media_type=media, headers=headers)
+
+        def plain() -> Any:
+            with gzip.GzipFile(fileobj=io.BytesIO(blob)) as fh:
+                while chunk := fh.read(1 << 20):
+                    yield chunk
+
+        return StreamingResponse(plain(), media_type=media, headers=headers)
 
     @app.get("/api/runs/{run_id}/results.json", summary="Download the results (JSON, SI)",
-             responses={404: _ERR_404})
-    def results_json(run_id: str) -> Response:
-        from ..report import results_json as rj
-
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        return Response(rj(res), media_type="application/json",
-                        headers={"Content-Disposition": 'attachment; filename="results.json"'})
+             responses={200: _file("application/json"), 404: _ERR_404})
+    def results_json(run_id: str, request: Request) -> Response:
+        return _download(run_id, "results.json", "application/json", request)
 
     @app.get("/api/runs/{run_id}/series.csv", summary="Download the time series (CSV)",
-             responses={404: _ERR_404})
-    def series(run_id: str) -> Response:
-        from ..report import series_csv
-
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        return Response(series_csv(res) or "", media_type="text/csv",
-                        headers={"Content-Disposition": 'attachment; filename="series.csv"'})
+             responses={200: _file("text/csv"), 404: _ERR_404})
+    def series(run_id: str, request: Request) -> Response:
+        return _download(run_id, "series.csv", "text/csv", request)
 
     @app.get("/api/runs/{run_id}/report.html", summary="Download the self-contained HTML report",
-             responses={404: _ERR_404})
-    def report(run_id: str, inline: bool = False) -> Response:
+             responses={200: _file("text/html"), 404: _ERR_404})
+    def report(run_id: str, request: Request, inline: bool = False) -> Response:
         """The report; ``?inline=true`` shows it in the page instead of downloading it."""
-        from ..report import render_html
-
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        disp = "inline" if inline else "attachment"
-        return HTMLResponse(render_html(res, links=False),
-                            headers={"Content-Disposition": f'{disp}; filename="report.html"'})
+        return _download(run_id, "report.html", "text/html", request, inline=inline)
 
     @app.post("/api/case/run", summary="Run a TOML case file of any kind (engine, system, vehicle, apps, sweep)",
-              responses={422: _ERR_422, 413: _ERR_413})
-    async def run_toml_case(body: CaseFileIn) -> dict[str, Any]:
-        """Validates and runs the case like ``airtank run``; returns the summary (SI) and the
-        links to the report, results.json and series.csv.  Bounded: sweeps up to
-        :data:`MAX_WEB_SWEEP` cases, runs up to :data:`RUN_TIMEOUT_S` seconds."""
-        from starlette.concurrency import run_in_threadpool
-
-        from ..cases import loads_case, run_case
-
+              responses={422: _ERR_422, 413: _ERR_413, 429: _ERR_BUSY, 503: _ERR_BUSY, 504: _ERR_TIMEOUT})
+    async def run_toml_case(body: CaseFileIn) -> Any:
+        """Validates and runs the case like ``airtank run`` in a worker process, with the side files
+        sent with it (``files``); returns the summary (SI) and the links to the report,
+        results.json and series.csv.  Bounded: sweeps up to :data:`MAX_WEB_SWEEP` cases, runs up
+        to the app's time limit (``airtank serve --timeout``)."""
         name = Path(body.name or "case.toml").name or "case.toml"
-        c = loads_case(body.toml, name)
-        _bound(c)
-        async with sem:
-            try:
-                res = await asyncio.wait_for(run_in_threadpool(run_case, c), RUN_TIMEOUT_S)
-            except TimeoutError:
-                raise InputError(f"the run did not finish within the web app's limit of {RUN_TIMEOUT_S:g} s: "
-                                 f"run it with 'airtank run {name} --out DIR'", param="case") from None
-        rid = uuid.uuid4().hex[:12]
-        with lock:
-            runs[rid] = res
-            while len(runs) > KEEP_RUNS:
-                runs.popitem(last=False)
-        from .._json import to_jsonable
-        from ..report import series_csv
-
-        base = f"/api/runs/{rid}"
-        links = {"json": f"{base}/results.json", "report": f"{base}/report.html", "toml": f"{base}/case.toml"}
-        if series_csv(res) is not None:
-            links["csv"] = f"{base}/series.csv"
-        return {"run_id": rid, "kind": res.kind, "title": res.case.title, "elapsed_s": res.elapsed_s,
-                "assumptions": to_jsonable(res.case.describe()["assumptions"]), "links": links,
-                "summary": _summary(to_jsonable(res.to_dict(series=False)["result"]))}
+        kept = await _work("run_text", body.toml, name, body.side_files(), MAX_RUN_BYTES, _bound, what="run",
+                           fix=f"run it with 'airtank run {name} --out DIR'")
+        if isinstance(kept, JSONResponse):
+            return kept
+        rid = store.add(kept)
+        links = store.links(rid)
+        return {"run_id": rid, **kept["response"], "links": links, "notes": kept["notes"]}
 
     @app.post("/api/case/check", summary="Check a TOML case file of any kind without running it (airtank check)",
               responses={422: _ERR_422, 413: _ERR_413})
     async def check_toml_case(body: CaseFileIn) -> dict[str, Any]:
         """Validates the case like ``airtank check`` (brake, recovery and CAES cases run their fast
         model to check it) and the web app's bounds: ``{"valid": true, "kind", "title"}``, or 422
-        with ``detail[0].param`` = the case key and the message with its line."""
+        with ``detail[0].param`` = the case key and the message with its line.  It does not wait
+        for the workers of the runs."""
         from starlette.concurrency import run_in_threadpool
 
-        from ..cases import loads_case
-
         name = Path(body.name or "case.toml").name or "case.toml"
-        async with sem:
+        async with checks:
             try:
-                c = await asyncio.wait_for(run_in_threadpool(loads_case, body.toml, name), RUN_TIMEOUT_S)
+                c = await asyncio.wait_for(run_in_threadpool(_text_case, body.toml, name, body.side_files()),
+                                           CHECK_TIMEOUT_S)
             except TimeoutError:
-                raise InputError(f"checking the case took longer than {RUN_TIMEOUT_S:g} s: use "
+                raise InputError(f"checking the case took longer than {CHECK_TIMEOUT_S:g} s: use "
                                  f"'airtank check {name}'", param="case") from None
         _bound(c)
         return {"valid": True, "kind": c.kind, "title": c.title}
 
     @app.get("/case", response_class=HTMLResponse, include_in_schema=False)
     def case_page() -> HTMLResponse:
-        import jinja2
-
-        env = jinja2.Environment(loader=jinja2.FileSystemLoader(_HERE / "templates"), autoescape=True)
-        return HTMLResponse(env.get_template("case.html").render(version=__version__))
+        return _page("case.html")
 
     @app.get("/api/runs/{run_id}/case.toml", summary="Download the case of a run as a TOML case file",
-             responses={404: _ERR_404})
-    def run_toml(run_id: str) -> Response:
-        res = _get(run_id)
-        if res is None:
-            return _missing(run_id)
-        return PlainTextResponse(res.case.text or case_to_toml(res.case.data),
-                                 headers={"Content-Disposition": 'attachment; filename="case.toml"'})
+             responses={200: _file("application/toml"), 404: _ERR_404})
+    def run_toml(run_id: str, request: Request) -> Response:
+        return _download(run_id, "case.toml", "application/toml", request)
 
     @app.post("/api/case/toml", summary="Write a case as a TOML case file (the page's 'save case')",
-              response_class=PlainTextResponse, responses={422: _ERR_422, 413: _ERR_413})
+              response_class=PlainTextResponse, responses={200: _file("application/toml"), 422: _ERR_422,
+                                                           413: _ERR_413})
     def to_toml(case: EngineCaseIn) -> PlainTextResponse:
         data = case.model_dump(by_alias=True, exclude_none=True, exclude_unset=True)
+        check_data(data)
         return PlainTextResponse(case_to_toml(data), media_type="application/toml",
                                  headers={"Content-Disposition": 'attachment; filename="case.toml"'})
 
@@ -602,16 +772,13 @@ def create_app() -> FastAPI:
               responses={422: _ERR_422, 413: _ERR_413})
     def parse(body: TomlIn) -> dict[str, Any]:
         from ..cases import ENGINE_KINDS
-        from ..cases._toml import parse_toml
 
-        data = parse_toml(body.toml, "case.toml")
+        data = _toml_data(body.toml, "case.toml")
         kind = data.get("kind")
         if kind not in ENGINE_KINDS:
             raise InputError(f"the web app runs engine cases (kind = {', '.join(ENGINE_KINDS)}); this file has "
                              f"kind = {kind!r}: run it with 'airtank run'", param="kind")
-        from ..cases import loads_case
-
-        loads_case(body.toml)  # validates, errors with the line
+        _text_case(body.toml, "case.toml")  # validates, errors with the line
         return {"case": data}
 
     @app.post("/api/fit/flow", summary="Fit C, b (and m) of a component from an uploaded tank log",
@@ -631,45 +798,15 @@ def create_app() -> FastAPI:
         """The ISO 6358-2 tank method (airtank.measure.flow.fit_flow) on an uploaded record:
         the identified values with confidence intervals, warnings, assumptions and the plot of
         data, fit and residuals."""
-        import io
-
-        from starlette.concurrency import run_in_threadpool
 
         data = await log.read(MAX_UPLOAD + 1)
         if len(data) > MAX_UPLOAD:
             raise InputError(f"log: the file is larger than {MAX_UPLOAD // 1_000_000} MB", param="log")
-        name = (log.filename or "log.csv").lower()
-
-        def work() -> Any:
-            from ..measure.flow import fit_flow as _fit
-            from ..measure.log import read_log
-
-            if name.endswith((".xlsx", ".xlsm")):
-                src: Any = io.BytesIO(data)
-            else:
-                try:
-                    src = io.StringIO(data.decode("utf-8-sig"))
-                except UnicodeDecodeError:
-                    raise InputError("log: the file is not UTF-8 text (CSV) or an .xlsx workbook",
-                                     param="log") from None
-            try:
-                lg = read_log(src)
-            except InputError as exc:
-                raise InputError(f"log: {exc.message}", param="log") from None
-            kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m, "n": _params.parse("n", n)}
-            for k, v in (("back", back), ("supply", supply), ("vessel", vessel)):
-                if v not in (None, ""):
-                    kw[k] = v
-            return _fit(lg, volume, **kw)
-
-        async with sem:
-            try:
-                res = await asyncio.wait_for(run_in_threadpool(work), RUN_TIMEOUT_S)
-            except TimeoutError:
-                raise InputError(f"the fit did not finish within {RUN_TIMEOUT_S:g} s: use "
-                                 "'airtank fit flow LOG' for long records", param="log") from None
-        from .._json import to_jsonable
-
-        return {"result": to_jsonable(res.to_dict(series=False)), "figure": json.loads(res.figure().to_json())}
+        check_data({"volume": volume, "back": back, "supply": supply, "thermal": thermal, "vessel": vessel})
+        kw: dict[str, Any] = {"thermal": thermal, "fit_m": fit_m, "n": _params.parse("n", n)}
+        for k, v in (("back", back), ("supply", supply), ("vessel", vessel)):
+            if v not in (None, ""):
+                kw[k] = v
+        return await _work("fit_flow", data, volume, kw, what="fit", fix="use 'airtank fit flow LOG' for long records")
 
     return app

@@ -57,7 +57,10 @@ class _TooStiff(Exception):
 class TankNode:
     """A tank in the network: volume [m³], initial pressure [Pa abs] and gas temperature
     [K], vessel, name, and the initial wall temperature ``Tw0`` [K] of a model with a wall
-    (default: the network's ambient temperature)."""
+    (default: the tank's initial gas temperature T0, the engine's rule before ``T_wall0``
+    existed, which the applications' and fits' networks state in their assumptions; the
+    public workflows, :func:`airtank.discharge` and the others, pass ``Tw0`` explicitly,
+    the ambient unless ``T_wall0`` is given)."""
 
     V: float
     p0: float
@@ -184,7 +187,10 @@ class Model:
     def y0(self) -> np.ndarray:
         y = []
         for i, tk in enumerate(self.net.tanks):
-            Tw0 = tk.Tw0 if (tk.Tw0 is not None and self.tm.has_wall) else self.net.T_amb
+            if self.tm.has_wall:
+                Tw0 = tk.T0 if tk.Tw0 is None else tk.Tw0
+            else:
+                Tw0 = self.net.T_amb
             y += [self.rho0[i] * tk.V, tk.T0, Tw0]
         y += [0.0] * (self.NC * self.nt)
         return np.array(y, dtype=float)

@@ -1,0 +1,30 @@
+"""Regression tests of the review of issue 12 (one physics kernel): each test failed on the
+code as merged and names the defect it locks."""
+
+from __future__ import annotations
+
+import airtank
+from airtank.flow.spec import component
+from airtank.gas import get_gas
+from airtank.sim.engine import Link, Model, Network, Reservoir, TankNode
+from airtank.sim.tank import vessel_for_volume
+
+
+# -- the wall start of a network built directly (apps, fits) ----------------------------
+def test_tank_node_wall_starts_at_the_gas_temperature_by_default():
+    # T_wall0 (issue 14) moved the engine's default wall start from T0 to the ambient; the
+    # applications (CAES, recovery, brakes) and the flow fits build TankNode without Tw0 and
+    # state "the wall starts each phase at the gas temperature": their numbers moved (the CAES
+    # example's 7.7 kJ became 7.53 kJ).  The public workflows pass Tw0 explicitly.
+    g = get_gas("air", "ideal")
+    ves = vessel_for_volume(0.028)
+    net = Network([TankNode(0.028, 6e5, 340.0, ves, "tank")], [Reservoir(1e5, 293.15, "atm")],
+                  [Link(0, 1, component("d=1 mm, cd=0.8"), "out")], g, "heat-transfer",
+                  None, 293.15, 5.0)
+    assert Model(net).y0()[2] == 340.0
+    net.tanks[0].Tw0 = 300.0
+    assert Model(net).y0()[2] == 300.0
+    # the public workflow's default stays the ambient (stated in assumptions)
+    r = airtank.discharge("6 bar(a)", "2 bar(a)", outlet="d=1 mm, cd=0.8", volume="28 L", gas="ideal",
+                          T0="340 K", ambient="293.15 K")
+    assert r.Tw[0][0] == 293.15

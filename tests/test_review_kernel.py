@@ -3,9 +3,13 @@ code as merged and names the defect it locks."""
 
 from __future__ import annotations
 
+import pytest
+
 import airtank
+from airtank.errors import InputError
 from airtank.flow.spec import component
 from airtank.gas import get_gas
+from airtank.sim import thermal
 from airtank.sim.engine import Link, Model, Network, Reservoir, TankNode
 from airtank.sim.tank import vessel_for_volume
 
@@ -28,3 +32,43 @@ def test_tank_node_wall_starts_at_the_gas_temperature_by_default():
     r = airtank.discharge("6 bar(a)", "2 bar(a)", outlet="d=1 mm, cd=0.8", volume="28 L", gas="ideal",
                           T0="340 K", ambient="293.15 K")
     assert r.Tw[0][0] == 293.15
+
+
+# -- the thermal registry ---------------------------------------------------------------
+@pytest.fixture
+def apps_only_model():
+    @thermal.register
+    class AppsOnly(thermal.ThermalModel):
+        name = "review-apps-only"
+        summary = "a plug-in offered to the applications only"
+        fixed_T = True
+        contexts = frozenset({"apps"})
+        imposed_T = thermal.Isothermal.imposed_T
+        imposed_T_rate = thermal.Isothermal.imposed_T_rate
+        rates = thermal.Isothermal.rates
+
+    yield AppsOnly
+    thermal.unregister("review-apps-only")
+
+
+def test_get_finds_a_model_of_any_context(apps_only_model):
+    # get() resolved in the engine's context, so a plug-in model of the applications or the
+    # vehicle (looked up by get() in vehicle/model.py and the web form) was "unknown"
+    assert thermal.get("review-apps-only") is apps_only_model
+    assert thermal.get(" Review_Apps_Only ") is apps_only_model
+    assert thermal.resolve("review-apps-only", context="apps") == "review-apps-only"
+    with pytest.raises(InputError, match="unknown thermal model 'review-apps-only': use isothermal"):
+        thermal.resolve("review-apps-only")
+
+
+@pytest.mark.parametrize("bad", [1.4, True, b"ht", ["ht"], "", "   "])
+def test_resolve_odd_input_is_an_input_error(bad):
+    with pytest.raises(InputError, match="thermal model") as e:
+        thermal.resolve(bad)
+    assert "isothermal" in str(e.value)
+
+
+def test_unknown_context_is_a_value_error():
+    # resolve(None, context=...) raised a bare KeyError
+    with pytest.raises(ValueError, match="unknown context"):
+        thermal.resolve(None, context="bogus")

@@ -294,35 +294,54 @@ def check_n(n: Any, param: str = "n") -> float:
 
 def names(context: str = "engine") -> tuple[str, ...]:
     """Canonical names of the thermal models offered in ``context``, in registry order."""
-    if context not in CONTEXTS:
-        raise ValueError(f"unknown context {context!r}")
+    _context(context)
     return tuple(n for n, c in _REGISTRY.items() if context in c.contexts)
+
+
+def _context(context: str) -> str:
+    if context not in CONTEXTS:
+        raise ValueError(f"unknown context {context!r}: one of {', '.join(CONTEXTS)}")
+    return context
 
 
 def resolve(thermal: Any, *, context: str = "engine", param: str = "thermal",
             assumptions: list[str] | None = None, extra: tuple[str, ...] = ()) -> str:
-    """Canonical name of ``thermal`` (an alias, any case, ``_`` for ``-``) in ``context``;
-    None gives the context's default (noted in ``assumptions`` when a list is given).
-    ``extra`` admits context-specific pseudo-models by exact name (the fits' ``measured``).
-    Raises InputError naming the choices."""
+    """Canonical name of ``thermal`` (an alias, any case, ``_`` for ``-``, surrounding
+    blanks ignored) in ``context``; None gives the context's default (noted in
+    ``assumptions`` when a list is given).  ``extra`` admits context-specific pseudo-models
+    by exact name (the fits' ``measured``).  Raises InputError naming the choices (also for a model
+    of another context), ValueError for an unknown context."""
+    _context(context)
     if thermal is None:
         d = DEFAULTS[context]
         if assumptions is not None:
             assumptions.append(f"thermal model not given: {d} ({_REGISTRY[d].summary})")
         return d
+    choices = (*names(context), *extra)
+    if not isinstance(thermal, str) or not thermal.strip():
+        what = "is empty" if isinstance(thermal, str) else f"must be a name, got {thermal!r}"
+        raise InputError(f"thermal model {what}: use {', '.join(choices)}", param=param)
     k = _key(thermal)
     if k in extra:
         return k
     name = _ALIASES.get(k)
-    choices = (*names(context), *extra)
     if name is None or name not in choices:
         raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(choices)}", param=param)
     return name
 
 
-def get(name: str) -> type[ThermalModel]:
-    """The model class of a canonical name (see :func:`resolve`)."""
-    return _REGISTRY[resolve(name)]
+def get(name: Any) -> type[ThermalModel]:
+    """The model class of a name or alias, in any context (None: the engine's default).
+
+    >>> get("ht").name, get(None).name
+    ('heat-transfer', 'heat-transfer')
+    """
+    if name is None:
+        return _REGISTRY[DEFAULTS["engine"]]
+    canon = _ALIASES.get(_key(name)) if isinstance(name, str) else None
+    if canon is None:
+        raise InputError(f"unknown thermal model {name!r}: use {', '.join(_REGISTRY)}", param="thermal")
+    return _REGISTRY[canon]
 
 
 def describe(context: str = "engine") -> str:

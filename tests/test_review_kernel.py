@@ -3,6 +3,7 @@ code as merged and names the defect it locks."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import airtank
@@ -72,3 +73,54 @@ def test_unknown_context_is_a_value_error():
     # resolve(None, context=...) raised a bare KeyError
     with pytest.raises(ValueError, match="unknown context"):
         thermal.resolve(None, context="bogus")
+
+
+# -- the parameter table with odd types --------------------------------------------------
+@pytest.mark.parametrize(("name", "value"), [
+    ("p_atm", 10**400), ("p0", 10**400), ("T0", 10**400), ("n", 10**400), ("h_out", 10**400), ("points", 10**400),
+    ("t_max", 10**400), ("p0", "1e400 bar(a)"), ("p_atm", "1e400 kPa"), ("n", b"1.3"), ("h_out", b"5"),
+], ids=lambda v: repr(v)[:12])
+def test_parse_refuses_huge_infinite_and_bytes_with_an_input_error(name, value):
+    # a 400-digit int raised OverflowError (a traceback), '1e400 bar(a)' parsed to inf for p0,
+    # p_atm said "cannot read 'inf kPa'", and bytes were read for n but refused for h_out
+    from airtank import params
+
+    with pytest.raises(InputError, match=r"finite number|not bytes") as e:
+        params.parse(name, value)
+    assert len(str(e.value)) < 200
+
+
+@pytest.mark.parametrize(("name", "value", "si"), [
+    ("p_atm", np.int64(101325), 101325.0), ("p0", np.float32(5e5), 5e5), ("points", np.int64(300), 300),
+    ("T0", np.float64(300.0), 300.0),
+])
+def test_parse_takes_numpy_scalars_as_numbers(name, value, si):
+    # np.int64 was refused for p_atm ("must be a pressure with its unit") where np.float64
+    # was accepted; np.float32 for p0 was read as text ("'500000.0' has no unit")
+    from airtank import params
+
+    assert params.parse(name, value) == si
+
+
+def test_parse_refuses_numpy_booleans_as_booleans():
+    from airtank import params
+
+    with pytest.raises(InputError, match="must be a number"):
+        params.parse("n", np.bool_(True))
+
+
+def test_workflow_pressures_follow_the_table_no_warning_leaks():
+    # p0 = '1e400 bar(a)' reached _path's geomspace as inf (RuntimeWarnings on stderr) before
+    # a range check named it 'inf bar(a)'
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputError, match="initial pressure must be a finite number") as e:
+            airtank.discharge("1e400 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal")
+    assert e.value.param == "p0"
+    with pytest.raises(InputError, match="finite") as e:
+        airtank.tank_to_tank("10 bar(a)", 10**400, "d=2 mm, cd=0.8", volume="5 L", volume_2="5 L", gas="ideal")
+    assert e.value.param == "p0_2"
+    with pytest.raises(InputError, match="p0 is required"):
+        airtank.discharge(None, "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal")

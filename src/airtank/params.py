@@ -66,6 +66,7 @@ airtank.errors.InputError: polytropic index n = 0.8 is outside 1–2 (1 isotherm
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -282,6 +283,8 @@ def _p_atm(p: Param, value: Any, param: str, **_: Any) -> float:
         return float(units.quantity(value, "Pa", param, what=p.what))
     text = value.strip()
     num, unit = units.parse_number_unit(text, param)
+    if not math.isfinite(num):
+        raise InputError(f"{p.what} must be a finite number, got {value!r}: {p.fix}", param=param)
     if not unit:
         raise InputError(f"{p.what} {text!r} has no unit: write e.g. '{num:g} Pa', '101.325 kPa' or '14.7 psia'",
                          param=param)
@@ -337,6 +340,32 @@ def _choice(p: Param, value: Any, param: str, **_: Any) -> str:
     return name
 
 
+def _short(value: Any) -> str:
+    """repr of a value for a message, cut when long (a 400-digit integer)."""
+    r = repr(value)
+    return r if len(r) <= 40 else f"{r[:16]}… ({len(r)} characters)"
+
+
+def _plain(p: Param, value: Any, param: str) -> Any:
+    """``value`` as text or a Python float: NumPy and other real scalars become floats (an
+    ``np.int64`` reads as an ``int`` does, an ``np.float32`` as a float), a NumPy boolean
+    becomes a bool (which the parsers refuse), bytes and a number too large for a float are
+    refused."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool) or getattr(getattr(value, "dtype", None), "kind", "") == "b":
+        return bool(value)  # each parser refuses a boolean in its own words
+    if isinstance(value, bytes | bytearray):
+        raise InputError(f"{p.what} must be text (str), not bytes, got {value!r}: {p.fix}", param=param)
+    if isinstance(value, numbers.Real):
+        try:
+            return float(value)
+        except OverflowError:
+            raise InputError(f"{p.what} must be a finite number, got {_short(value)}: {p.fix}",
+                             param=param) from None
+    return value
+
+
 _PARSERS: dict[str, Callable[..., Any]] = {
     "p_atm": _p_atm, "pressure": _pressure, "temperature": _temperature, "quantity": _quantity,
     "number": _number, "integer": _integer, "choice": _choice,
@@ -379,7 +408,13 @@ def parse(name: str, value: Any, *, p_atm: float | None = None, assumptions: lis
         return p.default
     if p.kind == "choice" and not isinstance(value, str):
         raise InputError(f"unknown {p.what} {value!r}: {p.fix}", param=key)
-    out = _PARSERS[p.kind](p, value, key, p_atm=p_atm)
+    value = _plain(p, value, key)
+    try:
+        out = _PARSERS[p.kind](p, value, key, p_atm=p_atm)
+    except OverflowError:
+        raise InputError(f"{p.what} must be a finite number, got {_short(value)}: {p.fix}", param=key) from None
+    if isinstance(out, float) and not math.isfinite(out):
+        raise InputError(f"{p.what} must be a finite number, got {value!r} (= {out}): {p.fix}", param=key)
     if p.range is not None and not (isinstance(out, int | float) and p.range.contains(float(out))):
         u, f = p.display or (p.unit, 1.0)
         num = f"{out / f:.6g}{' ' + u if u else ''}"

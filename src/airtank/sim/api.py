@@ -24,7 +24,7 @@ from ..constants import KAPPA_AIR, R_AIR, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.spec import component as parse_component
 from ..gas import get_gas
-from ..units import pressure, quantity
+from ..units import quantity
 from . import thermal as _thermal_models
 from .engine import Link, Model, Network, Reservoir, Stop, TankNode, run
 from .result import TankResult
@@ -360,6 +360,16 @@ def _tau(gas: Any, V: float, p: float, T: float, comp: Any) -> float:
     return gas.rho(p, T) * V / max(q, 1e-30)
 
 
+def _p(table: str, value: Any, patm: float, param: str | None = None) -> float:
+    """A pressure [Pa abs] by the parameter table's rule for ``table`` (gauge or absolute
+    marker, finite, positive), carrying ``param`` in its errors."""
+    entry = params.get(table)
+    if value is None:
+        raise InputError(f"{param or table} is required: the {entry.what}, e.g. '{entry.example}'",
+                         param=param or table)
+    return float(params.parse(table, value, p_atm=patm, param=param))
+
+
 def _common(p_atm: Any) -> float:
     return float(params.parse("p_atm", p_atm))
 
@@ -391,16 +401,16 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P0 = pressure(p0, "p0", p_atm=patm)
+    P0 = _p("p0", p0, patm)
     if back is None:
         pb = patm
         assumptions.append(f"back pressure not given: the atmosphere, {patm:g} Pa")
     else:
-        pb = pressure(back, "back", p_atm=patm)
+        pb = _p("back", back, patm)
     if not pb < P0:
         raise InputError(f"back pressure {pb / 1e5:.6g} bar(a) is not below the tank pressure p0 "
                          f"{P0 / 1e5:.6g} bar(a): nothing would flow out", param="back")
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (pb < pu < P0):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between the back pressure {pb / 1e5:.6g} "
                          f"and p0 {P0 / 1e5:.6g} bar(a): the discharge never reaches it", param="until")
@@ -465,14 +475,14 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P0 = pressure(p0, "p0", p_atm=patm)
+    P0 = _p("p0", p0, patm)
     if supply is None:
         raise InputError("the charge needs a supply pressure: e.g. --supply '8 bar(g)'", param="supply")
-    ps = pressure(supply, "supply", p_atm=patm)
+    ps = _p("supply", supply, patm)
     if not ps > P0:
         raise InputError(f"supply pressure {ps / 1e5:.6g} bar(a) is not above the tank pressure p0 "
                          f"{P0 / 1e5:.6g} bar(a): nothing would flow in", param="supply")
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (P0 < pu < ps):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between p0 {P0 / 1e5:.6g} and the supply "
                          f"{ps / 1e5:.6g} bar(a): the charge never reaches it", param="until")
@@ -516,11 +526,11 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P0 = pressure(p0, "p0", p_atm=patm)
+    P0 = _p("p0", p0, patm)
     if supply is None:
         raise InputError("needs a supply pressure: e.g. --supply '8 bar(g)'", param="supply")
-    ps = pressure(supply, "supply", p_atm=patm)
-    pb = patm if back is None else pressure(back, "back", p_atm=patm)
+    ps = _p("supply", supply, patm)
+    pb = patm if back is None else _p("back", back, patm)
     if back is None:
         assumptions.append(f"back pressure not given: the atmosphere, {patm:g} Pa")
     if not pb < ps:
@@ -554,7 +564,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     else:
         p_ss = float(brentq(bal, lo, hi, xtol=1e-9, rtol=1e-13))
     q_ss = cout.qm(p_ss, Tss, pb, tamb, g)
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (min(P0, p_ss) < pu < max(P0, p_ss)):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between p0 {P0 / 1e5:.6g} and the steady state "
                          f"{p_ss / 1e5:.6g} bar(a)", param="until")
@@ -596,8 +606,8 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P1 = pressure(p0, "p0", p_atm=patm)
-    P2 = pressure(p0_2, "p0_2", p_atm=patm)
+    P1 = _p("p0", p0, patm)
+    P2 = _p("p0", p0_2, patm, "p0_2")
     if not P2 < P1:
         raise InputError(f"tank 2 pressure {P2 / 1e5:.6g} bar(a) is not below tank 1's {P1 / 1e5:.6g} bar(a)",
                          param="p0_2")
@@ -609,7 +619,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     g = _select_gas(gas, fluid, {"p0": P1, "p0_2": P2}, [t1, t2, tamb], assumptions,
                     path=_path(P1, P2, t1, thermal_, nn))
     p_eq_iso = (P1 * V1 / t1 + P2 * V2 / t2) / (V1 / t1 + V2 / t2)
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (p_eq_iso < pu < P1):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) (tank 1) is not between the equalisation pressure "
                          f"{p_eq_iso / 1e5:.6g} and p0 {P1 / 1e5:.6g} bar(a)", param="until")
@@ -640,8 +650,8 @@ def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = 
 
     patm = _common(p_atm)
     comp = parse_component(component, "component")
-    P1 = pressure(p1, "p1", p_atm=patm)
-    P2 = pressure(p2, "p2", p_atm=patm)
+    P1 = _p("p0", p1, patm, "p1")
+    P2 = _p("p0", p2, patm, "p2")
     t1 = T_AMB_DEFAULT if T1 is None else params.parse("T0", T1, param="T1")
     g = _select_gas(gas, fluid, {"p1": P1, "p2": P2}, [t1], [])
     q = comp.qm(P1, t1, P2, t1, g)

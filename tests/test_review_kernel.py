@@ -124,3 +124,21 @@ def test_workflow_pressures_follow_the_table_no_warning_leaks():
     assert e.value.param == "p0_2"
     with pytest.raises(InputError, match="p0 is required"):
         airtank.discharge(None, "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal")
+
+
+# -- the fitted EOS's fall-back ----------------------------------------------------------
+def test_fit_fallback_keeps_the_gas_choice_and_takes_the_wider_fit():
+    # an adiabatic charge from a 350 K supply heats the gas to 476 K, past the narrow fit's
+    # 450 K: the rerun went to CoolProp (30 s instead of 2 s) although the wide fit (≤ 500 K)
+    # holds every state, and the rerun's assumptions lost the "gas=auto: chose real" line
+    r = airtank.charge("1 bar(a)", "35 bar(a)", "38 bar(a)", "350 K", "d=2 mm, cd=0.8", volume="5 L",
+                       thermal="adiabatic")
+    assert r.gas["backend"] == "airtank fitted EOS (HEOS fit, 100–500 K, ≤ 300 bar)"
+    assert float(r.T.max()) > 470.0
+    assert any(a.startswith("gas=auto: chose real") for a in r.assumptions)
+    redone = [a for a in r.assumptions if "left the fitted EOS's range" in a]
+    assert len(redone) == 1 and redone[0].endswith("redone with airtank fitted EOS (HEOS fit, 100–500 K, ≤ 300 bar)")
+    from airtank.gas.fast import FastGas
+
+    wide = FastGas("air", "wide")
+    assert all(wide.in_range(float(p), float(T)) for p, T in zip(r.p[0], r.T[0], strict=True))

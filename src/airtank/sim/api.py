@@ -115,15 +115,23 @@ def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumpti
 
 
 class _LeftFitRange(Exception):
-    """A run on the fitted EOS reached a state outside its range (redone with CoolProp)."""
+    """A run on the fitted EOS reached a state outside its range (redone on a backend that
+    covers the run's states).  Carries where, the run's assumptions so far (the gas choice
+    is kept in the rerun's) and the (p [Pa], T [K]) states of the run."""
 
-    def __init__(self, where: str) -> None:
+    def __init__(self, where: str, assumptions: list[str] | None = None,
+                 states: list[tuple[float, float]] | None = None) -> None:
         super().__init__(where)
         self.where = where
+        self.assumptions = list(assumptions or [])
+        self.states = list(states or [])
 
 
 def _fit_range_fallback(fn: Any) -> Any:
-    """Redo a workflow with CoolProp when its run on the fitted EOS left the fit's range."""
+    """Redo a workflow when its run on the fitted EOS left the fit's range: on the narrowest
+    fitted range that holds every state of the run (the states of the first run are the
+    fit's extrapolation, so the rerun checks them again), else on CoolProp HEOS.  The
+    first run's gas choice (``gas=auto: chose real …``) is kept in the assumptions."""
     import functools
     import inspect
 
@@ -131,19 +139,33 @@ def _fit_range_fallback(fn: Any) -> Any:
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kw: Any) -> Any:
-        try:
-            return fn(*args, **kw)
-        except _LeftFitRange as exc:
-            from ..gas.select import backend_name
+        from ..gas.select import backend_name, real_backend
 
-            bound = sig.bind(*args, **kw)
-            bound.apply_defaults()
-            fluid = params.parse("fluid", bound.arguments.get("fluid"))
-            bound.arguments["gas"] = ref = get_gas(fluid, "real")  # CoolProp HEOS
-            res = fn(*bound.args, **bound.kwargs)
-            res.assumptions.append(f"real gas: the run left the fitted EOS's range ({exc.where}): redone with "
-                                   f"{backend_name(ref)}")
+        bound = sig.bind(*args, **kw)
+        bound.apply_defaults()
+        notes: list[str] = []
+        tried: set[str] = set()
+        for _attempt in range(4):
+            try:
+                res = fn(*bound.args, **bound.kwargs)
+            except _LeftFitRange as exc:
+                fluid = params.parse("fluid", bound.arguments.get("fluid"))
+                choice = [a for a in exc.assumptions if a.startswith("gas=")]
+                notes = notes or choice
+                tried.add(str(getattr(bound.arguments.get("gas"), "backend", "")))
+                ref = real_backend(fluid, points=exc.states) if exc.states else None
+                if ref is None or str(getattr(ref, "backend", "")) in tried or not hasattr(ref, "in_range"):
+                    ref = get_gas(fluid, "real")  # CoolProp HEOS
+                bound.arguments["gas"] = ref
+                notes.append(f"real gas: the run left the fitted EOS's range ({exc.where}): redone with "
+                             f"{backend_name(ref)}")
+                continue
+            if notes:
+                at = next((i for i, a in enumerate(res.assumptions) if a.startswith("real gas")),
+                          len(res.assumptions))
+                res.assumptions[at:at] = [a for a in notes if a not in res.assumptions]
             return res
+        raise AssertionError("unreachable: CoolProp has no fitted range")  # pragma: no cover
 
     return wrapper
 
@@ -329,11 +351,11 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
     s = _sample(raw, model, t_end, points)
     in_range = getattr(net.gas, "in_range", None)
     if in_range is not None:  # the fitted EOS: every state of the run must lie in its range
-        for i in range(model.nt):
-            for j in range(s["t"].size):
-                p_, T_ = float(s["p"][i, j]), float(s["T"][i, j])
-                if not in_range(p_, T_):
-                    raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {s['t'][j]:.4g} s")
+        states = [(float(s["p"][i, j]), float(s["T"][i, j])) for i in range(model.nt) for j in range(s["t"].size)]
+        for k, (p_, T_) in enumerate(states):
+            if not in_range(p_, T_):
+                t_ = s["t"][k % s["t"].size]
+                raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {t_:.4g} s", assumptions, states)
     from ..gas.select import COLD_CHECK_K, check_gas_phase
 
     for i in range(model.nt):

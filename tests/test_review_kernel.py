@@ -142,3 +142,17 @@ def test_fit_fallback_keeps_the_gas_choice_and_takes_the_wider_fit():
 
     wide = FastGas("air", "wide")
     assert all(wide.in_range(float(p), float(T)) for p, T in zip(r.p[0], r.T[0], strict=True))
+
+
+# -- the located temperature extrema -----------------------------------------------------
+def test_extremum_cap_never_drops_the_global_extremum(monkeypatch):
+    # the single run located the first _MAX_EXTREMA sampled turns of T only: on a long run
+    # whose integrator noise gives many tiny turns first, T_max fell back to the nearest sample
+    from airtank.sim import api
+
+    kw = dict(p0="1 bar(a)", supply="8 bar(a)", inlet="d=2 mm, cd=0.8", outlet="d=1.5 mm, cd=0.8", volume="50 L",
+              gas="ideal", thermal="adiabatic", points=60)
+    located = api.charge_discharge(**kw).to_dict(series=False)["T_max_K"]
+    monkeypatch.setattr(api, "_MAX_EXTREMA", 0)
+    capped = api.charge_discharge(**kw).to_dict(series=False)["T_max_K"]
+    assert capped == located

@@ -231,7 +231,12 @@ def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
         T = np.array([model.tank_state(Y[:, k], i)[1] for k in range(ts.size)])
         d1, d2 = T[1:-1] - T[:-2], T[2:] - T[1:-1]
         floor = 1e-10 * np.abs(T[1:-1])
-        ks = np.flatnonzero((d1 * d2 < 0.0) & (np.abs(d1) > floor) & (np.abs(d2) > floor))[:_MAX_EXTREMA] + 1
+        turn = np.flatnonzero((d1 * d2 < 0.0) & (np.abs(d1) > floor) & (np.abs(d2) > floor)) + 1
+        # the sampled global minimum and maximum first (they decide T_min/T_max), then the
+        # earliest other turns up to the cap: integrator noise on a long run near equilibrium
+        # can give many tiny turns, and the cap must not drop the extremum that matters
+        glob = [k for k in (int(np.argmin(T)), int(np.argmax(T))) if k in set(turn.tolist())]
+        ks = list(dict.fromkeys([*glob, *turn.tolist()]))[:max(_MAX_EXTREMA, len(glob))]
         for k in ks:
             sign = 1.0 if T[k] < T[k - 1] else -1.0  # a minimum, else a maximum
             a, b = float(ts[k - 1]), float(ts[k + 1])
@@ -352,9 +357,9 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
     in_range = getattr(net.gas, "in_range", None)
     if in_range is not None:  # the fitted EOS: every state of the run must lie in its range
         states = [(float(s["p"][i, j]), float(s["T"][i, j])) for i in range(model.nt) for j in range(s["t"].size)]
-        for k, (p_, T_) in enumerate(states):
+        for j, (p_, T_) in enumerate(states):
             if not in_range(p_, T_):
-                t_ = s["t"][k % s["t"].size]
+                t_ = s["t"][j % s["t"].size]
                 raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {t_:.4g} s", assumptions, states)
     from ..gas.select import COLD_CHECK_K, check_gas_phase
 

@@ -156,3 +156,15 @@ def test_extremum_cap_never_drops_the_global_extremum(monkeypatch):
     monkeypatch.setattr(api, "_MAX_EXTREMA", 0)
     capped = api.charge_discharge(**kw).to_dict(series=False)["T_max_K"]
     assert capped == located
+
+
+# -- the review's polytrope on the real gas ----------------------------------------------
+def test_review_polytrope_real_gas_heat_closes_the_energy_balance():
+    # the heat that holds the real gas on p/ρⁿ = const used a forward difference of the
+    # implicit T(ρ) on the polytrope: its solver noise left 5e-9 of the enthalpy unbalanced
+    # (and cost steps); the analytic slope with central differences of p(ρ, T) leaves ~6e-11.
+    # Bound 5e-10: the partials' roundoff (~1e-10) times a few.
+    r = airtank.discharge("30 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L",
+                          thermal="polytropic-review", n=1.2, gas="real")
+    e = r.energy[0]
+    assert abs(e["energy_balance_error_J"]) < 5e-10 * e["H_out_J"]

@@ -256,10 +256,14 @@ class PolytropicReview(ThermalModel):
     def imposed_T_rate(gas: Any, rho: Any, T: Any, drho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
         if gas.name == "ideal":
             return physics.polytropic_temperature_rate(n, T, rho, drho)
-        # real gas: the slope of T(ρ) on the polytrope by a forward difference (1e-7 ρ)
-        eps = 1e-7 * rho
-        T2 = gas.T_from_rho_p(rho + eps, p0 * ((rho + eps) / rho0) ** n)
-        return (T2 - T) / eps * drho
+        # real gas: on the polytrope p(ρ, T(ρ)) = p0 (ρ/ρ0)ⁿ, so
+        # dT/dρ = (n p/ρ − (∂p/∂ρ)_T) / (∂p/∂T)_ρ, the partials of the explicit p(ρ, T) by
+        # central differences (smooth, no inner solve: ~1e-10 relative; a difference of the
+        # implicit T(ρ) carried its solver's noise into the heat and the step control)
+        er, eT = 1e-6 * rho, 1e-6 * T
+        dpdr = (gas.pressure(rho + er, T) - gas.pressure(rho - er, T)) / (2.0 * er)
+        dpdT = (gas.pressure(rho, T + eT) - gas.pressure(rho, T - eT)) / (2.0 * eT)
+        return (n * p0 * (rho / rho0) ** n / rho - dpdr) / dpdT * drho
 
     rates = Isothermal.rates
 

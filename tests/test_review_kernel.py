@@ -168,3 +168,47 @@ def test_review_polytrope_real_gas_heat_closes_the_energy_balance():
                           thermal="polytropic-review", n=1.2, gas="real")
     e = r.energy[0]
     assert abs(e["energy_balance_error_J"]) < 5e-10 * e["H_out_J"]
+
+
+# -- the docs' code examples run ---------------------------------------------------------
+def _python_blocks(name):
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parent.parent / "docs" / name).read_text(encoding="utf-8")
+    return re.findall(r"```python\n(.*?)```", text, re.S)
+
+
+def test_architecture_thermal_model_example_runs():
+    # the example gave rates() 17 parameters where the engines pass 21 (qin, qout, qTin, n):
+    # "adding a thermal model is one class" failed with a TypeError in every path
+    from airtank.sim.batch import batch_discharge
+
+    (block,) = _python_blocks("architecture.md")
+    ns: dict = {}
+    exec(compile(block, "docs/architecture.md", "exec"), ns)
+    try:
+        r = airtank.discharge("10 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", thermal="constant-h",
+                              gas="ideal")
+        d = batch_discharge(10e5, 2e5, V=0.005, d=2e-3, cd=0.8, thermal="constant-h")
+        assert d["time_s"][0] == pytest.approx(r.time_s, rel=1e-8)
+        assert abs(r.energy[0]["energy_balance_error_J"]) < 1e-9 * r.energy[0]["H_out_J"]
+    finally:
+        thermal.unregister("constant-h")
+
+
+def test_components_examples_run(capsys):
+    ns: dict = {}  # the blocks build on each other (the builder registers the Leak above it)
+    for block in _python_blocks("components.md"):
+        exec(compile(block, "docs/components.md", "exec"), ns)
+    assert "372.19" in capsys.readouterr().out
+
+
+def test_n_messages_name_the_model_given():
+    # the messages said 'polytropic' for polytropic-review too
+    with pytest.raises(InputError, match="thermal model 'polytropic-review' needs the polytropic index"):
+        airtank.discharge("10 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal",
+                          thermal="polytropic-review")
+    with pytest.raises(InputError, match="only used with --thermal polytropic, polytropic-review"):
+        airtank.discharge("10 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal",
+                          thermal="adiabatic", n=1.3)

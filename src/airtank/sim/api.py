@@ -206,10 +206,11 @@ def _shared(h_out: Any, rtol: Any, points: Any) -> tuple[float, float, int]:
 def _n(n: Any, thermal: str) -> float | None:
     if not _thermal_models.get(thermal).needs_n:
         if n is not None:
-            raise InputError(f"--n is only used with --thermal polytropic (got thermal={thermal})", param="n")
+            users = ", ".join(m for m in _thermal_models.names() if _thermal_models.get(m).needs_n)
+            raise InputError(f"--n is only used with --thermal {users} (got thermal={thermal})", param="n")
         return None
     if n is None:
-        raise InputError("thermal model 'polytropic' needs the polytropic index: add e.g. --n 1.3", param="n")
+        raise InputError(f"thermal model '{thermal}' needs the polytropic index: add e.g. --n 1.3", param="n")
     return _thermal_models.check_n(n)
 
 
@@ -415,8 +416,9 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     back : back pressure [Pa abs] (default: the atmosphere, 101325 Pa)
     outlet : component SPEC (``"C=1.2 dm3/(s*bar), b=0.45"``, ``"d=3 mm, cd=0.8"``) or object
     volume : tank volume [m³] or text (``"50 L"``); or ``vessel``: geometry SPEC or Vessel
-    thermal : isothermal | adiabatic | polytropic | heat-transfer (default heat-transfer)
-    n : polytropic index (thermal="polytropic" only)
+    thermal : a model of the registry :mod:`airtank.sim.thermal`: isothermal | adiabatic |
+        polytropic | polytropic-review | heat-transfer (default heat-transfer)
+    n : polytropic index [-], [1, 2] (the models that need it: polytropic, polytropic-review)
     T0, ambient : initial gas and ambient temperature [K] or text (default 293.15 K)
     gas : auto | ideal | real;  fluid : air | nitrogen
     t_max : longest simulated time [s] (default: 1000 time constants)

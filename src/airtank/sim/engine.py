@@ -11,12 +11,17 @@ Each tank carries mass m, gas temperature T and wall temperature T_w.  The balan
     m c_v \\dot T = \\sum_{in} q_j (h_{up,j}-u) - \\sum_{out} q_j (h-u)
                    - m \\Bigl(\\frac{\\partial u}{\\partial \\rho}\\Bigr)_T \\frac{\\dot m}{V} + \\dot Q
 
-with ρ = m/V and (∂u/∂ρ)_T = 0 for the ideal gas.  Thermal models:
+with ρ = m/V and (∂u/∂ρ)_T = 0 for the ideal gas.  Thermal models (the registry
+:mod:`airtank.sim.thermal`; the rates are the kernel's, :mod:`airtank.sim.physics`):
 
 * ``isothermal``: T = T0 (the heat that keeps it so is reported);
 * ``adiabatic``: Q̇ = 0 (the full energy balance — not a polytrope with n = κ when
   charging: the entering enthalpy raises T, see docs/seed-equations.md on eq. 54);
-* ``polytropic``: p/ρⁿ = const per tank (the review's model, eqs. 41–45, 53);
+* ``polytropic``: the control-volume polytrope m Ṫ = Σ q_in (n T_in − T) − q_out (n − 1) T
+  (n = κ adiabatic, n = 1 isothermal for the ideal gas; the heat that makes the balance
+  hold is reported);
+* ``polytropic-review``: p/ρⁿ = const of the tank gas, also while charging (the review's
+  form, eqs. 41–45, 53);
 * ``heat-transfer``: Q̇ = h_i A_i (T_w − T), m_w c_w Ṫ_w = h_o A_o (T_amb − T_w) − Q̇
   (:mod:`airtank.thermo.heat`).
 

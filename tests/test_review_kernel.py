@@ -212,3 +212,32 @@ def test_n_messages_name_the_model_given():
     with pytest.raises(InputError, match="only used with --thermal polytropic, polytropic-review"):
         airtank.discharge("10 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal",
                           thermal="adiabatic", n=1.3)
+
+
+# -- drift: the default and the wall test come from the registry ---------------------------
+def test_batch_default_thermal_model_is_the_registry_default(monkeypatch):
+    # batch_discharge/batch_charge wrote thermal="heat-transfer" in their signatures, a second
+    # statement of the engine's default
+    from airtank.sim.batch import batch_discharge
+
+    monkeypatch.setitem(thermal.DEFAULTS, "engine", "adiabatic")
+    d = batch_discharge(10e5, 2e5, 1e5, V=0.05, C=1e-8, b=0.5)
+    assert round(float(d["time_s"][0]), 3) == 64.809      # the adiabatic doctest's number
+
+
+def test_wall_curve_of_a_plug_in_model_with_a_wall():
+    # TankResult.figure drew the wall curve only for thermal == "heat-transfer"
+    pytest.importorskip("plotly")
+
+    @thermal.register
+    class Walled(thermal.HeatTransfer):
+        name = "review-walled"
+        aliases = ()
+
+    try:
+        r = airtank.discharge("10 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal",
+                              thermal="review-walled")
+        names = [tr.name for tr in r.figure().data]
+        assert "wall tank [K]" in names
+    finally:
+        thermal.unregister("review-walled")

@@ -221,13 +221,21 @@ def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: An
     return out
 
 
-def _thermal_name(thermal: str) -> str:
+def _orifice_defaults() -> tuple[float, float, float]:
+    """(cd, b, m) an :func:`~airtank.flow.components.Orifice` takes when they are not given."""
+    from ..flow.components import Orifice
+
+    o = Orifice(1e-3)
+    return float(o.source["cd"]), float(o.b), float(o.m)
+
+
+def _thermal_name(thermal: str | None) -> str:
     return _thermal.resolve(thermal, context="engine")
 
 
 def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: Any, D: Any, L: Any, wall: Any,
              orientation: Any, material: Any, C: Any, b: Any, m: Any, d: Any, cd: Any, nozzle: Any,
-             component: Any, T0: Any, ambient: Any, T_supply: Any, thermal: str, n: Any, h_out: Any,
+             component: Any, T0: Any, ambient: Any, T_supply: Any, thermal: str | None, n: Any, h_out: Any,
              fluid: str, t_max: Any, T_wall0: Any = None) -> tuple[dict[str, Any], tuple[int, ...]]:
     th = _thermal_name(thermal)
     tmodel = _thermal.get(th)
@@ -280,15 +288,17 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     elif d is not None:
         if C is not None:
             raise InputError(f"give the {port} as C (ISO 6358) or as d/cd (orifice, nozzle), not both", param="C")
+        # the orifice's own defaults (airtank.flow.components.Orifice: cd, b, m), not a copy
+        o_cd, o_b, o_m = _orifice_defaults()
         arrays["d"] = d
-        arrays["cd"] = 0.8 if cd is None else cd
+        arrays["cd"] = o_cd if cd is None else cd
         noz = np.asarray(bool(nozzle) if np.ndim(nozzle) == 0 else nozzle, dtype=bool)
         arrays["nozzle"] = noz
         if b is not None and np.any(noz):
             raise InputError("a nozzle has no b (its critical ratio follows from the gas): drop b or nozzle",
                              param="b")
-        arrays["b"] = 0.528 if b is None else b
-        arrays["m"] = 0.5 if m is None else m
+        arrays["b"] = o_b if b is None else b
+        arrays["m"] = o_m if m is None else m
         arrays["C"] = 0.0
     elif C is not None:
         if b is None:
@@ -829,7 +839,7 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
                     L: Any = None, wall: Any = None, orientation: Any = "horizontal", material: Any = "steel",
                     C: Any = None, b: Any = None, m: Any = None, d: Any = None, cd: Any = None,
                     nozzle: Any = False, outlet: Any = None, T0: Any = None, ambient: Any = None,
-                    thermal: str = "heat-transfer", n: Any = None, h_out: Any = 5.0, fluid: str = "air",
+                    thermal: str | None = None, n: Any = None, h_out: Any = 5.0, fluid: str = "air",
                     t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None) -> Any:
     """Discharge many tanks at once (ideal gas, one component each) — the batch twin of
     :func:`airtank.discharge`; every numeric argument is an SI scalar or array, and they
@@ -844,12 +854,14 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
         or ``vessel``: a :class:`~airtank.sim.tank.Vessel` / SPEC, or one per case; or ``D``, ``L``,
         ``wall`` [m] arrays with ``orientation`` and ``material`` (words or arrays of words)
     C, b, m : ISO 6358 sonic conductance [m³/(s·Pa)], critical pressure ratio, subsonic index (½);
-        or ``d`` [m], ``cd`` [-]: an orifice (C = A C_d K, b = 0.528 unless given) or, with
+        or ``d`` [m], ``cd`` [-]: an orifice (C = A C_d K; cd, b, m as :func:`~airtank.flow.components.Orifice`: 0.8, 0.528, 0.5) or, with
         ``nozzle=True`` (bool or per-case array), an isentropic nozzle; or ``outlet``: a component
         object / SPEC, or one per case
     T0, ambient : initial gas and ambient temperature [K] (default 293.15 K; one gives the other)
     T_wall0 : initial wall temperature [K] (heat-transfer; default the ambient)
-    thermal : isothermal | adiabatic | polytropic (with ``n`` [-], 1–2) | heat-transfer
+    thermal : a model of the registry :mod:`airtank.sim.thermal` (isothermal | adiabatic |
+        polytropic | polytropic-review, both with ``n`` [-] in [1, 2] | heat-transfer);
+        None: the engine's default (``thermal.DEFAULTS["engine"]``, heat-transfer)
     h_out : outer heat-transfer coefficient [W/(m² K)]
     fluid : air | nitrogen (ideal gas)
     t_max : longest simulated time [s] (default 1000 time constants + 1 s, as the API)
@@ -881,7 +893,7 @@ def batch_charge(p0: Any, until: Any, supply: Any, *, T_supply: Any = None, V: A
                  D: Any = None, L: Any = None, wall: Any = None, orientation: Any = "horizontal",
                  material: Any = "steel", C: Any = None, b: Any = None, m: Any = None, d: Any = None,
                  cd: Any = None, nozzle: Any = False, inlet: Any = None, T0: Any = None, ambient: Any = None,
-                 thermal: str = "heat-transfer", n: Any = None, h_out: Any = 5.0, fluid: str = "air",
+                 thermal: str | None = None, n: Any = None, h_out: Any = 5.0, fluid: str = "air",
                  t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None) -> Any:
     """Charge many tanks at once from a supply — the batch twin of :func:`airtank.charge`.
 

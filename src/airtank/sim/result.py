@@ -162,7 +162,7 @@ class TankResult:
         for i, nm in enumerate(self.tank_names):
             fig.add_scatter(x=self.t, y=self.p[i] / 1e5, name=f"p {nm} [bar(a)]", row=1, col=1)
             fig.add_scatter(x=self.t, y=self.T[i], name=f"T {nm} [K]", row=2, col=1)
-            if self.thermal == "heat-transfer":
+            if _has_wall(self.thermal):
                 fig.add_scatter(x=self.t, y=self.Tw[i], name=f"wall {nm} [K]", row=2, col=1,
                                 line={"dash": "dot"})
         for ph in self.phases:
@@ -199,3 +199,13 @@ class TankResult:
                                  "use an .html file name", param="plot") from None
             return
         raise InputError(f"plot file {str(path)!r} must end in .html or .png", param="plot")
+
+
+def _has_wall(thermal: str) -> bool:
+    """Whether the run's thermal model has a wall state (the registry's ``has_wall``)."""
+    from .thermal import get
+
+    try:
+        return bool(get(thermal).has_wall)
+    except Exception:  # a model unregistered since the run: no wall curve
+        return False

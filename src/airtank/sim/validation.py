@@ -168,9 +168,10 @@ def _run_to(ds: Dataset, kw: dict[str, Any], t_end: float) -> Any:
     return _call(ds, kw, until=until)
 
 
-def simulate(dataset: str | Path | Dataset, thermal: str = "heat-transfer", n: float | None = None
+def simulate(dataset: str | Path | Dataset, thermal: str | None = None, n: float | None = None
              ) -> tuple[Any, str]:
-    """Run the engine on a dataset's conditions with a thermal model.
+    """Run the engine on a dataset's conditions with a thermal model (None: the engine's
+    default, :data:`airtank.sim.thermal.DEFAULTS`).
 
     Returns (TankResult, note).  When the model leaves the gas backend's range before the
     end of the measurements (the adiabatic blowdown of nitrogen from 150 bar reaches the
@@ -178,7 +179,11 @@ def simulate(dataset: str | Path | Dataset, thermal: str = "heat-transfer", n: f
     by bisection in log p) and the note says so; errors then cover only that interval.
     """
     ds = dataset if isinstance(dataset, Dataset) else load(dataset)
-    if thermal == "polytropic" and n is None:
+    if thermal is None:
+        from .thermal import DEFAULTS
+
+        thermal = DEFAULTS["engine"]
+    if _thermal_get(thermal).needs_n and n is None:
         n = POLYTROPIC_N
     kw = _common_kwargs(ds, thermal, n)
     try:
@@ -229,7 +234,7 @@ def errors(ds: Dataset, r: Any, note: str = "") -> dict[str, Any]:
     out["p_span_rms"] = float(np.sqrt(np.mean((e * ps.y[k] / span) ** 2)))
     for kind, attr in (("gas", "T"), ("wall", "Tw")):
         sers = ds.of_kind(kind)
-        if not sers or (kind == "wall" and r.thermal != "heat-transfer"):
+        if not sers or (kind == "wall" and not _thermal_get(r.thermal).has_wall):
             continue
         allerr = []
         for s in sers:

@@ -241,3 +241,26 @@ def test_wall_curve_of_a_plug_in_model_with_a_wall():
         assert "wall tank [K]" in names
     finally:
         thermal.unregister("review-walled")
+
+
+# -- the control-volume polytrope on the real gas ------------------------------------------
+def test_control_volume_polytrope_real_gas_bounds():
+    # thermal='polytropic' took the ideal-gas law m dT/dt = q_in (n T_in − T) − q_out (n − 1) T
+    # for the real gas too: at n = κ = 1.4 a charge of air to 35 bar(a) ended 5.6 K hotter
+    # than the adiabatic one, with 1 % of the inflow's enthalpy put in as heat; the law is now
+    # written so that n = κ0 is the energy balance's adiabatic tank for any gas
+    from airtank.gas.fast import FastGas
+
+    g = FastGas("air")
+    kw = dict(inlet="d=2 mm, cd=0.8", volume="5 L", gas=g, T0="293.15 K", ambient="293.15 K")
+    ad = airtank.charge("1 bar(a)", "35 bar(a)", "38 bar(a)", thermal="adiabatic", **kw)
+    pk = airtank.charge("1 bar(a)", "35 bar(a)", "38 bar(a)", thermal="polytropic", n=1.4, **kw)
+    e = pk.energy[0]
+    assert abs(e["Q_J"]) < 1e-9 * e["H_in_J"]
+    assert pk.time_s == pytest.approx(ad.time_s, rel=1e-8)
+    assert pk.final["T_K"] == pytest.approx(ad.final["T_K"], rel=1e-9)
+    # n between 1 and κ0: between the isothermal (T_supply = T0) and the adiabatic charge
+    mid = airtank.charge("1 bar(a)", "35 bar(a)", "38 bar(a)", thermal="polytropic", n=1.2, **kw)
+    assert 293.15 < mid.final["T_K"] < ad.final["T_K"]
+    iso = airtank.charge("1 bar(a)", "35 bar(a)", "38 bar(a)", thermal="polytropic", n=1.0, **kw)
+    assert iso.final["T_K"] == pytest.approx(293.15, rel=1e-9)

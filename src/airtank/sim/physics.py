@@ -43,6 +43,7 @@ __all__ = [
     "heat_for_temperature_rate",
     "jet_nusselt",
     "polytropic_cv_temperature_rate",
+    "polytropic_cv_temperature_rate_real",
     "polytropic_temperature",
     "polytropic_temperature_rate",
     "wall_heat",
@@ -100,6 +101,29 @@ def polytropic_cv_temperature_rate(m: Any, T: Any, qin: Any, qout: Any, qTin: An
     (6.16, 6.16)
     """
     return (n * qTin - qin * T - (n - 1.0) * T * qout) / m
+
+
+def polytropic_cv_temperature_rate_real(m: Any, T: Any, qin: Any, qTin: Any, dT_adiabatic: Any, n: Any,
+                                        kappa0: Any) -> Any:
+    r"""dT/dt of the control-volume polytrope for any gas [K/s]: the ideal-gas law of
+    :func:`polytropic_cv_temperature_rate` is the isothermal-mixing rate Σ q_in (T_in − T)/m
+    moved towards the adiabatic rate by (n − 1)/(κ0 − 1),
+
+    .. math:: \dot T = \dot T_{mix} + \frac{n - 1}{\kappa_0 - 1}(\dot T_{ad} - \dot T_{mix}),
+
+    with ``dT_adiabatic`` the energy balance's rate at Q̇ = 0 (:func:`gas_temperature_rate`)
+    and κ0 the fluid's ideal-gas κ: n = κ0 is the adiabatic tank and n = 1 the isothermal one
+    for the real gas too, and for the ideal gas it is the same law.
+
+    >>> kappa, m, T, Tin, q = 1.4, 0.5, 280.0, 310.0, 0.02
+    >>> ad = q * (kappa * Tin - T) / m                       # the ideal gas's adiabatic rate
+    >>> a = polytropic_cv_temperature_rate_real(m, T, q, q * Tin, ad, 1.2, kappa)
+    >>> b = polytropic_cv_temperature_rate(m, T, q, 0.0, q * Tin, 1.2)
+    >>> abs(a - b) < 1e-12
+    True
+    """
+    mix = (qTin - qin * T) / m
+    return mix + (n - 1.0) / (kappa0 - 1.0) * (dT_adiabatic - mix)
 
 
 def wall_heat(h_i: Any, A_i: Any, Tw: Any, T: Any) -> Any:

@@ -24,6 +24,7 @@ from typing import Any, ClassVar
 
 from .. import params as _params
 from ..errors import InputError
+from ..gas.base import FLUIDS
 from . import physics
 
 __all__ = ["CONTEXTS", "DEFAULTS", "ThermalModel", "check_n", "describe", "get", "names", "register", "resolve", "unregister"]
@@ -194,6 +195,11 @@ class Polytropic(ThermalModel):
     n = κ is the adiabatic energy balance, n = 1 the isothermal tank (with T_in = T), and a
     discharge follows p/ρⁿ = const; in a charge the gas stays between the isothermal and the
     adiabatic temperature for 1 ≤ n ≤ κ.  The heat that makes the balance hold is reported.
+    For the real gas the law is written as the isothermal-mixing rate moved towards the
+    energy balance's adiabatic rate by (n − 1)/(κ0 − 1), κ0 the fluid's ideal-gas κ
+    (:func:`airtank.sim.physics.polytropic_cv_temperature_rate_real`): the same law for the
+    ideal gas, and n = κ0 stays the adiabatic tank (the ideal-gas form was 5.6 K hotter than
+    the adiabatic charge of air to 35 bar(a) at n = 1.4, with heat put in).
     The review's literal form (p/ρⁿ = const of the gas in the tank also while charging,
     eqs. 41–45, 53–54), which is hotter than the adiabatic charge for every n < κ, is
     ``polytropic-review``."""
@@ -214,7 +220,11 @@ class Polytropic(ThermalModel):
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
               qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
               fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
-        dT = physics.polytropic_cv_temperature_rate(m, T, qin, qout, qTin, n)
+        # the real-gas form of the law (for the ideal gas the same as
+        # physics.polytropic_cv_temperature_rate): n = κ0 is the energy balance's adiabatic
+        # rate also where (∂u/∂ρ)_T ≠ 0 and h ≠ c_p T
+        dT_ad = physics.gas_temperature_rate(m, V, u, cv, dudrho, dm, dH, 0.0 * dm)
+        dT = physics.polytropic_cv_temperature_rate_real(m, T, qin, qTin, dT_ad, n, FLUIDS[fluid][2])
         return dT, 0.0 * dm, physics.heat_for_temperature_rate(m, V, u, cv, dudrho, dm, dH, dT)
 
     #: the accepted polytropic index [-], the parameter table's rule (airtank.params "n")
@@ -225,7 +235,7 @@ class Polytropic(ThermalModel):
 class PolytropicReview(ThermalModel):
     """The review's polytropic tank (eqs. 41–45, 53–55): p/ρⁿ = const of the gas in the tank
     through its initial state, charging and discharging alike (T follows
-    T0 (p/p0)^((n−1)/n)).  In a discharge it equals ``polytropic``; in a charge it ignores
+    T0 (p/p0)^((n−1)/n)).  In a discharge of the ideal gas it equals ``polytropic``; in a charge it ignores
     the enthalpy the inflow brings, so it is hotter than the adiabatic energy balance for
     every n < κ (docs/seed-equations.md, eq. 54).  Kept to reproduce the review's numbers."""
 

@@ -264,3 +264,36 @@ def test_control_volume_polytrope_real_gas_bounds():
     assert 293.15 < mid.final["T_K"] < ad.final["T_K"]
     iso = airtank.charge("1 bar(a)", "35 bar(a)", "38 bar(a)", thermal="polytropic", n=1.0, **kw)
     assert iso.final["T_K"] == pytest.approx(293.15, rel=1e-9)
+
+
+# -- defects in files owned elsewhere (strict xfail: they pass once fixed) -----------------
+@pytest.mark.xfail(strict=True, reason="cases/engine.py tests m.thermal != 'polytropic' for model.n (and "
+                   "m.thermal not in (None, 'heat-transfer') for model.h_out): use the registry's needs_n / has_wall")
+def test_case_file_runs_the_review_polytrope(tmp_path):
+    import pathlib
+
+    from airtank.cases import load_case, run_case
+
+    ex = pathlib.Path(__file__).resolve().parent.parent / "examples" / "case-discharge.toml"
+    text = ex.read_text(encoding="utf-8").replace('thermal = "isothermal"', 'thermal = "polytropic-review"\nn = 1.3')
+    (tmp_path / "c.toml").write_text(text, encoding="utf-8")
+    run_case(load_case(tmp_path / "c.toml"))
+
+
+@pytest.mark.xfail(strict=True, reason="apps/_common.py run_network gives a vessel only when thermal == "
+                   "'heat-transfer'; it should ask the registry (get(thermal).needs_vessel)")
+def test_apps_network_gives_a_plug_in_wall_model_its_vessel():
+    from airtank.apps import _common
+
+    @thermal.register
+    class AppsWall(thermal.HeatTransfer):
+        name = "review-apps-wall"
+        aliases = ()
+        contexts = frozenset({"engine", "apps"})
+
+    try:
+        _common.run_network([(0.02, 8e5, 293.15, "tank")], [(1e5, 293.15, "atm")],
+                            [(0, 1, component("d=1 mm, cd=0.8"), "out")], "review-apps-wall", 293.15,
+                            stop=(0, 4e5), t_max=1e4)
+    finally:
+        thermal.unregister("review-apps-wall")

@@ -297,3 +297,24 @@ def test_apps_network_gives_a_plug_in_wall_model_its_vessel():
                             stop=(0, 4e5), t_max=1e4)
     finally:
         thermal.unregister("review-apps-wall")
+
+
+@pytest.mark.xfail(strict=True, reason="sim/engine.py run(): DOP853 steps straddle the choked/subsonic kink "
+                   "(the flow is only C1 at r = b), so the dense output inside that step, where the regime event, "
+                   "the sampled series and the located extrema are read, is off by up to ~1e-4; the batch retakes "
+                   "such steps to end at the kink. Fix: make the regime events terminal and restart there "
+                   "(piecewise OdeSolution), not done in this review")
+def test_single_run_choked_end_equals_the_closed_form():
+    # isothermal choked charge: p rises linearly until p = b p_s, t = (b p_s − p0) V / (q R T0)
+    # (hypothesis found it: tests/test_batch_engine.py::test_random_charges_batch_equals_loop)
+    from airtank.flow.components import ISO6358
+
+    g = get_gas("air", "ideal")
+    c = ISO6358(1.0156147295342638e-05, 0.528, 0.5)
+    ps, Ts, p0, V, T0 = 3395800.0, 273.6109983795892, 493034.1507633246, 0.0289647, 263.0
+    q = c.qm(ps, Ts, 1e5, T0, g)
+    t_exact = (0.528 * ps - p0) * V / (q * g.R * T0)
+    r = airtank.charge(p0, 2296148.088228437, ps, Ts, c, volume=V, thermal="isothermal", T0=T0, ambient=T0,
+                       gas="ideal")
+    assert r.phases[0]["regime"] == "choked"
+    assert r.phases[0]["t_end_s"] == pytest.approx(t_exact, rel=1e-8)

@@ -306,15 +306,22 @@ def test_apps_network_gives_a_plug_in_wall_model_its_vessel():
                    "(piecewise OdeSolution), not done in this review")
 def test_single_run_choked_end_equals_the_closed_form():
     # isothermal choked charge: p rises linearly until p = b p_s, t = (b p_s − p0) V / (q R T0)
-    # (hypothesis found it: tests/test_batch_engine.py::test_random_charges_batch_equals_loop)
+    # (hypothesis found it: tests/test_batch_engine.py::test_random_charges_batch_equals_loop).
+    # Whether a step straddles the kink depends on the step sizes, so several nearby cases
+    # are run: on the merged code 8.7e-5 is the worst of them
     from airtank.flow.components import ISO6358
 
     g = get_gas("air", "ideal")
     c = ISO6358(1.0156147295342638e-05, 0.528, 0.5)
-    ps, Ts, p0, V, T0 = 3395800.0, 273.6109983795892, 493034.1507633246, 0.0289647, 263.0
-    q = c.qm(ps, Ts, 1e5, T0, g)
-    t_exact = (0.528 * ps - p0) * V / (q * g.R * T0)
-    r = airtank.charge(p0, 2296148.088228437, ps, Ts, c, volume=V, thermal="isothermal", T0=T0, ambient=T0,
-                       gas="ideal")
-    assert r.phases[0]["regime"] == "choked"
-    assert r.phases[0]["t_end_s"] == pytest.approx(t_exact, rel=1e-8)
+    ps, Ts, V = 3395800.0, 273.6109983795892, 0.0289647
+    q = c.qm(ps, Ts, 1e5, 263.0, g)
+    worst = 0.0
+    for k in range(8):
+        T0 = 263.00000000000006 + 0.37 * k
+        p0 = 493034.1507633246 * (1.0 + 0.011 * k)
+        t_exact = (0.528 * ps - p0) * V / (c.qm(ps, Ts, 1e5, T0, g) * g.R * T0)
+        r = airtank.charge(p0, 2296148.088228437, ps, Ts, c, volume=V, thermal="isothermal", T0=T0,
+                           ambient=263.6109983795892, gas="ideal")
+        assert r.phases[0]["regime"] == "choked"
+        worst = max(worst, abs(r.phases[0]["t_end_s"] / t_exact - 1.0))
+    assert q > 0 and worst < 1e-8

@@ -301,7 +301,8 @@ def test_apps_network_gives_a_plug_in_wall_model_its_vessel():
 
 @pytest.mark.xfail(strict=True, reason="sim/engine.py run(): DOP853 steps straddle the choked/subsonic kink "
                    "(the flow is only C1 at r = b), so the dense output inside that step, where the regime event, "
-                   "the sampled series and the located extrema are read, is off by up to ~1e-4; the batch retakes "
+                   "the sampled series, the located extrema and a stop event in that step are read, is off by up to ~1e-4 "
+                   "(the hypothesis case's time_s: 4.2e-4 from the batch's); the batch retakes "
                    "such steps to end at the kink. Fix: make the regime events terminal and restart there "
                    "(piecewise OdeSolution), not done in this review")
 def test_single_run_choked_end_equals_the_closed_form():
@@ -325,3 +326,24 @@ def test_single_run_choked_end_equals_the_closed_form():
         assert r.phases[0]["regime"] == "choked"
         worst = max(worst, abs(r.phases[0]["t_end_s"] / t_exact - 1.0))
     assert q > 0 and worst < 1e-8
+
+
+# -- the batch's choked phase entered later ------------------------------------------------
+def test_batch_locates_a_choked_phase_entered_after_the_start():
+    # a heat-transfer charge of a warm tank (T0 302.75 K, supply 283 K, wall 273 K) from
+    # p0/p_s = 0.542 > b: the gas cools faster than it fills, p falls below b p_s at 1.22 s
+    # and the inlet chokes until 7.53 s; the batch said t_choked_end_s = 0 ("never choked")
+    # (hypothesis found it: tests/test_batch_engine.py::test_random_charges_batch_equals_loop)
+    from airtank.flow.components import Orifice
+    from airtank.sim.batch import batch_charge
+
+    c = Orifice(0.005, 0.605930699682069)
+    kw = dict(T0=302.7547981293382, ambient=273.15, thermal="heat-transfer")
+    p0, pu, ps, V, Ts = 163336.41039750283, 217894.99781867722, 301276.2204260656, 0.544694550039127, 283.15
+    d = batch_charge(p0, pu, ps, T_supply=Ts, V=V, inlet=c, **kw)
+    r = airtank.charge(p0, pu, ps, Ts, c, volume=V, gas="ideal", **kw)
+    choked = [ph for ph in r.phases if ph["regime"] == "choked"]
+    assert choked and choked[0]["t_start_s"] > 1.0
+    # 1e-6: the parity criterion (both at rtol 1e-10)
+    assert d["t_choked_end_s"][0] == pytest.approx(choked[0]["t_end_s"], rel=1e-6)
+    assert d["time_s"][0] == pytest.approx(r.time_s, rel=1e-6)

@@ -678,6 +678,12 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
                 h_next[k] = h[k] * np.minimum(1.0, x * (1.0 + 1e-9) + 1e-12)
                 kinked[k] = True
             nsteps += acc
+            # a case that started subsonic can become choked later (a charge whose gas cools
+            # faster than the inflow raises p: T0 above the supply and the wall): from then
+            # on it is choked, and the end of that choked phase is located as from the start
+            enter = acc & (res["tch"][idx] == 0.0) & (sgn * (p_new - S["p_ch"]) >= 0.0)
+            if enter.any():
+                res["tch"][idx[enter]] = np.nan
             stop = acc & (sgn * (p_new - S["until"]) <= 0.0)
             ch = acc & np.isnan(res["tch"][idx]) & (sgn * (p_new - S["p_ch"]) < 0.0)
             if ch.any():
@@ -872,7 +878,8 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
     pandas.DataFrame, one row per case: ``case, time_s, reached, status`` (reached | t_max |
     failed | condensing: a state at or below the dew line, which the single-run engine
     refuses), ``p_end_Pa, T_end_K, m_end_kg, Tw_end_K, T_min_K, T_max_K``, ``t_choked_end_s``
-    (end of the choked phase; 0 if never choked, time_s if choked to the end), ``Q_J`` (heat
+    (end of the first choked phase, also one entered later; 0 if never choked, time_s if
+    choked to the end), ``Q_J`` (heat
     into the gas), ``energy_balance_error_J, mass_balance_error_kg`` (integration residuals of
     U₁ − U₀ = H_in − H_out + Q and of the mass), ``steps``.
 

@@ -24,7 +24,7 @@ from ..constants import KAPPA_AIR, R_AIR, T_AMB_DEFAULT
 from ..errors import InputError
 from ..flow.spec import component as parse_component
 from ..gas import get_gas
-from ..units import pressure, quantity
+from ..units import quantity
 from . import thermal as _thermal_models
 from .engine import Link, Model, Network, Reservoir, Stop, TankNode, run
 from .result import TankResult
@@ -115,15 +115,23 @@ def _select_gas(gas: Any, fluid: Any, p_named: Any, T_all: list[float], assumpti
 
 
 class _LeftFitRange(Exception):
-    """A run on the fitted EOS reached a state outside its range (redone with CoolProp)."""
+    """A run on the fitted EOS reached a state outside its range (redone on a backend that
+    covers the run's states).  Carries where, the run's assumptions so far (the gas choice
+    is kept in the rerun's) and the (p [Pa], T [K]) states of the run."""
 
-    def __init__(self, where: str) -> None:
+    def __init__(self, where: str, assumptions: list[str] | None = None,
+                 states: list[tuple[float, float]] | None = None) -> None:
         super().__init__(where)
         self.where = where
+        self.assumptions = list(assumptions or [])
+        self.states = list(states or [])
 
 
 def _fit_range_fallback(fn: Any) -> Any:
-    """Redo a workflow with CoolProp when its run on the fitted EOS left the fit's range."""
+    """Redo a workflow when its run on the fitted EOS left the fit's range: on the narrowest
+    fitted range that holds every state of the run (the states of the first run are the
+    fit's extrapolation, so the rerun checks them again), else on CoolProp HEOS.  The
+    first run's gas choice (``gas=auto: chose real …``) is kept in the assumptions."""
     import functools
     import inspect
 
@@ -131,19 +139,33 @@ def _fit_range_fallback(fn: Any) -> Any:
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kw: Any) -> Any:
-        try:
-            return fn(*args, **kw)
-        except _LeftFitRange as exc:
-            from ..gas.select import backend_name
+        from ..gas.select import backend_name, real_backend
 
-            bound = sig.bind(*args, **kw)
-            bound.apply_defaults()
-            fluid = params.parse("fluid", bound.arguments.get("fluid"))
-            bound.arguments["gas"] = ref = get_gas(fluid, "real")  # CoolProp HEOS
-            res = fn(*bound.args, **bound.kwargs)
-            res.assumptions.append(f"real gas: the run left the fitted EOS's range ({exc.where}): redone with "
-                                   f"{backend_name(ref)}")
+        bound = sig.bind(*args, **kw)
+        bound.apply_defaults()
+        notes: list[str] = []
+        tried: set[str] = set()
+        for _attempt in range(4):
+            try:
+                res = fn(*bound.args, **bound.kwargs)
+            except _LeftFitRange as exc:
+                fluid = params.parse("fluid", bound.arguments.get("fluid"))
+                choice = [a for a in exc.assumptions if a.startswith("gas=")]
+                notes = notes or choice
+                tried.add(str(getattr(bound.arguments.get("gas"), "backend", "")))
+                ref = real_backend(fluid, points=exc.states) if exc.states else None
+                if ref is None or str(getattr(ref, "backend", "")) in tried or not hasattr(ref, "in_range"):
+                    ref = get_gas(fluid, "real")  # CoolProp HEOS
+                bound.arguments["gas"] = ref
+                notes.append(f"real gas: the run left the fitted EOS's range ({exc.where}): redone with "
+                             f"{backend_name(ref)}")
+                continue
+            if notes:
+                at = next((i for i, a in enumerate(res.assumptions) if a.startswith("real gas")),
+                          len(res.assumptions))
+                res.assumptions[at:at] = [a for a in notes if a not in res.assumptions]
             return res
+        raise AssertionError("unreachable: CoolProp has no fitted range")  # pragma: no cover
 
     return wrapper
 
@@ -184,10 +206,11 @@ def _shared(h_out: Any, rtol: Any, points: Any) -> tuple[float, float, int]:
 def _n(n: Any, thermal: str) -> float | None:
     if not _thermal_models.get(thermal).needs_n:
         if n is not None:
-            raise InputError(f"--n is only used with --thermal polytropic (got thermal={thermal})", param="n")
+            users = ", ".join(m for m in _thermal_models.names() if _thermal_models.get(m).needs_n)
+            raise InputError(f"--n is only used with --thermal {users} (got thermal={thermal})", param="n")
         return None
     if n is None:
-        raise InputError("thermal model 'polytropic' needs the polytropic index: add e.g. --n 1.3", param="n")
+        raise InputError(f"thermal model '{thermal}' needs the polytropic index: add e.g. --n 1.3", param="n")
     return _thermal_models.check_n(n)
 
 
@@ -209,7 +232,12 @@ def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
         T = np.array([model.tank_state(Y[:, k], i)[1] for k in range(ts.size)])
         d1, d2 = T[1:-1] - T[:-2], T[2:] - T[1:-1]
         floor = 1e-10 * np.abs(T[1:-1])
-        ks = np.flatnonzero((d1 * d2 < 0.0) & (np.abs(d1) > floor) & (np.abs(d2) > floor))[:_MAX_EXTREMA] + 1
+        turn = np.flatnonzero((d1 * d2 < 0.0) & (np.abs(d1) > floor) & (np.abs(d2) > floor)) + 1
+        # the sampled global minimum and maximum first (they decide T_min/T_max), then the
+        # earliest other turns up to the cap: integrator noise on a long run near equilibrium
+        # can give many tiny turns, and the cap must not drop the extremum that matters
+        glob = [k for k in (int(np.argmin(T)), int(np.argmax(T))) if k in set(turn.tolist())]
+        ks = list(dict.fromkeys([*glob, *turn.tolist()]))[:max(_MAX_EXTREMA, len(glob))]
         for k in ks:
             sign = 1.0 if T[k] < T[k - 1] else -1.0  # a minimum, else a maximum
             a, b = float(ts[k - 1]), float(ts[k + 1])
@@ -329,11 +357,11 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
     s = _sample(raw, model, t_end, points)
     in_range = getattr(net.gas, "in_range", None)
     if in_range is not None:  # the fitted EOS: every state of the run must lie in its range
-        for i in range(model.nt):
-            for j in range(s["t"].size):
-                p_, T_ = float(s["p"][i, j]), float(s["T"][i, j])
-                if not in_range(p_, T_):
-                    raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {s['t'][j]:.4g} s")
+        states = [(float(s["p"][i, j]), float(s["T"][i, j])) for i in range(model.nt) for j in range(s["t"].size)]
+        for j, (p_, T_) in enumerate(states):
+            if not in_range(p_, T_):
+                t_ = s["t"][j % s["t"].size]
+                raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {t_:.4g} s", assumptions, states)
     from ..gas.select import COLD_CHECK_K, check_gas_phase
 
     for i in range(model.nt):
@@ -360,6 +388,16 @@ def _tau(gas: Any, V: float, p: float, T: float, comp: Any) -> float:
     return gas.rho(p, T) * V / max(q, 1e-30)
 
 
+def _p(table: str, value: Any, patm: float, param: str | None = None) -> float:
+    """A pressure [Pa abs] by the parameter table's rule for ``table`` (gauge or absolute
+    marker, finite, positive), carrying ``param`` in its errors."""
+    entry = params.get(table)
+    if value is None:
+        raise InputError(f"{param or table} is required: the {entry.what}, e.g. '{entry.example}'",
+                         param=param or table)
+    return float(params.parse(table, value, p_atm=patm, param=param))
+
+
 def _common(p_atm: Any) -> float:
     return float(params.parse("p_atm", p_atm))
 
@@ -378,8 +416,9 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     back : back pressure [Pa abs] (default: the atmosphere, 101325 Pa)
     outlet : component SPEC (``"C=1.2 dm3/(s*bar), b=0.45"``, ``"d=3 mm, cd=0.8"``) or object
     volume : tank volume [m³] or text (``"50 L"``); or ``vessel``: geometry SPEC or Vessel
-    thermal : isothermal | adiabatic | polytropic | heat-transfer (default heat-transfer)
-    n : polytropic index (thermal="polytropic" only)
+    thermal : a model of the registry :mod:`airtank.sim.thermal`: isothermal | adiabatic |
+        polytropic | polytropic-review | heat-transfer (default heat-transfer)
+    n : polytropic index [-], [1, 2] (the models that need it: polytropic, polytropic-review)
     T0, ambient : initial gas and ambient temperature [K] or text (default 293.15 K)
     gas : auto | ideal | real;  fluid : air | nitrogen
     t_max : longest simulated time [s] (default: 1000 time constants)
@@ -391,16 +430,16 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P0 = pressure(p0, "p0", p_atm=patm)
+    P0 = _p("p0", p0, patm)
     if back is None:
         pb = patm
         assumptions.append(f"back pressure not given: the atmosphere, {patm:g} Pa")
     else:
-        pb = pressure(back, "back", p_atm=patm)
+        pb = _p("back", back, patm)
     if not pb < P0:
         raise InputError(f"back pressure {pb / 1e5:.6g} bar(a) is not below the tank pressure p0 "
                          f"{P0 / 1e5:.6g} bar(a): nothing would flow out", param="back")
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (pb < pu < P0):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between the back pressure {pb / 1e5:.6g} "
                          f"and p0 {P0 / 1e5:.6g} bar(a): the discharge never reaches it", param="until")
@@ -465,14 +504,14 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P0 = pressure(p0, "p0", p_atm=patm)
+    P0 = _p("p0", p0, patm)
     if supply is None:
         raise InputError("the charge needs a supply pressure: e.g. --supply '8 bar(g)'", param="supply")
-    ps = pressure(supply, "supply", p_atm=patm)
+    ps = _p("supply", supply, patm)
     if not ps > P0:
         raise InputError(f"supply pressure {ps / 1e5:.6g} bar(a) is not above the tank pressure p0 "
                          f"{P0 / 1e5:.6g} bar(a): nothing would flow in", param="supply")
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (P0 < pu < ps):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between p0 {P0 / 1e5:.6g} and the supply "
                          f"{ps / 1e5:.6g} bar(a): the charge never reaches it", param="until")
@@ -516,11 +555,11 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P0 = pressure(p0, "p0", p_atm=patm)
+    P0 = _p("p0", p0, patm)
     if supply is None:
         raise InputError("needs a supply pressure: e.g. --supply '8 bar(g)'", param="supply")
-    ps = pressure(supply, "supply", p_atm=patm)
-    pb = patm if back is None else pressure(back, "back", p_atm=patm)
+    ps = _p("supply", supply, patm)
+    pb = patm if back is None else _p("back", back, patm)
     if back is None:
         assumptions.append(f"back pressure not given: the atmosphere, {patm:g} Pa")
     if not pb < ps:
@@ -554,7 +593,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     else:
         p_ss = float(brentq(bal, lo, hi, xtol=1e-9, rtol=1e-13))
     q_ss = cout.qm(p_ss, Tss, pb, tamb, g)
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (min(P0, p_ss) < pu < max(P0, p_ss)):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) is not between p0 {P0 / 1e5:.6g} and the steady state "
                          f"{p_ss / 1e5:.6g} bar(a)", param="until")
@@ -596,8 +635,8 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     h_out, rtol, points = _shared(h_out, rtol, points)
     thermal_ = _thermal(thermal, assumptions)
     nn = _n(n, thermal_)
-    P1 = pressure(p0, "p0", p_atm=patm)
-    P2 = pressure(p0_2, "p0_2", p_atm=patm)
+    P1 = _p("p0", p0, patm)
+    P2 = _p("p0", p0_2, patm, "p0_2")
     if not P2 < P1:
         raise InputError(f"tank 2 pressure {P2 / 1e5:.6g} bar(a) is not below tank 1's {P1 / 1e5:.6g} bar(a)",
                          param="p0_2")
@@ -609,7 +648,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     g = _select_gas(gas, fluid, {"p0": P1, "p0_2": P2}, [t1, t2, tamb], assumptions,
                     path=_path(P1, P2, t1, thermal_, nn))
     p_eq_iso = (P1 * V1 / t1 + P2 * V2 / t2) / (V1 / t1 + V2 / t2)
-    pu = None if until is None else pressure(until, "until", p_atm=patm)
+    pu = None if until is None else _p("until", until, patm)
     if pu is not None and not (p_eq_iso < pu < P1):
         raise InputError(f"until {pu / 1e5:.6g} bar(a) (tank 1) is not between the equalisation pressure "
                          f"{p_eq_iso / 1e5:.6g} and p0 {P1 / 1e5:.6g} bar(a)", param="until")
@@ -640,8 +679,8 @@ def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = 
 
     patm = _common(p_atm)
     comp = parse_component(component, "component")
-    P1 = pressure(p1, "p1", p_atm=patm)
-    P2 = pressure(p2, "p2", p_atm=patm)
+    P1 = _p("p0", p1, patm, "p1")
+    P2 = _p("p0", p2, patm, "p2")
     t1 = T_AMB_DEFAULT if T1 is None else params.parse("T0", T1, param="T1")
     g = _select_gas(gas, fluid, {"p1": P1, "p2": P2}, [t1], [])
     q = comp.qm(P1, t1, P2, t1, g)

@@ -11,12 +11,17 @@ Each tank carries mass m, gas temperature T and wall temperature T_w.  The balan
     m c_v \\dot T = \\sum_{in} q_j (h_{up,j}-u) - \\sum_{out} q_j (h-u)
                    - m \\Bigl(\\frac{\\partial u}{\\partial \\rho}\\Bigr)_T \\frac{\\dot m}{V} + \\dot Q
 
-with ρ = m/V and (∂u/∂ρ)_T = 0 for the ideal gas.  Thermal models:
+with ρ = m/V and (∂u/∂ρ)_T = 0 for the ideal gas.  Thermal models (the registry
+:mod:`airtank.sim.thermal`; the rates are the kernel's, :mod:`airtank.sim.physics`):
 
 * ``isothermal``: T = T0 (the heat that keeps it so is reported);
 * ``adiabatic``: Q̇ = 0 (the full energy balance — not a polytrope with n = κ when
   charging: the entering enthalpy raises T, see docs/seed-equations.md on eq. 54);
-* ``polytropic``: p/ρⁿ = const per tank (the review's model, eqs. 41–45, 53);
+* ``polytropic``: the control-volume polytrope m Ṫ = Σ q_in (n T_in − T) − q_out (n − 1) T
+  (n = κ adiabatic, n = 1 isothermal for the ideal gas; the heat that makes the balance
+  hold is reported);
+* ``polytropic-review``: p/ρⁿ = const of the tank gas, also while charging (the review's
+  form, eqs. 41–45, 53);
 * ``heat-transfer``: Q̇ = h_i A_i (T_w − T), m_w c_w Ṫ_w = h_o A_o (T_amb − T_w) − Q̇
   (:mod:`airtank.thermo.heat`).
 
@@ -57,7 +62,10 @@ class _TooStiff(Exception):
 class TankNode:
     """A tank in the network: volume [m³], initial pressure [Pa abs] and gas temperature
     [K], vessel, name, and the initial wall temperature ``Tw0`` [K] of a model with a wall
-    (default: the network's ambient temperature)."""
+    (default: the tank's initial gas temperature T0, the engine's rule before ``T_wall0``
+    existed, which the applications' and fits' networks state in their assumptions; the
+    public workflows, :func:`airtank.discharge` and the others, pass ``Tw0`` explicitly,
+    the ambient unless ``T_wall0`` is given)."""
 
     V: float
     p0: float
@@ -184,7 +192,10 @@ class Model:
     def y0(self) -> np.ndarray:
         y = []
         for i, tk in enumerate(self.net.tanks):
-            Tw0 = tk.Tw0 if (tk.Tw0 is not None and self.tm.has_wall) else self.net.T_amb
+            if self.tm.has_wall:
+                Tw0 = tk.T0 if tk.Tw0 is None else tk.Tw0
+            else:
+                Tw0 = self.net.T_amb
             y += [self.rho0[i] * tk.V, tk.T0, Tw0]
         y += [0.0] * (self.NC * self.nt)
         return np.array(y, dtype=float)

@@ -24,6 +24,7 @@ from typing import Any, ClassVar
 
 from .. import params as _params
 from ..errors import InputError
+from ..gas.base import FLUIDS
 from . import physics
 
 __all__ = ["CONTEXTS", "DEFAULTS", "ThermalModel", "check_n", "describe", "get", "names", "register", "resolve", "unregister"]
@@ -194,6 +195,11 @@ class Polytropic(ThermalModel):
     n = κ is the adiabatic energy balance, n = 1 the isothermal tank (with T_in = T), and a
     discharge follows p/ρⁿ = const; in a charge the gas stays between the isothermal and the
     adiabatic temperature for 1 ≤ n ≤ κ.  The heat that makes the balance hold is reported.
+    For the real gas the law is written as the isothermal-mixing rate moved towards the
+    energy balance's adiabatic rate by (n − 1)/(κ0 − 1), κ0 the fluid's ideal-gas κ
+    (:func:`airtank.sim.physics.polytropic_cv_temperature_rate_real`): the same law for the
+    ideal gas, and n = κ0 stays the adiabatic tank (the ideal-gas form was 5.6 K hotter than
+    the adiabatic charge of air to 35 bar(a) at n = 1.4, with heat put in).
     The review's literal form (p/ρⁿ = const of the gas in the tank also while charging,
     eqs. 41–45, 53–54), which is hotter than the adiabatic charge for every n < κ, is
     ``polytropic-review``."""
@@ -214,7 +220,11 @@ class Polytropic(ThermalModel):
     def rates(m: Any, V: Any, T: Any, Tw: Any, rho: Any, u: Any, cv: Any, dudrho: Any, cp: Any, dm: Any, dH: Any,
               qin: Any, qout: Any, qTin: Any, dTdt: Any, nu_jet: Any, wall: Any, h_out: Any, T_amb: Any,
               fluid: str, n: Any = None) -> tuple[Any, Any, Any]:
-        dT = physics.polytropic_cv_temperature_rate(m, T, qin, qout, qTin, n)
+        # the real-gas form of the law (for the ideal gas the same as
+        # physics.polytropic_cv_temperature_rate): n = κ0 is the energy balance's adiabatic
+        # rate also where (∂u/∂ρ)_T ≠ 0 and h ≠ c_p T
+        dT_ad = physics.gas_temperature_rate(m, V, u, cv, dudrho, dm, dH, 0.0 * dm)
+        dT = physics.polytropic_cv_temperature_rate_real(m, T, qin, qTin, dT_ad, n, FLUIDS[fluid][2])
         return dT, 0.0 * dm, physics.heat_for_temperature_rate(m, V, u, cv, dudrho, dm, dH, dT)
 
     #: the accepted polytropic index [-], the parameter table's rule (airtank.params "n")
@@ -225,7 +235,7 @@ class Polytropic(ThermalModel):
 class PolytropicReview(ThermalModel):
     """The review's polytropic tank (eqs. 41–45, 53–55): p/ρⁿ = const of the gas in the tank
     through its initial state, charging and discharging alike (T follows
-    T0 (p/p0)^((n−1)/n)).  In a discharge it equals ``polytropic``; in a charge it ignores
+    T0 (p/p0)^((n−1)/n)).  In a discharge of the ideal gas it equals ``polytropic``; in a charge it ignores
     the enthalpy the inflow brings, so it is hotter than the adiabatic energy balance for
     every n < κ (docs/seed-equations.md, eq. 54).  Kept to reproduce the review's numbers."""
 
@@ -256,10 +266,14 @@ class PolytropicReview(ThermalModel):
     def imposed_T_rate(gas: Any, rho: Any, T: Any, drho: Any, T0: Any, p0: Any, rho0: Any, n: Any) -> Any:
         if gas.name == "ideal":
             return physics.polytropic_temperature_rate(n, T, rho, drho)
-        # real gas: the slope of T(ρ) on the polytrope by a forward difference (1e-7 ρ)
-        eps = 1e-7 * rho
-        T2 = gas.T_from_rho_p(rho + eps, p0 * ((rho + eps) / rho0) ** n)
-        return (T2 - T) / eps * drho
+        # real gas: on the polytrope p(ρ, T(ρ)) = p0 (ρ/ρ0)ⁿ, so
+        # dT/dρ = (n p/ρ − (∂p/∂ρ)_T) / (∂p/∂T)_ρ, the partials of the explicit p(ρ, T) by
+        # central differences (smooth, no inner solve: ~1e-10 relative; a difference of the
+        # implicit T(ρ) carried its solver's noise into the heat and the step control)
+        er, eT = 1e-6 * rho, 1e-6 * T
+        dpdr = (gas.pressure(rho + er, T) - gas.pressure(rho - er, T)) / (2.0 * er)
+        dpdT = (gas.pressure(rho, T + eT) - gas.pressure(rho, T - eT)) / (2.0 * eT)
+        return (n * p0 * (rho / rho0) ** n / rho - dpdr) / dpdT * drho
 
     rates = Isothermal.rates
 
@@ -294,35 +308,54 @@ def check_n(n: Any, param: str = "n") -> float:
 
 def names(context: str = "engine") -> tuple[str, ...]:
     """Canonical names of the thermal models offered in ``context``, in registry order."""
-    if context not in CONTEXTS:
-        raise ValueError(f"unknown context {context!r}")
+    _context(context)
     return tuple(n for n, c in _REGISTRY.items() if context in c.contexts)
+
+
+def _context(context: str) -> str:
+    if context not in CONTEXTS:
+        raise ValueError(f"unknown context {context!r}: one of {', '.join(CONTEXTS)}")
+    return context
 
 
 def resolve(thermal: Any, *, context: str = "engine", param: str = "thermal",
             assumptions: list[str] | None = None, extra: tuple[str, ...] = ()) -> str:
-    """Canonical name of ``thermal`` (an alias, any case, ``_`` for ``-``) in ``context``;
-    None gives the context's default (noted in ``assumptions`` when a list is given).
-    ``extra`` admits context-specific pseudo-models by exact name (the fits' ``measured``).
-    Raises InputError naming the choices."""
+    """Canonical name of ``thermal`` (an alias, any case, ``_`` for ``-``, surrounding
+    blanks ignored) in ``context``; None gives the context's default (noted in
+    ``assumptions`` when a list is given).  ``extra`` admits context-specific pseudo-models
+    by exact name (the fits' ``measured``).  Raises InputError naming the choices (also for a model
+    of another context), ValueError for an unknown context."""
+    _context(context)
     if thermal is None:
         d = DEFAULTS[context]
         if assumptions is not None:
             assumptions.append(f"thermal model not given: {d} ({_REGISTRY[d].summary})")
         return d
+    choices = (*names(context), *extra)
+    if not isinstance(thermal, str) or not thermal.strip():
+        what = "is empty" if isinstance(thermal, str) else f"must be a name, got {thermal!r}"
+        raise InputError(f"thermal model {what}: use {', '.join(choices)}", param=param)
     k = _key(thermal)
     if k in extra:
         return k
     name = _ALIASES.get(k)
-    choices = (*names(context), *extra)
     if name is None or name not in choices:
         raise InputError(f"unknown thermal model {thermal!r}: use {', '.join(choices)}", param=param)
     return name
 
 
-def get(name: str) -> type[ThermalModel]:
-    """The model class of a canonical name (see :func:`resolve`)."""
-    return _REGISTRY[resolve(name)]
+def get(name: Any) -> type[ThermalModel]:
+    """The model class of a name or alias, in any context (None: the engine's default).
+
+    >>> get("ht").name, get(None).name
+    ('heat-transfer', 'heat-transfer')
+    """
+    if name is None:
+        return _REGISTRY[DEFAULTS["engine"]]
+    canon = _ALIASES.get(_key(name)) if isinstance(name, str) else None
+    if canon is None:
+        raise InputError(f"unknown thermal model {name!r}: use {', '.join(_REGISTRY)}", param="thermal")
+    return _REGISTRY[canon]
 
 
 def describe(context: str = "engine") -> str:

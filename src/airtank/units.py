@@ -121,14 +121,46 @@ def parse_number_unit(text: str, param: str | None = None) -> tuple[float, str]:
     >>> parse_number_unit("1e-3 m3/s")
     (0.001, 'm3/s')
     """
+    comma_check(text, param)
     m = _NUM_RE.match(str(text))
     if not m:
         raise InputError(
             f"cannot read {text!r} as a number with a unit (e.g. '7 bar(g)', '10 L')",
             param=param,
         )
-    num = m.group(1).replace(",", ".").replace("_", "")
+    num = m.group(1).replace("_", "")
     return float(num), m.group(2)
+
+
+_COMMA_RE = re.compile(r"^\s*[-+]?[\d.,_]*\d,[\d.,_]*")
+
+
+def comma_check(text: Any, param: str | None = None) -> None:
+    """Refuse a comma in a number: ``'1,000 L'`` (thousands) and ``'7,5 bar(g)'`` (decimal
+    comma) would otherwise be misread; the decimal mark is ``'.'`` and there is no
+    thousands separator.
+
+    >>> comma_check("7.5 bar(g)")
+    >>> comma_check("1,000 L")
+    Traceback (most recent call last):
+    ...
+    airtank.errors.InputError: '1,000 L': a comma in a number is ambiguous: write 1000 L; the decimal mark is '.'
+    >>> comma_check("7,5 bar(g)")
+    Traceback (most recent call last):
+    ...
+    airtank.errors.InputError: '7,5 bar(g)': a comma in a number is ambiguous: write 7.5 bar(g); the decimal mark is '.'
+    """
+    t = str(text)
+    m = _COMMA_RE.match(t)
+    if not m:
+        return
+    num = m.group(0).strip()
+    rest = t[m.end():].strip()
+    parts = num.split(",")
+    thousands = len(parts) > 1 and all(len(x) == 3 and x.isdigit() for x in parts[1:]) and "." not in num
+    fixed = num.replace(",", "") if thousands else num.replace(",", ".", 1).replace(",", "")
+    raise InputError(f"{t!r}: a comma in a number is ambiguous: write {fixed} {rest}".rstrip()
+                     + "; the decimal mark is '.'", param=param)
 
 
 def _finite(value: float, param: str | None, what: str) -> float:

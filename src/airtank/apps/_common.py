@@ -139,7 +139,13 @@ def money(value: Any, param: str) -> tuple[float, str]:
     m = re.match(r"^\s*([0-9.eE+_,-]+)\s*([A-Za-z€$£]*)\s*$", str(value))
     if not m:
         raise InputError(f"cannot read the cost {value!r}: write e.g. '23780 USD'", param=param)
-    v = float(m.group(1).replace(",", "").replace("_", ""))
+    from airtank.units import comma_check
+
+    comma_check(value, param)
+    try:
+        v = float(m.group(1).replace("_", ""))
+    except ValueError:
+        raise InputError(f"cannot read the cost {value!r}: write e.g. '23780 USD'", param=param) from None
     if not (math.isfinite(v) and v >= 0):
         raise InputError(f"cost must not be negative, got {value!r}", param=param)
     return v, {"€": "EUR", "$": "USD", "£": "GBP"}.get(m.group(2), m.group(2))

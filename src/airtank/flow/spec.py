@@ -22,6 +22,15 @@ kind of component with :func:`register_builder` (tried before the built-in ones)
 Traceback (most recent call last):
 ...
 airtank.errors.InputError: unknown key 'q' in component 'd=3 mm, cd=0.8, q=1': use C, b, m, dpc, check, d, cd, S, cv, kv, nozzle
+>>> component("d=3 mm, cd=0.8 || cv=0.5")
+Traceback (most recent call last):
+...
+airtank.errors.InputError: empty element in component SPEC 'd=3 mm, cd=0.8 || cv=0.5' ('|' separates parallel components, with one on each side; '||' is not an operator): remove the extra '|'
+
+Elements are strict: an empty element (``;;``, ``||``, ``,,``, a separator at an end) or a
+key without a value is an error; a default the SPEC leaves out (the nozzle's cd = 0.84,
+the b of S=, cv=, kv=) is stated in the component's ``note``, which the engine lists in
+``assumptions``.
 """
 
 from __future__ import annotations
@@ -210,7 +219,11 @@ def _nozzle(f: SpecFields) -> Nozzle:
         raise InputError(f"a nozzle takes its critical ratio from κ of the gas: remove {extra[0]}= from {f.spec!r} "
                          "(or drop 'nozzle' to use an ISO 6358 orifice with that b)", param=f.param)
     d = f.quantity("d", "m", "nozzle diameter")
-    return Nozzle(d, f.number("cd", "0.84"), reverse=f.reverse)
+    noz = Nozzle(d, f.number("cd", "0.84"), reverse=f.reverse)
+    if "cd" not in f.values:
+        # the engine lists a component's ``note`` in ``assumptions``
+        noz.note = "nozzle cd = 0.84 assumed (not given; add ', cd=...' to set it)"  # type: ignore[attr-defined]
+    return noz
 
 
 @_builtin("C")
@@ -264,10 +277,13 @@ def _fields(spec: str, param: str) -> dict[str, str]:
     for part in spec.split(","):
         part = part.strip()
         if not part:
-            continue
+            raise InputError(f"empty element in component {spec!r} (two commas, or a comma at an end): "
+                             "remove it", param=param)
         if "=" in part:
             k, v = part.split("=", 1)
             k, v = k.strip(), v.strip()
+            if not v:
+                raise InputError(f"{k}= has no value in component {spec!r}", param=param)
         else:
             k, v = part, ""
         key = _USER_KEYS.get(k.lower()) or _BUILTIN_ALIASES.get(k.lower())
@@ -312,13 +328,19 @@ def component(spec: Any, param: str = "outlet") -> Any:
     if not isinstance(spec, str) or not spec.strip():
         raise InputError("missing component SPEC, e.g. 'C=1.2 dm3/(s*bar), b=0.45' or 'd=3 mm, cd=0.8'",
                          param=param)
-    series = [s for s in spec.split(";") if s.strip(" |\t")]
-    parts: list[FlowComponent] = []
-    for s in series:
-        par = [p for p in s.split("|") if p.strip()]
-        els = [_single(p, param) for p in par]
-        parts.append(els[0] if len(els) == 1 else Parallel(els))
-    if not parts:
+    if not spec.strip(" \t;|"):
         raise InputError(f"component SPEC {spec!r} has no component, e.g. 'C=1.2 dm3/(s*bar), b=0.45'",
                          param=param)
+    series = spec.split(";")
+    parts: list[FlowComponent] = []
+    for s in series:
+        if not s.strip():
+            raise InputError(f"empty element in component SPEC {spec!r} (';' separates components in series, "
+                             "with one on each side): remove the extra ';'", param=param)
+        par = s.split("|")
+        if any(not p.strip() for p in par):
+            raise InputError(f"empty element in component SPEC {spec!r} ('|' separates parallel components, "
+                             "with one on each side; '||' is not an operator): remove the extra '|'", param=param)
+        els = [_single(p, param) for p in par]
+        parts.append(els[0] if len(els) == 1 else Parallel(els))
     return parts[0] if len(parts) == 1 else Series(parts)

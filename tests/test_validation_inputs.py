@@ -70,10 +70,10 @@ def test_gauge_p_atm_refused_everywhere(capsys, p_atm):
 
 
 def test_bare_kpa_p_atm_accepted(capsys):
-    rc, out, err = run(capsys, "flow", "--component", "C=2 dm3/(s*bar), b=0.3", "--p1", "0.4 MPa(g)",
+    rc, _, err = run(capsys, "flow", "--component", "C=2 dm3/(s*bar), b=0.3", "--p1", "0.4 MPa(g)",
                        "--p2", "0.3 MPa(g)", "--p-atm", "101.325 kPa", "--json")
     assert rc == 0, err
-    rc, out, err = run(capsys, "size", "usable", "--volume", "500 L", "--p-start", "8 bar(g)",
+    rc, _out, err = run(capsys, "size", "usable", "--volume", "500 L", "--p-start", "8 bar(g)",
                        "--p-end", "6 bar(g)", "--p-atm", "101.325 kPa")
     assert rc == 0, err
 
@@ -94,3 +94,57 @@ def test_nozzle_default_cd_is_an_assumption(capsys):
     rc, out, err = run(capsys, *DIS, "--p0", "7 bar(g)", "--volume", "50 L", "--outlet",
                        "nozzle, d=3 mm, cd=0.84", "--json")
     assert not any("cd = 0.84 assumed" in a for a in json.loads(out)["assumptions"])
+
+
+# --------------------------------------------- model range outside the engine --
+@pytest.mark.parametrize(("args", "opt"), [
+    (("energy", "stored", "--volume", "50 L", "--pressure", "5000 bar(g)"), "--pressure"),
+    (("leak", "orifice", "--diameter", "1 mm", "--pressure", "1e9 bar(g)", "--cd", "0.61"), "--pressure"),
+    (("energy", "density", "--pressure", "1e9 bar(g)"), "--pressure"),
+    (("energy", "usable", "--volume", "50 L", "--p-start", "1e6 bar(g)", "--p-end", "1 bar(g)"), "--p-start"),
+    (("caes", "--case", f"{EX}/caes-harvesting.toml", "--p-max", "1e5 bar(g)"), "--p-max"),
+])
+def test_gas_model_range_applies_to_calculators_and_apps(capsys, args, opt):
+    # the gas backends' range (airtank.gas.base.range_check): 1 Pa to 1000 bar(a)
+    line = one_error(capsys, *args)
+    assert line.startswith(f"error: {opt}: ") and "gas model's range" in line and "1000 bar(a)" in line
+
+
+def test_caes_z_from_the_real_gas_eos(capsys):
+    # at 900 bar(g), 20 °C CoolProp gives Z = 1.797 for air (the truncated virial form gave
+    # 0.666 here and -36 at 1e5 bar); the note must carry the EOS value, to 1e-3
+    rc, out, err = run(capsys, "caes", "--case", f"{EX}/caes-harvesting.toml", "--p-max", "900 bar(g)", "--json")
+    assert rc == 0, err
+    note = next(a for a in json.loads(out)["assumptions"] if "Z ≈" in a)
+    z = float(note.split("Z ≈ ")[1].split(",")[0])
+    assert z == pytest.approx(1.797, abs=2e-3)
+
+
+def test_efficiency_above_100_percent_is_an_error(capsys):
+    line = one_error(capsys, "indicators", "--power", "1 kW", "--flow", "7.5 m3/min FAD", "--pressure", "7 bar(g)")
+    assert line.startswith("error: --power: ") and "2619 % > 100 %" in line
+    # the docs' case (45 kW, 26.2 kW isothermal) is physical: 58 %
+    rc, out, _err = run(capsys, "indicators", "--power", "45 kW", "--flow", "7.5 m3/min FAD", "--pressure",
+                       "7 bar(g)", "--json")
+    assert rc == 0 and json.loads(out)["isothermal_efficiency"] == pytest.approx(0.582, abs=1e-3)
+
+
+def test_calculator_result_bounds():
+    from airtank.cases.calculators import _bounds, find
+
+    calc = find("energy stored")
+    assert calc is not None
+    with pytest.raises(InputError, match="negative energy E_J = -1 J, which is not physical: check --volume"):
+        _bounds({"E_J": -1.0}, "energy stored", [calc.options[0]])
+    with pytest.raises(InputError, match="x = nan"):
+        _bounds({"a": {"x": math.nan}}, "energy stored", [])
+    _bounds({"E_J": 0.0, "comparison": {"E_J": -1}}, "energy stored", [])
+
+
+def test_calculator_unknown_option_suggests():
+    from airtank.cases.calculators import find
+
+    calc = find("size general")
+    assert calc is not None
+    with pytest.raises(InputError, match="did you mean 'dp'"):
+        calc.bind({"dpp": "1 bar"})

@@ -42,7 +42,9 @@ def p_abs(value: Any, param: str, p_atm: float, what: str | None = None) -> floa
     """A pressure with a gauge/absolute marker (or SI Pa abs) → Pa absolute."""
     if value is None:
         raise InputError(f"missing {param}: give it as e.g. '8 bar(g)'", param=param)
-    return pressure(value, param, p_atm=p_atm, what=what or param.replace("_", " "))
+    from airtank._check import gas_range
+
+    return gas_range(pressure(value, param, p_atm=p_atm, what=what or param.replace("_", " ")), param)
 
 
 def p_atm_of(value: Any) -> float:

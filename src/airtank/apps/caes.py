@@ -230,10 +230,14 @@ def caes(volume: Any = None, p_max: Any = None, p_min: Any = None, *, compressor
                          param="p_min")
     if pmin < patm:
         raise InputError("p_min must not be below atmospheric pressure", param="p_min")
-    from airtank.gas.select import choose_model, virial_Z
+    from airtank.gas.select import choose_model, real_backend
 
     if choose_model("air", pmax, Ta - 30.0, Ta + 60.0) == "real":
-        Z = virial_Z("air", pmax, Ta)
+        # Z from the real-gas EOS (the virial form of choose_model holds only below ~50 bar)
+        g = real_backend("air", pmax, Ta, Ta)
+        Z = float(g.Z(g.rho(pmax, Ta), Ta))
+        if not (math.isfinite(Z) and Z > 0):  # pragma: no cover - the EOS is positive in its range
+            raise InputError(f"the real-gas EOS gives Z = {Z:g} at p_max: check --p-max", param="p_max")
         assumptions.append(f"ideal gas throughout: at p_max Z ≈ {Z:.4f}, so the ideal-gas mass and energy "
                            f"are off by about {100 * abs(1 / Z - 1):.1f} %")
     if compressor not in _COMPRESSORS:

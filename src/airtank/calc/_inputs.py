@@ -51,7 +51,9 @@ def air_temperature(text: str | None) -> float:
 
 
 def abs_pressure(text: str | None, param: str, p_atm: float, example: str = "7 bar(g)") -> float:
-    return pressure(need(text, param, example), param, p_atm=p_atm, what=param.replace("_", " "))
+    from airtank._check import gas_range
+
+    return gas_range(pressure(need(text, param, example), param, p_atm=p_atm, what=param.replace("_", " ")), param)
 
 
 def pressure_drop(text: str | None, param: str = "dp") -> float:

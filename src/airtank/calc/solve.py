@@ -448,6 +448,11 @@ def indicators(
         p = abs_pressure(pressure, "pressure", pa)
         above_atm(p, pa, "pressure", "discharge pressure", "7 bar(g)")
         Piso = ind.isothermal_air_power(q, p, pa)
+        if Piso > P:  # a physical bound: no compressor beats the isothermal (reversible) work
+            raise refuse(f"the isothermal air power of {flow} compressed to {pressure} is {Piso / 1e3:.4g} kW, "
+                         f"more than the input power {P / 1e3:.4g} kW (isothermal efficiency "
+                         f"{100 * Piso / P:.0f} % > 100 %): check --power (the compressor's input power), "
+                         "--flow and --pressure", "power")
         data.update({"p_Pa": p, "P_isothermal_W": Piso, "isothermal_efficiency": Piso / P if P > 0 else None,
                      "P_adiabatic_W": ind.adiabatic_air_power(q, p, pa)})
     if hours is None:

@@ -31,6 +31,7 @@ airtank.errors.InputError: 'abc' is not a valid float
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -126,7 +127,9 @@ class Calculator:
 
     def run(self, **options: Any) -> dict[str, Any]:
         """Compute: keywords as the function takes them (text with units, or None)."""
-        return self.load()(**options)
+        data = self.load()(**options)
+        _bounds(data, self.path, [o for o in self.options if options.get(o.name) is not None])
+        return data
 
     def bind(self, options: Mapping[str, Any]) -> dict[str, Any]:
         """Check the names of loosely typed options (``p_start`` or ``p-start``) and convert
@@ -136,8 +139,12 @@ class Calculator:
             name = str(key).strip().lstrip("-").replace("-", "_")
             opt = self.option(name)
             if opt is None:
+                import difflib
+
+                near = difflib.get_close_matches(name, [o.name for o in self.options], n=1)
+                hint = f"; did you mean {near[0]!r}?" if near else ""
                 raise InputError(f"unknown option of airtank {self.path} (options: "
-                                 f"{', '.join(o.cli_flag for o in self.options)})", param=str(key))
+                                 f"{', '.join(o.cli_flag for o in self.options)}){hint}", param=str(key))
             v = opt.convert(value)
             if v is not None:
                 out[name] = v
@@ -154,6 +161,32 @@ class Calculator:
             elif v not in (None, False):
                 out.append(f"{flag}={v}")
         return out
+
+
+def _bounds(data: Any, path: str, given: list[Option], key: str = "") -> None:
+    """Refuse a result that violates a physical bound instead of printing it: a number that
+    is not finite, or a negative energy (keys ``E_*_J``).  The message names the options
+    given, which are what to check."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if k != "comparison":
+                _bounds(v, path, given, str(k))
+        return
+    if isinstance(data, list | tuple):
+        for v in data:
+            _bounds(v, path, given, key)
+        return
+    if isinstance(data, bool) or not isinstance(data, int | float):
+        return
+    bad = None
+    if not math.isfinite(data):
+        bad = f"{key} = {data}"
+    elif key.startswith("E_") and key.endswith("_J") and data < -1e-9 * max(1.0, abs(data)):
+        bad = f"a negative energy {key} = {data:.6g} J"
+    if bad:
+        flags = ", ".join(o.cli_flag for o in given) or "the inputs"
+        raise InputError(f"airtank {path} gives {bad}, which is not physical: check {flags}",
+                         param=given[0].name if len(given) == 1 else None)
 
 
 def find(path: str) -> Calculator | None:

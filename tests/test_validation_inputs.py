@@ -148,3 +148,58 @@ def test_calculator_unknown_option_suggests():
     assert calc is not None
     with pytest.raises(InputError, match="did you mean 'dp'"):
         calc.bind({"dpp": "1 bar"})
+
+
+# ------------------------------------------------- check says what run says --
+FIT_CASE = 'kind = "fit"\n[fit]\ncommand = "flow"\nlog = "LOG"\nvolum = "10 L"\n'
+CALC_CASE = 'kind = "calc"\n[[calc]]\ncommand = "size general"\ndemand = "10 m3 FAD"\ndpp = "1 bar"\n'
+SWEEP_CASE = ('scenario = "charge"\np0 = "0 bar(g)"\nuntil = "7 bar(g)"\nsupply = "8 bar(g)"\n'
+              'inlet = "C=1.2 dm3/(s*bar), b=0.45"\n{volume} = "50 L"\nthermal = "adiabatic"\ngas = "ideal"\n'
+              '[sweep]\n{vary} = ["volume=10..20 L:3"]\n')
+
+
+@pytest.mark.parametrize(("text", "where", "near"), [
+    (FIT_CASE, "case.toml:5: fit.volum", "did you mean 'volume'?"),
+    (CALC_CASE, "calc.dpp", "did you mean 'dp'?"),
+    (SWEEP_CASE.format(volume="volume", vary="varyy"), "case.toml:10: sweep.varyy", "did you mean 'vary'?"),
+    (SWEEP_CASE.format(volume="volum", vary="vary"), "case.toml:6: volum", "did you mean 'volume'?"),
+])
+def test_check_refuses_unknown_keys_like_run(capsys, tmp_path, text, where, near):
+    from pathlib import Path
+
+    log = Path(EX).resolve() / "logs" / "discharge_isothermal.csv"
+    case = tmp_path / "case.toml"
+    case.write_text(text.replace("LOG", str(log)), encoding="utf-8")
+    for cmd in (("check", str(case)), ("run", str(case), "--out", str(tmp_path / "o"))):
+        line = one_error(capsys, *cmd)
+        assert where in line and near in line, line
+    if "scenario" in text:
+        line = one_error(capsys, "sweep", str(case), "--out", str(tmp_path / "x.csv"))
+        assert near in line and "case.toml:" in line
+
+
+def test_system_on_another_kind_of_case(capsys):
+    line = one_error(capsys, "system", f"{EX}/demo.toml")
+    assert line == ("error: examples/demo.toml is a sequence case, not a plant (kind = \"system\"): "
+                    "run it with airtank run examples/demo.toml --out DIR")
+
+
+@pytest.mark.parametrize(("args", "opt", "what"), [
+    (("--duration", "100000 d"), "--duration", "longer than the limit of 3660 d"),
+    (("--duration", "365 d", "--output-step", "1 ms", "--csv", "x.csv"), "--output-step", "3.15e+10 samples"),
+])
+def test_system_work_bounded_up_front(capsys, tmp_path, monkeypatch, args, opt, what):
+    from pathlib import Path
+
+    case = str(Path(EX).resolve() / "system-plant.toml")
+    monkeypatch.chdir(tmp_path)
+    line = one_error(capsys, "system", case, *args)
+    assert line.startswith(f"error: {opt}: ") and what in line
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_vehicle_case_without_a_table(capsys, tmp_path):
+    case = tmp_path / "v.toml"
+    case.write_text('kind = "vehicle"\n', encoding="utf-8")
+    line = one_error(capsys, "vehicle", str(case))
+    assert "the case has no [vehicle] table" in line and "examples/vehicle-htb.toml" in line

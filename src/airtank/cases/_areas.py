@@ -309,7 +309,11 @@ class CliPlan:
                 continue
             opt = options.get(name)
             if opt is None:
-                raise InputError(f"{self._key(i, k)}: {self._label(e)} has no option {k!r}: use one of "
+                import difflib
+
+                near = difflib.get_close_matches(name, list(options), n=1)
+                hint = f" (did you mean {near[0]!r}?)" if near else ""
+                raise InputError(f"{self._key(i, k)}: {self._label(e)} has no option {k!r}{hint}: use one of "
                                  f"{', '.join(options)}", param=self._key(i, k))
             try:
                 value = opt.convert(v)

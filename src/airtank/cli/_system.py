@@ -39,11 +39,14 @@ def register(app: typer.Typer) -> None:
         from airtank import units
         from airtank.system import load_case, simulate, volume_study
 
+        _not_a_plant(case)
         sc = load_case(case)
         if duration is not None:
             sc = replace(sc, duration=units.quantity(duration, "s", "duration", positive=True))
         if output_step is not None:
             sc = replace(sc, output_step=units.quantity(output_step, "s", "output_step", positive=True))
+        _bounded(sc, "duration" if duration is not None else "simulation.duration",
+                 writes=csv is not None or plot is not None)
         if csv is None and plot is None and output_step is None:
             # no time series is written: sample coarsely (the figures do not depend on it; a year
             # at the case's 10 s step would hold 3e6 samples, ~1 GB)
@@ -67,6 +70,51 @@ def register(app: typer.Typer) -> None:
             emit_json(res.to_dict())
             return
         _print_human(res.to_dict())
+
+
+#: longest plant simulation [s]: ten years (a plant's year repeats; a longer run only
+#: takes hours, and the figures are yearly anyway)
+MAX_DURATION_S = 3660 * 86400.0
+#: most samples of a written time series (CSV/plot): 10⁷ rows are ~1 GB of CSV
+MAX_SAMPLES = 10_000_000
+
+
+def _not_a_plant(case: Any) -> None:
+    """Refuse a case of another kind with the command that runs it (the plant reader would
+    report its first key as unknown)."""
+    import tomllib
+    from pathlib import Path
+
+    from airtank.errors import InputError
+
+    try:
+        data = tomllib.loads(Path(case).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return  # the plant reader says what is wrong with the file
+    kind = data.get("kind")
+    if isinstance(kind, str) and kind != "system":
+        cmd = {"vehicle": f"airtank vehicle {case}", "sweep": f"airtank sweep {case} --out FILE.parquet",
+               "brake": f"airtank brake --case {case}", "recovery": f"airtank recovery --case {case}",
+               "caes": f"airtank caes --case {case}"}.get(kind, f"airtank run {case} --out DIR")
+        raise InputError(f"{case} is a {kind} case, not a plant (kind = \"system\"): run it with {cmd}",
+                         param=None)
+
+
+def _bounded(sc: Any, where: str, *, writes: bool) -> None:
+    """Refuse, before running, a plant run longer than :data:`MAX_DURATION_S` or a written
+    time series of more than :data:`MAX_SAMPLES` samples."""
+    from airtank.errors import InputError
+
+    if sc.duration > MAX_DURATION_S:
+        raise InputError(f"{where} = {sc.duration / 86400:.6g} d is longer than the limit of "
+                         f"{MAX_DURATION_S / 86400:.0f} d (ten years): a plant's year repeats, so simulate "
+                         "a year (--duration '365 d') and scale the yearly figures",
+                         param="duration" if where == "duration" else None)
+    step = sc.output_step or 0.0
+    if writes and step > 0 and sc.duration / step > MAX_SAMPLES:
+        raise InputError(f"the time series would hold {sc.duration / step:.3g} samples (duration "
+                         f"{sc.duration:.6g} s / output step {step:.6g} s), more than {MAX_SAMPLES:,}: give a "
+                         "coarser --output-step or a shorter --duration", param="output_step")
 
 
 def _write_output(write: Any, path: Any, param: str) -> None:

@@ -246,6 +246,10 @@ def _validation_message(exc: ValidationError) -> InputError:
     typ = err.get("type", "")
     if typ == "extra_forbidden":
         msg = "unknown key (check the spelling; see examples/vehicle-*.toml)"
+    elif typ == "missing" and len(loc) == 1 and loc[0] in CaseIn.model_fields:
+        # a whole table is missing: say which table and where to see one
+        msg = (f"the case has no [{loc[0]}] table: a vehicle case needs [vehicle], [transmission], "
+               "[motor], [tank], [regulator] and [profile] (see examples/vehicle-htb.toml)")
     elif typ == "missing":
         msg = "missing: give it (with its unit)"
     elif "string_type" in typ or "str" in typ:

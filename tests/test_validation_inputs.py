@@ -203,3 +203,62 @@ def test_vehicle_case_without_a_table(capsys, tmp_path):
     case.write_text('kind = "vehicle"\n', encoding="utf-8")
     line = one_error(capsys, "vehicle", str(case))
     assert "the case has no [vehicle] table" in line and "examples/vehicle-htb.toml" in line
+
+
+# ------------------------------------------------------- sweeps bounded up front --
+SWEEP_BASE = ('scenario = "charge"\np0 = "0 bar(g)"\nuntil = "7 bar(g)"\nsupply = "8 bar(g)"\n'
+              'inlet = "C=1.2 dm3/(s*bar), b=0.45"\nvolume = "50 L"\nthermal = "adiabatic"\ngas = "ideal"\n')
+
+
+@pytest.fixture
+def sweep_case(tmp_path):
+    p = tmp_path / "c.toml"
+    p.write_text(SWEEP_BASE, encoding="utf-8")
+    return p
+
+
+def test_sweep_refuses_1e10_cases_before_writing(capsys, tmp_path, sweep_case):
+    import time
+
+    t0 = time.perf_counter()
+    line = one_error(capsys, "sweep", str(sweep_case), "--vary", "volume=10..1000 L:100000", "--vary",
+                     "p0=5..10 bar(g):100000", "--out", str(tmp_path / "x.csv"))
+    assert time.perf_counter() - t0 < 5.0  # refused up front, not after writing
+    assert "10,000,000,000 cases" in line and "--max-cases" in line and "Dask" in line
+    assert "TB" in line  # the estimated output size
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.toml"]
+
+
+def test_sweep_axis_too_long_is_refused_without_memory_error(capsys, tmp_path, sweep_case):
+    line = one_error(capsys, "sweep", str(sweep_case), "--vary", "volume=10..1000 L:100000000", "--vary",
+                     "p0=5..10 bar(g):100000000", "--out", str(tmp_path / "x.csv"))
+    assert "more than 10,000,000 points on one axis" in line
+
+
+def test_sweep_max_cases_and_disk_space(capsys, tmp_path, sweep_case, monkeypatch):
+    from collections import namedtuple
+
+    import airtank.sweep.run as run_mod
+
+    args = ("sweep", str(sweep_case), "--vary", "volume=10..1000 L:20", "--out", str(tmp_path / "x.csv"))
+    line = one_error(capsys, *args, "--max-cases", "10")
+    assert line.startswith("error: --max-cases: the sweep has 20 cases") and "--max-cases 20" in line
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(run_mod.shutil, "disk_usage", lambda d: usage(10**6, 10**6 - 100, 100))
+    line = one_error(capsys, *args)
+    assert line.startswith("error: --out: the sweep's output is estimated at") and "100 B free" in line
+    monkeypatch.undo()
+    rc, out, err = run(capsys, *args, "--max-cases", "20")
+    assert rc == 0, err
+    assert "1/1 done, up to" in out and "cases each" in out  # was "1/1 of 262,144"
+
+
+def test_estimate_matches_a_written_csv(tmp_path, sweep_case):
+    # the estimate is an upper bound within a factor 2 of a real CSV (12.3 B/value measured)
+    from airtank.sweep import build_sweep, load_case, run_sweep
+    from airtank.sweep.run import estimate_bytes
+
+    sw = build_sweep(load_case(sweep_case), ["volume=10..1000 L:500"], None, None, None)
+    run_sweep(sw, tmp_path / "x.csv", progress=False)
+    size = (tmp_path / "x.csv").stat().st_size
+    assert size <= estimate_bytes(sw, csv=True) <= 2 * size

@@ -35,6 +35,9 @@ def register(app: typer.Typer) -> None:
         chart: str = typer.Option(None, "--chart", help="Write a chart (HTML): a contour of the output over the "
                                   "first two numeric axes, a line for one, a histogram for samples."),
         output: str = typer.Option("time_s", "--output", help="Output charted: time_s, T_end_K, m_end_kg, ..."),
+        max_cases: int = typer.Option(None, "--max-cases", help="Most cases the sweep may have (default "
+                                      "10,000,000, checked with the estimated output size before anything "
+                                      "runs); beyond a machine, use Dask (--scheduler)."),
         json_: bool = typer.Option(False, "--json", help="Print the summary as one JSON object."),
     ) -> None:
         """Sweep a case over a grid and/or samples; resumable, local or on Dask."""
@@ -42,7 +45,7 @@ def register(app: typer.Typer) -> None:
 
         sw = build_sweep(load_case(case), vary or None, sample, dist or None, seed)
         summary = run_sweep(sw, out, chunk=chunk, workers=workers, scheduler=scheduler, progress=progress,
-                            overwrite=overwrite)
+                            overwrite=overwrite, max_cases=max_cases)
         if chart:
             from airtank.sweep.chart import write_chart
 
@@ -58,7 +61,7 @@ def _table(s: dict[str, Any]) -> None:
     t = s["timing"]
     rows = [
         ("cases", f"{s['sweep']['n_cases']:,}" + ("" if s["complete"] else f" ({c.get('done', 0):,} done)")),
-        ("chunks", f"{s['chunks']['done']}/{s['chunks']['total']} of {s['chunks']['size']:,} "
+        ("chunks", f"{s['chunks']['done']}/{s['chunks']['total']} done, up to {s['chunks']['size']:,} cases each "
                    f"({s['chunks']['skipped']} resumed, {s['chunks']['computed']} computed)"),
         ("backend", s["backend"]),
         ("throughput", f"{t['cases_per_s']:,.0f} cases/s ({t['cases_computed']:,} in {t['compute_write_s']:.3g} s)"),

@@ -93,6 +93,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except BrokenPipeError:  # pragma: no cover
         return 0
+    except KeyboardInterrupt:
+        # Ctrl-C: no traceback; files are written whole (temporary name, then renamed), so
+        # what is on disk is complete, and a sweep resumes from its finished chunks
+        typer.echo("error: interrupted (Ctrl-C); files already written are complete, a sweep resumes "
+                   "where it stopped", err=True)
+        return 130
     except Exception as exc:
         kind = _click_kind(exc)
         if kind == "Exit":

@@ -237,10 +237,63 @@ def _stats(tab: Any) -> dict[str, Any]:
     return res
 
 
+#: default limit of the cases of one sweep (``--max-cases``): 10⁷ cases are about 1.5 GB
+#: of CSV and a few seconds of closed forms, but hours of engine runs
+MAX_CASES = 10_000_000
+#: estimated bytes per value of the output table (measured: a 40 000-case grid writes
+#: 12.3 B/value as CSV, 1.3 B/value as Parquet; Monte-Carlo draws compress less, so 8)
+_BYTES_PER_VALUE = {"csv": 13.0, "parquet": 8.0}
+
+
+def estimate_bytes(sw: Sweep, *, csv: bool) -> float:
+    """Estimated size [bytes] of the output table of ``sw``: cases × columns × bytes per value
+    (the columns: ``case``, one per varied or sampled parameter, the outputs, three flags)."""
+    from .batch import OUTPUTS
+
+    columns = 1 + len(sw.axes) + len(sw.dists) + len(OUTPUTS) + 3
+    return float(sw.n_cases) * columns * _BYTES_PER_VALUE["csv" if csv else "parquet"]
+
+
+def _size(b: float) -> str:
+    for unit, f in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if b >= f:
+            return f"{b / f:.3g} {unit}"
+    return f"{b:.0f} B"
+
+
+def check_size(sw: Sweep, out: Path, *, max_cases: int | None = None, csv: bool = False) -> None:
+    """Refuse a sweep larger than ``max_cases`` (default :data:`MAX_CASES`) or whose estimated
+    output (:func:`estimate_bytes`) does not fit the free space of the output's disk, before
+    anything is computed or written; the message says how to go beyond the limit."""
+    import shutil
+
+    limit = MAX_CASES if max_cases is None else int(max_cases)
+    if limit < 1:
+        raise InputError(f"--max-cases must be at least 1, got {limit}", param="max_cases")
+    est = estimate_bytes(sw, csv=csv)
+    if sw.n_cases > limit:
+        raise InputError(f"the sweep has {sw.n_cases:,} cases (output about {_size(est)}), more than the limit of "
+                         f"{limit:,}: use fewer points, or raise the limit with --max-cases {sw.n_cases} and, for "
+                         "more than a machine holds, run it on Dask (--scheduler tcp://HOST:PORT) into a .parquet "
+                         "output", param="max_cases" if max_cases is not None else "vary")
+    d = out.resolve().parent
+    while not d.exists() and d != d.parent:
+        d = d.parent
+    free = shutil.disk_usage(d).free
+    if est > free:
+        raise InputError(f"the sweep's output is estimated at {_size(est)} ({sw.n_cases:,} cases), more than the "
+                         f"{_size(free)} free on {str(d)!r}: write it elsewhere, use a .parquet output, or use "
+                         "fewer points", param="out")
+
+
 def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: int = 1,
               scheduler: str | None = None, progress: bool | None = None, overwrite: bool = False,
-              max_chunks: int | None = None) -> SweepSummary:
+              max_chunks: int | None = None, max_cases: int | None = None) -> SweepSummary:
     """Run (or resume) the sweep into ``out``; return the summary.
+
+    The size is checked before anything is written (:func:`check_size`): more than
+    ``max_cases`` cases (default :data:`MAX_CASES`) or an estimated output larger than the
+    free disk space is refused.
 
     ``max_chunks`` stops after that many new chunks (an interrupted run, for tests and
     for splitting a long sweep over sessions).
@@ -254,6 +307,7 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
     if sw.n_cases < 1:
         raise InputError("the sweep has no cases", param="vary")
     parts, csv = _paths(Path(out))
+    check_size(sw, parts if csv is None else csv, max_cases=max_cases, csv=csv is not None)
     done = _prepare(sw, parts, ch, overwrite)
     n_chunks = -(-sw.n_cases // ch)
     done &= set(range(n_chunks))

@@ -151,6 +151,10 @@ class Axis:
         return len(self.values)
 
 
+#: most points of one grid axis (its values are one float array in memory: 80 MB)
+MAX_AXIS_POINTS = 10_000_000
+
+
 def _split_range(body: str, name: str) -> tuple[str, str, int, bool]:
     lo, rest = body.split("..", 1)
     parts = rest.split(":")
@@ -167,6 +171,10 @@ def _split_range(body: str, name: str) -> tuple[str, str, int, bool]:
         raise InputError(f"--vary {name}: N = {nstr!r} is not a whole number", param="vary") from None
     if n < 1:
         raise InputError(f"--vary {name}: N = {n} must be at least 1", param="vary")
+    if n > MAX_AXIS_POINTS:
+        raise InputError(f"--vary {name}: N = {n:,} is more than {MAX_AXIS_POINTS:,} points on one axis (the "
+                         "axis values are held in memory): use fewer points, or sample the range "
+                         "(--dist, --sample monte-carlo:N)", param="vary")
     lo, hi = lo.strip(), hi.strip()
     if re.fullmatch(_NUMBER, lo) and not re.fullmatch(_NUMBER, hi):
         m = re.match(rf"\s*({_NUMBER})\s*([^\d.\s].*)$", hi)
@@ -422,7 +430,7 @@ class Sweep:
 
     @property
     def n_cases(self) -> int:
-        return int(np.prod(self.dims, dtype=np.int64))
+        return math.prod(int(d) for d in self.dims)  # exact (an int64 product overflows past 9.2e18)
 
     @property
     def p_atm(self) -> float:

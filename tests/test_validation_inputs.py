@@ -262,3 +262,75 @@ def test_estimate_matches_a_written_csv(tmp_path, sweep_case):
     run_sweep(sw, tmp_path / "x.csv", progress=False)
     size = (tmp_path / "x.csv").stat().st_size
     assert size <= estimate_bytes(sw, csv=True) <= 2 * size
+
+
+# ------------------------------------------------ names, noise and stop messages --
+@pytest.mark.parametrize(("p0", "what"), [("1e308 bar(a)", "overflows in Pa"), ("1e400 bar(a)", "overflows"),
+                                          ("1e300 bar(a)", "gas model's range")])
+def test_huge_pressure_one_line_no_numpy_warning(capsys, p0, what):
+    line = one_error(capsys, *DIS, "--volume", "50 L", "--p0", p0)  # one_error: one stderr line only
+    assert line.startswith("error: --p0: ") and what in line
+
+
+def test_numpy_runtime_warnings_do_not_reach_stderr(capsys, monkeypatch):
+    import warnings
+
+    import airtank.cli.main as m
+
+    def noisy(argv):
+        import numpy as np
+
+        with np.errstate(over="warn"):
+            np.exp(np.array([1e5]))
+        warnings.warn("a user-facing warning", UserWarning, stacklevel=1)
+        return 0
+
+    monkeypatch.setattr(m, "_main", noisy)
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        assert m.main([]) == 0
+    err = capsys.readouterr().err
+    assert "RuntimeWarning" not in err and "overflow" not in err
+    assert "a user-facing warning" in err
+
+
+def test_t0_out_of_range_names_t0(capsys):
+    line = one_error(capsys, *DIS, "--volume", "50 L", "--p0", "7 bar(g)", "--T0", "20 K")
+    assert line.startswith("error: --T0: ")
+
+
+def test_ctrl_c_no_traceback(capsys, monkeypatch):
+    import airtank.cli.main as m
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(m, "build_app", lambda: interrupted)
+    assert m._main(["discharge"]) == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: interrupted")
+
+
+_SIM = "needs the change to airtank.sim.api._run_until described in the issue-16 report (sim/ is not ours)"
+
+
+@pytest.mark.xfail(reason=_SIM, strict=True)
+def test_cracking_pressure_above_tank_pressure_says_so(capsys):
+    line = one_error(capsys, *DIS, "--volume", "50 L", "--p0", "7 bar(g)", "--outlet",
+                     "C=1 dm3/(s*bar), b=0.3, dpc=10 bar")
+    assert "cracking pressure" in line and "e+32" not in line
+
+
+@pytest.mark.xfail(reason=_SIM, strict=True)
+def test_t_max_with_until_returns_not_reached(capsys):
+    rc, out, err = run(capsys, *DIS, "--volume", "50 L", "--p0", "7 bar(g)", "--t-max", "1 ms", "--json")
+    assert rc == 0, err
+    assert json.loads(out)["reached"] is False
+
+
+@pytest.mark.xfail(reason=_SIM, strict=True)
+def test_condensation_does_not_blame_t0_when_not_given(capsys):
+    # a fast adiabatic blowdown from 300 bar(g) cools the gas to its dew point
+    line = one_error(capsys, "discharge", "--p0", "300 bar(g)", "--outlet", "d=10 mm, cd=0.8", "--volume", "1 L",
+                     "--thermal", "adiabatic", "--gas", "real")
+    assert "condensing" in line and not line.startswith("error: --T0:")

@@ -128,8 +128,11 @@ def parse_number_unit(text: str, param: str | None = None) -> tuple[float, str]:
             f"cannot read {text!r} as a number with a unit (e.g. '7 bar(g)', '10 L')",
             param=param,
         )
-    num = m.group(1).replace("_", "")
-    return float(num), m.group(2)
+    num = float(m.group(1).replace("_", ""))
+    if not math.isfinite(num):
+        raise InputError(f"{text!r}: the number overflows (more than about 1.8e308): give a finite value",
+                         param=param)
+    return num, m.group(2)
 
 
 _COMMA_RE = re.compile(r"^\s*[-+]?[\d.,_]*\d,[\d.,_]*")
@@ -183,6 +186,14 @@ _FAST = {
 
 
 def _convert(value: float, unit: str, target: str, param: str | None, what: str) -> float:
+    out = _convert_any(value, unit, target, param, what)
+    if not math.isfinite(out):
+        raise InputError(f"{what} '{value:g} {unit}' overflows in {target} (more than about 1.8e308): give a "
+                         "finite value", param=param)
+    return out
+
+
+def _convert_any(value: float, unit: str, target: str, param: str | None, what: str) -> float:
     fast = _FAST.get((_normalise_unit(unit), target))
     if fast is not None:
         return value * fast

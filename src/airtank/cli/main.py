@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import warnings
 from collections.abc import Sequence
 
 import typer
@@ -82,8 +83,32 @@ def _click_kind(exc: BaseException) -> str:
     return ""
 
 
+def _numeric_warning(w: warnings.WarningMessage) -> bool:
+    """A floating-point RuntimeWarning (overflow, invalid value, divide by zero) of NumPy,
+    SciPy or airtank's own array code."""
+    text = str(w.message)
+    return issubclass(w.category, RuntimeWarning) and any(
+        k in text for k in ("overflow", "invalid value", "divide by zero", "underflow", "Mean of empty slice",
+                            "Degrees of freedom"))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (0 ok, 2 user error)."""
+    """Run the CLI; returns the exit code (0 ok, 2 user error).
+
+    NumPy/SciPy floating-point warnings never reach stderr: a run that fails says why in
+    its one ``error:`` line, and a run that succeeds has passed the engine's checks
+    (finite states, mass and energy balances), so the warnings of its trial steps (an
+    overflow in a rejected step of the integrator) are noise.  Other warnings are shown.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        rc = _main(argv)
+    for w in caught:
+        if not _numeric_warning(w):
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    return rc
+
+
+def _main(argv: Sequence[str] | None = None) -> int:
     app = build_app()
     args = list(sys.argv[1:] if argv is None else argv)
     try:

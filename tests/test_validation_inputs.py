@@ -334,3 +334,34 @@ def test_condensation_does_not_blame_t0_when_not_given(capsys):
     line = one_error(capsys, "discharge", "--p0", "300 bar(g)", "--outlet", "d=10 mm, cd=0.8", "--volume", "1 L",
                      "--thermal", "adiabatic", "--gas", "real")
     assert "condensing" in line and not line.startswith("error: --T0:")
+
+
+# ------------------------------------------------------------ human output fixes --
+def test_system_pressures_say_receiver_or_end_use(capsys):
+    rc, out, err = run(capsys, "system", f"{EX}/system-plant.toml", "--duration", "1 d")
+    assert rc == 0, err
+    assert "p min (receiver)" in out and "p min (end use)" in out and "time below min (end use)" in out
+
+
+def test_transfer_shows_tank_2(capsys):
+    rc, out, err = run(capsys, "transfer", "--p0", "12 bar(g)", "--p0-2", "1 bar(g)", "--component",
+                       "C=0.8 dm3/(s*bar), b=0.3", "--volume", "10 L", "--volume-2", "40 L", "--thermal",
+                       "isothermal", "--gas", "ideal")
+    assert rc == 0, err
+    # isothermal equalisation: (12.01325·10 + 2.01325·40)/50 = 4.21325 bar(a) in both tanks
+    assert "final pressure (tank 2)     4.21325 bar(a)" in out and "final mass (tank 2)" in out
+    assert "pressures equalised" in out
+
+
+def test_fit_leak_without_rate_has_no_cost(capsys):
+    rc, out, err = run(capsys, "fit", "leak", f"{EX}/logs/leak.csv", "--volume", "500 L")
+    assert rc == 0, err
+    assert "0 per year" not in out and "give --rate" in out
+    rc, out, err = run(capsys, "fit", "leak", f"{EX}/logs/leak.csv", "--volume", "500 L", "--rate", "0.2")
+    assert rc == 0 and "per year" in out
+
+
+def test_caes_explains_its_references(capsys):
+    rc, out, err = run(capsys, "caes", "--case", f"{EX}/caes-harvesting.toml")
+    assert rc == 0, err
+    assert "note: references: two reference cases" in out and "can exceed the latter" in out

@@ -227,5 +227,10 @@ def register(app: typer.Typer) -> None:
                 ("energy density", f"{r.density['E_kWh_per_m3']:.4g} kWh/m3, {r.density['E_Wh_per_kg']:.4g} Wh/kg")]
         if r.economics and "cost_per_kWh" in r.economics:
             rows.append(("cost per kWh", f"{r.economics['cost_per_kWh']:.4g} {r.economics['currency']}"))
+        if r.round_trip_efficiency > r.limits["adiabatic"]:
+            rows.insert(1, ("", "above the adiabatic reference: this machine (staged or cooled compression, "
+                                "a tank warmed by its walls) keeps heat the reference loses"))
         emit_table(r.title or "airtank caes", rows)
+        if r.limits.get("note"):
+            typer.echo(f"note: references: {r.limits['note']}")
         _notes(r)

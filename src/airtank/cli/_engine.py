@@ -66,13 +66,28 @@ def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: st
         ("gas", f"{d['gas']['model']} ({d['gas']['fluid']}, {d['gas']['backend']})"),
         ("thermal model", d["thermal"]),
     ]
+    tanks = d.get("tanks") or []
+    if len(tanks) > 1:  # tank-to-tank: the rows above are tank 1's; every other tank too
+        rows[1:5] = [(f"{k} (tank 1)", v) for k, v in rows[1:5]]
+        if not d["reached"] and d.get("equalisation_isothermal_p_Pa") is not None:
+            rows[0] = ("time", f"{d['time_s']:.6g} s (pressures equalised)")
+        for i, tk in enumerate(tanks[1:], start=2):
+            f = tk["final"]
+            rows.append((f"final pressure (tank {i})",
+                         f"{f['p_Pa'] / 1e5:.6g} bar(a)  ({(f['p_Pa'] - p_atm) / 1e5:.6g} bar(g))"))
+            rows.append((f"final temperature (tank {i})", f"{f['T_K']:.5g} K  ({f['T_K'] - 273.15:.4g} °C)"))
+            rows.append((f"T min / max (tank {i})", f"{tk['T_min_K']:.5g} K / {tk['T_max_K']:.5g} K"))
+            rows.append((f"final mass (tank {i})", f"{f['m_kg']:.6g} kg"))
     for ph in d["phases"]:
         rows.append((f"{ph['port']} {ph['regime']}", f"{ph['t_start_s']:.5g} – {ph['t_end_s']:.5g} s"))
     if "steady_state" in d:
         rows.append(("steady state", f"{d['steady_state']['p_Pa'] / 1e5:.6g} bar(a), "
                                      f"{d['steady_state']['qm_kg_s'] * 1e3:.5g} g/s"))
-    e = d["energy"] if isinstance(d["energy"], dict) else d["energy"][0]
-    rows.append(("heat exchanged", f"{e['Q_J'] / 1e3:.5g} kJ (into the gas)"))
+    if isinstance(d["energy"], dict):
+        rows.append(("heat exchanged", f"{d['energy']['Q_J'] / 1e3:.5g} kJ (into the gas)"))
+    else:
+        for i, e in enumerate(d["energy"], start=1):
+            rows.append((f"heat exchanged (tank {i})", f"{e['Q_J'] / 1e3:.5g} kJ (into the gas)"))
     for a in d["assumptions"]:
         rows.append(("assumed", a))
     emit_table(title, rows)

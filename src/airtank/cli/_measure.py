@@ -238,7 +238,7 @@ def register(app: typer.Typer) -> None:
         split: bool = typer.Option(True, "--split/--no-split", help="Split a long record into decay intervals."),
         spc: str = typer.Option("0.1 kWh/Nm3", "--spc", help="Specific power per normal m³."),
         hours: float = typer.Option(8760.0, "--hours", help="Pressurised hours per year."),
-        rate: float = typer.Option(0.0, "--rate", help="Electricity price per kWh."),
+        rate: float = typer.Option(None, "--rate", help="Electricity price per kWh (no cost without it)."),
         intensity: float = typer.Option(0.2958, "--intensity", help="kg CO₂ per kWh."),
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), mark_col: str = typer.Option(None, "--mark-col"),
@@ -251,7 +251,8 @@ def register(app: typer.Typer) -> None:
         from airtank.measure import fits
 
         r = fits.leak(log, volume=volume, n=n, T=T, two_interval=two_interval, reference_flow=reference_flow,
-                      interval1=interval1, interval2=interval2, split=split, spc=spc, hours=hours, rate=rate,
+                      interval1=interval1, interval2=interval2, split=split, spc=spc, hours=hours,
+                      rate=0.0 if rate is None else rate,
                       intensity=intensity, time_col=time_col, p_col=p_col, T_col=T_col, mark_col=mark_col,
                       t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
         v = r.values
@@ -259,7 +260,9 @@ def register(app: typer.Typer) -> None:
                 ("leak (mass)", _fmt_ci(v["qm_kg_s"], v["qm_kg_s_ci"], 1e3, "g/s", 4)),
                 ("method", v["method"]), ("power", f"{v['P_W']:.4g} W"),
                 ("energy", f"{v['energy_kWh_per_year']:.4g} kWh/year"),
-                ("cost", f"{v['cost_per_year']:.4g} per year"), ("CO₂", f"{v['co2_kg_per_year']:.4g} kg/year")]
+                ("cost", f"{v['cost_per_year']:.4g} per year" if rate is not None
+                 else "not computed: give --rate (the electricity price per kWh)"),
+                ("CO₂", f"{v['co2_kg_per_year']:.4g} kg/year")]
         if "q_free_eq32_m3_s" in v:
             rows.append(("eq. 32 / eq. 35 (endpoints)",
                          f"{v['q_free_eq32_m3_s'] * 60e3:.4g} / {v['q_free_eq35_m3_s'] * 60e3:.4g} L/min"))

@@ -151,10 +151,14 @@ def _print_human(d: dict[str, Any]) -> None:
         ("SPC", f"{d['spc_kWh_per_m3']:.4g} kWh/m3 FAD"),
         ("cost", f"{d['cost']:.5g} {cur}"),
         ("CO2", f"{d['co2_kg']:.5g} kg"),
-        ("p min", format_pressure(d["p_min_Pa"], gauge=True)),
-        *([("p min secondary", format_pressure(d["secondary"]["p_min_Pa"], gauge=True))]
+        ("p min (receiver)", format_pressure(d["p_min_Pa"], gauge=True)),
+        *([("p min (secondary receiver)", format_pressure(d["secondary"]["p_min_Pa"], gauge=True))]
           if "secondary" in d else []),
-        ("time below min", f"{d['time_below_min_s']:.4g} s"),
+        *([("p min (end use)", format_pressure(d["p_enduse_min_Pa"], gauge=True))]
+          if d.get("p_enduse_min_Pa") is not None else []),
+        ("time below min (end use)", f"{d['time_below_min_s']:.4g} s below "
+                                     + format_pressure(d["min_pressure_Pa"], gauge=True)
+         if d.get("min_pressure_Pa") is not None else f"{d['time_below_min_s']:.4g} s"),
         ("leaks", f"{d['leak_fraction']:.1%} of the air used"),
     ]
     for c in d["compressors"]:

@@ -58,7 +58,7 @@ EXAMPLES: dict[str, str] = {
     "energy density": "airtank energy density --pressure '300 bar(g)'",
     "fit flow": "airtank fit flow examples/logs/discharge_isothermal.csv --volume '10 L'",
     "fit jis": "airtank fit jis examples/logs/jis.csv --volume '10 L'",
-    "fit receiving": "airtank fit receiving examples/logs/valve_signal.csv --volume '10 L'",
+    "fit receiving": "airtank fit receiving examples/logs/valve_signal.csv --volume '50 L'",
     "fit polytropic": "airtank fit polytropic examples/logs/polytropic.csv",
     "fit heat": "airtank fit heat examples/logs/recovery.csv --vessel 'D=0.3 m, L=0.7074 m, wall=4 mm'",
     "fit leak": "airtank fit leak examples/logs/leak.csv --volume '500 L'",

@@ -13,7 +13,9 @@ _JSON = typer.Option(False, "--json", help="Print one JSON object instead of the
 
 def _fail(exc: Any) -> None:
     """A case error: one line on stderr (``error: file:line: key: message``), exit 2."""
-    typer.echo(f"error: {exc.message}", err=True)
+    from airtank.cli.main import one_line
+
+    typer.echo(one_line(f"error: {exc.message}"), err=True)
     raise typer.Exit(2)
 
 

@@ -68,6 +68,12 @@ def build_app() -> typer.Typer:
     return app
 
 
+def one_line(text: str) -> str:
+    """An error message as one printable line: control characters a user typed (a CR or a
+    newline inside a quoted value) are shown escaped, so the message stays one line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
 def _option_name(param: str | None) -> str:
     if not param:
         return ""
@@ -114,7 +120,7 @@ def _main(argv: Sequence[str] | None = None) -> int:
     try:
         rv = app(args=args, prog_name="airtank", standalone_mode=False)
     except AirtankError as exc:
-        typer.echo(f"error: {_option_name(exc.param)}{exc.message}", err=True)
+        typer.echo(one_line(f"error: {_option_name(exc.param)}{exc.message}"), err=True)
         return 2
     except BrokenPipeError:  # pragma: no cover
         return 0
@@ -136,11 +142,11 @@ def _main(argv: Sequence[str] | None = None) -> int:
             ctx = getattr(exc, "ctx", None)
             if ctx is not None:
                 hint = f" (see '{ctx.command_path} --help')"
-            typer.echo(f"error: {exc.format_message()}{hint}", err=True)  # type: ignore[attr-defined]
+            typer.echo(one_line(f"error: {exc.format_message()}{hint}"), err=True)  # type: ignore[attr-defined]
             return 2
         if isinstance(exc, OSError):
             fn = getattr(exc, "filename", None)
-            typer.echo(f"error: {exc.strerror or exc}" + (f": {fn}" if fn else ""), err=True)
+            typer.echo(one_line(f"error: {exc.strerror or exc}" + (f": {fn}" if fn else "")), err=True)
             return 2
         raise
     if isinstance(rv, int):

@@ -118,4 +118,4 @@ def test_two_receiver_example_through_the_cli(capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["secondary"]["p_min_Pa"] < d["p_min_Pa"] and d["energy_kWh"] > 0
     assert main(["system", str(ex), "--duration", "1 h"]) == 0
-    assert "p min secondary" in capsys.readouterr().out
+    assert "p min (secondary receiver)" in capsys.readouterr().out

@@ -100,21 +100,3 @@ def pa_check(p_atm: ArrayLike) -> np.ndarray:
         params.parse("p_atm", float(a[bad].ravel()[0]) if a.ndim else float(a))
     return a
 
-
-def gas_range(p: float, param: str, T: float = 293.15) -> float:
-    """Check an absolute pressure [Pa] (and a temperature [K]) against the gas models'
-    range by the backends' own check (:func:`airtank.gas.base.range_check`), so that a
-    calculator or an application refuses what the engine refuses; returns ``p``.
-
-    >>> gas_range(8e5, "pressure")
-    800000.0
-    >>> gas_range(5001e5, "pressure")
-    Traceback (most recent call last):
-    ...
-    airtank.errors.ModelRangeError: pressure 5001 bar(a) is outside the ideal/real gas model's range 1e-05–1000 bar(a)
-    """
-    from airtank.gas.base import range_check
-
-    range_check(float(p), float(T), param, "ideal/real")
-    return p
-

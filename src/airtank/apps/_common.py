@@ -42,7 +42,7 @@ def p_abs(value: Any, param: str, p_atm: float, what: str | None = None) -> floa
     """A pressure with a gauge/absolute marker (or SI Pa abs) → Pa absolute."""
     if value is None:
         raise InputError(f"missing {param}: give it as e.g. '8 bar(g)'", param=param)
-    from airtank._check import gas_range
+    from airtank.calc._inputs import gas_range
 
     return gas_range(pressure(value, param, p_atm=p_atm, what=what or param.replace("_", " ")), param)
 

@@ -51,8 +51,6 @@ def air_temperature(text: str | None) -> float:
 
 
 def abs_pressure(text: str | None, param: str, p_atm: float, example: str = "7 bar(g)") -> float:
-    from airtank._check import gas_range
-
     return gas_range(pressure(need(text, param, example), param, p_atm=p_atm, what=param.replace("_", " ")), param)
 
 
@@ -218,3 +216,24 @@ def add_cost(data: dict[str, Any], q: float | None, spc: str | None, hours: str 
     price, cur = electricity_price(rate)
     data.update(leaks.leak_cost(q, s, annual_hours(hours), price, co2_intensity(ei)))
     data.update({"spc_J_per_m3": s, "spc_assumed": spc is None, "currency": cur})
+
+
+def gas_range(p: float, param: str, T: float = 293.15) -> float:
+    """Check an absolute pressure [Pa] (and a temperature [K]) against the gas models'
+    range by the backends' own check (:func:`airtank.gas.base.range_check`), so that a
+    calculator or an application refuses what the engine refuses; returns ``p``.
+
+    Used by the applications too (:mod:`airtank.apps`).
+
+    >>> gas_range(8e5, "pressure")
+    800000.0
+    >>> gas_range(5001e5, "pressure")
+    Traceback (most recent call last):
+    ...
+    airtank.errors.ModelRangeError: pressure 5001 bar(a) is outside the ideal/real gas model's range 1e-05–1000 bar(a)
+    """
+    from airtank.gas.base import range_check
+
+    range_check(float(p), float(T), param, "ideal/real")
+    return p
+

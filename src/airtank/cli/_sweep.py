@@ -43,7 +43,7 @@ def register(app: typer.Typer) -> None:
         """Sweep a case over a grid and/or samples; resumable, local or on Dask."""
         from airtank.sweep import build_sweep, load_case, run_sweep
 
-        sw = build_sweep(load_case(case), vary or None, sample, dist or None, seed)
+        sw = build_sweep(_load(case, load_case), vary or None, sample, dist or None, seed)
         summary = run_sweep(sw, out, chunk=chunk, workers=workers, scheduler=scheduler, progress=progress,
                             overwrite=overwrite, max_cases=max_cases)
         if chart:
@@ -54,6 +54,27 @@ def register(app: typer.Typer) -> None:
             emit_json(summary)
             return
         _table(summary)
+
+
+def _load(case: str, load_case: Any) -> Any:
+    """``load_case(case)``; an unknown key is reported at its line (``file:line: ...``)."""
+    from airtank.errors import InputError
+
+    try:
+        return load_case(case)
+    except InputError as exc:
+        if exc.param in (None, "case"):
+            raise
+        from pathlib import Path
+
+        from airtank.cases import parse_key
+        from airtank.cases._toml import locate
+
+        line = locate(Path(case).read_text(encoding="utf-8"), parse_key(exc.param))
+        msg = exc.message
+        if line and msg.startswith(f"{case}: "):
+            msg = f"{case}:{line}: " + msg[len(case) + 2:]
+        raise InputError(msg, param=None) from None
 
 
 def _table(s: dict[str, Any]) -> None:

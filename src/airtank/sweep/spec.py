@@ -322,13 +322,12 @@ def load_case(path: str | Path) -> dict[str, Any]:
 
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-        data = tomllib.loads(text)
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError(f"case file {str(p)!r} does not exist", param="case") from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"case file {str(p)!r} is not valid TOML: {exc}", param="case") from None
-    return normalise_case(data, str(p), text=text)
+    return normalise_case(data, str(p))
 
 
 #: the keys of a case's [sweep] table (as the CLI options --vary, --dist, --sample, --seed)
@@ -343,24 +342,18 @@ def _nearest(key: str, valid: Any) -> str:
     return f" (did you mean {near[0]!r}?)" if near else ""
 
 
-def normalise_case(data: dict[str, Any], where: str = "case", *, text: str | None = None) -> dict[str, Any]:
+def normalise_case(data: dict[str, Any], where: str = "case") -> dict[str, Any]:
     """Check the scenario and the keys against the API signature; return a plain dict.
 
     An unknown key (of the case or of its ``[sweep]`` table) is refused with the nearest
-    valid key; with the TOML ``text`` the message gives the key's line (``file:line:``).
+    valid key; the error's ``param`` is the key's path (``"sweep.varyy"``), by which the
+    case layer and the CLI find its line.
     """
     import inspect
 
     def at(*key: str) -> str:
-        from ..cases._toml import locate
-
-        line = locate(text, list(key)) if text else None
-        if line:
-            return f"{where}:{line}"
-        return ".".join(key) if where == "case" else where  # the case layer adds file and line
-
-    def key_param(*key: str) -> str:
-        return "case" if text else ".".join(key)
+        # the case layer (where == "case") adds file and line; the CLI adds the line
+        return ".".join(key) if where == "case" else where
 
     from ..sim import api
 
@@ -375,13 +368,13 @@ def normalise_case(data: dict[str, Any], where: str = "case", *, text: str | Non
     for k in case:
         if k not in allowed:
             raise InputError(f"{at(k)}: unknown key {k!r} for scenario {scen}{_nearest(k, allowed)}: use "
-                             f"{', '.join(allowed)}", param=key_param(k))
+                             f"{', '.join(allowed)}", param=k)
     if not isinstance(sweep, dict):
         raise InputError(f"{where}: [sweep] must be a table", param="case")
     for k in sweep:
         if k not in SWEEP_KEYS:
             raise InputError(f"{at('sweep', k)}: unknown key {k!r} in [sweep]{_nearest(k, SWEEP_KEYS)}: use "
-                             f"{', '.join(SWEEP_KEYS)}", param=key_param("sweep", k))
+                             f"{', '.join(SWEEP_KEYS)}", param=f"sweep.{k}")
     return {"scenario": SCENARIOS[scen], "params": case, "sweep": sweep}
 
 

@@ -99,3 +99,4 @@ def pa_check(p_atm: ArrayLike) -> np.ndarray:
     if np.any(bad):
         params.parse("p_atm", float(a[bad].ravel()[0]) if a.ndim else float(a))
     return a
+

@@ -42,7 +42,9 @@ def p_abs(value: Any, param: str, p_atm: float, what: str | None = None) -> floa
     """A pressure with a gauge/absolute marker (or SI Pa abs) → Pa absolute."""
     if value is None:
         raise InputError(f"missing {param}: give it as e.g. '8 bar(g)'", param=param)
-    return pressure(value, param, p_atm=p_atm, what=what or param.replace("_", " "))
+    from airtank.calc._inputs import gas_range
+
+    return gas_range(pressure(value, param, p_atm=p_atm, what=what or param.replace("_", " ")), param)
 
 
 def p_atm_of(value: Any) -> float:
@@ -139,7 +141,13 @@ def money(value: Any, param: str) -> tuple[float, str]:
     m = re.match(r"^\s*([0-9.eE+_,-]+)\s*([A-Za-z€$£]*)\s*$", str(value))
     if not m:
         raise InputError(f"cannot read the cost {value!r}: write e.g. '23780 USD'", param=param)
-    v = float(m.group(1).replace(",", "").replace("_", ""))
+    from airtank.units import comma_check
+
+    comma_check(value, param)
+    try:
+        v = float(m.group(1).replace("_", ""))
+    except ValueError:
+        raise InputError(f"cannot read the cost {value!r}: write e.g. '23780 USD'", param=param) from None
     if not (math.isfinite(v) and v >= 0):
         raise InputError(f"cost must not be negative, got {value!r}", param=param)
     return v, {"€": "EUR", "$": "USD", "£": "GBP"}.get(m.group(2), m.group(2))

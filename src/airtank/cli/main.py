@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import warnings
 from collections.abc import Sequence
 
 import typer
@@ -67,6 +68,12 @@ def build_app() -> typer.Typer:
     return app
 
 
+def one_line(text: str) -> str:
+    """An error message as one printable line: control characters a user typed (a CR or a
+    newline inside a quoted value) are shown escaped, so the message stays one line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
 def _option_name(param: str | None) -> str:
     if not param:
         return ""
@@ -82,17 +89,47 @@ def _click_kind(exc: BaseException) -> str:
     return ""
 
 
+def _numeric_warning(w: warnings.WarningMessage) -> bool:
+    """A floating-point RuntimeWarning (overflow, invalid value, divide by zero) of NumPy,
+    SciPy or airtank's own array code."""
+    text = str(w.message)
+    return issubclass(w.category, RuntimeWarning) and any(
+        k in text for k in ("overflow", "invalid value", "divide by zero", "underflow", "Mean of empty slice",
+                            "Degrees of freedom"))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (0 ok, 2 user error)."""
+    """Run the CLI; returns the exit code (0 ok, 2 user error).
+
+    NumPy/SciPy floating-point warnings never reach stderr: a run that fails says why in
+    its one ``error:`` line, and a run that succeeds has passed the engine's checks
+    (finite states, mass and energy balances), so the warnings of its trial steps (an
+    overflow in a rejected step of the integrator) are noise.  Other warnings are shown.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        rc = _main(argv)
+    for w in caught:
+        if not _numeric_warning(w):
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    return rc
+
+
+def _main(argv: Sequence[str] | None = None) -> int:
     app = build_app()
     args = list(sys.argv[1:] if argv is None else argv)
     try:
         rv = app(args=args, prog_name="airtank", standalone_mode=False)
     except AirtankError as exc:
-        typer.echo(f"error: {_option_name(exc.param)}{exc.message}", err=True)
+        typer.echo(one_line(f"error: {_option_name(exc.param)}{exc.message}"), err=True)
         return 2
     except BrokenPipeError:  # pragma: no cover
         return 0
+    except KeyboardInterrupt:
+        # Ctrl-C: no traceback; files are written whole (temporary name, then renamed), so
+        # what is on disk is complete, and a sweep resumes from its finished chunks
+        typer.echo("error: interrupted (Ctrl-C); files already written are complete, a sweep resumes "
+                   "where it stopped", err=True)
+        return 130
     except Exception as exc:
         kind = _click_kind(exc)
         if kind == "Exit":
@@ -105,11 +142,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             ctx = getattr(exc, "ctx", None)
             if ctx is not None:
                 hint = f" (see '{ctx.command_path} --help')"
-            typer.echo(f"error: {exc.format_message()}{hint}", err=True)  # type: ignore[attr-defined]
+            typer.echo(one_line(f"error: {exc.format_message()}{hint}"), err=True)  # type: ignore[attr-defined]
             return 2
         if isinstance(exc, OSError):
             fn = getattr(exc, "filename", None)
-            typer.echo(f"error: {exc.strerror or exc}" + (f": {fn}" if fn else ""), err=True)
+            typer.echo(one_line(f"error: {exc.strerror or exc}" + (f": {fn}" if fn else "")), err=True)
             return 2
         raise
     if isinstance(rv, int):

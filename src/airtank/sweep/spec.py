@@ -151,6 +151,10 @@ class Axis:
         return len(self.values)
 
 
+#: most points of one grid axis (its values are one float array in memory: 80 MB)
+MAX_AXIS_POINTS = 10_000_000
+
+
 def _split_range(body: str, name: str) -> tuple[str, str, int, bool]:
     lo, rest = body.split("..", 1)
     parts = rest.split(":")
@@ -167,6 +171,10 @@ def _split_range(body: str, name: str) -> tuple[str, str, int, bool]:
         raise InputError(f"--vary {name}: N = {nstr!r} is not a whole number", param="vary") from None
     if n < 1:
         raise InputError(f"--vary {name}: N = {n} must be at least 1", param="vary")
+    if n > MAX_AXIS_POINTS:
+        raise InputError(f"--vary {name}: N = {n:,} is more than {MAX_AXIS_POINTS:,} points on one axis (the "
+                         "axis values are held in memory): use fewer points, or sample the range "
+                         "(--dist, --sample monte-carlo:N)", param="vary")
     lo, hi = lo.strip(), hi.strip()
     if re.fullmatch(_NUMBER, lo) and not re.fullmatch(_NUMBER, hi):
         m = re.match(rf"\s*({_NUMBER})\s*([^\d.\s].*)$", hi)
@@ -322,9 +330,30 @@ def load_case(path: str | Path) -> dict[str, Any]:
     return normalise_case(data, str(p))
 
 
+#: the keys of a case's [sweep] table (as the CLI options --vary, --dist, --sample, --seed)
+SWEEP_KEYS = ("vary", "dist", "sample", "seed")
+
+
+def _nearest(key: str, valid: Any) -> str:
+    """``" (did you mean 'vary'?)"`` for the closest valid key (difflib), else ''."""
+    import difflib
+
+    near = difflib.get_close_matches(str(key), [str(v) for v in valid], n=1)
+    return f" (did you mean {near[0]!r}?)" if near else ""
+
+
 def normalise_case(data: dict[str, Any], where: str = "case") -> dict[str, Any]:
-    """Check the scenario and the keys against the API signature; return a plain dict."""
+    """Check the scenario and the keys against the API signature; return a plain dict.
+
+    An unknown key (of the case or of its ``[sweep]`` table) is refused with the nearest
+    valid key; the error's ``param`` is the key's path (``"sweep.varyy"``), by which the
+    case layer and the CLI find its line.
+    """
     import inspect
+
+    def at(*key: str) -> str:
+        # the case layer (where == "case") adds file and line; the CLI adds the line
+        return ".".join(key) if where == "case" else where
 
     from ..sim import api
 
@@ -338,10 +367,14 @@ def normalise_case(data: dict[str, Any], where: str = "case") -> dict[str, Any]:
     allowed = [k for k in inspect.signature(fn).parameters if k not in ("points",)]
     for k in case:
         if k not in allowed:
-            raise InputError(f"{where}: unknown key {k!r} for scenario {scen}: use {', '.join(allowed)}",
-                             param="case")
+            raise InputError(f"{at(k)}: unknown key {k!r} for scenario {scen}{_nearest(k, allowed)}: use "
+                             f"{', '.join(allowed)}", param=k)
     if not isinstance(sweep, dict):
         raise InputError(f"{where}: [sweep] must be a table", param="case")
+    for k in sweep:
+        if k not in SWEEP_KEYS:
+            raise InputError(f"{at('sweep', k)}: unknown key {k!r} in [sweep]{_nearest(k, SWEEP_KEYS)}: use "
+                             f"{', '.join(SWEEP_KEYS)}", param=f"sweep.{k}")
     return {"scenario": SCENARIOS[scen], "params": case, "sweep": sweep}
 
 
@@ -390,7 +423,7 @@ class Sweep:
 
     @property
     def n_cases(self) -> int:
-        return int(np.prod(self.dims, dtype=np.int64))
+        return math.prod(int(d) for d in self.dims)  # exact (an int64 product overflows past 9.2e18)
 
     @property
     def p_atm(self) -> float:

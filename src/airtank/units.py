@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 import re
+import tokenize
 from functools import lru_cache
 from typing import Any
 
@@ -209,7 +210,8 @@ def _convert_any(value: float, unit: str, target: str, param: str | None, what: 
             param=param,
         ) from None
     except (pint.errors.UndefinedUnitError, AttributeError, TypeError, ValueError,
-            AssertionError, pint.errors.DefinitionSyntaxError):
+            AssertionError, pint.errors.DefinitionSyntaxError, tokenize.TokenError, SyntaxError):
+        # (pint's tokenizer raises TokenError on an unbalanced bracket: '10 l/(s')
         raise InputError(f"unknown unit {unit!r} in {what} '{value:g} {unit}'", param=param) from None
 
 

@@ -311,24 +311,20 @@ def test_ctrl_c_no_traceback(capsys, monkeypatch):
     assert len(err) == 1 and err[0].startswith("error: interrupted")
 
 
-_SIM = "needs the change to airtank.sim.api._run_until described in the issue-16 report (sim/ is not ours)"
 
 
-@pytest.mark.xfail(reason=_SIM, strict=True)
 def test_cracking_pressure_above_tank_pressure_says_so(capsys):
     line = one_error(capsys, *DIS, "--volume", "50 L", "--p0", "7 bar(g)", "--outlet",
                      "C=1 dm3/(s*bar), b=0.3, dpc=10 bar")
     assert "cracking pressure" in line and "e+32" not in line
 
 
-@pytest.mark.xfail(reason=_SIM, strict=True)
 def test_t_max_with_until_returns_not_reached(capsys):
     rc, out, err = run(capsys, *DIS, "--volume", "50 L", "--p0", "7 bar(g)", "--t-max", "1 ms", "--json")
     assert rc == 0, err
     assert json.loads(out)["reached"] is False
 
 
-@pytest.mark.xfail(reason=_SIM, strict=True)
 def test_condensation_does_not_blame_t0_when_not_given(capsys):
     # a fast adiabatic blowdown from 300 bar(g) cools the gas to its dew point
     line = one_error(capsys, "discharge", "--p0", "300 bar(g)", "--outlet", "d=10 mm, cd=0.8", "--volume", "1 L",

@@ -109,8 +109,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     with warnings.catch_warnings(record=True) as caught:
         rc = _main(argv)
     for w in caught:
-        if not _numeric_warning(w):
-            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+        if not _numeric_warning(w):  # to stderr itself (showwarning may be redirected, e.g. by pytest)
+            sys.stderr.write(warnings.formatwarning(w.message, w.category, w.filename, w.lineno))
     return rc
 
 

@@ -362,12 +362,17 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
             if not in_range(p_, T_):
                 t_ = s["t"][j % s["t"].size]
                 raise _LeftFitRange(f"{p_ / 1e5:.4g} bar(a), {T_:.4g} K at t = {t_:.4g} s", assumptions, states)
+    from ..errors import ModelRangeError
     from ..gas.select import COLD_CHECK_K, check_gas_phase
 
     for i in range(model.nt):
         for k in np.nonzero(s["T"][i] < COLD_CHECK_K)[0]:
-            check_gas_phase(net.gas.fluid, float(s["p"][i, k]), float(s["T"][i, k]), "T0",
-                            when=f"(tank '{net.tanks[i].name}' at t = {s['t'][k]:.4g} s) ")
+            try:
+                check_gas_phase(net.gas.fluid, float(s["p"][i, k]), float(s["T"][i, k]), None,
+                                when=f"(tank '{net.tanks[i].name}' at t = {s['t'][k]:.4g} s) ")
+            except ModelRangeError as exc:
+                raise ModelRangeError(f"{exc.message}; the expansion cools the gas to its dew point: use the "
+                                      "heat-transfer model, a higher T0 or a higher until") from None
     phases, events = _phases(raw, model, port_links, t_end)
     y_end = raw.sol(t_end)
     energy = _energy(raw, model, y_end)
@@ -456,19 +461,41 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(pb, tamb, "back")],
                   [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, P0, t0, comp)
-    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, P0, t0, comp))
+    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, P0, t0, comp), t_max is not None)
     inputs = {"p0_Pa": P0, "until_Pa": pu, "back_Pa": pb, "V_m3": V, "T0_K": t0, "ambient_K": tamb,
               "outlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None, "T_wall0_K": tw0}
     return _finish("discharge", net, raw, t_end, reached, {"outlet": 0}, assumptions, inputs, points)
 
 
-def _run_until(net: Network, t_max: float, pu: float | None, rtol: float, tau: float) -> tuple[Any, bool, float]:
-    """Run to the stop pressure ``pu`` (an error if the run ends first) or, without one, to
-    mechanical equilibrium or ``t_max``; returns (raw run, reached, end time [s])."""
+def _never_opens(net: Network) -> None:
+    """Refuse a run whose every link is shut from the start by a cracking pressure above the
+    pressure difference across it (a check valve that never opens): it would run to t_max."""
+    model = Model(net)
+    y0 = model.y0()
+    if any(q != 0.0 for q in model.link_flows(0.0, y0)):
+        return
+    for lk in net.links:
+        dpc = float(getattr(lk.component, "dp_crack", 0.0) or 0.0)
+        if dpc > 0.0:
+            pa, _ = model.node_pT(y0, lk.a)
+            pb, _ = model.node_pT(y0, lk.b)
+            port = "component" if lk.name == "transfer" else lk.name
+            raise InputError(f"the {port}'s cracking pressure dpc = {dpc / 1e5:.6g} bar is above the pressure "
+                             f"difference across it, {abs(pa - pb) / 1e5:.6g} bar: it never opens; lower dpc or "
+                             "raise the pressure difference", param=port)
+
+
+def _run_until(net: Network, t_max: float, pu: float | None, rtol: float, tau: float,
+               t_max_given: bool = False) -> tuple[Any, bool, float]:
+    """Run to the stop pressure ``pu`` or, without one, to mechanical equilibrium or
+    ``t_max``; returns (raw run, reached, end time [s]).  A stop pressure not reached within
+    a ``t_max`` the user gave is a result (``reached = False``); within the default t_max
+    (1000 time constants) it is an error."""
+    _never_opens(net)
     raw = run(net, t_max, Stop(0, pu) if pu is not None else None, rtol=rtol,
               equilibrium="pressure" if pu is None else False, tau=tau)
     reached = bool(pu is not None and raw.stopped)
-    if pu is not None and not reached:
+    if pu is not None and not reached and not t_max_given:
         raise InputError(f"the tank did not reach until = {pu / 1e5:.6g} bar(a) within t_max = {t_max:g} s",
                          param="until")
     return raw, reached, float(raw.t[-1])
@@ -532,7 +559,7 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(ps, ts, "supply")],
                   [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, V, ps, ts, comp)
-    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, ps, ts, comp))
+    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, ps, ts, comp), t_max is not None)
     inputs = {"p0_Pa": P0, "until_Pa": pu, "supply_Pa": ps, "T_supply_K": ts, "V_m3": V, "T0_K": t0,
               "ambient_K": tamb, "inlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None, "T_wall0_K": tw0}
     return _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions, inputs, points)
@@ -657,7 +684,7 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     net = Network([TankNode(V1, P1, t1, ves1, "tank1", tw0), TankNode(V2, P2, t2, ves2, "tank2", tw0)], [],
                   [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out)
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
-    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, min(V1, V2), P1, t1, comp))
+    raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, min(V1, V2), P1, t1, comp), t_max is not None)
     inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,
               "ambient_K": tamb, "component": comp.to_dict(), "until_Pa": pu, "n": nn, "T_wall0_K": tw0}
     return _finish("transfer", net, raw, t_end, reached, {"transfer": 0}, assumptions, inputs, points,

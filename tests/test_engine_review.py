@@ -290,7 +290,6 @@ BAD = [
     (["--fluid", "helium"], "--fluid"),
     (["--T0", "20"], "--T0"),
     (["--T0", "-300 degC"], "--T0"),
-    (["--t-max", "1 s"], "--until"),
     (["--p0", "1001 bar(a)", "--until", "50 bar(a)", "--gas", "ideal"], "--p0"),
     (["--plot", "/tmp/airtank-review.txt"], "--plot"),
 ]

@@ -85,7 +85,8 @@ def test_parse_refuses_huge_infinite_and_bytes_with_an_input_error(name, value):
     # p_atm said "cannot read 'inf kPa'", and bytes were read for n but refused for h_out
     from airtank import params
 
-    with pytest.raises(InputError, match=r"finite number|not bytes") as e:
+    # (text with a unit is refused by airtank.units as it reads the number: "overflows ... finite")
+    with pytest.raises(InputError, match=r"finite number|not bytes|overflows .*give a finite value") as e:
         params.parse(name, value)
     assert len(str(e.value)) < 200
 
@@ -116,7 +117,7 @@ def test_workflow_pressures_follow_the_table_no_warning_leaks():
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(InputError, match="initial pressure must be a finite number") as e:
+        with pytest.raises(InputError, match="'1e400 bar\\(a\\)': the number overflows .*give a finite value") as e:
             airtank.discharge("1e400 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal")
     assert e.value.param == "p0"
     with pytest.raises(InputError, match="finite") as e:
@@ -267,8 +268,6 @@ def test_control_volume_polytrope_real_gas_bounds():
 
 
 # -- defects in files owned elsewhere (strict xfail: they pass once fixed) -----------------
-@pytest.mark.xfail(strict=True, reason="cases/engine.py tests m.thermal != 'polytropic' for model.n (and "
-                   "m.thermal not in (None, 'heat-transfer') for model.h_out): use the registry's needs_n / has_wall")
 def test_case_file_runs_the_review_polytrope(tmp_path):
     import pathlib
 
@@ -280,8 +279,6 @@ def test_case_file_runs_the_review_polytrope(tmp_path):
     run_case(load_case(tmp_path / "c.toml"))
 
 
-@pytest.mark.xfail(strict=True, reason="apps/_common.py run_network gives a vessel only when thermal == "
-                   "'heat-transfer'; it should ask the registry (get(thermal).needs_vessel)")
 def test_apps_network_gives_a_plug_in_wall_model_its_vessel():
     from airtank.apps import _common
 

@@ -281,7 +281,10 @@ def run_network(tanks: list[tuple[float, float, float, str]], reservoirs: list[t
     # the applications chain runs phase by phase (charge, hold, discharge) from the previous
     # phase's gas state; the wall starts at that gas temperature (the engine's default is the
     # ambient): carrying the wall's own state between phases is still to do
-    nodes = [TankNode(V, p, T, vessel_for_volume(V) if thermal == "heat-transfer" else None, nm, Tw0=T)
+    from airtank.sim import thermal as _thermal
+
+    needs_vessel = _thermal.get(thermal).needs_vessel
+    nodes = [TankNode(V, p, T, vessel_for_volume(V) if needs_vessel else None, nm, Tw0=T)
              for V, p, T, nm in tanks]
     net = Network(nodes, [Reservoir(p, T, nm) for p, T, nm in reservoirs],
                   [Link(a, b, c, nm) for a, b, c, nm in links], g, thermal, None, T_amb, 5.0)

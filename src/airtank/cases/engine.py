@@ -27,6 +27,7 @@ from pydantic import ValidationError
 from .. import params
 from ..constants import P_ATM_DEFAULT
 from ..errors import AirtankError, InputError
+from ..sim import thermal as _thermal
 from .schema import REQUIRED, SCENARIO_FIELDS, EngineCaseIn
 
 __all__ = ["EnginePlan", "EngineResult", "Step", "StepResult", "build_plan", "run_plan"]
@@ -233,16 +234,17 @@ def build_plan(data: dict[str, Any]) -> EnginePlan:
     m = case.model
     put("thermal", m.thermal, "model.thermal", parse=False)
     if m.n is not None:
-        if m.thermal != "polytropic":
-            raise InputError("model.n is only used with thermal = \"polytropic\"", param="model.n")
+        if m.thermal is None or not _thermal.get(m.thermal).needs_n:
+            raise InputError("model.n is only used with thermal = \"polytropic\" or \"polytropic-review\"",
+                             param="model.n")
         put("n", float(m.n), "model.n", parse=False)
-    elif m.thermal == "polytropic":
-        raise InputError("model.n: thermal = \"polytropic\" needs the polytropic index, e.g. n = 1.3",
+    elif m.thermal is not None and _thermal.get(m.thermal).needs_n:
+        raise InputError(f"model.n: thermal = \"{m.thermal}\" needs the polytropic index, e.g. n = 1.3",
                          param="model.n")
     put("gas", m.gas, "model.gas", parse=False)
     put("fluid", m.fluid, "model.fluid", parse=False)
     if m.h_out is not None:
-        if m.thermal not in (None, "heat-transfer"):
+        if m.thermal is not None and not _thermal.get(m.thermal).has_wall:
             raise InputError(f"model.h_out is only used with thermal = \"heat-transfer\" (got {m.thermal!r})",
                              param="model.h_out")
         put("h_out", parse_field("h_out", m.h_out, "model.h_out", p_atm), "model.h_out", parse=False)

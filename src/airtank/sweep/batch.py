@@ -501,6 +501,11 @@ def run_case(sw: Sweep, case: int) -> tuple[tuple[float, ...] | None, str | None
     except AirtankError as exc:
         return None, (f"--{exc.param}: " if exc.param else "") + exc.message
     d = r.to_dict(series=False)
+    if d["inputs"].get("until_Pa") is not None and not d["reached"]:
+        # a target not reached within the case's t_max: a run's result (reached = false), a
+        # sweep's missing value, with the message the batched path gives
+        return None, (f"--until: the tank did not reach until = {d['inputs']['until_Pa'] / 1e5:.6g} bar(a) "
+                      f"within t_max = {float(r.time_s):g} s")
     fin = d["final"]
     return (float(r.time_s), fin["p_Pa"], fin["T_K"], fin["m_kg"], d["T_min_K"], d["T_max_K"]), None
 

@@ -117,7 +117,7 @@ def test_workflow_pressures_follow_the_table_no_warning_leaks():
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        with pytest.raises(InputError, match="'1e400 bar\\(a\\)': the number overflows .*give a finite value") as e:
+        with pytest.raises(InputError, match=r"'1e400 bar\(a\)': the number overflows .*give a finite value") as e:
             airtank.discharge("1e400 bar(a)", "2 bar(a)", outlet="d=2 mm, cd=0.8", volume="5 L", gas="ideal")
     assert e.value.param == "p0"
     with pytest.raises(InputError, match="finite") as e:

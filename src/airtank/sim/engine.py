@@ -235,23 +235,18 @@ class Model:
         """(p, T, rho, Tw) of every tank."""
         return [self.tank_state(y, i) for i in range(self.nt)]
 
-    def _kz(self, y: np.ndarray, j: int, p: float, T: float, rho: float) -> tuple[float, float]:
+    def _kz(self, j: int, p: float, T: float, rho: float, kappa: float | None = None) -> tuple[float, float]:
+        """(κ, Z) of node j at (p, T, ρ): a reservoir's are fixed; a real-gas tank's κ is
+        cp/cv (``kappa`` when the caller has it, else from the backend) and Z = p/(ρRT)."""
         g = self.net.gas
         if j >= self.nt:
             return self.res_kz[j - self.nt]
         if not self.real:
             return g.kappa(p, T), 1.0
-        _p, _u, _h, cv, _d, cp = g.props_cp(rho, T)
-        return cp / cv, p / (rho * g.R * T)
-
-    def _kz_of(self, st: list[Any], j: int, p: float, T: float) -> tuple[float, float]:
-        """(κ, Z) of node j from the right-hand side's tank states (cp/cv and p/(ρRT))."""
-        if j >= self.nt:
-            return self.res_kz[j - self.nt]
-        if not self.real:
-            return self.net.gas.kappa(p, T), 1.0
-        s_ = st[j]
-        return s_[9] / s_[6], p / (s_[2] * self.net.gas.R * T)
+        if kappa is None:
+            _p, _u, _h, cv, _d, cp = g.props_cp(rho, T)
+            kappa = cp / cv
+        return kappa, p / (rho * g.R * T)
 
     def _qm(self, li: int, pa: float, Ta: float, pb: float, Tb: float, kz: KZ | None) -> float:
         return float(self.net.links[li].component.qm(pa, Ta, pb, Tb, self.net.gas, kz=kz))
@@ -272,7 +267,7 @@ class Model:
                     p, T, rho = r.p, r.T, 0.0
                 ends.append((p, T, rho, j))
             (pa, Ta, ra, ja), (pb, Tb, rb, jb) = ends
-            kz = (self._kz(y, ja, pa, Ta, ra), self._kz(y, jb, pb, Tb, rb)) if self.kz_links[li] else None
+            kz = (self._kz(ja, pa, Ta, ra), self._kz(jb, pb, Tb, rb)) if self.kz_links[li] else None
             out.append(self._qm(li, pa, Ta, pb, Tb, kz))
         return out
 
@@ -332,8 +327,11 @@ class Model:
                 r = net.reservoirs[lk.b - nt]
                 pb, Tb, hb, pvb = r.p, r.T, self.res_h[lk.b - nt], self.res_pv[lk.b - nt]
             kz = None
-            if self.kz_links[li]:
-                kz = (self._kz_of(st, lk.a, pa, Ta), self._kz_of(st, lk.b, pb, Tb))
+            if self.kz_links[li]:  # real gas: κ = cp/cv of the states just evaluated
+                ka = st[lk.a][9] / st[lk.a][6] if lk.a < nt else None
+                kb = st[lk.b][9] / st[lk.b][6] if lk.b < nt else None
+                kz = (self._kz(lk.a, pa, Ta, st[lk.a][2] if lk.a < nt else 0.0, ka),
+                      self._kz(lk.b, pb, Tb, st[lk.b][2] if lk.b < nt else 0.0, kb))
             q = self._qm(li, pa, Ta, pb, Tb, kz)
             if q == 0.0:
                 continue

@@ -72,6 +72,10 @@ class Log:
     source: str = "<memory>"
     notes: list[str] = field(default_factory=list)
     p_atm: float = P_ATM_DEFAULT
+    #: unit written in the header of each ``others`` channel (``"kW"``, ``""``)
+    units: dict[str, str] = field(default_factory=dict)
+    #: clock time of the first row (ISO 8601) when the time column holds clock times
+    start: str | None = None
 
     def has(self, name: str) -> bool:
         return name in self.channels
@@ -118,7 +122,8 @@ class Log:
         if tp.size < 3:
             raise InputError(f"only {tp.size} pressure samples between {lo:g} s and {hi:g} s: "
                              "widen the time window", param="t_start")
-        return Log(tp, pp, ch, dict(self.columns), self.source, list(self.notes), self.p_atm)
+        return Log(tp, pp, ch, dict(self.columns), self.source, list(self.notes), self.p_atm, dict(self.units),
+                   self.start)
 
 
 _PARAM = {"t": "time_col", "p": "p_col", "T": "T_col", "p1": "p1_col", "u": "u_col", "mark": "mark_col"}
@@ -292,6 +297,7 @@ def read_log(
     T_unit: str | None = None,
     p_atm: float = P_ATM_DEFAULT,
     sheet: Any = None,
+    others: bool = False,
 ) -> Log:
     """Read a CSV (``,``/``;``/tab separated, ``#`` comments above the header) or Excel log.
 
@@ -306,6 +312,9 @@ def read_log(
         ``"degC"``); an option overrides the header
     p_atm : atmospheric pressure for gauge values [Pa abs]
     sheet : Excel sheet name or index
+    others : also read every column without a role (e.g. ``C1 power [kW]``, ``C2 load``) as a
+        numeric channel named by its header without the unit, its values as logged and
+        the header's unit in ``Log.units`` (the compressor channels of a plant audit)
 
     Returns
     -------
@@ -323,6 +332,7 @@ def read_log(
     explicit = {"t": time_col, "p": p_col, "T": T_col, "p1": p1_col, "u": u_col, "mark": mark_col}
     roles: dict[str, int] = {}
     extra_T: list[int] = []
+    extra_X: list[int] = []
     for erole, col in explicit.items():
         if col is None:
             continue
@@ -342,6 +352,8 @@ def read_log(
                     role = rr
                     break
         if role is None:
+            if others:
+                extra_X.append(i)
             continue
         if role in roles:
             if role == "T":
@@ -371,12 +383,22 @@ def read_log(
             notes.append(f"unit of column {headers[i]!r} taken from the option: {un}")
         units[role] = un
         columns[role] = headers[i]
+    other_units: dict[str, str] = {}
+    for i in extra_X:
+        nm, un = _split_header(headers[i])
+        if not nm or nm in {r for r, _ in all_roles} or nm in other_units:
+            raise InputError(f"column {headers[i]!r}: its name {nm!r} is empty or given twice: name each column "
+                             "once", param="log")
+        other_units[nm] = un
+        columns[nm] = headers[i]
+        all_roles.append((nm, i))
     # time
     channels: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     it = roles["t"]
     tcol = headers[it]
     tvals = np.empty(len(rows))
     stamps = False
+    start: str | None = None
     for k, r in enumerate(rows):
         cell = r[it].strip() if it < len(r) else ""
         if not cell:
@@ -403,6 +425,7 @@ def read_log(
             raise InputError(f"column {tcol!r}, row {bad + 1} (line {bad + line0}): cannot read "
                              f"{rows[bad][it]!r} as a time (seconds or a date-time)", param="time_col") from None
         tvals = (ts - ts[0]).total_seconds().to_numpy(dtype=float)
+        start = ts[0].isoformat()
         notes.append(f"column {tcol!r} holds clock times: counted in seconds from the first row")
     else:
         tu = units.get("t") or ""
@@ -423,7 +446,7 @@ def read_log(
         if role == "t":
             continue
         col = headers[i]
-        base_role = "T" if role.startswith("T") else role
+        base_role = role if role in other_units else "T" if role.startswith("T") else role
         vals = np.full(len(rows), np.nan)
         for k, r in enumerate(rows):
             cell = r[i].strip() if i < len(r) else ""
@@ -441,7 +464,9 @@ def read_log(
         if not np.all(ok):
             notes.append(f"column {col!r}: {int(np.sum(~ok))} empty cell(s) left out (gaps, not filled in)")
         un = units.get(role, "")
-        if base_role in ("p", "p1"):
+        if role in other_units:
+            pass  # as logged; the unit is in Log.units
+        elif base_role in ("p", "p1"):
             if not un:
                 raise InputError(f"pressure column {col!r} has no unit: write the header as "
                                  f"'{col} [bar(g)]' or '{col} [bar(a)]', or give --p-unit", param="p_unit")
@@ -468,7 +493,7 @@ def read_log(
     tp, pp = channels["p"]
     if tp.size < 3:
         raise InputError(f"the log {name} has only {tp.size} pressure values: a fit needs more", param="log")
-    return Log(tp, pp, channels, columns, name, notes, p_atm)
+    return Log(tp, pp, channels, columns, name, notes, p_atm, other_units, start)
 
 
 def _is_unit_row(row: list[str]) -> bool:

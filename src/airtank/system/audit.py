@@ -281,6 +281,44 @@ def _levels(P: np.ndarray, c: CompressorLog) -> tuple[float, float, float, float
     return off, loaded_above, p_u, p_l, notes
 
 
+def _blowdown(t: np.ndarray, e: np.ndarray, st: np.ndarray, P: np.ndarray, p_u: float,
+              p_l: float) -> tuple[float, np.ndarray, np.ndarray]:
+    """Unload instants from the blow-down ramp of the power (an oil-injected screw's power
+    falls from the loaded to the unloaded level over its sump blow-down time ``t_b``).
+
+    ``t_b`` is the time spent between 10 % and 90 % of the way down, per unload, over 0.8;
+    a sample on the ramp at the fraction ``x`` of the way down then dates its unload at
+    ``t - x t_b``.  Returns ``t_b`` [s] and, per unload event, the midpoint time [s] at
+    which the states put it and the loaded time to add there [s] (negative: the
+    midpoint rule had counted part of the ramp as loaded)."""
+    dP = p_l - p_u
+    k_unl = np.flatnonzero((st[1:] != 2) & (st[:-1] == 2)) + 1
+    if k_unl.size == 0 or not dP > 0:
+        return 0.0, np.empty(0), np.empty(0)
+    x = (p_l - P) / dP  # fraction of the way down the ramp
+    w = np.diff(e)
+    on_ramp = (st > 0) & (x > 0.1) & (x < 0.9)
+    t_b = float(np.sum(w[on_ramp])) / (0.8 * k_unl.size)
+    dt = float(np.median(np.diff(t)))
+    if t_b < 0.25 * dt:
+        return 0.0, np.empty(0), np.empty(0)
+    at, dl = [], []
+    for k in k_unl.tolist():
+        m = float(e[k])
+        if st[k] == 0:
+            continue  # a stop: the power falls at once
+        if 0.05 < x[k] < 0.95:
+            u = t[k] - t_b * x[k]
+        elif x[k - 1] > 0.05:
+            u = t[k - 1] - t_b * x[k - 1]
+        else:  # the ramp is over at sample k: the unload lies in (t[k-1], t[k] - t_b)
+            u = 0.5 * (t[k - 1] + max(t[k] - t_b, t[k - 1]))
+        u = min(max(u, t[k - 1] - t_b), t[k])
+        at.append(m)
+        dl.append(u - m)
+    return t_b, np.asarray(at), np.asarray(dl)
+
+
 def _find_column(log: Any, c: CompressorLog) -> str:
     names = [n for n in log.units]
     if c.column is not None:
@@ -367,6 +405,8 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
     if len(set(names)) != len(names):
         raise InputError(f"compressor names must differ: {', '.join(names)}", param="compressor")
 
+    if start is not None:
+        _start_offset(None, start)  # a wrong --start is refused before the log is read
     if isinstance(log_or_path, Log):
         log = log_or_path
     else:
@@ -405,6 +445,7 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
     comps: list[dict[str, Any]] = []
     case_comps: list[dict[str, Any]] = []
     power_cells: list[np.ndarray] = []
+    corrections: list[tuple[np.ndarray, np.ndarray]] = []
     for c in specs:
         col = _find_column(log, c)
         tc, vals = log.channel(col)
@@ -431,6 +472,7 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
             energy_J = float(np.sum(P * np.diff(e)))
             P_cells = P
             src_kind = "power"
+            t_b, c_at, c_dl = _blowdown(t, e, st, P, p_u, p_l)
         else:
             lo_v, hi_v = float(np.min(vals_t)), float(np.max(vals_t))
             if not hi_v > lo_v:
@@ -450,10 +492,12 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
             P_cells = np.where(st == 2, p_l, p_u)
             energy_J = float(np.sum(P_cells * np.diff(e)))
             src_kind = "load signal"
+            t_b, c_at, c_dl = 0.0, np.empty(0), np.empty(0)
         states.append(st)
+        corrections.append((c_at, np.cumsum(c_dl)))
         power_cells.append(P_cells)
         w = np.diff(e)
-        t_load = float(np.sum(w[st == 2]))
+        t_load = float(np.sum(w[st == 2])) + float(np.sum(c_dl))
         t_unl = float(np.sum(w[st == 1]))
         t_off = float(np.sum(w[st == 0]))
         k_load = np.flatnonzero((st[1:] == 2) & (st[:-1] != 2)) + 1
@@ -488,6 +532,7 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
         }
         if src_kind == "power":
             row["thresholds_kW"] = {"off_below": off / 1e3, "loaded_above": loaded_above / 1e3}
+        row["blowdown_time_s"] = t_b
         control = "load_unload"
         run_on: float | None = None  # None: never stops
         if k_unl.size and to_off >= 0.8 * k_unl.size:
@@ -514,6 +559,8 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
         cc["unload_pressure"] = f"{(row['unload_pressure_Pa'] - pa) / 1e5:.4f} bar(g)"
         if control == "load_unload":
             cc["run_on_time"] = "inf" if run_on is None else f"{run_on:.0f} s"
+        if t_b > 0:
+            cc["blowdown_time"] = f"{t_b:.0f} s"
         case_comps.append(cc)
 
     # --- hourly air balance -----------------------------------------------------------
@@ -525,9 +572,17 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
     edges_h = np.clip(np.arange(h0, h1 + 1) * 3600.0 - off0, t[0], t[-1])
     cov = np.diff(edges_h)
     loaded_cum = [_cumulative(e, (st == 2).astype(float)) for st in states]
+
+    def loaded_until(i: int, x: np.ndarray) -> np.ndarray:
+        """Loaded time of machine i from the start of the log to the times x [s]."""
+        at, cum = corrections[i]
+        j = np.searchsorted(at, x, side="right")
+        return np.interp(x, e, loaded_cum[i]) + np.where(j > 0, cum[np.maximum(j - 1, 0)] if cum.size else 0.0,
+                                                         0.0)
+
     dm_del = np.zeros(cov.size)
-    for c, lc in zip(specs, loaded_cum, strict=True):
-        dm_del += c.fad * np.diff(np.interp(edges_h, e, lc))
+    for i, c in enumerate(specs):
+        dm_del += c.fad * np.diff(loaded_until(i, edges_h))
     p_edges = np.interp(edges_h, t, p)
     cons = dm_del - C * np.diff(p_edges)  # kg of air consumed in each hour (demand + leaks)
     pint = np.concatenate(([0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(t))))
@@ -582,8 +637,8 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
     idle_s = float(np.sum(cov[idle]))
     # load/unload time test: each machine's loaded share of the idle time times its FAD
     q_timing = 0.0
-    for c, lc in zip(specs, loaded_cum, strict=True):
-        tl = float(np.sum(np.diff(np.interp(idle_edges, e, lc))[np.flatnonzero(keep)[idle]]))
+    for i, c in enumerate(specs):
+        tl = float(np.sum(np.diff(loaded_until(i, idle_edges))[np.flatnonzero(keep)[idle]]))
         if tl > 0:
             q_timing += float(timing_leak(tl, max(idle_s - tl, 0.0), c.fad)[1])
     dp_idle = float(np.sum((C * (p_edges[1:] - p_edges[:-1]))[keep][idle]))

@@ -305,7 +305,7 @@ def test_cli_errors_name_the_option(args, match, capsys, tmp_path):
 
 def test_load_signal_needs_the_rated_power():
     text, _ = _hand_made(days=1)
-    with pytest.raises(InputError, match="load signal .* give its rated power"):
+    with pytest.raises(InputError, match=r"load signal .* give its rated power"):
         audit_log(io.StringIO(text), volume="5 m3", compressors=["C1: fad=6 m3/min FAD"])
 
 

@@ -33,6 +33,7 @@ EXAMPLES: dict[str, str] = {
     "cylinder": "airtank cylinder --bore '50 mm' --rod '20 mm' --stroke '200 mm' --p-extend '6 bar(g)' --rate '10 /min'",
     "vehicle": "airtank vehicle examples/vehicle-htb.toml",
     "system": "airtank system examples/system-vsd-csv.toml",
+    "audit": "airtank audit examples/audit-week.csv --volume '12 m3' --start '2026-03-02 00:00' --compressor 'C1: fad=7.5 m3/min FAD' --compressor 'C2: fad=5 m3/min FAD'",
     "brake": "airtank brake --case examples/brake-truck.toml",
     "recovery": "airtank recovery --case examples/recovery-fig11.toml",
     "caes": "airtank caes --case examples/caes-harvesting.toml",

@@ -322,3 +322,45 @@ def test_parse_compressor_and_read_log_others():
     assert log.units == {"C1 power": "kW", "C2 load": ""}
     assert log.channel("C1 power")[1].tolist() == [50.0, 50.0, 16.0]
     assert "C1 power" not in read_log(io.StringIO("t [s],p [bar(g)],C1 power [kW]\n0,7,1\n1,7,1\n2,7,1\n")).channels
+
+
+def test_excel_log_and_dataframe_give_the_same_audit(tmp_path):
+    import pandas as pd
+
+    text, tr = _hand_made(days=2, dt=30.0)
+    df = pd.read_csv(io.StringIO(text))
+    xl = tmp_path / "log.xlsx"
+    df.to_excel(xl, index=False)
+    spec = ["C1: fad=6 m3/min FAD, power=40 kW, unloaded=12 kW"]
+    a = audit_log(df, volume="5 m3", compressors=spec)
+    b = audit_log(xl, volume="5 m3", compressors=spec)
+    assert a.leak["k_kg_s_Pa"] == pytest.approx(tr["kL"], rel=1e-3)
+    assert b.leak["k_kg_s_Pa"] == pytest.approx(a.leak["k_kg_s_Pa"], rel=1e-9)
+    assert b.demand["by_hour_of_week_m3_min"] == pytest.approx(a.demand["by_hour_of_week_m3_min"], abs=1e-9)
+
+
+def test_two_weeks_are_averaged_by_hour_of_the_week():
+    sc = load_case(EX / "audit-plant.toml")
+    text = _maker().logger_record(interval=60.0, days=14.0, seed=5)
+    r = audit_log(io.StringIO(text), volume="12 m3", compressors=COMPRESSORS)
+    assert r["duration_s"] == pytest.approx(14 * 86400.0, abs=60.0)
+    got = np.array(r.demand["by_hour_of_week_m3_min"])
+    want = _demand_truth(sc, range(168))
+    # 60 s logger: events dated to +-30 s, two weeks averaged: 0.16 m3/min per hour (1 sigma)
+    # over sqrt(2) -> 0.35 is three sigma
+    assert np.max(np.abs(got - want)) < 0.35
+    assert r.demand["mean_m3_min"] == pytest.approx(float(np.mean(want)), rel=0.01)
+    assert r.leak["k_kg_s_Pa"] == pytest.approx(sc.plant.leak_coefficient, rel=0.01)
+
+
+def test_a_power_between_the_levels_is_flagged_as_not_fixed_speed():
+    text, _ = _hand_made(days=2)
+    rng = np.random.default_rng(1)
+    lines = text.splitlines()
+    rows = ["t [s],p [bar(a)],C1 power [kW]"]
+    for ln in lines[1:]:
+        t_, p_, s_ = ln.split(",")
+        kw = 40.0 if s_ == "1" else 12.0 + 28.0 * rng.random()  # a "modulating" machine
+        rows.append(f"{t_},{p_},{kw:.1f}")
+    r = audit_log(io.StringIO("\n".join(rows)), volume="5 m3", compressors=["C1: fad=6 m3/min FAD"])
+    assert any("modulating or variable-speed" in w for w in r.warnings)

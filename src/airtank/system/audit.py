@@ -473,6 +473,14 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
             P_cells = P
             src_kind = "power"
             t_b, c_at, c_dl = _blowdown(t, e, st, P, p_u, p_l)
+            mid_band = (st > 0) & (P > p_u + 0.1 * (p_l - p_u)) & (P < p_l - 0.1 * (p_l - p_u))
+            w_run = float(np.sum(np.diff(e)[st > 0]))
+            share = float(np.sum(np.diff(e)[mid_band])) / w_run if w_run > 0 else 0.0
+            if t_b > 180.0 or share > 0.25:
+                warnings.append(f"{c.name}: its power lies between its unloaded and loaded levels for "
+                                f"{share:.0%} of its running time (blow-down {t_b:.0f} s if that were a ramp): "
+                                "a modulating or variable-speed machine? The audit takes it as fixed-speed "
+                                "(rated FAD when loaded)")
         else:
             lo_v, hi_v = float(np.min(vals_t)), float(np.max(vals_t))
             if not hi_v > lo_v:
@@ -651,15 +659,17 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
 
         ks = np.array([x["k_kg_s_Pa"] for x in tests])
         k_L = float(np.mean(ks))
-        half = (float(stats.t.ppf(0.975, ks.size - 1) * np.std(ks, ddof=1) / math.sqrt(ks.size))
-                if ks.size > 1 else 0.5 * k_L)
-        if ks.size == 1:
-            warnings.append("only one pressure-decay test in the non-production hours: its interval is a "
-                            "guess (±50 %)")
+        ci: list[float] | None = None
+        if ks.size > 1:
+            half = float(stats.t.ppf(0.975, ks.size - 1) * np.std(ks, ddof=1) / math.sqrt(ks.size))
+            ci = [max(k_L - half, 0.0), k_L + half]
+        else:
+            warnings.append("only one pressure-decay test in the non-production hours: no scatter, so no "
+                            "interval for the leak (log longer, or more idle time)")
         leak["method"] = ("pressure decay (review eq. 30, choked leak q = k p) over the intervals with no "
                           "compressor loaded in the non-production hours")
         leak["k_kg_s_Pa"] = k_L
-        leak["k_kg_s_Pa_ci"] = [max(k_L - half, 0.0), k_L + half]
+        leak["k_kg_s_Pa_ci"] = ci
         leak["decay_scatter"] = float(np.std(ks, ddof=1) / k_L) if ks.size > 1 and k_L > 0 else None
     else:
         k_L = max(k_timing, 0.0)
@@ -678,7 +688,7 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
     if tests and k_timing > 0:
         ratio = k_L / k_timing
         leak["volume_implied_by_timing_m3"] = V / ratio
-        lo_k, hi_k = leak["k_kg_s_Pa_ci"]
+        lo_k, hi_k = leak["k_kg_s_Pa_ci"] or (k_L, k_L)
         if not (lo_k * 0.9 <= k_timing <= hi_k * 1.1):
             warnings.append(f"the pressure-decay leak ({leak['q_m3_min']:.4g} m3/min FAD) and the load/unload time "
                             f"test ({q_timing * to_m3min:.4g} m3/min FAD) disagree by {ratio - 1:+.0%}: the decay "

@@ -67,11 +67,17 @@ def register(app: typer.Typer) -> None:
 
 
 def _write_case(case: dict[str, Any], path: Path) -> None:
+    import re
+
     from airtank.cases._toml import case_to_toml
     from airtank.errors import InputError
 
+    body = case_to_toml(case)
+    # the weekly schedule one step per line (the writer puts an array on one line)
+    body = re.sub(r"^schedule = \[(.*)\]$", lambda m: "schedule = [\n  " + m.group(1).replace("], [", "],\n  [")
+                  + ",\n]", body, flags=re.M)
     text = ("# The plant measured by `airtank audit` (identified from a log); run it with\n"
-            f"#   airtank system {path.name}\n" + case_to_toml(case))
+            f"#   airtank system {path.name}\n" + body)
     try:
         path.write_text(text, encoding="utf-8")
     except OSError as exc:

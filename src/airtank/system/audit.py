@@ -759,7 +759,7 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
         "site": {"atmospheric_pressure": f"{pa / 1e5:.6g} bar(a)", "ambient_temperature": f"{T_amb - 273.15:.4g} degC"},
         "receiver": {"volume": f"{V:.6g} m3", "temperature": f"{T - 273.15:.4g} degC"},
         "compressor": case_comps,
-        "demand": [{"name": "audited demand (hour of the week)", "period": "168 h", "schedule": sched}],
+        "demand": [{"name": "audited demand (hour of the week, 0 h = Monday 00:00)", "period": "168 h", "schedule": sched}],
         "leaks": {"flow": f"{leak['q_m3_min']:.5g} m3/min FAD",
                   "reference_pressure": f"{(p_idle - pa) / 1e5:.4f} bar(g)"},
         "simulation": {"duration": "7 d", "output_step": "10 s"},

@@ -364,3 +364,26 @@ def test_a_power_between_the_levels_is_flagged_as_not_fixed_speed():
         rows.append(f"{t_},{p_},{kw:.1f}")
     r = audit_log(io.StringIO("\n".join(rows)), volume="5 m3", compressors=["C1: fad=6 m3/min FAD"])
     assert any("modulating or variable-speed" in w for w in r.warnings)
+
+
+def test_motor_current_instead_of_power(week):
+    """Auditors often clamp an ammeter: a current column gives the same states (its levels
+    scale with the power's), the energy from the rated powers at its two levels."""
+    lines = (EX / "audit-week.csv").read_text(encoding="utf-8").splitlines()
+    rows = [ln for ln in lines if not ln.startswith("#")]
+    out = ["t [s],p [bar(g)],C1 current [A],C2 current [A]"]
+    for ln in rows[1:]:
+        t_, p_, a, b = ln.split(",")
+        out.append(f"{t_},{p_},{1.7 * float(a):.2f},{1.7 * float(b):.2f}")  # ~1.7 A per kW at 400 V
+    r = audit_log(io.StringIO("\n".join(out)), volume="12 m3", start="2026-03-02 00:00",
+                  compressors=["C1: fad=7.5 m3/min FAD, power=52 kW, unloaded=16 kW",
+                               "C2: fad=5 m3/min FAD, power=36 kW, unloaded=11 kW"])
+    for a, b in zip(r.compressors, week.compressors, strict=True):
+        assert a["signal"] == "current"
+        assert a["loads"] == b["loads"] and a["starts"] == b["starts"]
+        assert a["loaded_time_s"] == pytest.approx(b["loaded_time_s"], rel=1e-3)
+    # C1 runs all week: power linear in current reproduces the logged energy (0.5 %)
+    assert r.compressors[0]["energy_kWh"] == pytest.approx(week.compressors[0]["energy_kWh"], rel=0.005)
+    assert r.leak["k_kg_s_Pa"] == pytest.approx(week.leak["k_kg_s_Pa"], rel=1e-6)
+    with pytest.raises(InputError, match="motor current: give its rated power"):
+        audit_log(io.StringIO("\n".join(out)), volume="12 m3", compressors=COMPRESSORS)

@@ -25,7 +25,7 @@ def register(app: typer.Typer) -> None:
     @app.command("audit")
     def audit(
         log: Path = typer.Argument(..., help="CSV or Excel log: time (s or clock times), receiver pressure "
-                                             "('p [bar(g)]') and per compressor its power ('C1 power [kW]') or "
+                                             "('p [bar(g)]') and per compressor its power ('C1 power [kW]'), motor current ('C1 current [A]') or "
                                              "load signal ('C1 load')."),
         volume: str = typer.Option(..., "--volume", help="Receiver plus pipework volume, e.g. '12 m3'."),
         compressor: list[str] = typer.Option(..., "--compressor", help="One per machine: 'NAME: fad=7.5 m3/min FAD' "

@@ -370,8 +370,9 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
     log_or_path : CSV/Excel path, text stream, bytes, a pandas DataFrame, or a read
         :class:`airtank.measure.log.Log` (read with ``others=True``).  Columns: time
         (seconds or clock times), receiver pressure with gauge/absolute in the header
-        (``p [bar(g)]``), and per compressor a power column (``C1 power [kW]``) or a load
-        signal (``C1 load``, loaded when high).
+        (``p [bar(g)]``), and per compressor a power column (``C1 power [kW]``), its motor
+        current (``C1 current [A]``: give the rated powers) or a load signal (``C1 load``,
+        loaded when high).
     volume : receiver plus pipework volume [m³] or text (``"10 m3"``)
     compressors : list of ``"NAME: fad=..., power=..."`` texts, dicts or
         :class:`CompressorLog` (see :func:`parse_compressor`)
@@ -454,25 +455,54 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
         if tc.size < 0.5 * t.size:
             raise InputError(f"compressor {c.name!r}: column {col!r} has values in only {tc.size} of {t.size} rows",
                              param="compressor")
-        is_power = False
+        is_power = is_current = False
+        f = 1.0
         if unit:
             try:
                 f = units.quantity(f"1 {unit}", "W", "compressor", what=f"unit of column {col!r}")
                 is_power = True
             except InputError:
-                f = 1.0
+                try:
+                    f = units.quantity(f"1 {unit}", "A", "compressor", what=f"unit of column {col!r}")
+                    is_current = True
+                except InputError:
+                    f = 1.0
         st = np.ones(t.size, dtype=np.int8)
-        if is_power:
-            P = vals_t * f
-            off, loaded_above, p_u, p_l, nts = _levels(P, c)
+        if is_power or is_current:
+            P = vals_t * f  # W, or A for a current
+            if is_current:
+                if c.power_loaded is None:
+                    raise InputError(f"compressor {c.name!r}: its column {col!r} is a motor current: give its "
+                                     "rated power, e.g. power=55 kW (and unloaded=15 kW)", param="compressor")
+                if c.loaded_above is not None or c.off_below is not None:
+                    raise InputError(f"compressor {c.name!r}: loaded_above/off_below are powers; with a current "
+                                     "column the thresholds come from its histogram", param="compressor")
+                lv = _levels(P, CompressorLog(c.name, c.fad))
+            else:
+                lv = _levels(P, c)
+            off, loaded_above, p_u, p_l, nts = lv
             notes.extend(nts)
             st[P < off] = 0
             st[P >= loaded_above] = 2
             st[(P >= off) & (P < loaded_above)] = 1
+            t_b, c_at, c_dl = _blowdown(t, e, st, P, p_u, p_l)
+            if is_current:
+                # power from the current: the rated loaded and unloaded powers at the two current
+                # levels, linear in between (the blow-down ramp), 0 when off
+                assert c.power_loaded is not None
+                w_l = c.power_loaded
+                w_u = c.power_unloaded if c.power_unloaded is not None else 0.25 * w_l
+                if c.power_unloaded is None:
+                    notes.append(f"{c.name}: unloaded power not given: 25 % of the loaded power")
+                notes.append(f"{c.name}: motor current logged: power taken linear in the current between the "
+                             f"rated {w_u / 1e3:.4g} kW unloaded ({p_u:.4g} A) and {w_l / 1e3:.4g} kW loaded "
+                             f"({p_l:.4g} A)")
+                frac = np.clip((P - p_u) / (p_l - p_u), 0.0, 1.0) if p_l > p_u else (st == 2).astype(float)
+                P = np.where(st == 0, 0.0, w_u + frac * (w_l - w_u))
+                p_u, p_l = w_u, w_l
             energy_J = float(np.sum(P * np.diff(e)))
             P_cells = P
-            src_kind = "power"
-            t_b, c_at, c_dl = _blowdown(t, e, st, P, p_u, p_l)
+            src_kind = "current" if is_current else "power"
             mid_band = (st > 0) & (P > p_u + 0.1 * (p_l - p_u)) & (P < p_l - 0.1 * (p_l - p_u))
             w_run = float(np.sum(np.diff(e)[st > 0]))
             share = float(np.sum(np.diff(e)[mid_band])) / w_run if w_run > 0 else 0.0
@@ -540,6 +570,8 @@ def audit_log(log_or_path: Any, *, volume: Any, compressors: list[Any], temperat
         }
         if src_kind == "power":
             row["thresholds_kW"] = {"off_below": off / 1e3, "loaded_above": loaded_above / 1e3}
+        elif src_kind == "current":
+            row["thresholds_A"] = {"off_below": off, "loaded_above": loaded_above}
         row["blowdown_time_s"] = t_b
         control = "load_unload"
         run_on: float | None = None  # None: never stops

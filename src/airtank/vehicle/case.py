@@ -38,7 +38,8 @@ from airtank import params, units
 from airtank.constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from airtank.errors import AirtankError, InputError
 
-from .model import BufferTank, HighPressureTank, Regulator, VehicleBody, VehicleResult, simulate
+from .heater import Heater
+from .model import BufferTank, HighPressureTank, Regen, Regulator, VehicleBody, VehicleResult, simulate
 from .motor import ATLAS_COPCO, AirMotor, CorrectionTable
 from .profile import SpeedProfile
 from .transmission import Transmission
@@ -98,6 +99,45 @@ class MotorIn(_M):
     correction: list[CorrectionRow] | None = None
 
 
+class PistonIn(_M):
+    """[cylinder] (the air bike's cylinder and crank, Fig. 14) or [engine] (a converted piston
+    engine, Fig. 17)."""
+
+    name: str | None = None
+    bore: Q
+    stroke: Q
+    rod: Q | None = None
+    dead_volume: Q | None = None
+    double_acting: bool | None = None
+    cylinders: int = 1
+    cutoff: Num | None = None
+    inlet_closes: Q | None = None
+    expansion: str = "adiabatic"
+    n: Num | None = None
+    connecting_rod: Q | None = None
+    mechanical_efficiency: Num = 1.0
+    free_speed: Q
+    max_pressure: Q | None = None
+
+
+class PedalIn(_M):
+    power: Q
+
+
+class HeaterIn(_M):
+    source: str
+    effectiveness: Num
+    temperature: Q
+    burner_efficiency: Num = 1.0
+
+
+class RegenIn(_M):
+    efficiency: Num
+    max_pressure: Q
+    max_power: Q | None = None
+    process: str = "adiabatic"
+
+
 class TankIn(_M):
     volume: Q
     count: int = 1
@@ -127,6 +167,7 @@ class ProfileIn(_M):
     speed: Q | None = None
     grade: Q | None = None
     cycle: list[list[Q]] | None = None
+    standard: str | None = None
     repeat: bool = True
     name: str | None = None
 
@@ -148,7 +189,12 @@ class CaseIn(_M):
     site: SiteIn = SiteIn()
     vehicle: VehicleIn
     transmission: TransmissionIn
-    motor: MotorIn
+    motor: MotorIn | None = None
+    cylinder: PistonIn | None = None
+    engine: PistonIn | None = None
+    pedal: PedalIn | None = None
+    heater: HeaterIn | None = None
+    regen: RegenIn | None = None
     tank: TankIn
     regulator: RegulatorIn
     buffer: BufferIn | None = None
@@ -165,7 +211,7 @@ class VehicleCase:
     title: str
     body: VehicleBody
     transmission: Transmission
-    motor: AirMotor
+    motor: Any  #: AirMotor or PistonMotor
     tank: HighPressureTank
     regulator: Regulator
     profile: SpeedProfile
@@ -178,6 +224,9 @@ class VehicleCase:
     points: int = 400
     notes: list[str] = field(default_factory=list)
     speed_override: bool = False
+    pedal: float = 0.0
+    heater: Heater | None = None
+    regen: Regen | None = None
 
 
 # --- helpers --------------------------------------------------------------------------
@@ -249,7 +298,8 @@ def _validation_message(exc: ValidationError) -> InputError:
     elif typ == "missing" and len(loc) == 1 and loc[0] in CaseIn.model_fields:
         # a whole table is missing: say which table and where to see one
         msg = (f"the case has no [{loc[0]}] table: a vehicle case needs [vehicle], [transmission], "
-               "[motor], [tank], [regulator] and [profile] (see examples/vehicle-htb.toml)")
+               "[motor] (or [cylinder] or [engine]), [tank], [regulator] and [profile] (see "
+               "examples/vehicle-htb.toml)")
     elif typ == "missing":
         msg = "missing: give it (with its unit)"
     elif "string_type" in typ or "str" in typ:
@@ -260,6 +310,103 @@ def _validation_message(exc: ValidationError) -> InputError:
 
 
 # --- parsing --------------------------------------------------------------------------
+def _obj(table: str, fn: Any, *a: Any, **kw: Any) -> Any:
+    """Build a parameter object; its error names the key ``table.param``."""
+    try:
+        return fn(*a, **kw)
+    except AirtankError as exc:
+        key = f"{table}.{exc.param}" if exc.param else table
+        raise type(exc)(f"{key}: {exc.message}", param=key) from None
+
+
+def _piston(kind: str, e: PistonIn, p_atm: float) -> Any:
+    """[cylinder] or [engine]: a piston drive (airtank.vehicle.piston)."""
+    from .piston import PistonMotor, crank_kinematics
+
+    k = kind
+    bore = _qty(f"{k}.bore", e.bore, "m", positive=True)
+    stroke = _qty(f"{k}.stroke", e.stroke, "m", positive=True)
+    crod = _qty(f"{k}.connecting_rod", e.connecting_rod, "m", positive=True) if e.connecting_rod else None
+    if e.cutoff is not None and e.inlet_closes is not None:
+        raise InputError(f"{k}.cutoff: give either cutoff (fraction of the stroke) or inlet_closes (crank "
+                         "angle after the dead centre), not both", param=f"{k}.cutoff")
+    cutoff = 1.0
+    if e.cutoff is not None:
+        cutoff = _num(f"{k}.cutoff", e.cutoff, 0.0, 1.0)
+    elif e.inlet_closes is not None:
+        ang = _qty(f"{k}.inlet_closes", e.inlet_closes, "degree", positive=True)
+        if ang > 180.0:
+            raise InputError(f"{k}.inlet_closes: {e.inlet_closes!r} is past the bottom dead centre (180 deg)",
+                             param=f"{k}.inlet_closes")
+        import math
+
+        cutoff = float(crank_kinematics(math.radians(ang), stroke, crod)[0]) / stroke
+    double = e.double_acting if e.double_acting is not None else kind == "cylinder"
+    return _obj(k, PistonMotor, bore, stroke,
+                _qty(f"{k}.free_speed", e.free_speed, "revolution/minute", positive=True),
+                rod=_qty(f"{k}.rod", e.rod, "m", nonnegative=True) if e.rod else 0.0,
+                dead_volume=_qty(f"{k}.dead_volume", e.dead_volume, "m^3", nonnegative=True) if e.dead_volume else 0.0,
+                double_acting=double, cylinders=e.cylinders, cutoff=cutoff, expansion=e.expansion,
+                n=_num(f"{k}.n", e.n, 0.999, 2.0) if e.n is not None else None, connecting_rod=crod,
+                mechanical_efficiency=_num(f"{k}.mechanical_efficiency", e.mechanical_efficiency, 0.0, 1.0),
+                max_pressure=_pressure(f"{k}.max_pressure", e.max_pressure, p_atm) if e.max_pressure else 11e5,
+                p_atm=p_atm, kind="cylinder-crank" if kind == "cylinder" else "piston-engine",
+                name=e.name or kind)
+
+
+def _air_motor(m: MotorIn, p_atm: float, T_amb: float) -> AirMotor:
+    """[motor]: an air motor from its data (eqs. 98-103)."""
+    table = ATLAS_COPCO
+    if m.correction is not None:
+        rows = []
+        for j, row in enumerate(m.correction):
+            k = f"motor.correction[{j}]"
+            pg = _pressure(k + ".pressure", row.pressure, p_atm) - p_atm
+            rows.append((pg, _num(k + ".speed", row.speed, 0, 10), _num(k + ".torque", row.torque, 0, 10),
+                         _num(k + ".air", row.air, 0, 10)))
+        rows.sort()
+        if m.reference_pressure is None:
+            raise InputError("motor.reference_pressure: a custom correction table needs the pressure at "
+                             "which its factors are 1, e.g. \"6.3 bar(g)\"", param="motor.reference_pressure")
+        pref = _pressure("motor.reference_pressure", m.reference_pressure, p_atm) - p_atm
+        table = _wrap("motor.correction", CorrectionTable, tuple(r[0] for r in rows), tuple(r[1] for r in rows),
+                      tuple(r[2] for r in rows), tuple(r[3] for r in rows), pref, name="case file table")
+    elif m.reference_pressure is not None:
+        pref = _pressure("motor.reference_pressure", m.reference_pressure, p_atm) - p_atm
+        if abs(pref - ATLAS_COPCO.p_ref_gauge) > 1.0:
+            raise InputError(f"motor.reference_pressure: the built-in Atlas Copco table refers to 6.3 bar(g), "
+                             f"not {m.reference_pressure!r}; give [[motor.correction]] rows for another "
+                             "reference", param="motor.reference_pressure")
+    kw: dict[str, Any] = {"table": table, "p_atm": p_atm}
+    if m.consumption is not None and m.displacement is not None:
+        raise InputError("motor.consumption: give either consumption (data sheet, at maximum power) or "
+                         "displacement (eq. 98), not both", param="motor.consumption")
+    if m.consumption is not None:
+        kw["consumption"] = float(_wrap("motor.consumption", units.mass_flow, m.consumption,
+                                        "motor.consumption", p_atm=p_atm, T_amb=T_amb))
+    elif m.displacement is not None:
+        kw["displacement"] = _qty("motor.displacement", m.displacement, "m^3", positive=True)
+        kw["filling"] = _num("motor.filling", m.filling, 0.0, 1.0)
+        kw["flow_efficiency"] = _num("motor.flow_efficiency", m.flow_efficiency, 0.0, 1.0)
+    else:
+        raise InputError("motor.consumption: give the air consumption at maximum power (e.g. \"6 L/s ANR\") "
+                         "or the displacement (e.g. \"50 cm3\") for eq. 98", param="motor.consumption")
+    T_s = _qty("motor.stall_torque", m.stall_torque, "N*m", positive=True) if m.stall_torque else None
+    n0 = _qty("motor.free_speed", m.free_speed, "revolution/minute", positive=True) if m.free_speed else None
+    if m.max_power is not None:
+        P = _qty("motor.max_power", m.max_power, "W", positive=True)
+        if T_s is not None and n0 is not None:
+            raise InputError("motor.max_power: give two of max_power, stall_torque and free_speed "
+                             "(P_max = π/30·T_s·n_0/4)", param="motor.max_power")
+        motor: AirMotor = _wrap("motor", AirMotor.from_power, P, T_s, n0, **kw)
+    else:
+        if T_s is None or n0 is None:
+            raise InputError("motor.stall_torque: give two of max_power, stall_torque and free_speed",
+                             param="motor.stall_torque")
+        motor = _wrap("motor", AirMotor, T_s, n0, **kw)
+    return motor
+
+
 def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     """Validate a case dictionary (the parsed TOML) and convert it to SI objects.
 
@@ -308,56 +455,16 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     # transmission
     tr = Transmission(_num("transmission.ratio", c.transmission.ratio, 0.0, 1000.0),
                       _num("transmission.efficiency", c.transmission.efficiency, 0.0, 1.0))
-    # motor
-    m = c.motor
-    table = ATLAS_COPCO
-    if m.correction is not None:
-        rows = []
-        for j, row in enumerate(m.correction):
-            k = f"motor.correction[{j}]"
-            pg = _pressure(k + ".pressure", row.pressure, p_atm) - p_atm
-            rows.append((pg, _num(k + ".speed", row.speed, 0, 10), _num(k + ".torque", row.torque, 0, 10),
-                         _num(k + ".air", row.air, 0, 10)))
-        rows.sort()
-        if m.reference_pressure is None:
-            raise InputError("motor.reference_pressure: a custom correction table needs the pressure at "
-                             "which its factors are 1, e.g. \"6.3 bar(g)\"", param="motor.reference_pressure")
-        pref = _pressure("motor.reference_pressure", m.reference_pressure, p_atm) - p_atm
-        table = _wrap("motor.correction", CorrectionTable, tuple(r[0] for r in rows), tuple(r[1] for r in rows),
-                      tuple(r[2] for r in rows), tuple(r[3] for r in rows), pref, name="case file table")
-    elif m.reference_pressure is not None:
-        pref = _pressure("motor.reference_pressure", m.reference_pressure, p_atm) - p_atm
-        if abs(pref - ATLAS_COPCO.p_ref_gauge) > 1.0:
-            raise InputError(f"motor.reference_pressure: the built-in Atlas Copco table refers to 6.3 bar(g), "
-                             f"not {m.reference_pressure!r}; give [[motor.correction]] rows for another "
-                             "reference", param="motor.reference_pressure")
-    kw: dict[str, Any] = {"table": table, "p_atm": p_atm}
-    if m.consumption is not None and m.displacement is not None:
-        raise InputError("motor.consumption: give either consumption (data sheet, at maximum power) or "
-                         "displacement (eq. 98), not both", param="motor.consumption")
-    if m.consumption is not None:
-        kw["consumption"] = float(_wrap("motor.consumption", units.mass_flow, m.consumption,
-                                        "motor.consumption", p_atm=p_atm, T_amb=T_amb))
-    elif m.displacement is not None:
-        kw["displacement"] = _qty("motor.displacement", m.displacement, "m^3", positive=True)
-        kw["filling"] = _num("motor.filling", m.filling, 0.0, 1.0)
-        kw["flow_efficiency"] = _num("motor.flow_efficiency", m.flow_efficiency, 0.0, 1.0)
+    # motor: an air motor, a cylinder with crank, or a converted engine
+    drives = [k for k in ("motor", "cylinder", "engine") if getattr(c, k) is not None]
+    if len(drives) != 1:
+        raise InputError("motor: give exactly one drive: [motor] (an air motor), [cylinder] (a pneumatic "
+                         "cylinder with crank, Fig. 14) or [engine] (a converted piston engine, Fig. 17)"
+                         + (f"; the case has {', '.join(drives)}" if drives else ""), param="motor")
+    if c.motor is None:
+        motor: Any = _piston(drives[0], getattr(c, drives[0]), p_atm)
     else:
-        raise InputError("motor.consumption: give the air consumption at maximum power (e.g. \"6 L/s ANR\") "
-                         "or the displacement (e.g. \"50 cm3\") for eq. 98", param="motor.consumption")
-    T_s = _qty("motor.stall_torque", m.stall_torque, "N*m", positive=True) if m.stall_torque else None
-    n0 = _qty("motor.free_speed", m.free_speed, "revolution/minute", positive=True) if m.free_speed else None
-    if m.max_power is not None:
-        P = _qty("motor.max_power", m.max_power, "W", positive=True)
-        if T_s is not None and n0 is not None:
-            raise InputError("motor.max_power: give two of max_power, stall_torque and free_speed "
-                             "(P_max = π/30·T_s·n_0/4)", param="motor.max_power")
-        motor = _wrap("motor", AirMotor.from_power, P, T_s, n0, **kw)
-    else:
-        if T_s is None or n0 is None:
-            raise InputError("motor.stall_torque: give two of max_power, stall_torque and free_speed",
-                             param="motor.stall_torque")
-        motor = _wrap("motor", AirMotor, T_s, n0, **kw)
+        motor = _air_motor(c.motor, p_atm, T_amb)
     # tank
     t = c.tank
     vessel = None
@@ -399,9 +506,14 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     if speed is not None:
         sp = _qty("speed", speed, "m/s", positive=True) if isinstance(speed, str) else float(speed)
         profile = _wrap("speed", SpeedProfile.constant, sp, _grade("profile.grade", pr.grade))
-    elif (pr.speed is None) == (pr.cycle is None):
-        raise InputError("profile: give either speed (constant, e.g. \"15 km/h\") or cycle (a table of "
-                         "[\"time\", \"speed\"] rows)", param="profile")
+    elif sum(x is not None for x in (pr.speed, pr.cycle, pr.standard)) != 1:
+        raise InputError("profile: give one of speed (constant, e.g. \"15 km/h\"), cycle (a table of "
+                         "[\"time\", \"speed\"] rows) or standard (a shipped drive cycle, e.g. \"ECE-15\")",
+                         param="profile")
+    elif pr.standard is not None:
+        from .cycles import standard_cycle
+
+        profile = _wrap("profile.standard", standard_cycle, pr.standard, pr.repeat, _grade("profile.grade", pr.grade))
     elif pr.speed is not None:
         profile = _wrap("profile.speed", SpeedProfile.constant,
                         _qty("profile.speed", pr.speed, "m/s", positive=True), _grade("profile.grade", pr.grade))
@@ -426,8 +538,24 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
     t_max = (float(_wrap("simulation.t_max", params.parse, "t_max", c.simulation.t_max, param="simulation.t_max"))
              if c.simulation.t_max else 86400.0)
     points = int(_wrap("simulation.points", params.parse, "points", c.simulation.points, param="simulation.points"))
+    pedal = _qty("pedal.power", c.pedal.power, "W", nonnegative=True) if c.pedal is not None else 0.0
+    heater = None
+    if c.heater is not None:
+        hi = c.heater
+        heater = _obj("heater", Heater, hi.source, _num("heater.effectiveness", hi.effectiveness, 0.0, 1.0),
+                      float(_wrap("heater.temperature", units.temperature, hi.temperature, "heater.temperature")),
+                      _num("heater.burner_efficiency", hi.burner_efficiency, 0.0, 1.0))
+        _obj("heater", heater.outlet, T_amb)
+    regen = None
+    if c.regen is not None:
+        ri = c.regen
+        regen = _obj("regen", Regen, _num("regen.efficiency", ri.efficiency, 0.0, 1.0),
+                     _pressure("regen.max_pressure", ri.max_pressure, p_atm),
+                     _qty("regen.max_power", ri.max_power, "W", positive=True) if ri.max_power else None,
+                     ri.process)
     return VehicleCase(c.title or "vehicle", body, tr, motor, tank, reg, profile, valve, buffer, eb, T_amb,
-                       p_atm, t_max, points, notes, speed_override=speed is not None)
+                       p_atm, t_max, points, notes, speed_override=speed is not None, pedal=pedal,
+                       heater=heater, regen=regen)
 
 
 #: simulation parameter names → the TOML keys they come from (for error messages)
@@ -465,9 +593,13 @@ def run_case(case: VehicleCase | dict[str, Any] | str | Path, *, speed: Any = No
     elif speed is not None:
         raise InputError("speed override needs a case dictionary or file", param="speed")
     try:
-        res = simulate(case.body, case.motor, case.transmission, case.tank, case.regulator, case.profile,
-                       valve=case.valve, buffer=case.buffer, T_amb=case.T_amb, p_atm=case.p_atm,
-                       t_max=case.t_max, points=case.points)
+        res = _simulate(case, case.heater)
+        if case.heater is not None:   # the range gained: the same case without the heater
+            base = _simulate(case, None)
+            h = res.summary["heater"]
+            h["range_without_heater_m"] = base.summary["range_m"]
+            h["travel_time_without_heater_s"] = base.summary["travel_time_s"]
+            h["range_gain"] = res.summary["range_m"] / base.summary["range_m"] - 1.0
     except AirtankError as exc:
         key = _RUN_KEYS.get(exc.param or "")
         if key is None or (case.speed_override and exc.param == "speed"):
@@ -475,12 +607,47 @@ def run_case(case: VehicleCase | dict[str, Any] | str | Path, *, speed: Any = No
         raise type(exc)(f"{key}: {exc.message}", param=key) from None
     res.assumptions = list(dict.fromkeys(case.notes + res.assumptions))
     res.summary["title"] = case.title
+    from .piston import PistonMotor
+
+    if isinstance(case.motor, PistonMotor):
+        res.summary["piston"] = piston_summary(case.motor, case.regulator.set_pressure, case.T_amb)
     if case.ebike is not None:
         eb = dict(case.ebike)
         v = eb.pop("speed", res.summary["average_speed_m_s"])
         res.ebike = ebike_comparison(case.body, v, eb["battery_J"], eb["efficiency"],
                                      grade=float(max(case.profile.grade)))
     return res
+
+
+def _simulate(case: VehicleCase, heater: Heater | None) -> VehicleResult:
+    return simulate(case.body, case.motor, case.transmission, case.tank, case.regulator, case.profile,
+                    valve=case.valve, buffer=case.buffer, T_amb=case.T_amb, p_atm=case.p_atm,
+                    t_max=case.t_max, points=case.points, pedal=case.pedal, heater=heater, regen=case.regen)
+
+
+def piston_summary(motor: Any, p_s: float, T: float) -> dict[str, Any]:
+    """The piston drive at supply pressure p_s [Pa abs]: its indicator cycle (torque against
+    crank angle every 5°), work and air per revolution, and work, air and efficiency against
+    the inlet cut-off (the converted engine's valve timing, Fig. 17)."""
+    from dataclasses import replace
+
+    cyc = motor.cycle(p_s, points=73)
+    table = []
+    for phi in (0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0):
+        try:
+            m = replace(motor, cutoff=phi, assumptions=[])
+        except AirtankError:
+            continue
+        W = m.work_per_rev(p_s)
+        if W <= 0:
+            continue
+        table.append({"cutoff": phi, "work_per_rev_J": W, "air_per_rev_kg": m.air_per_rev(p_s, T),
+                      "indicated_efficiency": m.indicated_efficiency(p_s, T),
+                      "work_per_kg_J_kg": W / m.air_per_rev(p_s, T)})
+    return {"supply_Pa": p_s, "cycle": cyc, "work_per_rev_J": motor.work_per_rev(p_s),
+            "free_air_per_rev_m3": motor.free_air_per_rev(p_s), "air_per_rev_kg": motor.air_per_rev(p_s, T),
+            "indicated_efficiency": motor.indicated_efficiency(p_s, T),
+            "mean_torque_standstill_Nm": motor.stall(p_s), "cutoff_sweep": table}
 
 
 #: public alias (``airtank.run_vehicle``)

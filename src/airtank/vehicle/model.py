@@ -49,16 +49,17 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import P_ATM_DEFAULT, T_AMB_DEFAULT
+from ..constants import KAPPA_AIR, P_ATM_DEFAULT, R_AIR, T_AMB_DEFAULT
 from ..errors import InputError, ModelRangeError
 from ..sim import thermal as _thermal
 from ..sim.tank import Vessel, vessel_for_volume
+from .heater import Heater
 from .motor import AirMotor, compressed_air_power
 from .profile import SpeedProfile
 from .traction import tractive_force
 from .transmission import Transmission
 
-__all__ = ["BufferTank", "HighPressureTank", "Regulator", "VehicleBody", "VehicleResult",
+__all__ = ["BufferTank", "HighPressureTank", "Regen", "Regulator", "VehicleBody", "VehicleResult",
            "ebike_comparison", "max_speed", "range_vs_speed", "simulate", "simulate_vehicle"]
 
 #: the vehicle tank's thermal models, from the registry (:mod:`airtank.sim.thermal`)
@@ -190,9 +191,67 @@ class BufferTank:
             raise InputError(f"buffer volume must be positive, got {self.volume!r} m3", param="buffer")
 
 
+@dataclass(frozen=True)
+class Regen:
+    r"""Regenerative braking of a pneumatic hybrid (review Fig. 18, section 4): while the
+    vehicle brakes, the engine runs as a compressor and pumps atmospheric air into the tank.
+
+    The braking power reaching the engine shaft through the transmission,
+    :math:`P_b = -F_P v\,\eta_t` (F_P < 0), compresses air from :math:`p_a, T_a` to the
+    tank pressure p with the ideal work per kilogram of
+    :func:`airtank.thermo.energy.compression_work` (review eq. 88; adiabatic or isothermal)
+    divided by the compression efficiency :math:`\eta_c`:
+
+    .. math:: \dot m_{in} = \frac{\eta_c \min(P_b, P_{max})}{w(p_a \to p)}
+
+    The air enters the tank after an aftercooler at ambient temperature (assumption).
+    Above ``p_max`` (a relief valve) the friction brakes take the rest: the flow is ramped
+    to zero over the last 1 % below ``p_max``.  The energy recovered into the tank is the
+    flow exergy of the air put in, :math:`\int \dot m_{in} R T_a \ln(p/p_a)\,dt` (for an
+    isothermal ideal-gas tank exactly its exergy gain, :func:`airtank.thermo.energy.tank_exergy`).
+
+    Parameters
+    ----------
+    efficiency : compression efficiency η_c (0, 1] against the ideal ``process``
+    p_max : highest tank pressure the compressor fills to [Pa abs]
+    max_power : highest shaft power the engine takes as a compressor [W] (None: unlimited)
+    process : "adiabatic" or "isothermal" ideal compression
+    """
+
+    efficiency: float
+    p_max: float
+    max_power: float | None = None
+    process: str = "adiabatic"
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.efficiency) and 0.0 < self.efficiency <= 1.0):
+            raise InputError(f"compression efficiency {self.efficiency!r} is outside (0, 1]", param="efficiency")
+        if not (math.isfinite(self.p_max) and self.p_max > 0):
+            raise InputError(f"regeneration maximum pressure must be positive, got {self.p_max!r} Pa",
+                             param="max_pressure")
+        if self.max_power is not None and not (math.isfinite(self.max_power) and self.max_power > 0):
+            raise InputError(f"compressor maximum power must be positive, got {self.max_power!r} W",
+                             param="max_power")
+        if self.process not in ("adiabatic", "isothermal"):
+            raise InputError(f"compression process {self.process!r}: use adiabatic or isothermal", param="process")
+
+    def work_per_kg(self, p: float, T: float, p_atm: float) -> float:
+        """Shaft work to compress 1 kg of air from p_atm, T to p [J/kg] (eq. 88 / η_c)."""
+        from ..thermo.energy import compression_work
+
+        if p <= p_atm:
+            return 0.0
+        return float(compression_work(R_AIR * T / p_atm, p_atm, p, self.process)) / self.efficiency
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"efficiency": self.efficiency, "p_max_Pa": self.p_max, "max_power_W": self.max_power,
+                "process": self.process}
+
+
 # --- state vector -------------------------------------------------------------------
-IM, IT, ITW, IMB, IX, IEW, IES, IEC, IMO, IHO, IQ, IMM = range(12)
-NSTATE = 12
+(IM, IT, ITW, IMB, IX, IEW, IES, IEC, IMO, IHO, IQ, IMM,
+ IEP, IQH, IMI, IER, IEB, IEK) = range(18)
+NSTATE = 18
 
 
 @dataclass
@@ -210,23 +269,44 @@ class _Op:
     P_air: float
     margin: float  # available minus required motor torque [N·m]
     p_in_max: float
+    P_pedal: float = 0.0  # rider's power at the wheel [W]
+    P_brake: float = 0.0  # braking power at the engine shaft [W] (regen)
+    Q_heat: float = 0.0  # heater power into the air [W]
 
 
 class _Model:
-    def __init__(self, body: VehicleBody, motor: AirMotor, trans: Transmission, tank: HighPressureTank,
+    def __init__(self, body: VehicleBody, motor: Any, trans: Transmission, tank: HighPressureTank,
                  reg: Regulator, profile: SpeedProfile, valve: Any, buffer: BufferTank | None,
-                 T_amb: float, p_atm: float) -> None:
+                 T_amb: float, p_atm: float, pedal: float = 0.0, heater: Heater | None = None,
+                 regen: Regen | None = None) -> None:
         from ..gas import get_gas
 
         self.body, self.motor, self.trans, self.tank = body, motor, trans, tank
         self.reg, self.profile, self.buffer = reg, profile, buffer
         self.T_amb, self.p_atm = T_amb, p_atm
+        self.pedal, self.heater, self.regen = pedal, heater, regen
         self.T0 = tank.T0 if tank.T0 is not None else T_amb
-        self.gas = get_gas("air", tank.gas, p_max=tank.p0, T_min=min(self.T0, T_amb) - 60.0,
+        p_hi = max(tank.p0, regen.p_max) if regen is not None else tank.p0
+        self.gas = get_gas("air", tank.gas, p_max=p_hi, T_min=min(self.T0, T_amb) - 60.0,
                            T_max=max(self.T0, T_amb) + 10.0)
         self.gas.check(tank.p0, self.T0, "pressure")
         self.assumptions: list[str] = ["air reaches the motor at ambient temperature (regulator and "
-                                       "lines exchange heat)"]
+                                       "lines exchange heat)" if heater is None else
+                                       "air leaves the regulator's lines at ambient temperature, then the heater"]
+        self.assumptions += list(getattr(motor, "assumptions", []) or [])
+        #: motor inlet temperature [K] (after the heater)
+        self.T_m = heater.outlet(T_amb) if heater is not None else T_amb
+        if heater is not None:
+            self.assumptions.append(
+                f"heater ({heater.source}, effectiveness {heater.effectiveness:g}): air at the motor "
+                f"{self.T_m - 273.15:.4g} °C; the motor fills the same volumes, so it takes "
+                f"{T_amb / self.T_m:.4g} of the air mass for the same torque (ideal gas, ρ ∝ 1/T); heat "
+                "with the ideal-gas c_p")
+        if regen is not None:
+            self.assumptions.append(
+                f"regenerative braking: the engine compresses air ({regen.process}, efficiency "
+                f"{regen.efficiency:g}) into the tank up to {(regen.p_max - p_atm) / 1e5:.4g} bar(g); "
+                "the air enters after an aftercooler at ambient temperature")
         self.valve = valve
         if valve is not None and hasattr(valve, "equivalent") and not hasattr(valve, "C"):
             self.valve = valve.equivalent()
@@ -267,15 +347,22 @@ class _Model:
             return p_s
         from scipy.optimize import brentq
 
-        T, g, mo, va = self.T_amb, self.gas, self.motor, self.valve
+        T, g, va = self.T_amb, self.gas, self.valve
 
         def f(p: float) -> float:
-            return float(va.qm(p_s, T, p, T, g)) - mo.mass_flow(n, p, T, g)
+            return float(va.qm(p_s, T, p, T, g)) - self.motor_qm(n, p)
 
         lo = self.p_atm * (1.0 + 1e-9)
         if f(lo) <= 0.0:
             return lo
         return float(brentq(f, lo, p_s, xtol=1e-3, rtol=1e-12))
+
+    def motor_qm(self, n: float, p: float) -> float:
+        """Motor air consumption at speed n, inlet p and the inlet temperature T_m [kg/s]:
+        positive displacement, so the mass at T_m is that at ambient times ρ(T_m)/ρ(T_a)
+        (ideal gas: T_a/T_m)."""
+        q = float(self.motor.mass_flow(n, p, self.T_amb, self.gas))
+        return q if self.T_m == self.T_amb else q * self.T_amb / self.T_m
 
     def op(self, t: float, p_s: float) -> _Op:
         v, a, grade = self.profile.state(t)
@@ -292,14 +379,18 @@ class _Model:
     def _op(self, v: float, a: float, grade: float, p_s: float) -> _Op:
         body, tr, mo = self.body, self.trans, self.motor
         F = body.force(v, a, grade) if v > 0 or a > 0 else 0.0
-        T_P = F * body.wheel_diameter / 2.0
+        P_ped = min(self.pedal, F * v) if (self.pedal > 0.0 and v > 0.0 and F > 0.0) else 0.0
+        P_brk = -F * v * tr.efficiency if (self.regen is not None and v > 0.0 and F < 0.0) else 0.0
+        F_m = F - P_ped / v if P_ped > 0.0 else F   # the rider shares the load (human + air)
+        T_P = F_m * body.wheel_diameter / 2.0
         n_M = float(tr.motor_speed(60.0 * v / (math.pi * body.wheel_diameter)))
         T_req = float(tr.motor_torque(T_P))
         pmax = self.p_in_max(p_s, n_M)
         avail = mo.torque(n_M, pmax)
         margin = avail - T_req
         if T_req <= 0.0:
-            return _Op(v, a, grade, F, n_M, 0.0, self.p_atm, 0.0, max(F * v, 0.0), 0.0, 0.0, margin, pmax)
+            return _Op(v, a, grade, F, n_M, 0.0, self.p_atm, 0.0, max(F * v, 0.0), 0.0, 0.0, margin, pmax,
+                       P_ped, P_brk)
         if margin < 0.0:
             p_in = pmax
             T_use = avail
@@ -307,11 +398,12 @@ class _Model:
             p = mo.pressure_for(T_req, n_M, pmax)
             assert p is not None
             p_in, T_use = p, T_req
-        qm = mo.mass_flow(n_M, p_in, self.T_amb, self.gas)
+        qm = self.motor_qm(n_M, p_in)
         P_shaft = math.pi / 30.0 * T_use * n_M
-        P_air = float(compressed_air_power(qm, p_in, self.T_amb, self.p_atm)) if qm > 0 else 0.0
-        return _Op(v, a, grade, F, n_M, T_req, p_in, qm, float(tr.wheel_power(P_shaft)), P_shaft,
-                   P_air, margin, pmax)
+        P_air = float(compressed_air_power(qm, p_in, self.T_m, self.p_atm)) if qm > 0 else 0.0
+        Q_h = qm * KAPPA_AIR * R_AIR / (KAPPA_AIR - 1.0) * (self.T_m - self.T_amb)
+        return _Op(v, a, grade, F, n_M, T_req, p_in, qm, float(tr.wheel_power(P_shaft)) + P_ped, P_shaft,
+                   P_air, margin, pmax, P_ped, P_brk, Q_h)
 
     # -- right-hand side ------------------------------------------------------------
     def rhs(self, t: float, y: np.ndarray, mode: str) -> np.ndarray:
@@ -337,7 +429,17 @@ class _Model:
         else:  # buffer below set: the regulator is fully open
             q_reg = min(self.capacity(p, T, p_s), 1e3)
             dmb = q_reg - o.qm
-        dy[IM] = -q_reg
+        # regenerative braking: the engine as a compressor into the tank
+        q_in = P_rg = 0.0
+        h_in = 0.0
+        if self.regen is not None and o.P_brake > 0.0 and p < self.regen.p_max:
+            rg = self.regen
+            P_rg = o.P_brake if rg.max_power is None else min(o.P_brake, rg.max_power)
+            P_rg *= min(1.0, (rg.p_max - p) / (0.01 * rg.p_max))
+            w = rg.work_per_kg(max(p, self.p_atm * 1.0001), self.T_amb, self.p_atm)
+            q_in = P_rg / w
+            h_in = g.h_pT(p, self.T_amb)
+        dy[IM] = -q_reg + q_in
         dy[IMB] = dmb
         # the count tanks in parallel are one gas node: their wall areas and masses add
         wall = None
@@ -346,7 +448,8 @@ class _Model:
             assert ves is not None
             c = tk.count
             wall = (ves.L_char, ves.D, ves.A_inner * c, ves.A_outer * c, ves.wall_mass * c * ves.wall_cp)
-        dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, -q_reg, -q_reg * h, 0.0, q_reg, 0.0, 0.0,
+        dT, dTw, Q = tm.rates(m, tk.V, T, Tw, rho, u, cv, dudrho, cp, q_in - q_reg, q_in * h_in - q_reg * h, q_in,
+                              q_reg, q_in * self.T_amb, 0.0,
                               0.0, wall, tk.h_out, self.T_amb, g.fluid)
         dy[IT] = dT
         dy[ITW] = dTw
@@ -355,9 +458,15 @@ class _Model:
         dy[IES] = o.P_shaft
         dy[IEC] = o.P_air
         dy[IMO] = q_reg
-        dy[IHO] = q_reg * h
+        dy[IHO] = q_reg * h - q_in * h_in   # net enthalpy out of the tank
         dy[IQ] = Q
         dy[IMM] = o.qm
+        dy[IEP] = o.P_pedal
+        dy[IQH] = o.Q_heat
+        dy[IMI] = q_in
+        dy[IER] = q_in * R_AIR * self.T_amb * math.log(max(p, self.p_atm) / self.p_atm)
+        dy[IEB] = o.P_brake / self.trans.efficiency if o.P_brake > 0 else 0.0
+        dy[IEK] = P_rg
         return dy
 
 
@@ -384,6 +493,7 @@ class VehicleResult:
     parameters: dict[str, Any]
     assumptions: list[str] = field(default_factory=list)
     ebike: dict[str, Any] | None = None
+    extra: dict[str, Any] = field(default_factory=dict)  #: further series (pedal, regen)
 
     def __getattr__(self, name: str) -> Any:
         s = self.__dict__.get("summary", {})
@@ -398,6 +508,7 @@ class VehicleResult:
              "motor_speed_rpm": self.motor_speed, "motor_torque_Nm": self.motor_torque, "soc": self.soc}
         if self.parameters.get("buffer") is not None:
             d["p_buffer_Pa"] = self.p_buffer
+        d.update(self.extra)
         return {k: [float(x) for x in np.asarray(v)] for k, v in d.items()}
 
     def to_dict(self) -> dict[str, Any]:
@@ -485,12 +596,20 @@ def _check_feasible(md: _Model) -> None:
                 param=param)
 
 
-def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tank: HighPressureTank,
+def simulate(body: VehicleBody, motor: Any, transmission: Transmission, tank: HighPressureTank,
              regulator: Regulator, profile: SpeedProfile, *, valve: Any = None,
              buffer: BufferTank | None = None, T_amb: float = T_AMB_DEFAULT,
              p_atm: float = P_ATM_DEFAULT, t_max: float = 86400.0, points: int = 400,
-             rtol: float = 1e-8) -> VehicleResult:
+             rtol: float = 1e-8, pedal: float = 0.0, heater: Heater | None = None,
+             regen: Regen | None = None) -> VehicleResult:
     """Run the vehicle on its profile until the air runs out (see the module docstring).
+
+    ``motor`` is an :class:`~airtank.vehicle.motor.AirMotor` or a piston drive
+    (:class:`~airtank.vehicle.piston.PistonMotor`: the cylinder–crank of Fig. 14, the
+    converted engine of Fig. 17).  ``pedal``: the rider's power at the wheel [W] (the HTB's
+    combined foot-and-air mode: the rider gives up to this power, the motor the rest);
+    ``heater``: a :class:`~airtank.vehicle.heater.Heater` before the motor; ``regen``:
+    regenerative braking into the tank (:class:`Regen`, the pneumatic hybrid of Fig. 18).
 
     Returns a :class:`VehicleResult` with travel time, range, energies, efficiency and
     the time series.
@@ -522,9 +641,16 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
         raise InputError(f"points must be an integer ≥ 2, got {points!r}", param="points")
     if abs(motor.p_atm - p_atm) > 1e-6:
         raise InputError("the motor's atmospheric pressure differs from the run's", param="p_atm")
-    md = _Model(body, motor, transmission, tank, regulator, profile, valve, buffer, T_amb, p_atm)
+    if not (math.isfinite(pedal) and pedal >= 0.0):
+        raise InputError(f"pedal power must not be negative, got {pedal!r} W", param="pedal")
+    md = _Model(body, motor, transmission, tank, regulator, profile, valve, buffer, T_amb, p_atm,
+                pedal, heater, regen)
+    if regen is not None and regen.p_max <= tank.p0 * (1 - 1e-12):
+        raise InputError(f"regeneration maximum pressure {(regen.p_max - p_atm) / 1e5:.4g} bar(g) is below the "
+                         f"tank's initial {(tank.p0 - p_atm) / 1e5:.4g} bar(g)", param="max_pressure")
     _check_feasible(md)
-    if regulator.set_pressure - p_atm < motor.table.p_lo or regulator.set_pressure - p_atm > motor.table.p_hi:
+    tbl = getattr(motor, "table", None)
+    if tbl is not None and (regulator.set_pressure - p_atm < tbl.p_lo or regulator.set_pressure - p_atm > tbl.p_hi):
         md.assumptions.append("the set pressure is outside the rows of the motor correction table: "
                               "factors extrapolated (see airtank.vehicle.motor)")
     g = md.gas
@@ -597,6 +723,8 @@ def simulate(body: VehicleBody, motor: AirMotor, transmission: Transmission, tan
         atol[IMB] = max(md.mb_full, 1e-9) * 1e-12
         atol[IT] = atol[ITW] = 1e-9
         atol[IEW] = atol[IES] = atol[IEC] = atol[IHO] = atol[IQ] = 1e-6
+        atol[IEP] = atol[IQH] = atol[IER] = atol[IEB] = atol[IEK] = 1e-6
+        atol[IMI] = m0 * 1e-12
         try:
             sol = solve_ivp(md.rhs, (a, b), y, method="DOP853", rtol=rtol, atol=atol, dense_output=True,
                             events=evs, args=(mode,), max_step=max_step)
@@ -697,6 +825,7 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
     mb_e = float(y_end[IMB])
     # conservation of the tank: U0 - U_end + Q_in = H_out (enthalpy carried out by the air)
     H_out, Q_in, m_out = float(y_end[IHO]), float(y_end[IQ]), float(y_end[IMO])
+    m_in = float(y_end[IMI])
     tank_energy_residual = U0_tank - m_end * u_e + Q_in - H_out
     if float(np.min(T_t)) < 150.0:
         md.assumptions.append(
@@ -734,11 +863,32 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
         "gas": md.gas.name,
         "thermal": tk.thermal,
         "air_to_motor_kg": float(y_end[IMM]),
-        "conservation": {"tank_mass_residual_kg": m0 - m_end - m_out,
+        "motor_kind": getattr(md.motor, "kind", "air-motor") if not isinstance(md.motor, AirMotor) else "air-motor",
+        "conservation": {"tank_mass_residual_kg": m0 - m_end - m_out + m_in,
                          "buffer_mass_residual_kg": (mb_e - md.mb_full) - (m_out - float(y_end[IMM])),
                          "tank_energy_residual_J": tank_energy_residual,
                          "rhs_calls": md.calls},
     }
+    extra: dict[str, Any] = {}
+    if md.pedal > 0.0:
+        E_ped = float(y_end[IEP])
+        summary["pedal"] = {"pedal_power_W": md.pedal, "energy_pedal_J": E_ped,
+                            "pedal_share": E_ped / E_wheel if E_wheel > 0 else 0.0}
+        extra["P_pedal_W"] = np.array([o.P_pedal for o in ops])
+    if md.heater is not None:
+        Qh = float(y_end[IQH])
+        summary["heater"] = {**md.heater.to_dict(), "T_motor_K": md.T_m, "heat_J": Qh,
+                             "fuel_J": Qh * md.heater.fuel_factor(),
+                             "mass_factor": md.T_amb / md.T_m}
+    if md.regen is not None:
+        E_b, E_k, E_r = float(y_end[IEB]), float(y_end[IEK]), float(y_end[IER])
+        summary["regen"] = {**md.regen.to_dict(), "energy_braking_J": E_b, "energy_to_compressor_J": E_k,
+                            "energy_recovered_J": E_r, "air_recovered_kg": m_in,
+                            "recovery_efficiency": E_r / E_b if E_b > 0 else 0.0,
+                            "energy_recovered_share_of_used": E_r / (E_used + E_r) if E_used + E_r > 0 else 0.0}
+        extra["P_brake_W"] = np.array([o.P_brake for o in ops])
+        extra["E_recovered_J"] = Y[IER].copy()
+        extra["E_stored_J"] = np.asarray(X_soc, dtype=float)
     params = {"vehicle": md.body.to_dict(), "motor": md.motor.to_dict(), "transmission": md.trans.to_dict(),
               "tank": {"volume_m3": tk.volume, "count": tk.count, "V_total_m3": tk.V, "p0_Pa": tk.p0,
                        "T0_K": md.T0, "thermal": tk.thermal, "gas": md.gas.name,
@@ -747,7 +897,9 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
                             "capacity": md.reg.capacity.to_dict() if md.reg.capacity is not None else None},
               "buffer": {"volume_m3": md.Vb} if md.buffer is not None else None,
               "valve": md.valve.to_dict() if md.valve is not None and hasattr(md.valve, "to_dict") else None,
-              "profile": md.profile.to_dict(), "T_amb_K": md.T_amb, "p_atm_Pa": md.p_atm}
+              "profile": md.profile.to_dict(), "T_amb_K": md.T_amb, "p_atm_Pa": md.p_atm,
+              "pedal_W": md.pedal, "heater": md.heater.to_dict() if md.heater is not None else None,
+              "regen": md.regen.to_dict() if md.regen is not None else None}
     return VehicleResult(
         t=ts, p_tank=p_t, T_tank=np.asarray(T_t, dtype=float), speed=speed, distance=Y[IX].copy(),
         p_motor=np.array([o.p_in if o.qm > 0 else md.p_atm for o in ops]), p_buffer=p_b,
@@ -755,7 +907,7 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
         P_shaft=np.array([o.P_shaft for o in ops]), P_air=np.array([o.P_air for o in ops]),
         motor_speed=np.array([o.n_M for o in ops]),
         motor_torque=np.array([min(o.T_req, o.T_req + o.margin) if o.T_req > 0 else 0.0 for o in ops]),
-        soc=soc, summary=summary, parameters=params, assumptions=list(dict.fromkeys(md.assumptions)))
+        soc=soc, summary=summary, parameters=params, assumptions=list(dict.fromkeys(md.assumptions)), extra=extra)
 
 
 def max_speed(body: VehicleBody, motor: AirMotor, transmission: Transmission, p_supply: float, *,

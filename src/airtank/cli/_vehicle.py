@@ -47,6 +47,38 @@ def _fmt_rows(d: dict[str, Any]) -> list[tuple[str, str]]:
         ("efficiency tank→wheel", f"{d['efficiency'] * 100:.3g} %"),
         ("motor efficiency (eq. 101)", f"{d['efficiency_motor'] * 100:.3g} %"),
     ]
+    pc = d.get("piston")
+    if pc:
+        rows.append(("piston drive", f"{pc['work_per_rev_J']:.4g} J and {pc['free_air_per_rev_m3'] * 1e3:.4g} L free "
+                                     f"air per revolution at {(pc['supply_Pa'] - pa) / 1e5:.4g} bar(g); mean "
+                                     f"torque {pc['mean_torque_standstill_Nm']:.4g} N*m (peak "
+                                     f"{pc['cycle']['peak_torque_Nm']:.4g}); indicated efficiency "
+                                     f"{pc['indicated_efficiency'] * 100:.3g} %"))
+        if len(pc["cutoff_sweep"]) > 1:
+            rows.append(("efficiency vs cut-off", ", ".join(f"{e['cutoff']:g}: {e['indicated_efficiency'] * 100:.3g} %"
+                                                            for e in pc["cutoff_sweep"])))
+    pd = d.get("pedal")
+    if pd:
+        rows.append(("rider (human + air)", f"up to {pd['pedal_power_W']:.4g} W: {pd['energy_pedal_J'] / 1e3:.4g} kJ, "
+                                            f"{pd['pedal_share'] * 100:.3g} % of the wheel energy"))
+    ht = d.get("heater")
+    if ht:
+        txt = (f"{ht['source']}, ε {ht['effectiveness']:g}: air at the motor {ht['T_motor_K'] - 273.15:.4g} °C, "
+               f"heat {ht['heat_J'] / 1e3:.4g} kJ")
+        if ht["source"] == "fuel":
+            txt += f" (fuel {ht['fuel_J'] / 1e3:.4g} kJ)"
+        if "range_without_heater_m" in ht:
+            txt += (f"; range {ht['range_without_heater_m'] / 1e3:.4g} km without it → "
+                    f"{d['range_m'] / 1e3:.4g} km (+{ht['range_gain'] * 100:.3g} %)")
+        rows.append(("heater", txt))
+    rg = d.get("regen")
+    if rg:
+        txt = (f"braking {rg['energy_braking_J'] / 1e3:.4g} kJ at the wheel, {rg['energy_recovered_J'] / 1e3:.4g} kJ "
+               f"into the tank ({rg['recovery_efficiency'] * 100:.3g} %), {rg['air_recovered_kg']:.4g} kg of air")
+        if "range_without_regen_m" in rg:
+            txt += (f"; range {rg['range_without_regen_m'] / 1e3:.4g} km without it → {d['range_m'] / 1e3:.4g} km "
+                    f"(+{rg['range_gain'] * 100:.3g} %)")
+        rows.append(("regenerative braking", txt))
     eb = d.get("ebike")
     if eb:
         rows.append(("e-bike, same load", f"{eb['range_m'] / 1e3:.4g} km in {eb['travel_time_s'] / 60:.4g} min "
@@ -65,13 +97,23 @@ def register(app: typer.Typer) -> None:
         json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key)."),
         csv: Path | None = typer.Option(None, "--csv", help="Write the time series to this CSV file."),
         plot: Path | None = typer.Option(None, "--plot", help="Write an interactive plot (HTML) to this file."),
+        pedal: str | None = typer.Option(None, "--pedal", help="Rider's power at the wheel for the combined human + air mode, e.g. '40 W' (replaces [pedal] power)."),
+        implied: str | None = typer.Option(None, "--implied-efficiency", help="Instead of a run: the motor efficiency that a published 'distance, time[, motor power]' implies for the case's tanks and vehicle, e.g. '7.5 km, 30 min, 250 W' (the review's HTB)."),
     ) -> None:
         """Air-powered vehicle: tank → regulator → valve → air motor → chain → wheel (review eqs. 94-103)."""
         from airtank.errors import AirtankError, InputError
         from airtank.vehicle.case import load_case, run_case
 
+        if implied is not None:
+            _implied(case, implied, json_out)
+            return
         try:
-            res = run_case(load_case(case, speed=speed))
+            c0 = load_case(case, speed=speed)
+            if pedal is not None:
+                from airtank.units import quantity
+
+                c0.pedal = quantity(pedal, "W", "pedal", what="pedal power", nonnegative=True)
+            res = run_case(c0)
         except AirtankError as exc:
             # case-file errors name their TOML key in the message: print "CASE: key: ..."
             if exc.param == "speed" and speed is not None:
@@ -92,7 +134,8 @@ def register(app: typer.Typer) -> None:
                            positive=True) for s in parts]
             out["sweep"] = range_vs_speed(vs, c.body, c.motor, c.transmission, c.tank, c.regulator,
                                           grade=float(max(c.profile.grade)), valve=c.valve,
-                                          buffer=c.buffer, T_amb=c.T_amb, p_atm=c.p_atm, t_max=c.t_max)
+                                          buffer=c.buffer, T_amb=c.T_amb, p_atm=c.p_atm, t_max=c.t_max,
+                                          pedal=c0.pedal, heater=c.heater, regen=c.regen)
         if csv is not None:
             _write_output(res.to_csv, csv, "csv")
         if plot is not None:
@@ -109,3 +152,33 @@ def register(app: typer.Typer) -> None:
                              f"{e['range_m'] / 1e3:.4g} km, {e['travel_time_s'] / 60:.4g} min, "
                              f"η {e['efficiency'] * 100:.3g} %"))
             emit_table("range against speed", rows)
+
+
+def _implied(case: Path, text: str, json_out: bool) -> None:
+    from airtank.errors import InputError
+    from airtank.units import quantity
+    from airtank.vehicle.case import load_case
+    from airtank.vehicle.implied import implied_motor_efficiency
+
+    parts = [x.strip() for x in text.split(",") if x.strip()]
+    if len(parts) not in (2, 3):
+        raise InputError("give 'distance, time' or 'distance, time, motor power', e.g. '7.5 km, 30 min, 250 W'",
+                         param="implied-efficiency")
+    S = quantity(parts[0], "m", "implied-efficiency", what="distance", positive=True)
+    t = quantity(parts[1], "s", "implied-efficiency", what="travel time", positive=True)
+    P = quantity(parts[2], "W", "implied-efficiency", what="motor power", positive=True) if len(parts) == 3 else None
+    d = implied_motor_efficiency(load_case(case), travel_time=t, distance=S, motor_power=P)
+    if json_out:
+        emit_json({"implied": d})
+        return
+    rows = [("published", f"{S / 1e3:.4g} km in {t / 60:.4g} min ({d['speed_m_s'] * 3.6:.4g} km/h)"),
+            ("air the tanks deliver", f"{d['air_deliverable_kg']:.4g} kg down to the regulator's stop pressure"),
+            ("its energy at the motor", f"{d['energy_air_at_motor_J'] / 1e3:.4g} kJ (eq. 99 at the set pressure; "
+                                        f"stored exergy {d['energy_stored_J'] / 1e3:.4g} kJ)"),
+            ("road load at that speed", f"{d['road_force_N']:.4g} N, shaft {d['shaft_power_road_load_W']:.4g} W: "
+                                        f"motor efficiency {d['efficiency_road_load']:.3g}")]
+    if P is not None:
+        rows.append(("motor power for the time", f"{P:.4g} W x {t / 60:.4g} min = "
+                                                 f"{d['shaft_energy_motor_power_J'] / 1e3:.4g} kJ: motor efficiency "
+                                                 f"{d['efficiency_motor_power']:.3g}"))
+    emit_table("implied motor efficiency (eq. 101)", rows)

@@ -600,6 +600,14 @@ def run_case(case: VehicleCase | dict[str, Any] | str | Path, *, speed: Any = No
             h["range_without_heater_m"] = base.summary["range_m"]
             h["travel_time_without_heater_s"] = base.summary["travel_time_s"]
             h["range_gain"] = res.summary["range_m"] / base.summary["range_m"] - 1.0
+        if case.regen is not None:    # the range gained by regenerative braking
+            base = simulate(case.body, case.motor, case.transmission, case.tank, case.regulator, case.profile,
+                            valve=case.valve, buffer=case.buffer, T_amb=case.T_amb, p_atm=case.p_atm,
+                            t_max=case.t_max, points=case.points, pedal=case.pedal, heater=case.heater)
+            r = res.summary["regen"]
+            r["range_without_regen_m"] = base.summary["range_m"]
+            r["travel_time_without_regen_s"] = base.summary["travel_time_s"]
+            r["range_gain"] = res.summary["range_m"] / base.summary["range_m"] - 1.0
     except AirtankError as exc:
         key = _RUN_KEYS.get(exc.param or "")
         if key is None or (case.speed_override and exc.param == "speed"):

@@ -60,7 +60,7 @@ def _fmt_rows(d: dict[str, Any]) -> list[tuple[str, str]]:
     pd = d.get("pedal")
     if pd:
         rows.append(("rider (human + air)", f"up to {pd['pedal_power_W']:.4g} W: {pd['energy_pedal_J'] / 1e3:.4g} kJ, "
-                                            f"{pd['pedal_share'] * 100:.3g} % of the wheel energy"))
+                                            f"{pd['pedal_share'] * 100:.3g} % of the wheel energy (air: the rest)"))
     ht = d.get("heater")
     if ht:
         txt = (f"{ht['source']}, ε {ht['effectiveness']:g}: air at the motor {ht['T_motor_K'] - 273.15:.4g} °C, "

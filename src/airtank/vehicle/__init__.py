@@ -12,6 +12,7 @@ wheel simulation), :mod:`~airtank.vehicle.case` (TOML case files).
 
 from __future__ import annotations
 
+from .heater import Heater
 from .model import (
                     BufferTank,
                     HighPressureTank,
@@ -24,7 +25,6 @@ from .model import (
                     range_vs_speed,
                     simulate,
 )
-from .heater import Heater
 from .motor import ATLAS_COPCO, AirMotor, CorrectionTable
 from .piston import PistonMotor
 from .profile import SpeedProfile

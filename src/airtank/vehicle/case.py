@@ -39,7 +39,15 @@ from airtank.constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from airtank.errors import AirtankError, InputError
 
 from .heater import Heater
-from .model import BufferTank, HighPressureTank, Regen, Regulator, VehicleBody, VehicleResult, simulate
+from .model import (
+    BufferTank,
+    HighPressureTank,
+    Regen,
+    Regulator,
+    VehicleBody,
+    VehicleResult,
+    simulate,
+)
 from .motor import ATLAS_COPCO, AirMotor, CorrectionTable
 from .profile import SpeedProfile
 from .transmission import Transmission

@@ -389,7 +389,7 @@ class _Model:
         avail = mo.torque(n_M, pmax)
         margin = avail - T_req
         if T_req <= 0.0:
-            return _Op(v, a, grade, F, n_M, 0.0, self.p_atm, 0.0, max(F * v, 0.0), 0.0, 0.0, margin, pmax,
+            return _Op(v, a, grade, F, n_M, 0.0, self.p_atm, 0.0, max(F * v - P_ped, 0.0), 0.0, 0.0, margin, pmax,
                        P_ped, P_brk)
         if margin < 0.0:
             p_in = pmax
@@ -402,7 +402,7 @@ class _Model:
         P_shaft = math.pi / 30.0 * T_use * n_M
         P_air = float(compressed_air_power(qm, p_in, self.T_m, self.p_atm)) if qm > 0 else 0.0
         Q_h = qm * KAPPA_AIR * R_AIR / (KAPPA_AIR - 1.0) * (self.T_m - self.T_amb)
-        return _Op(v, a, grade, F, n_M, T_req, p_in, qm, float(tr.wheel_power(P_shaft)) + P_ped, P_shaft,
+        return _Op(v, a, grade, F, n_M, T_req, p_in, qm, float(tr.wheel_power(P_shaft)), P_shaft,
                    P_air, margin, pmax, P_ped, P_brk, Q_h)
 
     # -- right-hand side ------------------------------------------------------------
@@ -873,7 +873,7 @@ def _result(md: _Model, pieces: list[tuple[float, float, Any, str]], y_end: np.n
     if md.pedal > 0.0:
         E_ped = float(y_end[IEP])
         summary["pedal"] = {"pedal_power_W": md.pedal, "energy_pedal_J": E_ped,
-                            "pedal_share": E_ped / E_wheel if E_wheel > 0 else 0.0}
+                            "pedal_share": E_ped / (E_wheel + E_ped) if E_wheel + E_ped > 0 else 0.0}
         extra["P_pedal_W"] = np.array([o.P_pedal for o in ops])
     if md.heater is not None:
         Qh = float(y_end[IQH])

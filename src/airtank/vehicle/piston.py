@@ -314,7 +314,7 @@ class PistonMotor:
         V0, s = self.dead_volume, self.stroke
         V = V0 + A * np.clip(x, 0.0, s)
         V1 = V0 + self.cutoff * A * s
-        p = np.where(V <= V1, p_s, p_s * (V1 / np.maximum(V, 1e-300)) ** self.n_exp)
+        p = np.where(V <= V1, p_s, p_s * (V1 / np.maximum(V, V1)) ** self.n_exp)
         assert self.p_back is not None
         return np.where(back, self.p_back, p)
 

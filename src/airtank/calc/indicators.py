@@ -35,7 +35,9 @@ __all__ = [
     "compression_power_ratio",
     "energy_reduction_rate",
     "fad_from_normal",
+    "inlet_temperature_savings",
     "isothermal_air_power",
+    "isothermal_air_power_review",
     "operating_cost",
     "pressure_reduction_savings",
     "spc_kw_per_scfm",
@@ -95,6 +97,49 @@ def isothermal_air_power(flow: Any, p: Any, p_atm: Any = P_ATM_DEFAULT) -> Any:
     pp = arr(p, "pressure", what="pressure", unit="Pa abs", positive=True)
     pa = pa_check(p_atm)
     return out(pa * q * np.log(pp / pa))
+
+
+def isothermal_air_power_review(flow_line: Any, p: Any, p_atm: Any = P_ATM_DEFAULT) -> Any:
+    r"""Review eq. (7) as printed: P = q_r·p·ln(p/p_a) [W], q_r the volume flow at the line
+    pressure p [m³/s at p].
+
+    Equal to :func:`isothermal_air_power` of the free-air flow q_r·p/p_a (same
+    temperature); airtank's calculators default to the free-air form because flows are
+    metered and quoted as free air (FAD, Nm³, scfm), not at line pressure.
+
+    >>> round(isothermal_air_power_review(1.0 / np.e, 1e5 * np.e, p_atm=1e5), 9)
+    100000.0
+    """
+    q = arr(flow_line, "flow", what="flow at line pressure", unit="m³/s", nonnegative=True)
+    pp = arr(p, "pressure", what="pressure", unit="Pa abs", positive=True)
+    pa = pa_check(p_atm)
+    return out(q * pp * np.log(pp / pa))
+
+
+def inlet_temperature_savings(T_old: Any, T_new: Any) -> Any:
+    r"""Share of compressor energy saved by taking the intake air cooler, for the same
+    delivered air (mass, i.e. Nm³) at the same pressure ratio [0..1].
+
+    .. math:: 1 - \frac{P_{new}}{P_{old}} = 1 - \frac{T_{new}}{T_{old}}
+
+    Every ideal compression work (isothermal R T ln(p/p_a), polytropic
+    n/(n − 1) R T [(p/p_a)^((n−1)/n) − 1], staged) is proportional to the absolute intake
+    temperature at a given pressure ratio, so the saving is the relative reduction of the
+    *absolute* temperature: 1 % of T (about 2.9 K at 20 °C) saves about 1 %, i.e. about
+    1 % per 3 °C, the practice rule of energy audits.  The review (§1) writes "reducing
+    the air-inlet temperature by 1 % results in energy savings of 3 %", which this does not
+    support (see docs/reproducing-the-review.md).
+
+    Parameters
+    ----------
+    T_old, T_new : present and new intake temperature [K]
+
+    >>> round(100 * inlet_temperature_savings(303.15, 293.15), 2)   # 30 °C -> 20 °C
+    3.3
+    """
+    a = arr(T_old, "t_old", what="present intake temperature", unit="K", positive=True)
+    b = arr(T_new, "t_new", what="new intake temperature", unit="K", positive=True)
+    return out(1.0 - b / a)
 
 
 def adiabatic_air_power(flow: Any, p: Any, p_atm: Any = P_ATM_DEFAULT,

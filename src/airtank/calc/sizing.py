@@ -47,6 +47,7 @@ __all__ = [
     "loadunload_cycles",
     "loadunload_dp",
     "loadunload_volume",
+    "mass_change",
     "metered_net_flow",
     "metered_volume",
     "usable_free_air",
@@ -402,3 +403,33 @@ def usable_free_air(V: Any, p_start: Any, p_end: Any, p_atm: Any = P_ATM_DEFAULT
     v = arr(V, "volume", what="receiver volume", unit="m³", positive=True)
     p1, p2 = _pair(p_start, p_end)
     return out(v * (p1 - p2) / pa_check(p_atm))
+
+
+def mass_change(V: Any, p1: Any, T1: Any, p2: Any, T2: Any, R: float | None = None) -> Any:
+    r"""Review eq. (6): change of the air mass in a rigid tank between two states [kg].
+
+    .. math:: \Delta m = \frac{V}{R}\left(\frac{p_2}{T_2} - \frac{p_1}{T_1}\right)
+
+    (ideal gas; positive = air added).  Unlike the sizing methods above, the temperature
+    of each state counts: a tank charged hot and read again after it has cooled holds the
+    same mass at a lower pressure.
+
+    Parameters
+    ----------
+    V : tank volume [m³]
+    p1, T1 : first state [Pa abs], [K]
+    p2, T2 : second state [Pa abs], [K]
+    R : specific gas constant [J/(kg K)] (default air, 287.05)
+
+    >>> round(mass_change(1.0, 1e5, 293.15, 8e5, 293.15), 4)     # 1 m³, 1 -> 8 bar(a), 20 °C
+    8.3186
+    """
+    from airtank.constants import R_AIR
+
+    Vv = arr(V, "volume", what="volume", unit="m³", positive=True)
+    a = arr(p1, "p_start", what="first pressure", unit="Pa abs", positive=True)
+    b = arr(p2, "p_end", what="second pressure", unit="Pa abs", positive=True)
+    t1 = arr(T1, "T_start", what="first temperature", unit="K", positive=True)
+    t2 = arr(T2, "T_end", what="second temperature", unit="K", positive=True)
+    r = R_AIR if R is None else float(R)
+    return out(Vv / r * (b / t2 - a / t1))

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from airtank import params
 from airtank.constants import KAPPA_AIR, R_AIR, RHO_NORMAL, RHO_SCF
 from airtank.thermo import energy as en
 
@@ -60,7 +61,7 @@ from ._inputs import (
     volume_of,
 )
 
-__all__ = ["cylinder", "energy_density", "energy_stored", "energy_usable", "indicators", "leak_bag", "leak_cost", "leak_decay", "leak_orifice", "leak_timing", "leak_two_interval", "savings", "size_bridging", "size_cycle", "size_dedicated", "size_general", "size_loadunload", "size_metered", "size_usable"]
+__all__ = ["air_power", "cylinder", "energy_density", "energy_stored", "energy_usable", "humidity", "indicators", "inlet_savings", "leak_bag", "leak_cost", "leak_decay", "leak_orifice", "leak_timing", "leak_two_interval", "mass_balance", "savings", "size_bridging", "size_cycle", "size_dedicated", "size_general", "size_loadunload", "size_metered", "size_usable"]
 
 _FT3 = 0.3048**3  #: [m³] (the CLI's scfm figure of the orifice estimate)
 
@@ -403,13 +404,16 @@ def energy_usable(
 def energy_density(
     *, pressure: str | None = None, p_end: str | None = None, process: str = "isothermal",
     material: str = "steel", stress: str | None = None, material_density: str | None = None,
-    aspect: float = 3.0, gas: str = "ideal", p_atm: str | None = None,
+    aspect: float = 3.0, gas: str = "ideal", form: str = "tank", p_atm: str | None = None,
     temperature: str | None = None,
 ) -> dict[str, Any]:
     """Energy density per volume and per tank mass, compared with batteries and fuels."""
     pa, T = atm_pressure(p_atm), air_temperature(temperature)
     choice(process, ("isothermal", "adiabatic"), "process")
     choice(gas, ("ideal", "real"), "gas")
+    choice(form, ("tank", "review"), "form")
+    if form == "review":
+        return _density_review(pressure, p_end, process, gas, pa, T)
     p = abs_pressure(pressure, "pressure", pa, "300 bar(g)")
     above_atm(p, pa, "pressure", "charged pressure", "300 bar(g)")
     pe = None if p_end is None else abs_pressure(p_end, "p_end", pa, "6 bar(g)")
@@ -423,6 +427,31 @@ def energy_density(
             "material_source": (en.MATERIALS.get(material, (0, 0, "user input"))[2] if sig is None and rho is None
                                 else f"allowable stress: {'user input' if sig is not None else material}, "
                                      f"density: {'user input' if rho is not None else material}")}
+    return data
+
+
+def _density_review(pressure: str | None, p_end: str | None, process: str, gas: str, pa: float,
+                    T: float) -> dict[str, Any]:
+    """Review eqs. (90)-(92) literally: the adiabatic expansion work of a gas volume per m³."""
+    if process != "isothermal" or gas != "ideal":
+        raise refuse("--form review is the review's eq. (90) (adiabatic expansion of a gas volume, ideal gas, "
+                     "kappa = 1.4): drop --process and --gas", "form")
+    p = abs_pressure(pressure, "pressure", pa, "300 bar(g)")
+    above_atm(p, pa, "pressure", "charged pressure", "300 bar(g)")
+    E90 = float(en.expansion_work(1.0, p, pa, "adiabatic"))
+    data: dict[str, Any] = {"p_Pa": p, "form": "review", "E_J_per_m3": E90, "E_eq90_J_per_m3": E90,
+                            "E_tank_exergy_J_per_m3": float(en.tank_exergy(1.0, p, T, pa, "ideal")),
+                            "E_tank_adiabatic_J_per_m3": float(en.usable_energy(1.0, p, pa, pa, "adiabatic", T, "ideal")),
+                            "p_atm_Pa": pa,
+                            "note": "E_J_per_m3 is the review's eq. (90): the adiabatic expansion work of a gas "
+                                    "volume at p, as if all of it left at p; a tank whose pressure falls delivers "
+                                    "E_tank_exergy_J_per_m3 (isothermal) or E_tank_adiabatic_J_per_m3 "
+                                    "(REFERENCE.md §7 item 7)"}
+    if p_end is not None:
+        po = abs_pressure(p_end, "p_end", pa, "6 bar(g)")
+        E91 = float(en.expansion_work(1.0, po, pa, "adiabatic")) if po > pa else 0.0
+        data.update({"p_end_Pa": po, "E_eq91_J_per_m3": E91, "E_eq92_J_per_m3": E90 - E91,
+                     "E_J_per_m3": E90 - E91})
     return data
 
 
@@ -553,3 +582,155 @@ def _real_mass(V: float, p: float, T: float) -> float:
     st = CP.AbstractState("HEOS", "Air")
     st.update(CP.PT_INPUTS, p, T)
     return float(st.rhomass() * V)
+
+
+def mass_balance(
+    *, volume: str | None = None, p_start: str | None = None, t_start: str | None = None,
+    p_end: str | None = None, t_end: str | None = None, p_atm: str | None = None,
+    temperature: str | None = None,
+) -> dict[str, Any]:
+    """Review eq. (6): mass change of a tank between two states, dm = V/R (p2/T2 - p1/T1)."""
+    pa, T = atm_pressure(p_atm), air_temperature(temperature)
+    V = volume_of(volume)
+    p1, p2 = abs_pressure(p_start, "p_start", pa), abs_pressure(p_end, "p_end", pa, "6 bar(g)")
+    T1 = T if t_start is None else float(params.parse("ambient", t_start, param="t_start"))
+    T2 = T1 if t_end is None else float(params.parse("ambient", t_end, param="t_end"))
+    dm = float(sizing.mass_change(V, p1, T1, p2, T2))
+    return {"V_m3": V, "p_start_Pa": p1, "T_start_K": T1, "p_end_Pa": p2, "T_end_K": T2, "dm_kg": dm,
+            "m_start_kg": p1 * V / (R_AIR * T1), "m_end_kg": p2 * V / (R_AIR * T2),
+            "free_air_m3": dm * R_AIR * T / pa, "p_atm_Pa": pa, "free_air_reference": free_air_reference(pa, T)}
+
+
+def air_power(
+    *, flow: str | None = None, pressure: str | None = None, form: str = "free-air",
+    p_atm: str | None = None, temperature: str | None = None,
+) -> dict[str, Any]:
+    """Review eq. (7): isothermal power of a flow of compressed air, P = q p ln(p/p_a)."""
+    pa, T = atm_pressure(p_atm), air_temperature(temperature)
+    choice(form, ("free-air", "review"), "form")
+    p = abs_pressure(pressure, "pressure", pa)
+    above_atm(p, pa, "pressure", "line pressure", "7 bar(g)")
+    if form == "review":
+        q_line = quantity_of(flow, "flow", "m^3/s", "1 m3/min", nonnegative=True)
+        q = q_line * p / pa
+        P = float(ind.isothermal_air_power_review(q_line, p, pa))
+    else:
+        q = free_flow(flow, "flow", pa, T)
+        q_line = q * pa / p
+        P = float(ind.isothermal_air_power(q, p, pa))
+    return {"form": form, "P_isothermal_W": P, "P_adiabatic_W": float(ind.adiabatic_air_power(q, p, pa)),
+            "q_free_m3_s": q, "q_line_m3_s": q_line, "qm_kg_s": q * pa / (R_AIR * T), "p_Pa": p,
+            "p_atm_Pa": pa, "free_air_reference": free_air_reference(pa, T),
+            "note": ("--flow read as the volume flow at the line pressure (the review's q_r)" if form == "review"
+                     else "--flow read as free air (its reference state named); the review's eq. (7) takes the "
+                          "flow at line pressure: --form review")}
+
+
+def inlet_savings(
+    *, power: str | None = None, t_old: str | None = None, t_new: str | None = None,
+    hours: str | None = None, rate: str | None = None, ei: str | None = None,
+    p_atm: str | None = None, temperature: str | None = None,
+) -> dict[str, Any]:
+    """Savings from a cooler compressor intake for the same delivered air (P proportional to T_in)."""
+    pa = atm_pressure(p_atm)
+    air_temperature(temperature)  # refused when malformed, as by every calculator
+    P = power_of(power)
+    T0 = float(params.parse("ambient", need(t_old, "t_old", "35 degC"), param="t_old"))
+    T1 = float(params.parse("ambient", need(t_new, "t_new", "25 degC"), param="t_new"))
+    if T1 >= T0:
+        raise refuse("--t-new is not below --t-old: a cooler intake saves energy only when it is cooler", "t_new")
+    f = float(ind.inlet_temperature_savings(T0, T1))
+    rel_T = (T0 - T1) / T0
+    data: dict[str, Any] = {"P_old_W": P, "P_W": P * (1 - f), "P_saved_W": P * f, "fraction_saved": f,
+                            "T_old_K": T0, "T_new_K": T1, "temperature_reduction_fraction": rel_T,
+                            "saving_per_K": 1.0 / T0, "review_rule_fraction": 3.0 * rel_T, "p_atm_Pa": pa,
+                            "note": "compression work at a given pressure ratio is proportional to the absolute "
+                                    "intake temperature: a 1 % lower T saves 1 % (about 1 % per 3 K); "
+                                    "review_rule_fraction is the review's §1 '1 % lower inlet temperature "
+                                    "saves 3 %' for comparison"}
+    if hours is not None:
+        price, cur = electricity_price(rate)
+        E = float(ind.annual_energy(P * f, annual_hours(hours)))
+        data.update({"hours_per_year": annual_hours(hours), "energy_kWh_per_year": E,
+                     "cost_per_year": float(ind.annual_cost(E, price)),
+                     "co2_kg_per_year": float(ind.annual_co2(E, co2_intensity(ei))), "currency": cur})
+    else:
+        for name, v in (("rate", rate), ("ei", ei)):
+            if v is not None:
+                raise refuse(f"--{name} needs --hours (operating hours per year)", "hours")
+    return data
+
+
+def humidity(
+    *, flow: str | None = None, pressure: str | None = None, rh: float | None = None,
+    dew_point: str | None = None, t_receiver: str | None = None, dryer: str = "none",
+    pdp: str | None = None, cop: float = 3.0, precooler: float = 0.5, purge: float | None = None,
+    spc: str | None = None, hours: str | None = None, p_atm: str | None = None,
+    temperature: str | None = None,
+) -> dict[str, Any]:
+    """Water and condensate of compressed air in the receiver, and the energy of drying it."""
+    from . import humidity as hu
+
+    pa, T = atm_pressure(p_atm), air_temperature(temperature)
+    q = free_flow(flow, "flow", pa, T)
+    p = abs_pressure(pressure, "pressure", pa)
+    above_atm(p, pa, "pressure", "receiver pressure", "7 bar(g)")
+    if (rh is None) == (dew_point is None):
+        raise refuse("give the intake humidity as --rh (relative humidity 0-1, e.g. 0.7) or as --dew-point "
+                     "(atmospheric dew point, e.g. '14 degC'), one of them", "rh")
+    if rh is not None:
+        if not (math.isfinite(rh) and 0.0 <= rh <= 1.0):
+            raise refuse(f"relative humidity must lie between 0 and 1 (write 0.7 for 70 %), got {rh:g}", "rh")
+        pv = rh * float(hu.p_sat(T))
+    else:
+        Td = float(params.parse("ambient", dew_point, param="dew_point"))
+        if Td > T + 1e-9:
+            raise refuse(f"the dew point {Td - 273.15:.4g} °C is above the air temperature {T - 273.15:.4g} °C",
+                         "dew_point")
+        pv = float(hu.p_sat(Td))
+    Tr = T if t_receiver is None else float(params.parse("ambient", t_receiver, param="t_receiver"))
+    c = hu.condensate(q, pa, T, pv, p, Tr)
+    data: dict[str, Any] = {"q_free_m3_s": q, "p_Pa": p, "T_intake_K": T, "T_receiver_K": Tr, "rh_intake": pv / float(hu.p_sat(T)),
+                            "p_v_intake_Pa": pv, "dew_point_intake_K": float(hu.dew_point(pv)) if pv > 0 else None,
+                            **c, "condensate_kg_per_h": c["condensate_kg_s"] * 3600.0,
+                            "water_in_kg_per_h": c["water_in_kg_s"] * 3600.0,
+                            "condensate_g_per_m3": 1e3 * c["condensate_kg_s"] / q if q > 0 else 0.0,
+                            "condensate_kg_per_m3": c["condensate_kg_s"] / q if q > 0 else 0.0,
+                            "dryer": dryer, "p_atm_Pa": pa, "free_air_reference": free_air_reference(pa, T),
+                            "saturation": "IAPWS 1992 (Wagner & Pruss) over water, IAPWS 2011 over ice; "
+                                          "ideal mixture, enhancement factor neglected (water content at 8 bar(a) "
+                                          "2-4 % low)"}
+    if dryer == "none":
+        for name, v in (("pdp", pdp), ("purge", purge)):
+            if v is not None:
+                raise refuse(f"--{name} needs --dryer (refrigerated, desiccant-heatless or desiccant-heated)", name)
+        if hours is not None:
+            raise refuse("--hours needs --dryer (the yearly drying energy)", "hours")
+        return data
+    choice(dryer, ("none", *hu.DRYERS), "dryer")
+    Tp = hu.DRYERS[dryer] if pdp is None else float(params.parse("ambient", pdp, param="pdp"))
+    s_kg = None
+    if dryer != "refrigerated":
+        s = specific_power(spc, pa, T) if spc is not None else _spc_review_free(pa, T)
+        s_kg = s * R_AIR * T / pa
+    elif spc is not None:
+        raise refuse("--spc is used by desiccant dryers (their purge air); a refrigerated dryer's energy "
+                     "is its refrigeration power (--cop)", "spc")
+    d = hu.drying_energy(dryer, c["qm_dry_kg_s"], min(c["x_in"], c["x_sat"]),
+                         Tr, p, Tp, cop=cop, precooler=precooler, purge=purge, spc_per_kg=s_kg)
+    data.update({"pressure_dew_point_K": Tp, "dryer_P_W": d["P_W"], "dryer_Q_W": d["Q_W"],
+                 "dryer_water_kg_s": d["water_removed_kg_s"], "dryer_water_kg_per_h": 3600.0 * d["water_removed_kg_s"],
+                 "x_dry": d["x_out"], "purge_fraction": d["purge_fraction"],
+                 "drying_J_per_m3": d["P_W"] / q if q > 0 else 0.0,
+                 "drying_kWh_per_m3": d["P_W"] / q / 3.6e6 if q > 0 else 0.0,
+                 "cop": cop if dryer == "refrigerated" else None,
+                 "precooler": precooler if dryer == "refrigerated" else None})
+    if hours is not None:
+        data["energy_kWh_per_year"] = float(ind.annual_energy(d["P_W"], annual_hours(hours)))
+    return data
+
+
+def _spc_review_free(pa: float, T: float) -> float:
+    """The review's SPC 0.10 kWh/Nm³ as J per free-air m³ at (pa, T)."""
+    return float(ind.SPC_REVIEW / RHO_NORMAL * pa / (R_AIR * T))
+

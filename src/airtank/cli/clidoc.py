@@ -62,6 +62,11 @@ EXAMPLES: dict[str, str] = {
     "fit polytropic": "airtank fit polytropic examples/logs/polytropic.csv",
     "fit heat": "airtank fit heat examples/logs/recovery.csv --vessel 'D=0.3 m, L=0.7074 m, wall=4 mm'",
     "fit leak": "airtank fit leak examples/logs/leak.csv --volume '500 L'",
+    # issue 18 (review2): the review's eqs. (6), (7), inlet rule, humidity
+    "mass-balance": "airtank mass-balance --volume '1 m3' --p-start '0 bar(g)' --p-end '7 bar(g)' --t-end '60 degC'",
+    "air-power": "airtank air-power --flow '1 m3/min' --pressure '6 bar(g)' --form review",
+    "inlet-savings": "airtank inlet-savings --power '90 kW' --t-old '35 degC' --t-new '25 degC' --hours '6000 h'",
+    "humidity": "airtank humidity --flow '10 m3/min FAD' --pressure '7 bar(g)' --rh 0.7 --t-receiver '35 degC' --dryer refrigerated",
 }
 #: examples that are shown but not run (they do not return)
 NOT_RUN = {"serve"}

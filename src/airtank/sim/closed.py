@@ -39,7 +39,7 @@ from ..flow.iso6358 import R_LAM_DEFAULT
 
 __all__ = [
     "charge_pressure", "charge_shape", "charge_time", "discharge_pressure", "discharge_shape",
-    "discharge_time", "f_C", "f_D", "review_charge", "review_discharge",
+    "discharge_time", "f_C", "f_D", "polytropic_index", "review_charge", "review_discharge",
 ]
 
 # --- how the closed forms are evaluated fast ------------------------------------------
@@ -629,20 +629,72 @@ def charge_pressure(t: Any, p0: float, ps: float, V: float, C: float, b: float, 
 
 
 # --- the review's time-constant method (eqs. 58–87), corrected ------------------------
+def polytropic_index(p: Any, T: Any, p_ref: Any, T_ref: Any) -> Any:
+    r"""Polytropic index n of one state (p, T) on a polytrope through (p_ref, T_ref)
+    (review eqs. 56–57).
+
+    .. math:: K = \frac{\ln(p_{ref}/p)}{\ln(T_{ref}/T)}, \qquad n = \frac{K}{K - 1}
+
+    The review's eq. (56) (charge) takes the *inlet* state (p_in, T_in) as the reference,
+    its eq. (57) (discharge) the tank's initial state (p_s, T_s): the formula is the same,
+    only the reference differs.  airtank's reading (REFERENCE.md §7 item 2) takes the
+    tank's initial state for both; give ``p_ref, T_ref = p_in, T_in`` for eq. (56)
+    literally.  Pressures [Pa abs], temperatures [K]; refused (InputError) where the
+    temperature or the pressure equals its reference (K undefined) or K = 1 (n infinite).
+
+    >>> round(polytropic_index(1e5, 293.15 * 0.1 ** (0.4 / 1.4), 10e5, 293.15), 9)   # isentrope
+    1.4
+    """
+    from ..errors import InputError
+
+    pp, TT, pr, Tr = (np.asarray(x, dtype=float) for x in (p, T, p_ref, T_ref))
+    for x, name in ((pp, "p"), (TT, "T"), (pr, "p_ref"), (Tr, "T_ref")):
+        if not np.all(np.isfinite(x) & (x > 0)):
+            raise InputError(f"{name} must be a positive absolute value", param=name)
+    lp, lT = np.log(pr / pp), np.log(Tr / TT)
+    if np.any(np.abs(lT) < 1e-12) or np.any(np.abs(lp) < 1e-12):
+        raise InputError("the temperature or the pressure equals its reference: the slope K of eqs. "
+                         "(56)–(57) is undefined there (take a state away from the reference)", param="T")
+    K = lp / lT
+    if np.any(np.abs(K - 1.0) < 1e-12):
+        raise InputError("K = 1 (T proportional to p): the polytropic index is infinite", param="T")
+    out = K / (K - 1.0)
+    return float(out) if out.ndim == 0 else out
+
+
 def review_charge(p_c0: float, p_in: float, V: float, C: float, b: float, T_in: float,
                   n: float = 1.0, *, R: float = R_AIR, T_c1: float | None = None,
-                  T_c2: float | None = None) -> dict[str, float]:
+                  T_c2: float | None = None, form: str = "corrected") -> dict[str, float]:
     """The review's charge times Δt_c1 (62), Δt_c2 (70) and t_c (72).
 
     Corrections (REFERENCE.md §7): f_C = π/2 in closed form (item 4); the undefined
     exponent ``a`` of eq. (61) is taken as (n − 1)/n so that the temperature *rises*
     while charging (item 2); τ is frozen at T_c1, T_c2 as in the review (item 8 — compare
     with :func:`charge_time`, which lets T follow the polytrope).
+
+    ``form="literal"`` takes the temperatures from the review's charge polytrope through
+    the *inlet* state as eq. (56) defines it, ln(p_in/p)/ln(T_in/T) = n/(n − 1), i.e.
+    T = T_in (p/p_in)^((n − 1)/n): T_c1 = T_in b^((n − 1)/n) and T_c2 = T_in (the tank's own
+    initial temperature plays no part, and the gas is *colder* than the supply while it
+    charges: item 2 of the errata).  Eq. (54) prints the inverse ratio,
+    T = T_in (p_in/p)^((n − 1)/n); its logarithm gives n/(2n − 1), not n, in eq. (56), so
+    eqs. (54) and (56) contradict each other and the literal form follows eq. (56).
+    It is offered to reproduce the paper; the default ``"corrected"`` is the polytrope of
+    the gas in the tank.
     """
+    if form not in ("corrected", "literal"):
+        from ..errors import InputError
+
+        raise InputError(f"form {form!r}: use 'corrected' (default) or 'literal' (review eq. 56 "
+                         "as printed)", param="form")
     p_c1 = b * p_in
     a = (n - 1.0) / n
-    Tc1 = T_in * (p_c1 / p_c0) ** a if T_c1 is None else T_c1
-    Tc2 = Tc1 * (p_in / p_c1) ** a if T_c2 is None else T_c2
+    if form == "literal":
+        Tc1 = T_in * (p_c1 / p_in) ** a if T_c1 is None else T_c1
+        Tc2 = T_in if T_c2 is None else T_c2
+    else:
+        Tc1 = T_in * (p_c1 / p_c0) ** a if T_c1 is None else T_c1
+        Tc2 = Tc1 * (p_in / p_c1) ** a if T_c2 is None else T_c2
     q1 = C * RHO_ANR * math.sqrt(T_ANR / T_in)
     tau1 = V / (n * R * Tc1 * q1)
     tau2 = V / (n * R * Tc2 * q1)

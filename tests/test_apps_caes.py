@@ -134,3 +134,114 @@ def test_bad_input(kw, param, match):
     with pytest.raises(InputError, match=match) as ei:
         caes(**args)
     assert ei.value.param == param
+
+
+# ------------------------------------------------------------ large CAES (issue 18) ---
+from pathlib import Path as _Path  # noqa: E402
+
+from airtank.apps.caes import PLANTS, caes_case, cavern  # noqa: E402
+
+_EX = _Path(__file__).resolve().parents[1] / "examples"
+_KAP, _R = 1.4, 287.05
+_CPA = _KAP * _R / (_KAP - 1)
+_EA = (_KAP - 1) / _KAP
+
+
+def _ideal(**kw):
+    base = dict(volume="100000 m3", p_max="70 bar(a)", p_min="45 bar(a)", charge_flow="100 kg/s",
+                discharge_flow="400 kg/s", stages=3, compressor_efficiency=1.0, motor_efficiency=1.0,
+                turbine_efficiency=1.0, generator_efficiency=1.0, combustor_efficiency=1.0,
+                T_store="20 degC", T_supply="20 degC", ambient="20 degC", gas="ideal", p_atm="100 kPa",
+                p_turbine="45 bar(a)", T_hp="550 degC")
+    base.update(kw)
+    return cavern(**base)
+
+
+def test_cavern_isothermal_charge_is_the_staged_closed_form():
+    # isothermal ideal cavern charged at constant mass flow by z intercooled ideal stages:
+    # w = z c_p T [(p/pa)^(e/z) - 1] per kg, dm = V dp/(R T): with e_z = e/z,
+    # W = (V/e_z)[p^(1+e_z)/((1+e_z) pa^e_z) - p] from p_min to p_max (written out here)
+    V, pa, z = 1e5, 1e5, 3
+    e = _EA / z
+
+    def g(p):
+        return p ** (1 + e) / ((1 + e) * pa**e) - p
+
+    r = _ideal()
+    assert r.charge["E_in_J"] == pytest.approx(V / e * (g(70e5) - g(45e5)), rel=1e-6)
+    m = V * 25e5 / (_R * 293.15)
+    assert r.charge["m_in_kg"] == pytest.approx(m, rel=1e-7)
+    assert r.charge["time_s"] == pytest.approx(m / 100.0, rel=1e-6)
+
+
+def test_cavern_adiabatic_stores_one_kappath_of_the_air():
+    # rigid adiabatic ideal tank, inflow at T_s: U = pV/(κ-1), dU = c_p T_s dm → Δm = V Δp/(κ R T_s)
+    r = _ideal(thermal="adiabatic")
+    assert r.charge["m_in_kg"] == pytest.approx(1e5 * 25e5 / (_KAP * _R * 293.15), rel=1e-6)
+    assert r.charge["T_end_K"] > 293.15 + 10
+
+
+def test_cavern_real_gas_mass_from_coolprop_densities():
+    CP = pytest.importorskip("CoolProp.CoolProp")
+    r = _ideal(gas="auto")
+    assert r.inputs["gas"] == "real"
+    rho = [CP.PropsSI("D", "P", p, "T", 293.15, "Air") for p in (70e5, 45e5)]
+    # fitted real-gas backend: within 0.01 % of CoolProp's densities
+    assert r.charge["m_in_kg"] == pytest.approx(1e5 * (rho[0] - rho[1]), rel=2e-4)
+    ideal = 1e5 * 25e5 / (_R * 293.15)
+    assert r.charge["m_in_kg"] / ideal > 1.01  # Z < 1 at 45-70 bar: more air than the ideal gas
+
+
+def test_cavern_throttled_turbine_by_hand():
+    # throttled to 45 bar(a), heated to 550 °C, one turbine to 1 bar(a): per kg
+    # w = c_p T_hp (1 - (pa/pt)^e), fuel c_p (T_hp - T_cavern)
+    r = _ideal()
+    m = r.discharge["m_out_kg"]
+    w = _CPA * 823.15 * (1 - (1e5 / 45e5) ** _EA)
+    assert r.discharge["E_out_J"] == pytest.approx(m * w, rel=1e-7)
+    assert r.discharge["Q_fuel_J"] == pytest.approx(m * _CPA * (823.15 - 293.15), rel=1e-7)
+    assert r.efficiency["round_trip"] == pytest.approx(r.discharge["E_out_J"] / (r.charge["E_in_J"] + r.discharge["Q_fuel_J"]), rel=1e-12)
+
+
+def test_adiabatic_cavern_returns_at_most_the_stored_heat_and_no_fuel():
+    r = caes_case(_EX / "caes-adiabatic.toml")
+    assert r.discharge["Q_fuel_J"] == 0.0
+    assert 0 < r.discharge["Q_store_returned_J"] <= r.charge["Q_store_J"]
+    assert r.discharge["E_out_J"] < r.charge["E_in_J"]  # no fuel: the second law bounds the round trip
+    # design target of adiabatic CAES (ADELE, Budt et al. 2016): about 70 %; ±5 points for the
+    # assumed machine efficiencies and the store's 90 %
+    assert r.round_trip_efficiency == pytest.approx(0.70, abs=0.05)
+
+
+@pytest.mark.parametrize("plant", ["Huntorf", "McIntosh"])
+def test_published_plants_within_their_band(plant):
+    """The published electricity-out / (electricity-in + fuel) efficiencies (Crotogino et al.
+    2001, Budt et al. 2016): Huntorf 42 % (0.8 kWh electricity + 1.6 kWh fuel per kWh),
+    McIntosh 54 % (0.69 + 1.17).  Band ±3 points in efficiency, ±10 % in the per-kWh figures:
+    the machine efficiencies, the combustor temperatures of McIntosh and its recuperator
+    effectiveness are assumptions, and the turbines use c_p of cold air (κ = 1.4)."""
+    ref = PLANTS[plant]
+    r = caes_case(_EX / f"caes-{plant.lower()}.toml")
+    assert r.round_trip_efficiency == pytest.approx(ref["efficiency"], abs=0.03)
+    assert r.efficiency["electricity_in_per_out"] == pytest.approx(ref["electricity_in_per_out"], rel=0.10)
+    assert r.efficiency["fuel_per_out"] == pytest.approx(ref["fuel_per_out"], rel=0.10)
+    assert r.discharge["P_out_mean_W"] == pytest.approx(ref["P_out_W"], rel=0.05)
+    if plant == "Huntorf":
+        assert r.charge["P_in_mean_W"] == pytest.approx(ref["P_in_W"], rel=0.05)
+        assert r.efficiency["heat_rate_kJ_per_kWh"] == pytest.approx(ref["heat_rate_kJ_per_kWh"], rel=0.10)
+    assert r.balances["max_mass_rel_error"] < 1e-9
+
+
+def test_cavern_errors_name_the_parameter():
+    with pytest.raises(InputError) as e:
+        _ideal(thermal="heat-transfer")
+    assert e.value.param == "thermal"
+    with pytest.raises(InputError) as e:
+        _ideal(p_turbine="50 bar(a)")
+    assert e.value.param == "p_turbine"
+    with pytest.raises(InputError) as e:
+        _ideal(mode="adiabatic")  # T_hp is a diabatic input
+    assert e.value.param == "T_hp"
+    with pytest.raises(InputError) as e:
+        _ideal(T_hp=None)
+    assert e.value.param == "T_hp"

@@ -352,7 +352,10 @@ _APPS = ("brake", "recovery", "caes")
 #: keys of [brake], [recovery] and [caes] that are plain numbers (counts, ratios, efficiencies)
 _DIMENSIONLESS = {"applications", "booster_ratio", "booster_efficiency", "cycles", "max_cycles", "equalisation",
                   "stages", "compressor_efficiency", "motor_efficiency", "expander_efficiency",
-                  "generator_efficiency", "points"}
+                  "generator_efficiency", "points",
+                  # [caes] plant = "cavern" (issue 18)
+                  "turbine_efficiency", "combustor_efficiency", "recuperator", "store_efficiency",
+                  "reference_plant_efficiency"}
 _UNIT_HINT = {"rate": "/min", "hours": "h", "spc": "kWh/Nm3", "price": "EUR/kWh", "p_atm": "kPa", "tank": "L",
               "volume": "L", "supply": "L", "hold": "h", "bore": "mm", "rod": "mm", "stroke": "mm",
               "dead_volume": "cm3", "flow": "L/min ANR", "ambient": "degC", "T_supply": "degC",

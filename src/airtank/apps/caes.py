@@ -49,7 +49,7 @@ from airtank.errors import InputError
 
 from . import _common as c
 
-__all__ = ["CaesResult", "caes", "caes_case", "staged_charge_work"]
+__all__ = ["PLANTS", "CaesResult", "CavernResult", "caes", "caes_case", "cavern", "compressor_work", "run_table", "staged_charge_work", "turbine_work"]
 
 _COMPRESSORS = ("isothermal", "adiabatic", "staged")
 _EXPANDERS = ("adiabatic", "isothermal")
@@ -382,9 +382,378 @@ _CAES_KEYS = {"volume", "p_max", "p_min", "compressor", "stages", "compressor_ef
               "points", "title", "reference"}
 
 
-def caes_case(path: Any, **overrides: Any) -> CaesResult:
-    """Run :func:`caes` from the ``[caes]`` table of a TOML case file."""
+def caes_case(path: Any, **overrides: Any) -> CaesResult | CavernResult:
+    """Run :func:`caes` (or :func:`cavern` when the table says ``plant = "cavern"``) from the
+    ``[caes]`` table of a TOML case file."""
     kw = c.load_case(path, "caes")
-    c.check_keys(kw, _CAES_KEYS, f"[caes] of {path}")
     kw.update({k: v for k, v in overrides.items() if v is not None})
+    return run_table(kw, f"[caes] of {path}")
+
+
+def run_table(kw: dict[str, Any], where: str = "[caes]") -> CaesResult | CavernResult:
+    """Run the keywords of a ``[caes]`` table: ``plant = "tank"`` (default, :func:`caes`) or
+    ``"cavern"`` (:func:`cavern`); the keys are checked against the plant's."""
+    plant = kw.pop("plant", "tank")
+    if plant == "cavern":
+        c.check_keys(kw, _CAVERN_KEYS - {"plant"}, where)
+        return cavern(**kw)
+    if plant != "tank":
+        raise InputError(f"plant {plant!r}: use 'tank' (small CAES, default) or 'cavern' (large CAES)", param="plant")
+    c.check_keys(kw, _CAES_KEYS, where)
     return caes(**kw)
+
+
+# ===================================================================== large CAES ===
+# Issue 18 item 3: a salt cavern at 45-74 bar, MW scale; diabatic (fuel-fired
+# expansion, optional recuperator) or adiabatic (a thermal store returns the heat of
+# compression).  The cavern is an engine tank (mass and energy balance on the real-gas
+# backend, thermal model from the registry); compressor and turbine are per-kg ideal-gas
+# stage laws with efficiencies, evaluated at the cavern state along the run.
+
+_MODES = ("diabatic", "adiabatic")
+_CP = KAPPA_AIR * R_AIR / (KAPPA_AIR - 1.0)
+_E = (KAPPA_AIR - 1.0) / KAPPA_AIR
+
+#: published figures of the two diabatic plants (for the examples and tests)
+PLANTS: dict[str, dict[str, Any]] = {
+    "Huntorf": {
+        "source": "Crotogino, Mohmeyer, Scharf 2001, 'Huntorf CAES: more than 20 years of successful "
+                  "operation', SMRI spring meeting, Orlando; Budt et al. 2016, Applied Energy 170, 250-268",
+        "commissioned": 1978, "P_out_W": 290e6, "P_out_after_2006_W": 321e6, "P_in_W": 60e6,
+        "V_m3": 310e3, "p_window_bar": "46-72 (also quoted 43-70)",
+        "qm_discharge_kg_s": 417.0, "qm_charge_kg_s": 108.0,
+        "electricity_in_per_out": 0.8, "fuel_per_out": 1.6, "heat_rate_kJ_per_kWh": 5800.0,
+        "efficiency": 0.42,
+        "efficiency_basis": "electricity out / (electricity in + fuel heat, LHV)",
+    },
+    "McIntosh": {
+        "source": "Crotogino et al. 2001 (as above); Budt et al. 2016 (as above)",
+        "commissioned": 1991, "P_out_W": 110e6, "V_m3": 538e3, "p_window_bar": "45-74",
+        "electricity_in_per_out": 0.69, "fuel_per_out": 1.17, "heat_rate_kJ_per_kWh": 4220.0,
+        "efficiency": 0.54,
+        "efficiency_basis": "electricity out / (electricity in + fuel heat, LHV); with a recuperator",
+    },
+}
+
+
+def _stage_ratio(p: float, pa: float, z: int) -> float:
+    return (p / pa) ** (1.0 / z)
+
+
+def compressor_work(p: float, p_atm: float, T_in: float, stages: int, efficiency: float) -> tuple[float, float]:
+    r"""Work [J/kg] of a z-stage compressor with intercooling to ``T_in`` between equal-ratio
+    stages of isentropic efficiency η, from p_atm to p, and the stage outlet temperature [K].
+
+    .. math:: w = \frac{z\,c_p T_{in}}{η}\left[\left(\frac{p}{p_a}\right)^{e/z} - 1\right],\qquad
+              T_{out} = T_{in}\left(1 + \frac{(p/p_a)^{e/z} - 1}{η}\right)
+
+    (ideal gas, κ = 1.4).  With η = 1 the work per kg integrated over an isothermal tank's
+    charge is :func:`staged_charge_work` divided by the charged mass.
+
+    >>> round(compressor_work(8e5, 1e5, 293.15, 1, 1.0)[0] / (_CP * 293.15 * (8 ** _E - 1)), 12)
+    1.0
+    """
+    r = _stage_ratio(p, p_atm, stages) ** _E - 1.0
+    return stages * _CP * T_in * r / efficiency, T_in * (1.0 + r / efficiency)
+
+
+def turbine_work(p_in: float, T_in: float, p_out: float, efficiency: float) -> tuple[float, float]:
+    r"""Work [J/kg] of an expansion from (p_in, T_in) to p_out with isentropic efficiency η,
+    and the outlet temperature [K]: w = η c_p T_in [1 − (p_out/p_in)^e] (ideal gas, κ = 1.4)."""
+    if p_in <= p_out:
+        return 0.0, T_in
+    w = efficiency * _CP * T_in * (1.0 - (p_out / p_in) ** _E)
+    return w, T_in - w / _CP
+
+
+@dataclass
+class CavernResult:
+    """Result of :func:`cavern`; ``to_dict()`` is what ``airtank caes --json`` prints for a cavern."""
+
+    title: str
+    mode: str
+    charge: dict[str, Any]
+    discharge: dict[str, Any]
+    efficiency: dict[str, Any]
+    limits: dict[str, Any]
+    density: dict[str, Any]
+    series: dict[str, list[float]]
+    balances: dict[str, float]
+    assumptions: list[str]
+    inputs: dict[str, Any]
+    reference: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def round_trip_efficiency(self) -> float:
+        return float(self.efficiency["round_trip"])
+
+    def to_csv(self, path: Any) -> None:
+        c.write_csv(path, dict(self.series))
+
+    def figure(self) -> Any:
+        from plotly.subplots import make_subplots
+
+        s = self.series
+        fig = make_subplots(rows=2, cols=1, shared_xaxes=True,
+                            subplot_titles=("cavern pressure [bar(a)]", "electrical power out [MW]"))
+        fig.add_scatter(x=[t / 3600 for t in s["t_s"]], y=[p / 1e5 for p in s["p_Pa"]], name="p", row=1, col=1)
+        fig.add_scatter(x=[t / 3600 for t in s["t_s"]], y=[P / 1e6 for P in s["P_W"]], name="P", row=2, col=1)
+        fig.update_xaxes(title_text="time of the discharge [h]", row=2, col=1)
+        fig.update_layout(title=self.title or "CAES cavern discharge", template="plotly_white", showlegend=False)
+        return fig
+
+    def plot(self, path: Any) -> None:
+        c.write_plot(self.figure(), path)
+
+    def to_dict(self, series: bool = True) -> dict[str, Any]:
+        d = {"title": self.title, "plant": "cavern", "mode": self.mode,
+             "round_trip_efficiency": self.round_trip_efficiency, "efficiency": self.efficiency,
+             "charge": self.charge, "discharge": self.discharge, "limits": self.limits,
+             "density": self.density, "balances": self.balances, "assumptions": self.assumptions,
+             "inputs": self.inputs, "reference": self.reference}
+        if series:
+            d["series"] = self.series
+        return d
+
+
+def cavern(volume: Any = None, p_max: Any = None, p_min: Any = None, *, mode: str = "diabatic",
+           charge_flow: Any = None, discharge_flow: Any = None, stages: int = 2,
+           compressor_efficiency: Any = 0.85, motor_efficiency: Any = 0.97, T_store: Any = None,
+           T_supply: Any = None, thermal: Any = "isothermal", gas: str = "auto",
+           p_turbine: Any = None, p_lp: Any = None, T_hp: Any = None, T_lp: Any = None,
+           turbine_efficiency: Any = 0.85, generator_efficiency: Any = 0.98,
+           combustor_efficiency: Any = 0.98, recuperator: Any = 0.0, store_efficiency: Any = 0.9,
+           reference_plant_efficiency: Any = None, ambient: Any = None, p_atm: Any = None,
+           points: int = 200, title: str = "", reference: Any = None) -> CavernResult:
+    """Large CAES in a cavern: charge from p_min to p_max, discharge back; round-trip efficiency.
+
+    Parameters
+    ----------
+    volume : cavern volume, '310000 m3'
+    p_max, p_min : pressure window, '72 bar(a)', '46 bar(a)'
+    mode : 'diabatic' (fuel heats the air before the turbines) | 'adiabatic' (a thermal store
+        returns the heat of compression; no fuel)
+    charge_flow, discharge_flow : constant mass flows, '108 kg/s', '417 kg/s'
+    stages : compressor stages (intercooled to ambient in diabatic mode; in adiabatic mode
+        each stage's heat goes to the store, the air is cooled to ``T_supply`` after it)
+    compressor_efficiency, motor_efficiency : isentropic per stage; motor
+    T_store : cavern (rock) temperature, default ambient; T_supply : air entering the cavern
+        (after the aftercooler), default ``T_store``
+    thermal : cavern model from the registry, 'isothermal' (default: the rock holds the
+        temperature) or 'adiabatic'
+    gas : 'auto' (real gas at these pressures), 'real' or 'ideal'
+    p_turbine : throttled turbine inlet pressure (default: sliding, the cavern pressure)
+    p_lp : inlet pressure of a second (low-pressure) turbine with reheat (diabatic)
+    T_hp, T_lp : combustor outlet temperatures before the HP and LP turbines (diabatic)
+    turbine_efficiency, generator_efficiency, combustor_efficiency
+    recuperator : effectiveness of the exhaust-to-air recuperator (diabatic, 0 = none)
+    store_efficiency : share of the compression temperature rise the store returns (adiabatic)
+    reference_plant_efficiency : electricity per fuel heat of a reference plant: adds the
+        efficiency with the fuel counted as the electricity it could have made
+    """
+    from airtank.gas import get_gas
+    from airtank.units import quantity
+
+    assumptions: list[str] = []
+    if mode not in _MODES:
+        raise InputError(f"mode {mode!r}: use {', '.join(_MODES)}", param="mode")
+    patm = c.p_atm_of(p_atm)
+    Ta = c.temp(ambient, "ambient")
+    Tc = c.temp(T_store, "T_store", Ta)
+    Ts = c.temp(T_supply, "T_supply", Tc)
+    V = c.volume(volume, "volume")
+    if p_max is None or p_min is None:
+        raise InputError("a cavern needs its pressure window: p_max and p_min, e.g. '72 bar(a)', '46 bar(a)'",
+                         param="p_max" if p_max is None else "p_min")
+    pmax, pmin = c.p_abs(p_max, "p_max", patm), c.p_abs(p_min, "p_min", patm)
+    if not patm < pmin < pmax:
+        raise InputError(f"p_min {pmin / 1e5:.4g} bar(a) must lie between the atmosphere and p_max "
+                         f"{pmax / 1e5:.4g} bar(a)", param="p_min")
+    if not (isinstance(stages, int) and not isinstance(stages, bool) and 1 <= stages <= 10):
+        raise InputError(f"stages must be a whole number 1-10, got {stages!r}", param="stages")
+    for nm, v in (("charge_flow", charge_flow), ("discharge_flow", discharge_flow)):
+        if v is None:
+            raise InputError(f"missing {nm}: a mass flow, e.g. '100 kg/s'", param=nm)
+    qc, qd = c.flow(charge_flow, "charge_flow", patm, Ta), c.flow(discharge_flow, "discharge_flow", patm, Ta)
+    if qc <= 0 or qd <= 0:
+        raise InputError("charge_flow and discharge_flow must be positive", param="charge_flow" if qc <= 0 else "discharge_flow")
+    eta_c = c.fraction(compressor_efficiency, "compressor_efficiency")
+    eta_m = c.fraction(motor_efficiency, "motor_efficiency")
+    eta_t = c.fraction(turbine_efficiency, "turbine_efficiency")
+    eta_g = c.fraction(generator_efficiency, "generator_efficiency")
+    eta_b = c.fraction(combustor_efficiency, "combustor_efficiency")
+    eps = c.fraction(recuperator, "recuperator", lo=0.0, hi=0.99, lo_open=False)
+    eta_s = c.fraction(store_efficiency, "store_efficiency", lo=0.0, lo_open=False)
+    eta_ref = None if reference_plant_efficiency is None else c.fraction(reference_plant_efficiency,
+                                                                          "reference_plant_efficiency")
+    th = c.thermal_model(thermal)
+    if th not in ("isothermal", "adiabatic"):
+        raise InputError(f"thermal {th!r}: a cavern is 'isothermal' (rock temperature) or 'adiabatic'; the "
+                         "heat-transfer models need a steel vessel", param="thermal")
+    pt = None if p_turbine is None else c.p_abs(p_turbine, "p_turbine", patm)
+    if pt is not None and pt > pmin:
+        raise InputError(f"p_turbine {pt / 1e5:.4g} bar(a) is above p_min {pmin / 1e5:.4g} bar(a): the cavern "
+                         "could not feed the throttled turbine to the end; raise p_min or lower p_turbine",
+                         param="p_turbine")
+    plp = None if p_lp is None else c.p_abs(p_lp, "p_lp", patm)
+    if plp is not None and not patm < plp < (pt if pt is not None else pmin):
+        raise InputError("p_lp must lie between the atmosphere and the HP turbine inlet", param="p_lp")
+
+    def temp_opt(v: Any, nm: str) -> float | None:
+        return None if v is None else quantity(v, "K", nm, what=nm, positive=True)
+
+    Thp, Tlp = temp_opt(T_hp, "T_hp"), temp_opt(T_lp, "T_lp")
+    if mode == "diabatic":
+        if Thp is None:
+            raise InputError("a diabatic plant needs T_hp, the combustor outlet temperature before the "
+                             "(HP) turbine, e.g. '550 degC'", param="T_hp")
+        if plp is not None and Tlp is None:
+            raise InputError("p_lp (a reheat LP turbine) needs T_lp, e.g. '825 degC'", param="T_lp")
+        if Tlp is not None and plp is None:
+            raise InputError("T_lp needs p_lp, the LP turbine inlet pressure", param="p_lp")
+    else:
+        for nm, v in (("T_hp", T_hp), ("T_lp", T_lp), ("p_lp", p_lp), ("recuperator", recuperator or None)):
+            if v is not None:
+                raise InputError(f"{nm} belongs to a diabatic plant (fuel); an adiabatic plant reheats "
+                                 "from its thermal store (store_efficiency)", param=nm)
+    T_env = (min(Ta, Tc, Ts) - 80.0, max(Ta, Tc, Ts) + 80.0)
+    g = get_gas("air", gas, p_max=pmax, T_min=T_env[0], T_max=T_env[1], fast=True)
+    gas_used = "ideal" if g is c.ideal_air() else "real"
+    assumptions.append(f"cavern gas: {gas_used} ({'real-gas EOS' if gas_used == 'real' else 'ideal gas'}); "
+                       "compressor and turbine stage laws: ideal gas, κ = 1.4, c_p = 1005 J/(kg K) "
+                       "(hot combustion gas: c_p ≈ 1.1-1.2 kJ/(kg K), fuel mass neglected)")
+    if thermal is None:
+        assumptions.append("thermal not given: isothermal cavern (the rock holds the temperature)")
+
+    # the compressor's heat: intercooled (diabatic) or stored (adiabatic)
+    def w_in(p: float) -> float:
+        return compressor_work(p, patm, Ta, stages, eta_c)[0]
+
+    def T_stage_out(p: float) -> float:
+        return compressor_work(p, patm, Ta, stages, eta_c)[1]
+
+    # 1. charge ------------------------------------------------------------------------
+    comp = c.CompressorFlow((patm,), (qc,))
+    t_fill = (g.rho(pmax, Tc) - g.rho(pmin, Tc)) * V / qc
+    raw, model, st, t_c = c.run_network([(V, pmin, Tc, "cavern")], [(patm, Ts, "aftercooler")],
+                                        [(1, 0, comp, "compressor")], th, Tc, stop=(0, pmax),
+                                        t_max=10.0 * t_fill + 10.0, gas=g)
+    if not raw.stopped:  # pragma: no cover - constant inflow always reaches p_max
+        raise InputError("the charge did not reach p_max", param="p_max")
+    bal_c = c.balances(model, raw)[0]
+
+    def p_of(mm: Any, y: np.ndarray) -> float:
+        return float(mm.tank_state(y, 0)[0])
+
+    W_shaft = c.integrate(raw, lambda t, y: qc * w_in(p_of(model, y)))
+    E_in = W_shaft / eta_m
+    Q_store = 0.0
+    if mode == "adiabatic":
+        # each stage's air leaves at T_out; the store takes it back to T_in (ambient)
+        Q_store = c.integrate(raw, lambda t, y: qc * stages * _CP * (T_stage_out(p_of(model, y)) - Ta))
+    charge = {"time_s": t_c, "p_start_Pa": pmin, "p_end_Pa": st[0].p, "T_end_K": st[0].T,
+              "m_in_kg": bal_c["m_in_kg"], "qm_kg_s": qc, "W_shaft_J": W_shaft, "E_in_J": E_in,
+              "P_in_mean_W": E_in / t_c, "Q_store_J": Q_store, "stages": stages}
+
+    # 2. discharge ---------------------------------------------------------------------
+    T_out_mean = T_stage_out(math.sqrt(pmin * pmax))  # store temperature (mid-window compression)
+
+    def per_kg(p: float, T: float) -> tuple[float, float, float]:
+        """Turbine work, fuel heat and heat from the store [J/kg] of air leaving the cavern at (p, T)."""
+        p1 = p if pt is None else pt  # throttling: isenthalpic, ideal gas keeps T
+        if mode == "adiabatic":
+            T1 = T + eta_s * (T_out_mean - T)
+            w, qs, Tx, pin = 0.0, 0.0, T, p1
+            for _k in range(stages):  # reheated from the store before each of z equal-ratio stages
+                qs += _CP * max(T1 - Tx, 0.0)
+                pout = max(pin / (p1 / patm) ** (1.0 / stages), patm)
+                dw, Tx = turbine_work(pin, T1, pout, eta_t)
+                w += dw
+                pin = pout
+            return w, 0.0, qs
+        assert Thp is not None
+        w1, Tx = turbine_work(p1, Thp, plp if plp is not None else patm, eta_t)
+        w2, Tex = (0.0, Tx)
+        q = 0.0
+        if plp is not None and Tlp is not None:
+            w2, Tex = turbine_work(plp, Tlp, patm, eta_t)
+            q += _CP * max(Tlp - Tx, 0.0)
+        T_rec = T + eps * max(Tex - T, 0.0)
+        q += _CP * max(Thp - T_rec, 0.0)
+        return w1 + w2, q / eta_b, 0.0
+
+    out_link = c.CompressorFlow((patm,), (qd,))
+    t_emp = (g.rho(pmax, Tc) - g.rho(pmin, Tc)) * V / qd
+    rawd, modeld, std, t_d = c.run_network([(V, st[0].p, st[0].T, "cavern")], [(patm, Ta, "turbine")],
+                                           [(0, 1, out_link, "turbine")], th, Tc, stop=(0, pmin),
+                                           t_max=10.0 * t_emp + 10.0, gas=g)
+    if not rawd.stopped:  # pragma: no cover
+        raise InputError("the discharge did not reach p_min", param="p_min")
+    bal_d = c.balances(modeld, rawd)[0]
+
+    def state(y: np.ndarray) -> tuple[float, float]:
+        p, T, _, _ = modeld.tank_state(y, 0)
+        return float(p), float(T)
+
+    W_t = c.integrate(rawd, lambda t, y: qd * per_kg(*state(y))[0])
+    Q_fuel = c.integrate(rawd, lambda t, y: qd * per_kg(*state(y))[1])
+    Q_back = c.integrate(rawd, lambda t, y: qd * per_kg(*state(y))[2]) if mode == "adiabatic" else 0.0
+    if Q_back > Q_store * (1 + 1e-9):
+        raise InputError(f"the thermal store would return {Q_back / 3.6e9:.4g} MWh but stored only "
+                         f"{Q_store / 3.6e9:.4g} MWh: lower store_efficiency (the store returns its heat at "
+                         "the mid-window compression temperature)", param="store_efficiency")
+    E_out = eta_g * W_t
+    ts = np.linspace(0.0, t_d, max(int(points), 10))
+    Y = rawd.sol(ts)
+    sts = [state(Y[:, k]) for k in range(ts.size)]
+    P = [eta_g * qd * per_kg(p, T)[0] for p, T in sts]
+    discharge = {"time_s": t_d, "p_start_Pa": st[0].p, "p_end_Pa": std[0].p, "T_end_K": std[0].T,
+                 "m_out_kg": bal_d["m_out_kg"], "qm_kg_s": qd, "W_turbine_J": W_t, "E_out_J": E_out,
+                 "P_out_mean_W": E_out / t_d, "P_out_max_W": float(max(P)), "Q_fuel_J": Q_fuel,
+                 "p_turbine_Pa": pt, "T_store_K": T_out_mean if mode == "adiabatic" else None,
+                 "Q_store_returned_J": Q_back}
+    eff: dict[str, Any] = {
+        "round_trip": E_out / (E_in + Q_fuel),
+        "basis": "electricity out / (electricity in + fuel heat): the basis of the published 42 % "
+                 "(Huntorf) and 54 % (McIntosh)",
+        "electricity_in_per_out": E_in / E_out,
+        "fuel_per_out": Q_fuel / E_out,
+        "heat_rate_kJ_per_kWh": Q_fuel / E_out * 3600.0,
+        "electric_ratio_out_in": E_out / E_in,
+    }
+    if eta_ref is not None:
+        eff["round_trip_fuel_as_electricity"] = E_out / (E_in + eta_ref * Q_fuel)
+        eff["reference_plant_efficiency"] = eta_ref
+    # ideal references over the same pressure window (isothermal cavern, ideal machines)
+    from airtank.thermo.energy import charge_work, usable_energy
+
+    limits = {"W_charge_isothermal_J": float(charge_work(V, pmin, pmax, patm, "isothermal")),
+              "W_charge_staged_ideal_J": staged_charge_work(V, pmin, pmax, patm, stages),
+              "E_usable_isothermal_J": float(usable_energy(V, pmax, pmin, patm, "isothermal", Tc)),
+              "note": "ideal-gas isothermal cavern at the window's pressures: the exergy stored "
+                      "(E_usable_isothermal_J) bounds an adiabatic plant's output"}
+    density = {"E_J_per_m3": E_out / V, "E_kWh_per_m3": E_out / V / 3.6e6,
+               "m_cycled_kg": bal_d["m_out_kg"], "E_MWh": E_out / 3.6e9}
+    mtot = max(bal_c["m_in_kg"], 1e-30)
+    balances = {"charge_mass_error_kg": bal_c["mass_error_kg"], "discharge_mass_error_kg": bal_d["mass_error_kg"],
+                "max_mass_rel_error": max(abs(bal_c["mass_error_kg"]), abs(bal_d["mass_error_kg"])) / mtot,
+                "charge_energy_error_J": bal_c["energy_error_J"], "discharge_energy_error_J": bal_d["energy_error_J"]}
+    inputs = {"V_m3": V, "p_max_Pa": pmax, "p_min_Pa": pmin, "p_atm_Pa": patm, "ambient_K": Ta,
+              "T_store_K": Tc, "T_supply_K": Ts, "mode": mode, "qm_charge_kg_s": qc, "qm_discharge_kg_s": qd,
+              "stages": stages, "compressor_efficiency": eta_c, "motor_efficiency": eta_m,
+              "turbine_efficiency": eta_t, "generator_efficiency": eta_g, "combustor_efficiency": eta_b,
+              "recuperator": eps, "store_efficiency": eta_s, "p_turbine_Pa": pt, "p_lp_Pa": plp,
+              "T_hp_K": Thp, "T_lp_K": Tlp, "thermal": th, "gas": gas_used}
+    return CavernResult(title=title or "", mode=mode, charge=charge, discharge=discharge, efficiency=eff,
+                        limits=limits, density=density,
+                        series={"t_s": ts.tolist(), "p_Pa": [s[0] for s in sts], "T_K": [s[1] for s in sts],
+                                "P_W": P},
+                        balances=balances, assumptions=assumptions, inputs=inputs,
+                        reference=dict(reference or {}))
+
+
+_CAVERN_KEYS = {"plant", "volume", "p_max", "p_min", "mode", "charge_flow", "discharge_flow", "stages",
+                "compressor_efficiency", "motor_efficiency", "T_store", "T_supply", "thermal", "gas",
+                "p_turbine", "p_lp", "T_hp", "T_lp", "turbine_efficiency", "generator_efficiency",
+                "combustor_efficiency", "recuperator", "store_efficiency", "reference_plant_efficiency",
+                "ambient", "p_atm", "points", "title", "reference"}

@@ -25,7 +25,9 @@ def _keys(kind: str) -> set[str]:
     elif kind == "recovery":
         from .recovery import _RECOVERY_KEYS as keys
     else:
-        from .caes import _CAES_KEYS as keys
+        from .caes import _CAES_KEYS, _CAVERN_KEYS
+
+        keys = _CAES_KEYS | _CAVERN_KEYS  # [caes] plant = "tank" (default) | "cavern"
     return keys
 
 
@@ -53,6 +55,6 @@ def run_case(data: dict[str, Any], base_dir: Path | None = None) -> Any:
         from .recovery import recovery
 
         return recovery(**kw)
-    from .caes import caes
+    from .caes import run_table
 
-    return caes(**kw)
+    return run_table(kw)

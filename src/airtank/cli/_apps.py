@@ -202,21 +202,41 @@ def register(app: typer.Typer) -> None:
         expander_efficiency: float = typer.Option(None, "--expander-efficiency", help="vs the ideal expansion."),
         generator_efficiency: float = typer.Option(None, "--generator-efficiency", help="Generator efficiency."),
         material: str = typer.Option(None, "--material", help="Tank material: steel | stainless | aluminium."),
+        plant: str = typer.Option(None, "--plant", help="tank (small CAES, default) | cavern (large CAES: "
+                                  "its parameters in the case file, e.g. examples/caes-huntorf.toml)."),
+        mode: str = typer.Option(None, "--mode", help="Cavern plant: diabatic (fuel) | adiabatic (thermal store)."),
         ambient: str = _AMB,
         p_atm: str = _PATM,
         json_out: bool = _JSON,
     ) -> None:
         """Small-scale CAES: charge, hold, discharge; round-trip efficiency, energy density, power."""
-        from airtank.apps.caes import caes, caes_case
+        from airtank.apps.caes import caes_case, run_table
 
         kw = _kw(volume=volume, p_max=p_max, p_min=p_min, compressor=compressor, stages=stages,
                  compressor_efficiency=compressor_efficiency, motor_efficiency=motor_efficiency, flow=flow,
                  T_supply=t_supply, thermal=thermal, thermal_discharge=thermal_discharge, hold=hold, leak=leak,
                  expander=expander, expander_process=expander_process, expander_efficiency=expander_efficiency,
-                 generator_efficiency=generator_efficiency, material=material, ambient=ambient, p_atm=p_atm)
-        r = caes_case(case, **kw) if case is not None else caes(**kw)
+                 generator_efficiency=generator_efficiency, material=material, plant=plant, mode=mode,
+                 ambient=ambient, p_atm=p_atm)
+        r = caes_case(case, **kw) if case is not None else run_table(kw, "the options")
         if json_out:
             emit_json(r.to_dict())
+            return
+        from airtank.apps.caes import CavernResult
+
+        if isinstance(r, CavernResult):  # a cavern plant (issue 18)
+            e, d, ch = r.efficiency, r.discharge, r.charge
+            crow = [("round-trip efficiency", f"{100 * e['round_trip']:.1f} % ({e['basis'].split(':')[0]})"),
+                    ("electricity in / out", f"{ch['E_in_J'] / 3.6e9:.5g} MWh / {d['E_out_J'] / 3.6e9:.5g} MWh "
+                                             f"({e['electricity_in_per_out']:.3f} kWh per kWh out)"),
+                    ("fuel heat", f"{d['Q_fuel_J'] / 3.6e9:.5g} MWh ({e['fuel_per_out']:.3f} kWh per kWh out, "
+                                  f"heat rate {e['heat_rate_kJ_per_kWh']:.0f} kJ/kWh)"),
+                    ("power in / out", f"{ch['P_in_mean_W'] / 1e6:.4g} MW / {d['P_out_mean_W'] / 1e6:.4g} MW"),
+                    ("charge / discharge time", f"{ch['time_s'] / 3600:.4g} h / {d['time_s'] / 3600:.4g} h"),
+                    ("air cycled", f"{d['m_out_kg'] / 1e6:.4g} kt"),
+                    ("energy density", f"{r.density['E_kWh_per_m3']:.4g} kWh/m3 of cavern")]
+            emit_table(r.title or "airtank caes (cavern)", crow)
+            _notes(r)
             return
         d, ch = r.discharge, r.charge
         rows = [("round-trip efficiency", f"{100 * r.round_trip_efficiency:.1f} % (ideal references: adiabatic "

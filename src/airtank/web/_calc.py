@@ -63,6 +63,13 @@ EXAMPLES: dict[str, dict[str, str]] = {
     "cylinder": {"bore": "50 mm", "rod": "20 mm", "stroke": "200 mm", "p_extend": "6 bar(g)", "rate": "10/min",
                  "dead_volume": "5 cm3", "spc": "0.2 kW/scfm", "hours": "8760 h", "rate_price": "0.15 EUR/kWh",
                  "ei": "0.2958 kg/kWh"},
+    # issue 18 (review2)
+    "mass-balance": {"volume": "1 m3", "p_start": "0 bar(g)", "p_end": "7 bar(g)", "t_end": "60 degC"},
+    "air-power": {"flow": "600 L/min ANR", "pressure": "6 bar(g)"},
+    "inlet-savings": {"power": "90 kW", "t_old": "35 degC", "t_new": "25 degC", "hours": "6000 h",
+                      "rate": "0.15 EUR/kWh"},
+    "humidity": {"flow": "10 m3/min FAD", "pressure": "7 bar(g)", "rh": "0.7", "t_receiver": "35 degC",
+                 "dryer": "refrigerated"},
 }
 
 

@@ -245,3 +245,21 @@ def test_cavern_errors_name_the_parameter():
     with pytest.raises(InputError) as e:
         _ideal(T_hp=None)
     assert e.value.param == "T_hp"
+
+
+def test_cavern_from_the_cli_options_equals_the_case(capsys):
+    import json
+
+    from airtank.cli.main import main
+
+    args = ["caes", "--plant", "cavern", "--volume", "310000 m3", "--p-max", "72 bar(a)", "--p-min", "46 bar(a)",
+            "--charge-flow", "108 kg/s", "--discharge-flow", "417 kg/s", "--p-turbine", "46 bar(a)",
+            "--p-lp", "11 bar(a)", "--t-hp", "550 degC", "--t-lp", "825 degC", "--json"]
+    assert main(args) == 0
+    d = json.loads(capsys.readouterr().out)
+    r = cavern(volume="310000 m3", p_max="72 bar(a)", p_min="46 bar(a)", charge_flow="108 kg/s",
+               discharge_flow="417 kg/s", p_turbine="46 bar(a)", p_lp="11 bar(a)", T_hp="550 degC", T_lp="825 degC")
+    assert d["round_trip_efficiency"] == pytest.approx(r.round_trip_efficiency, rel=1e-12)
+    assert d["plant"] == "cavern" and d["efficiency"]["basis"].startswith("electricity out")
+    assert main(["caes", "--plant", "cavern", "--volume", "1 m3", "--p-max", "72 bar(a)", "--p-min", "46 bar(a)"]) == 2
+    assert "--charge-flow" in capsys.readouterr().err

@@ -154,7 +154,14 @@ class SweepPlan:
 
 
 # --- calculators and fits: a case names commands and their options ------------------
-CLI_KINDS = {"calc": ("size", "indicators", "leak", "cylinder", "energy", "savings"),
+def _calc_words() -> tuple[str, ...]:
+    """The first words of the calculators' paths, from their one table (groups and single commands)."""
+    from .calculators import CALCULATORS
+
+    return tuple(dict.fromkeys(c.path.split()[0] for c in CALCULATORS))
+
+
+CLI_KINDS = {"calc": _calc_words(),
              "fit": ("flow", "jis", "receiving", "polytropic", "heat", "leak"),
              "measure": ("flow", "jis", "receiving", "polytropic", "heat", "leak")}
 

@@ -205,6 +205,15 @@ def register(app: typer.Typer) -> None:
         plant: str = typer.Option(None, "--plant", help="tank (small CAES, default) | cavern (large CAES: "
                                   "its parameters in the case file, e.g. examples/caes-huntorf.toml)."),
         mode: str = typer.Option(None, "--mode", help="Cavern plant: diabatic (fuel) | adiabatic (thermal store)."),
+        charge_flow: str = typer.Option(None, "--charge-flow", help="Cavern: compressor mass flow, e.g. '108 kg/s'."),
+        discharge_flow: str = typer.Option(None, "--discharge-flow", help="Cavern: turbine mass flow, e.g. '417 kg/s'."),
+        p_turbine: str = typer.Option(None, "--p-turbine", help="Cavern: throttled turbine inlet, e.g. '46 bar(a)'."),
+        p_lp: str = typer.Option(None, "--p-lp", help="Cavern: LP (reheat) turbine inlet, e.g. '11 bar(a)'."),
+        t_hp: str = typer.Option(None, "--t-hp", "--T-hp", help="Cavern, diabatic: HP combustor outlet, e.g. '550 degC'."),
+        t_lp: str = typer.Option(None, "--t-lp", "--T-lp", help="Cavern, diabatic: LP combustor outlet, e.g. '825 degC'."),
+        recuperator: float = typer.Option(None, "--recuperator", help="Cavern, diabatic: recuperator effectiveness."),
+        store_efficiency: float = typer.Option(None, "--store-efficiency", help="Cavern, adiabatic: thermal store."),
+        turbine_efficiency: float = typer.Option(None, "--turbine-efficiency", help="Cavern: isentropic, per stage."),
         ambient: str = _AMB,
         p_atm: str = _PATM,
         json_out: bool = _JSON,
@@ -217,7 +226,9 @@ def register(app: typer.Typer) -> None:
                  T_supply=t_supply, thermal=thermal, thermal_discharge=thermal_discharge, hold=hold, leak=leak,
                  expander=expander, expander_process=expander_process, expander_efficiency=expander_efficiency,
                  generator_efficiency=generator_efficiency, material=material, plant=plant, mode=mode,
-                 ambient=ambient, p_atm=p_atm)
+                 charge_flow=charge_flow, discharge_flow=discharge_flow, p_turbine=p_turbine, p_lp=p_lp,
+                 T_hp=t_hp, T_lp=t_lp, recuperator=recuperator, store_efficiency=store_efficiency,
+                 turbine_efficiency=turbine_efficiency, ambient=ambient, p_atm=p_atm)
         r = caes_case(case, **kw) if case is not None else run_table(kw, "the options")
         if json_out:
             emit_json(r.to_dict())

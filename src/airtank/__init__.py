@@ -143,6 +143,15 @@ _EXPORTS: dict[str, str] = {
     "run_case": "airtank.cases",
     "write_report": "airtank.report",
     "create_app": "airtank.web.app",
+    # --- issue 18 (review2): large CAES, humidity, the review's printed forms ---
+    "cavern": "airtank.apps.caes",
+    "CavernResult": "airtank.apps.caes",
+    "condensate": "airtank.calc.humidity",
+    "drying_energy": "airtank.calc.humidity",
+    "p_sat": "airtank.calc.humidity",
+    "mass_change": "airtank.calc.sizing",
+    "inlet_temperature_savings": "airtank.calc.indicators",
+    "polytropic_index": "airtank.sim.closed",
 }
 
 __all__ = [*sorted(_EXPORTS), "__version__"]

@@ -103,8 +103,9 @@ def test_saturation_pressure_against_iapws95_and_tables():
 
 
 def test_condensate_of_10_m3_min_at_70_percent_rh_compressed_to_7_bar_g():
-    # Saturation tables (water content of saturated air at 1 atm): 20 °C 17.3 g/m³, 25 °C 23.0 g/m³
-    # (e.g. Atlas Copco Compressed Air Manual, 8th ed., table of saturated water vapour content).
+    # Saturation tables (water vapour content of saturated air, g per m³ of air): 20 °C 17.3 g/m³,
+    # 25 °C 23.0 g/m³ (the standard psychrometric table values, as printed in compressor manuals'
+    # condensate tables; ρ_v = p_sat/(R_v T) with R_v = 461.5 J/(kg K) gives 17.29 and 23.04).
     # Water in: 10 m³/min × 0.7 × 17.3 g/m³ = 121 g/min.  After compression to 8.013 bar(a) and
     # cooling to 25 °C the air occupies 10 × 1.013/8.013 × 298.15/293.15 = 1.286 m³/min and holds
     # at most 1.286 × 23.0 = 29.6 g/min; condensate 91.5 g/min = 5.49 kg/h.

@@ -135,7 +135,7 @@ def _h_fg(T: float) -> float:
     return H_FG0 - (CP_LIQ - CP_VAP) * (T - 273.15)
 
 
-def condensate(flow_free: float, p_atm: float, T_in: float, p_v_in: float, p: float, T: float) -> dict[str, float]:
+def condensate(flow_free: float, p_atm: float, T_in: float, p_v_in: float, p: float, T: float) -> dict[str, Any]:
     """Water carried and condensed when air taken in at (p_atm, T_in) with vapour pressure
     p_v_in is compressed to p and cooled to T.
 
@@ -150,7 +150,8 @@ def condensate(flow_free: float, p_atm: float, T_in: float, p_v_in: float, p: fl
     -------
     dict: ``qm_dry_kg_s`` dry air, ``x_in`` and ``x_sat`` [kg/kg], ``water_in_kg_s``,
     ``condensate_kg_s`` (0 if the air stays unsaturated), ``water_out_kg_s``,
-    ``rh_receiver`` (after condensing, ≤ 1), ``pressure_dew_point_K`` of the air leaving.
+    ``rh_receiver`` (after condensing, ≤ 1), ``pressure_dew_point_K`` of the air leaving
+    (None for dry air).
 
     >>> r = condensate(10 / 60, 101325.0, 293.15, 0.7 * p_sat(293.15), 801325.0, 298.15)
     >>> round(r["condensate_kg_s"] * 3600, 2)     # kg/h
@@ -170,7 +171,7 @@ def condensate(flow_free: float, p_atm: float, T_in: float, p_v_in: float, p: fl
     return {"qm_dry_kg_s": qda, "x_in": x_in, "x_sat": x_sat, "water_in_kg_s": qda * x_in,
             "condensate_kg_s": qda * (x_in - x_out), "water_out_kg_s": qda * x_out,
             "rh_receiver": pv_out / psat,
-            "pressure_dew_point_K": float(dew_point(pv_out)) if pv_out > 0 else float("nan")}
+            "pressure_dew_point_K": float(dew_point(pv_out)) if pv_out > 0 else None}
 
 
 def drying_energy(dryer: str, qm_dry: float, x_from: float, T_from: float, p: float, T_pdp: float, *,

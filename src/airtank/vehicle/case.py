@@ -515,7 +515,7 @@ def parse_case(data: dict[str, Any], *, speed: Any = None) -> VehicleCase:
         sp = _qty("speed", speed, "m/s", positive=True) if isinstance(speed, str) else float(speed)
         profile = _wrap("speed", SpeedProfile.constant, sp, _grade("profile.grade", pr.grade))
     elif sum(x is not None for x in (pr.speed, pr.cycle, pr.standard)) != 1:
-        raise InputError("profile: give one of speed (constant, e.g. \"15 km/h\"), cycle (a table of "
+        raise InputError("profile: give either speed (constant, e.g. \"15 km/h\"), cycle (a table of "
                          "[\"time\", \"speed\"] rows) or standard (a shipped drive cycle, e.g. \"ECE-15\")",
                          param="profile")
     elif pr.standard is not None:

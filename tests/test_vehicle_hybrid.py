@@ -211,3 +211,20 @@ def test_airbike_example_runs_with_its_cycle():
     assert pc["work_per_rev_J"] == pytest.approx(6.3e5 * (Ae + Ar) * 0.05, rel=1e-9)
     assert len(pc["cycle"]["angle_deg"]) == 73 and pc["cycle"]["torque_Nm"][0] == pytest.approx(0.0, abs=1e-9)
     assert s["range_m"] == pytest.approx(s["travel_time_s"] * 15 / 3.6, rel=1e-9)
+
+
+def test_regen_with_a_piston_engine_is_limited_by_its_swept_volume():
+    """The engine as a compressor takes in at most V_sw ρ_a n/60: a tiny engine braking a heavy
+    vehicle pumps exactly that (hand: ∫ n dt over the braking = the wheel's turns × i)."""
+    from airtank.vehicle import PistonMotor
+
+    eng = PistonMotor(0.04, 0.02, 3000.0, double_acting=False, p_atm=PA, max_pressure=12e5)
+    body = VehicleBody(2000.0, 0.5, 0.0, 0.0)
+    tr = Transmission(3.0, 0.97)
+    tank = HighPressureTank(1.0, 10e5, gas="ideal", thermal="isothermal", T0=T)
+    prof = SpeedProfile.cycle([0, 100, 110, 120], [0, 1.0, 1.0, 0], repeat=False)
+    r = simulate(body, eng, tr, tank, Regulator(6e5, 1e5), prof, regen=Regen(0.7, 11e5), points=41, p_atm=PA, T_amb=T)
+    turns = 3.0 * (0.5 * 1.0 * 10.0) / (math.pi * 0.5)       # engine revolutions while braking
+    m_cap = eng.swept_volume * PA / (R * T) * turns
+    assert r.summary["regen"]["air_recovered_kg"] == pytest.approx(m_cap, rel=1e-4)
+    assert r.summary["regen"]["energy_to_compressor_J"] < 0.97 * 0.5 * 2000.0 * 1.0   # the rest: friction brakes

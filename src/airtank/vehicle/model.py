@@ -204,7 +204,10 @@ class Regen:
 
     .. math:: \dot m_{in} = \frac{\eta_c \min(P_b, P_{max})}{w(p_a \to p)}
 
-    The air enters the tank after an aftercooler at ambient temperature (assumption).
+    The air enters the tank after an aftercooler at ambient temperature (assumption).  A
+    piston engine (:class:`~airtank.vehicle.piston.PistonMotor`) takes in at most its swept
+    volume of free air per revolution, :math:`\dot m \le V_{sw}\,\rho_a\,n/60` (volumetric
+    efficiency 1, an upper bound): at low speed that, not the braking power, limits the flow.
     Above ``p_max`` (a relief valve) the friction brakes take the rest: the flow is ramped
     to zero over the last 1 % below ``p_max``.  The energy recovered into the tank is the
     flow exergy of the air put in, :math:`\int \dot m_{in} R T_a \ln(p/p_a)\,dt` (for an
@@ -438,6 +441,11 @@ class _Model:
             P_rg *= min(1.0, (rg.p_max - p) / (0.01 * rg.p_max))
             w = rg.work_per_kg(max(p, self.p_atm * 1.0001), self.T_amb, self.p_atm)
             q_in = P_rg / w
+            Vsw = getattr(self.motor, "swept_volume", None)
+            if Vsw is not None:   # a piston engine cannot take in more than its swept volume of free air
+                q_cap = Vsw * self.p_atm / (R_AIR * self.T_amb) * o.n_M / 60.0
+                if q_in > q_cap:
+                    q_in, P_rg = q_cap, q_cap * w
             h_in = g.h_pT(p, self.T_amb)
         dy[IM] = -q_reg + q_in
         dy[IMB] = dmb
@@ -933,6 +941,8 @@ def max_speed(body: VehicleBody, motor: AirMotor, transmission: Transmission, p_
     lo = 1e-9 * v_free
     if margin(lo) <= 0:
         return 0.0
+    if margin(v_free) >= 0:   # no load at the free speed (no rolling resistance, drag or grade)
+        return float(v_free)
     return float(brentq(margin, lo, v_free, xtol=1e-9, rtol=1e-12))
 
 

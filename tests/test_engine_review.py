@@ -12,6 +12,7 @@ import atexit
 import json
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -33,7 +34,11 @@ AIRTANK = [sys.executable, "-m", "airtank"]
 # They are started by an autouse module fixture (only when a test of this module runs), so
 # they run alongside the other tests; they start only if their test is selected, and the
 # fixture's finaliser (plus atexit) kills any child still running, so none outlives the session.
+# The limit is on the child's CPU time (RLIMIT_CPU: the kernel stops it with SIGXCPU), not
+# on wall time, so a loaded machine does not fail the check; the wall deadline only catches
+# a child that sleeps.  Interpreter start and imports are included (about 1-2 s of CPU).
 _BG_LIMIT = 8.0
+_BG_WALL = 120.0
 _BG_ARGS = {
     "h_out_nan": ["discharge", "--p0", "10 bar(a)", "--until", "2 bar(a)", "--outlet", C1,
                   "--volume", "50 L", "--gas", "ideal", "--h-out", "nan"],
@@ -44,6 +49,11 @@ _BG_ARGS = {
 _BG_TEST = {"h_out_nan": "test_defect_h_out_nan_hangs",
             "ht_transfer": "test_defect_heat_transfer_equilibrium_run_is_slow"}
 _BG: dict[str, tuple[float, subprocess.Popen]] = {}
+
+
+def _cpu_limit() -> None:
+    import resource
+    resource.setrlimit(resource.RLIMIT_CPU, (int(_BG_LIMIT), int(_BG_LIMIT) + 2))
 
 
 def _kill(proc: subprocess.Popen) -> None:
@@ -63,7 +73,8 @@ def _background_runs(request):
         if _BG_TEST[name] in wanted:
             _BG[name] = (time.perf_counter(), subprocess.Popen([*AIRTANK, *args], stdout=subprocess.DEVNULL,
                                                                stderr=subprocess.PIPE, text=True,
-                                                               start_new_session=True))
+                                                               start_new_session=True,
+                                                               preexec_fn=_cpu_limit))
     atexit.register(lambda: [_kill(p) for _, p in list(_BG.values())])
     yield
     for _, proc in _BG.values():
@@ -74,10 +85,12 @@ def _background_runs(request):
 def _finish_bg(name: str) -> tuple[int | None, str]:
     t0, proc = _BG[name]
     try:
-        _, err = proc.communicate(timeout=max(0.1, t0 + _BG_LIMIT - time.perf_counter()))
+        _, err = proc.communicate(timeout=max(0.1, t0 + _BG_WALL - time.perf_counter()))
     except subprocess.TimeoutExpired:
         _kill(proc)
         return None, ""
+    if proc.returncode in (-signal.SIGXCPU, -signal.SIGKILL):  # the CPU limit stopped it
+        return None, err
     return proc.returncode, err
 
 
@@ -141,7 +154,7 @@ def test_defect_h_out_nan_hangs():
     # never ends (NaN wall temperature inside solve_ivp; even with --t-max '1 ms').  Cause:
     # h_out is not validated in sim.api (discharge/charge/...) before engine.Model.rhs.
     rc, err = _finish_bg("h_out_nan")
-    assert rc is not None, f"airtank discharge --h-out nan did not finish within {_BG_LIMIT:g} s (hangs)"
+    assert rc is not None, f"airtank discharge --h-out nan did not finish within {_BG_LIMIT:g} s of CPU (hangs)"
     assert rc == 2 and err.startswith("error: --h-out: "), err
 
 
@@ -250,9 +263,9 @@ def test_defect_heat_transfer_equilibrium_run_is_slow():
     # equalisation 16 s CPU, `charge` heat-transfer to equilibrium 8.8 s, `discharge` 5.7 s
     # (1 L: runs to t_max = 1000 tau with 14 000 output points, 5.5 s): the equilibrium
     # event (engine.run(equilibrium=True)) waits for the wall's thermal time constant (hours
-    # of simulated time) at rtol 1e-10.  Limit: _BG_LIMIT s wall, interpreter start included.
+    # of simulated time) at rtol 1e-10.  Limit: _BG_LIMIT s of CPU, interpreter start included.
     rc, err = _finish_bg("ht_transfer")
-    assert rc is not None, f"ideal-gas heat-transfer transfer to equalisation took more than {_BG_LIMIT:g} s"
+    assert rc is not None, f"ideal-gas heat-transfer transfer to equalisation took more than {_BG_LIMIT:g} s of CPU"
     assert rc == 0, err
 
 

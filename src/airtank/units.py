@@ -186,6 +186,102 @@ _FAST = {
 }
 
 
+# --- the common units without pint (issue 13: pint's registry costs 0.3-0.5 s to build) --
+# symbol -> (factor to SI, dimension exponents of (length, mass, time, temperature)).  Exact
+# factors; tests/test_units_fast.py checks every entry against pint.  Offset temperatures
+# (degC, degF) are not here: inside a compound unit they go to pint, as before.
+_L, _M, _T, _K = (1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1)
+_PRESSURE_DIM = (-1, 1, -2, 0)
+_ENERGY_DIM = (2, 1, -2, 0)
+_POWER_DIM = (2, 1, -3, 0)
+_FAST_UNITS: dict[str, tuple[float, tuple[int, int, int, int]]] = {
+    "m": (1.0, _L), "mm": (1e-3, _L), "cm": (1e-2, _L), "dm": (0.1, _L), "km": (1e3, _L), "um": (1e-6, _L),
+    "in": (0.0254, _L), "inch": (0.0254, _L), "ft": (0.3048, _L), "foot": (0.3048, _L), "yd": (0.9144, _L),
+    "L": (1e-3, (3, 0, 0, 0)), "mL": (1e-6, (3, 0, 0, 0)), "gallon": (3.785411784e-3, (3, 0, 0, 0)),
+    "kg": (1.0, _M), "g": (1e-3, _M), "mg": (1e-6, _M), "lb": (0.45359237, _M),
+    "s": (1.0, _T), "ms": (1e-3, _T), "min": (60.0, _T), "h": (3600.0, _T), "hr": (3600.0, _T),
+    "hour": (3600.0, _T), "d": (86400.0, _T), "day": (86400.0, _T),
+    "K": (1.0, _K), "kelvin": (1.0, _K),
+    "Pa": (1.0, _PRESSURE_DIM), "hPa": (100.0, _PRESSURE_DIM), "kPa": (1e3, _PRESSURE_DIM),
+    "MPa": (1e6, _PRESSURE_DIM), "GPa": (1e9, _PRESSURE_DIM), "bar": (1e5, _PRESSURE_DIM),
+    "mbar": (100.0, _PRESSURE_DIM), "psi": (PSI, _PRESSURE_DIM), "atm": (101325.0, _PRESSURE_DIM),
+    "N": (1.0, (1, 1, -2, 0)), "kN": (1e3, (1, 1, -2, 0)),
+    "J": (1.0, _ENERGY_DIM), "kJ": (1e3, _ENERGY_DIM), "MJ": (1e6, _ENERGY_DIM), "Wh": (3600.0, _ENERGY_DIM),
+    "kWh": (3.6e6, _ENERGY_DIM), "MWh": (3.6e9, _ENERGY_DIM),
+    "W": (1.0, _POWER_DIM), "kW": (1e3, _POWER_DIM), "MW": (1e6, _POWER_DIM),
+}
+_UNIT_TOKEN = re.compile(r"\s*(\*\*|[*/^()]|[-+]?\d+(?:\.\d+)?|[A-Za-z_]+)")
+
+
+@lru_cache(maxsize=512)
+def _fast_unit(unit: str) -> tuple[float, tuple[int, ...]] | None:
+    """(factor to SI, dimension) of a product/quotient of the units in :data:`_FAST_UNITS`
+    (``dm^3/(s*bar)``, ``W/(m^2*K)``, ``kJ/kg``), or None if any part is not there (pint
+    then reads it).
+
+    >>> f, dim = _fast_unit("dm^3/(s*bar)")
+    >>> round(f / 1e-8, 12), dim
+    (1.0, (4, -1, 1, 0))
+    >>> _fast_unit("degC/s") is None
+    True
+    """
+    toks: list[str] = []
+    pos, text = 0, unit.strip()
+    while pos < len(text):
+        m = _UNIT_TOKEN.match(text, pos)
+        if not m:
+            return None
+        toks.append(m.group(1))
+        pos = m.end()
+    if not toks:
+        return None
+    i = 0
+
+    def atom() -> tuple[float, tuple[int, ...]] | None:
+        nonlocal i
+        if i >= len(toks):
+            return None
+        tok = toks[i]
+        i += 1
+        if tok == "(":
+            inner = expr()
+            if inner is None or i >= len(toks) or toks[i] != ")":
+                return None
+            i += 1
+            base = inner
+        elif tok in _FAST_UNITS:
+            base = _FAST_UNITS[tok]
+        else:
+            return None
+        if i < len(toks) and toks[i] in ("^", "**"):
+            if i + 1 >= len(toks):
+                return None
+            try:
+                k = int(toks[i + 1])
+            except ValueError:
+                return None
+            i += 2
+            base = (base[0] ** k, tuple(d * k for d in base[1]))
+        return base
+
+    def expr() -> tuple[float, tuple[int, ...]] | None:
+        nonlocal i
+        left = atom()
+        while left is not None and i < len(toks) and toks[i] in ("*", "/"):
+            op = toks[i]
+            i += 1
+            right = atom()
+            if right is None:
+                return None
+            sign = 1 if op == "*" else -1
+            left = (left[0] * right[0] if sign > 0 else left[0] / right[0],
+                    tuple(a + sign * b for a, b in zip(left[1], right[1], strict=True)))
+        return left
+
+    out = expr()
+    return out if out is not None and i == len(toks) else None
+
+
 def _convert(value: float, unit: str, target: str, param: str | None, what: str) -> float:
     out = _convert_any(value, unit, target, param, what)
     if not math.isfinite(out):
@@ -195,9 +291,19 @@ def _convert(value: float, unit: str, target: str, param: str | None, what: str)
 
 
 def _convert_any(value: float, unit: str, target: str, param: str | None, what: str) -> float:
-    fast = _FAST.get((_normalise_unit(unit), target))
+    u = _normalise_unit(unit)
+    fast = _FAST.get((u, target))
     if fast is not None:
         return value * fast
+    if u == target and _fast_unit(u) is not None:
+        return value
+    a, b = _fast_unit(u), _fast_unit(target)
+    if a is not None and b is not None:
+        if a[1] != b[1]:
+            raise InputError(
+                f"{what} {value:g} {unit} has the wrong dimension: expected something convertible to {target}",
+                param=param)
+        return value * (a[0] / b[0])
     ureg = _ureg()
     import pint
 
@@ -486,12 +592,17 @@ def mass_flow(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFA
         raise InputError(
             f"{param or what} {value!r} has no unit: write e.g. '{num:g} g/s', '{num:g} L/min ANR', "
             f"'{num:g} Nm3/h' or '{num:g} scfm'", param=param)
-    ureg = _ureg()
-    try:
-        dim = ureg.Quantity(1.0, _normalise_unit(unit)).dimensionality
-    except Exception:
-        raise InputError(f"unknown unit {unit!r} in {param or what} {value!r}", param=param) from None
-    if dim == ureg.Quantity(1.0, "kg/s").dimensionality:
+    fu = _fast_unit(_normalise_unit(unit))
+    if fu is not None:
+        is_mass_flow = fu[1] == (0, 1, -1, 0)
+    else:
+        ureg = _ureg()
+        try:
+            dim = ureg.Quantity(1.0, _normalise_unit(unit)).dimensionality
+        except Exception:
+            raise InputError(f"unknown unit {unit!r} in {param or what} {value!r}", param=param) from None
+        is_mass_flow = dim == ureg.Quantity(1.0, "kg/s").dimensionality
+    if is_mass_flow:
         if tag:
             raise InputError(f"{param or what} {value!r}: a mass flow has no reference state", param=param)
         return quantity(f"{num} {unit}", "kg/s", param, what=what, nonnegative=nonnegative)

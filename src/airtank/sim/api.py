@@ -222,7 +222,7 @@ def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
     """Times of the interior extrema of each tank's gas temperature, located on the
     solver's dense output (bounded Brent between the neighbours of a sampled extremum), so
     that the reported T_min/T_max are the run's, not the nearest sample's."""
-    from scipy.optimize import minimize_scalar
+    from ._ode import minimize_bounded  # SciPy's bounded Brent without importing SciPy (issue 13)
 
     if model.tm.fixed_T and not model.tm.needs_n:
         return np.empty(0)
@@ -245,8 +245,7 @@ def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
             def f(t: float, i: int = i, sign: float = sign) -> float:
                 return sign * model.tank_state(raw.sol(t), i)[1]
 
-            r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-10 * (b - a) + 1e-300})
-            out.append(float(r.x))
+            out.append(minimize_bounded(f, (a, b), xatol=1e-10 * (b - a) + 1e-300))
     return np.asarray(out)
 
 

@@ -406,7 +406,7 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
         tau: float = 1.0) -> RawRun:
     """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
     rate below 1e-9 per time scale ``tau`` [s])."""
-    from scipy.integrate import solve_ivp
+    from ._ode import solver_for
 
     model = Model(net)
     y0 = model.y0()
@@ -469,8 +469,8 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
             return model.rhs(t, y)
 
         model.calls = 0
-        try:
-            sol = solve_ivp(fun, (0.0, t_max), y0, method=method, rtol=max(rtol, 1e-12),
+        try:  # (DOP853 is SciPy's, ported to NumPy: a plain run imports no SciPy, issue 13)
+            sol = solver_for(method)(fun, (0.0, t_max), y0, method=method, rtol=max(rtol, 1e-12),
                             atol=atol, dense_output=True, events=events, max_step=max_step)
         except _TooStiff:
             sol = None

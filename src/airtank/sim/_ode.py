@@ -336,7 +336,7 @@ def solve_ivp(fun: Callable[[float, np.ndarray], Any], t_span: tuple[float, floa
     by :func:`brentq`.  Exceptions raised by ``fun`` propagate.
 
     >>> r = solve_ivp(lambda t, y: -y, (0.0, 1.0), [1.0], rtol=1e-10, atol=1e-12)
-    >>> abs(r.y[0, -1] - math.exp(-1.0)) < 1e-9
+    >>> bool(abs(r.y[0, -1] - math.exp(-1.0)) < 1e-9)
     True
     """
     if method != "DOP853" or not dense_output:

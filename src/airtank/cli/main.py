@@ -13,6 +13,7 @@ import importlib
 import sys
 import warnings
 from collections.abc import Sequence
+from typing import Any
 
 import typer
 
@@ -30,8 +31,78 @@ _TOPICS = (
     "_web",  # serve (issue 9)
 )
 
+#: command (or command group) -> the topic module that registers it.  ``airtank CMD ...``
+#: imports only CMD's topic (issue 13: a fast start); a command missing here still works
+#: (every topic is imported to find it), and ``tests/test_cold_start.py`` asks for its line.
+_COMMANDS: dict[str, str] = {
+    "discharge": "_engine", "charge": "_engine", "both": "_engine", "transfer": "_engine",
+    "flow": "_engine", "convert": "_engine",
+    "indicators": "_calc", "savings": "_calc", "cylinder": "_calc", "size": "_calc", "leak": "_calc",
+    "energy": "_calc",
+    "fit": "_measure",
+    "vehicle": "_vehicle",
+    "system": "_system",
+    "brake": "_apps", "recovery": "_apps", "caes": "_apps",
+    "sweep": "_sweep",
+    "check": "_cases", "run": "_cases", "cli-reference": "_cases",
+    "serve": "_web",
+}
 
-def build_app() -> typer.Typer:
+
+def _plain_coercion() -> None:
+    """Read plain ``str`` options (and ``bool`` flags) without pydantic.
+
+    typer >= 0.2x coerces every parameter value through a pydantic ``TypeAdapter``: the
+    first option of a command costs 0.1-0.2 s of CPU to import pydantic and build the
+    adapters (issue 13: ``airtank CMD --help`` <= 0.25 s).  Almost every airtank option is a
+    ``str`` that the units layer reads; for those a value that is already a ``str`` (as
+    every command-line value is) is returned unchanged, which is what the adapter does, and
+    any other value (and every other annotation) goes to typer's own coercion.  With a typer
+    that has no such internals this does nothing.
+    """
+    try:
+        from typer import _coercion, core
+
+        base = _coercion.RuntimeParam
+        typer_build = core.build_runtime_param
+    except (ImportError, AttributeError):  # pragma: no cover - another typer
+        return
+    if getattr(typer_build, "airtank_plain", False):
+        return
+    simple = {str: str, bool: bool}
+
+    class _Plain(base):  # type: ignore[misc, valid-type]
+        def _coerce_value(self, value: Any, param: Any, ctx: Any) -> Any:
+            if type(value) is simple[self.annotation]:
+                return value
+            return typer_build(_coercion.resolve_type_descriptor(self.annotation, self.parameter_info)) \
+                ._coerce_value(value, param=param, ctx=ctx)
+
+    def build(descriptor: Any) -> Any:
+        info = descriptor.parameter_info
+        if (descriptor.annotation in simple and descriptor.file_annotation is None
+                and getattr(info, "parser", None) is None and not descriptor.is_choice):
+            return _Plain(parameter_info=info, annotation=descriptor.annotation)
+        return typer_build(descriptor)
+
+    build.airtank_plain = True  # type: ignore[attr-defined]
+    core.build_runtime_param = build
+
+
+def _command_of(args: Sequence[str]) -> str | None:
+    """The command a command line names (its first word that is not an option), or None."""
+    for a in args:
+        if a == "--":
+            return None
+        if not a.startswith("-"):
+            return a
+    return None
+
+
+def build_app(command: str | None = None) -> typer.Typer:
+    """The ``airtank`` app with every command, or (``command`` given and known in
+    :data:`_COMMANDS`) with just that command's topic, which is all a run or its ``--help``
+    needs."""
     app = typer.Typer(
         name="airtank",
         help="Compressed-air receiver tanks: valve-tank-valve engine, calculators, "
@@ -40,6 +111,7 @@ def build_app() -> typer.Typer:
         no_args_is_help=True,
         add_completion=False,
         pretty_exceptions_enable=False,
+        rich_markup_mode=None,  # plain help: rich's panels cost 0.1-0.25 s of CPU (issue 13)
         context_settings={"help_option_names": ["-h", "--help"]},
     )
 
@@ -57,7 +129,8 @@ def build_app() -> typer.Typer:
             typer.echo(ctx.get_help())
             raise typer.Exit(0)
 
-    for name in _TOPICS:
+    topic = _COMMANDS.get(command or "")
+    for name in _TOPICS if topic is None or topic not in _TOPICS else (topic,):
         try:
             mod = importlib.import_module(f"airtank.cli.{name}")
         except ModuleNotFoundError as exc:
@@ -115,8 +188,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None = None) -> int:
-    app = build_app()
     args = list(sys.argv[1:] if argv is None else argv)
+    _plain_coercion()
+    app = build_app(_command_of(args))
     try:
         rv = app(args=args, prog_name="airtank", standalone_mode=False)
     except AirtankError as exc:

@@ -42,6 +42,7 @@ import importlib
 import importlib.util
 import re
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -363,8 +364,12 @@ def loads_case(text: str, name: str = "case.toml", files: dict[str, bytes] | Non
     return parse_case(data, source=name, text=text, files=files)
 
 
-def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:
-    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result."""
+def run_case(case: Case | str | Path | dict[str, Any], *,
+             progress: Callable[[float], None] | None = None) -> CaseResult:
+    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result.
+
+    ``progress`` is called with the completed fraction (0..1) of an engine case's steps
+    before each step (the CLI's progress bar)."""
     from .. import __version__
 
     if isinstance(case, str | Path):
@@ -376,7 +381,7 @@ def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:
         if KINDS[case.kind] == "engine":
             from .engine import run_plan
 
-            res = run_plan(case.plan)
+            res = run_plan(case.plan, None if progress is None else (lambda k, n, _name: progress(k / n)))
         else:
             res = case.plan.run()
     except AirtankError as exc:

@@ -6,7 +6,7 @@ from typing import Any
 
 import typer
 
-from airtank.cli._common import emit_json
+from airtank.cli._common import emit_json, progress_bar
 
 _JSON = typer.Option(False, "--json", help="Print one JSON object instead of the human summary.")
 
@@ -85,7 +85,8 @@ def register(app: typer.Typer) -> None:
 
         c = _load(case)
         try:
-            res = run_case(c)
+            with progress_bar(True, "running the case", as_json=json_) as bar:
+                res = run_case(c, progress=bar)
             if no_report:
                 from airtank.report import results_json, series_csv
 

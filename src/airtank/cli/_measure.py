@@ -16,7 +16,7 @@ from typing import Any
 import typer
 
 from airtank import params
-from airtank.cli._common import emit_json, emit_table
+from airtank.cli._common import emit_json, emit_table, progress_bar
 
 _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key, _ci = [low, high]).")
 _PLOT = typer.Option(None, "--plot", help="Write data, fit and residuals to this .html file.")
@@ -103,11 +103,14 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """C, b (and m) of a component from a tank discharge or charge record (ISO 6358-2 tank method)."""
         from airtank.measure import fits
+        from airtank.measure.fitting import reporting
 
-        r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=_shared("T_supply", T_supply), thermal=thermal, n=n, b=b,
-                      m=m, fit_m=fit_m, T0=_shared("T0", T0), vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
-                      fluid=_shared("fluid", fluid), gas=gas, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
-                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
+        with progress_bar(bootstrap > 0, "bootstrap refits", as_json=json_out) as bar, reporting(bar):
+            r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=_shared("T_supply", T_supply), thermal=thermal, n=n, b=b,
+                          m=m, fit_m=fit_m, T0=_shared("T0", T0), vessel=vessel, t_start=t_start, t_end=t_end,
+                          bootstrap=bootstrap, fluid=_shared("fluid", fluid), gas=gas, time_col=time_col, p_col=p_col,
+                          T_col=T_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm),
+                          sheet=sheet)
         v = r.values
         rows = [("C", _fmt_ci(v["C_m3_s_Pa"], v["C_m3_s_Pa_ci"], 1e8, "dm³/(s·bar)")),
                 ("b", _fmt_ci(v["b"], None if v["b_fixed"] else v["b_ci"]) + (" (fixed)" if v["b_fixed"] else "")),

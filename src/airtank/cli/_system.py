@@ -17,7 +17,7 @@ from typing import Any
 
 import typer
 
-from airtank.cli._common import emit_json, emit_table
+from airtank.cli._common import emit_json, emit_table, progress_bar
 
 
 def register(app: typer.Typer) -> None:
@@ -55,14 +55,10 @@ def register(app: typer.Typer) -> None:
         if volumes is not None:
             vols = [units.quantity(v.strip(), "m^3", "volumes", positive=True)
                     for v in volumes.split(",") if v.strip()]
-        bar = _LazyBar() if progress and not as_json and _stderr_is_terminal() else None
-        try:
+        with progress_bar(progress, "simulating", as_json=as_json) as bar:
             res = simulate(sc, study=vols is None, progress=bar)
             if vols:
                 res.volume_study = volume_study(sc, vols, progress=bar)
-        finally:
-            if bar is not None:
-                bar.close()
         if csv is not None:
             _write_output(res.to_csv, csv, "csv")
         if plot is not None:
@@ -127,56 +123,6 @@ def _write_output(write: Any, path: Any, param: str) -> None:
 
         raise InputError(f"cannot write {str(path)!r}: {exc.strerror or exc}; give a file in an existing, "
                          "writable directory", param=param) from None
-
-
-def _stderr_is_terminal() -> bool:
-    import sys
-
-    try:
-        return sys.stderr.isatty()
-    except (AttributeError, ValueError):
-        return False
-
-
-class _LazyBar:
-    """A progress callback (completed fraction 0..1) that shows a rich bar on stderr only
-    once the work has taken ``delay`` seconds and is not nearly done: a run that answers at
-    once prints nothing and does not import rich."""
-
-    def __init__(self, delay: float = 1.0, console: Any = None) -> None:
-        import time
-
-        self._clock = time.perf_counter
-        self._t0 = self._clock()
-        self.delay = delay
-        self.console = console
-        self.bar: Any = None
-        self.task: Any = None
-
-    def __call__(self, f: float) -> None:
-        if self.bar is None:
-            if f >= 0.9 or self._clock() - self._t0 < self.delay:
-                return
-            from rich.console import Console
-            from rich.progress import (
-                BarColumn,
-                Progress,
-                TextColumn,
-                TimeElapsedColumn,
-                TimeRemainingColumn,
-            )
-
-            self.bar = Progress(TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                                TimeElapsedColumn(), TimeRemainingColumn(),
-                                console=self.console or Console(stderr=True), transient=True)
-            self.bar.start()
-            self.task = self.bar.add_task("sim", total=1.0)
-        self.bar.update(self.task, completed=min(max(f, 0.0), 1.0))
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.stop()
-            self.bar = None
 
 
 def _print_human(d: dict[str, Any]) -> None:

@@ -31,7 +31,9 @@ refits.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -39,7 +41,30 @@ import numpy as np
 
 from ..errors import ConvergenceError
 
-__all__ = ["LSQResult", "least_squares_ci"]
+__all__ = ["LSQResult", "least_squares_ci", "reporting"]
+
+#: the progress callback of the fits run in this context (see :func:`reporting`)
+_PROGRESS: ContextVar[Callable[[float], None] | None] = ContextVar("airtank_fit_progress", default=None)
+
+
+@contextmanager
+def reporting(progress: Callable[[float], None] | None) -> Iterator[None]:
+    """Within the block, the bootstrap of every :func:`least_squares_ci` that is not given a
+    ``progress`` of its own reports its completed fraction (0..1) to ``progress``: how the
+    CLI shows a progress bar for a fit reached through the case layer.
+
+    >>> seen = []
+    >>> with reporting(seen.append):
+    ...     _ = least_squares_ci(lambda x: x - np.arange(30.0) % 3, [0.5], names=["a"], lower=[-9],
+    ...                          upper=[9], bootstrap=10)
+    >>> len(seen), seen[-1]
+    (10, 1.0)
+    """
+    token = _PROGRESS.set(progress)
+    try:
+        yield
+    finally:
+        _PROGRESS.reset(token)
 
 
 @dataclass
@@ -79,6 +104,7 @@ def least_squares_ci(
     bootstrap: int = 0,
     seed: int = 0,
     rel_ident: float = 1.0,
+    progress: Callable[[float], None] | None = None,
 ) -> LSQResult:
     """Fit ``fun(x) -> residuals`` and give each parameter a ``level`` confidence interval.
 
@@ -92,6 +118,8 @@ def least_squares_ci(
     bootstrap : number of moving-block bootstrap refits (0 = Jacobian interval)
     rel_ident : a parameter whose half-interval exceeds ``rel_ident`` × |value| (or its
         bound range) is flagged as not identified
+    progress : called with the completed fraction of the bootstrap (0..1) after each refit
+        (default: the callback of an enclosing :func:`reporting`, else none)
     """
     from scipy import optimize, stats
 
@@ -168,7 +196,10 @@ def least_squares_ci(
         L = max(int(np.ceil(n ** (1 / 3))), 1)
         L = max(L, int(np.ceil(1 / (1 - rho))) if rho > 0 else L)
         samples = []
-        for _ in range(bootstrap):
+        report = progress if progress is not None else _PROGRESS.get()
+        for i_boot in range(bootstrap):
+            if report is not None and i_boot:
+                report(i_boot / bootstrap)
             starts = rng.integers(0, max(n - L, 1), size=int(np.ceil(n / L)))
             eb = -np.concatenate([f0[s:s + L] for s in starts])[:n]  # resampled data - model
             eb = eb - eb.mean()
@@ -183,6 +214,8 @@ def least_squares_ci(
                 samples.append(to_x(sb.x))
             except ValueError:
                 continue
+        if report is not None:
+            report(1.0)
         if len(samples) >= 10:
             S = np.array(samples)
             q = 100 * (0.5 - level / 2), 100 * (0.5 + level / 2)

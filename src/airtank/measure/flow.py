@@ -35,6 +35,7 @@ samples).  Confidence intervals: :func:`airtank.measure.fitting.least_squares_ci
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -153,7 +154,8 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
              thermal: Any = "isothermal", n: Any = None, b: Any = None, m: Any = None,
              fit_m: bool = False, T0: Any = None, vessel: Any = None, t_start: Any = None,
              t_end: Any = None, level: float = 0.95, bootstrap: int = 0, fluid: str = "air",
-             h_out: float = 5.0, gas: str = "ideal") -> FitResult:
+             h_out: float = 5.0, gas: str = "ideal",
+             progress: Callable[[float], None] | None = None) -> FitResult:
     """Identify C, b (and m) of a component from a tank discharge or charge record.
 
     Parameters
@@ -173,6 +175,8 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
     level : confidence level of the intervals
     bootstrap : number of block-bootstrap refits instead of the Jacobian interval
     gas : "ideal" or "real" (CoolProp HEOS; with thermal "measured" or "heat-transfer")
+    progress : called with the completed fraction (0..1) of the bootstrap refits (the CLI's
+        progress bar; default: that of an enclosing :func:`airtank.measure.fitting.reporting`)
 
     Returns
     -------
@@ -407,7 +411,7 @@ def fit_flow(log: Log, volume: Any, *, back: Any = None, supply: Any = None, T_s
         assert best is not None
         x0 = [best.x[k] for k in names]
     fit = least_squares_ci(resid, x0, names=names, lower=lo, upper=hi, log=logs, level=level,
-                           bootstrap=bootstrap)
+                           bootstrap=bootstrap, progress=progress)
     C, bb, mm, p0f = unpack(np.array([fit.x[k] for k in names]))
     warnings.extend(fit.warnings)
     pfit = model(np.array([fit.x[k] for k in names]))

@@ -33,31 +33,50 @@ from __future__ import annotations
 import math
 import re
 import tokenize
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
 from .constants import (
+    P_ANR,
     P_ATM_DEFAULT,
+    P_CAGI,
+    P_ISO1217,
     P_NORMAL,
     P_SCF,
+    P_US60,
     PSI,
     R_AIR,
     RHO_ANR,
     RHO_NORMAL,
     RHO_SCF,
     T_AMB_DEFAULT,
+    T_ANR,
+    T_CAGI,
+    T_ISO1217,
+    T_NORMAL,
+    T_SCF,
+    T_US60,
     T_ZERO_C,
 )
 from .errors import InputError
 
 __all__ = [
+    "REFERENCE_STATES",
+    "ReferenceState",
     "air_mass",
+    "current_notes",
     "format_pressure",
     "mass_flow",
+    "noting",
     "parse_number_unit",
     "pressure",
     "pressure_difference",
     "quantity",
+    "reference_density",
     "temperature",
     "temperature_difference",
 ]
@@ -528,46 +547,169 @@ def temperature_difference(value: Any, param: str | None = None) -> float:
 
 
 # --- free air ------------------------------------------------------------------------
-_REF_TOKENS = re.compile(r"\s*(\(ANR\)|ANR|\(normal\)|normal|\(FAD\)|FAD|free|\(free\)|\(n\))\s*$", re.I)
+@dataclass(frozen=True)
+class ReferenceState:
+    """A named reference state of free air: a volume "at" it is a mass (``rho`` × volume)."""
+
+    name: str
+    p_Pa: float
+    T_K: float
+    rh: float  #: relative humidity (0 = dry)
+    rho: float  #: density [kg/m³]
+    label: str  #: what the assumptions print
+    source: str
+
+
+def _dry(p: float, T: float) -> float:
+    return p / (R_AIR * T)
+
+
+#: the named reference states (docs/units.md has the table).  ``scf``/``scfm`` without a
+#: name are ``us68``, ``Nm3``/``Nl`` are ``din1343``, ``ANR`` is ``anr``.
+REFERENCE_STATES: dict[str, ReferenceState] = {s.name: s for s in (
+    ReferenceState("anr", P_ANR, T_ANR, 0.65, RHO_ANR, "ANR (ISO 8778): 100 kPa, 20 °C, 65 % RH, 1.185 kg/m³",
+                   "ISO 8778:2003; the reference of ISO 6358 flows"),
+    ReferenceState("iso1217", P_ISO1217, T_ISO1217, 0.0, _dry(P_ISO1217, T_ISO1217),
+                   "ISO 1217 standard inlet: 100 kPa, 20 °C, dry", "ISO 1217:2009 Annex C (compressor FAD)"),
+    ReferenceState("din1343", P_NORMAL, T_NORMAL, 0.0, RHO_NORMAL, "normal (DIN 1343): 101.325 kPa, 0 °C, dry",
+                   "DIN 1343:1990; Nm³, kWh/Nm³"),
+    ReferenceState("cagi", P_CAGI, T_CAGI, 0.0, _dry(P_CAGI, T_CAGI), "CAGI: 14.5 psia, 68 °F, 0 % RH",
+                   "CAGI performance data sheets (ISO 1217 in US units)"),
+    ReferenceState("us68", P_SCF, T_SCF, 0.0, RHO_SCF, "US standard: 14.7 psia, 68 °F, dry",
+                   "US audit practice (the default of scf/scfm here)"),
+    ReferenceState("us60", P_US60, T_US60, 0.0, _dry(P_US60, T_US60), "US standard at 60 °F: 14.696 psia, 60 °F, dry",
+                   "ANSI/API standard conditions (US gas industry)"),
+)}
+_STATE_ALIASES = {"normal": "din1343", "n": "din1343", "iso8778": "anr", "scf": "us68", "standard": "us68"}
+_SITE = ("fad", "free")  # free air at the site: p_atm and T_amb
+_STATE_NAMES = (*REFERENCE_STATES, *_STATE_ALIASES, *_SITE)
+_REF_TOKENS = re.compile(r"\s*(?:\((?P<p>[A-Za-z0-9]+)\)|\b(?P<w>ANR|anr|normal|FAD|fad|free))\s*$")
+
+#: the reference states read in this context, as text for ``assumptions`` (see :func:`noting`)
+_NOTES: ContextVar[list[str] | None] = ContextVar("airtank_unit_notes", default=None)
+
+
+@contextmanager
+def noting() -> Iterator[list[str]]:
+    """Within the block, every free-air volume read (``100 scfm``, ``5 Nm3/h``, ``100 acfm @
+    7 bar(g), 35 degC``) adds one line to the yielded list saying which reference state and
+    density it was read at: the CLI prints them among the ``assumptions``.
+
+    >>> with noting() as notes:
+    ...     _ = mass_flow("100 scfm (cagi)")
+    >>> notes
+    ["'100 scfm (cagi)' read at CAGI: 14.5 psia, 68 °F, 0 % RH (1.1881 kg/m³)"]
+    """
+    notes: list[str] = []
+    token = _NOTES.set(notes)
+    try:
+        yield notes
+    finally:
+        _NOTES.reset(token)
+
+
+def current_notes() -> list[str]:
+    """The notes of the enclosing :func:`noting` block (empty outside one)."""
+    return list(_NOTES.get() or [])
+
+
+def _note(text: str) -> None:
+    notes = _NOTES.get()
+    if notes is not None and text not in notes:
+        notes.append(text)
+
+
+def _state(tag: str, param: str | None) -> ReferenceState | None:
+    """The named state of a tag (None: free air at the site)."""
+    t = tag.lower().strip("()")
+    t = _STATE_ALIASES.get(t, t)
+    if t in _SITE:
+        return None
+    if t not in REFERENCE_STATES:
+        raise InputError(f"unknown reference state {tag!r}: use {', '.join(REFERENCE_STATES)}, normal or FAD "
+                         "(docs/units.md)", param=param)
+    return REFERENCE_STATES[t]
 
 
 def _reference_density(tag: str, p_atm: float, T_amb: float) -> float:
-    tag = tag.lower().strip("()")
-    if tag == "anr":
-        return RHO_ANR
-    if tag in ("normal", "n"):
-        return RHO_NORMAL
-    if tag in ("scf", "standard"):
-        return RHO_SCF
-    return p_atm / (R_AIR * T_amb)  # FAD / free air at the site
+    st = _state(tag, None)
+    return _dry(p_atm, T_amb) if st is None else st.rho  # FAD / free air at the site
 
 
-def _split_reference(text: str, param: str | None) -> tuple[float, str, str | None]:
-    num, unit = parse_number_unit(text, param)
+def _actual(cond: str, text: str, param: str | None, p_atm: float) -> tuple[float, float]:
+    parts = [c.strip() for c in cond.split(",")]
+    if len(parts) != 2 or not all(parts):
+        raise InputError(f"{text!r}: give the actual conditions after '@' as a pressure and a temperature, "
+                         f"e.g. '@ 7 bar(g), 35 degC'", param=param)
+    return pressure(parts[0], param, p_atm=p_atm, what="actual pressure"), temperature(parts[1], param)
+
+
+def _split_reference(text: str, param: str | None, p_atm: float = P_ATM_DEFAULT,
+                     T_amb: float = T_AMB_DEFAULT) -> tuple[float, str, float | None, str | None]:
+    """``(number, volume unit, density [kg/m³] or None, what the density is)`` of a free-air
+    text; density None: no reference state (a mass, or a volume that lacks one)."""
+    head, at, cond = str(text).partition("@")
+    num, unit = parse_number_unit(head, param)
     u = unit.strip()
     tag: str | None = None
     m = _REF_TOKENS.search(u)
-    if m:
-        tag = m.group(1)
+    if m and (m.group("w") or m.group("p").lower() in _STATE_NAMES):
+        tag = m.group("w") or m.group("p")
         u = u[: m.start()].strip()
-    # Nm3/h, Nm^3/min, Nl/min, NL/min
+    elif m and _fast_unit(_normalise_unit(u[: m.start()])) is not None:
+        _state(m.group("p"), param)  # '1 m3/min (foo)': says which names there are
+    kind: str | None = None  # "normal", "standard", "actual", "inlet"
     m2 = re.match(r"^N(m3|m\^3|l|L|dm3|dm\^3)(.*)$", u)
     if m2:
-        if tag is not None:
-            raise InputError(f"{text!r} names two reference states (N… is normal and {tag}): keep one",
-                             param=param)
-        tag = "normal"
-        u = m2.group(1) + m2.group(2)
-    m3 = re.match(r"^s(cfm|cfh|cf|cfs)$", u)
+        kind, u = "normal", m2.group(1) + m2.group(2)
+    m3 = re.match(r"^([sai])(cfm|cfh|cf|cfs)$", u)
     if m3:
-        if tag is not None:
-            raise InputError(f"{text!r} names two reference states (s… is US standard and {tag}): keep one",
-                             param=param)
-        tag = "scf"
-        u = {"cfm": "ft^3/min", "cfh": "ft^3/hour", "cf": "ft^3", "cfs": "ft^3/s"}[m3.group(1)]
+        kind = {"s": "standard", "a": "actual", "i": "inlet"}[m3.group(1)]
+        u = {"cfm": "ft^3/min", "cfh": "ft^3/hour", "cf": "ft^3", "cfs": "ft^3/s"}[m3.group(2)]
     if u in ("sL/min", "slpm", "SLPM"):
+        if tag is not None:
+            raise InputError(f"{text!r} names two reference states ({u} is ANR and {tag}): keep one", param=param)
         tag, u = "anr", "L/min"
-    return num, u, tag
+    shown = str(text).strip()
+    if at:
+        if tag is not None or kind in ("normal", "standard"):
+            raise InputError(f"{shown!r}: a standard or normal volume has fixed conditions; '@ p, T' is for an "
+                             "actual volume: write e.g. '100 acfm @ 7 bar(g), 35 degC' or '100 scfm (cagi)'",
+                             param=param)
+        p, T = _actual(cond, shown, param, p_atm)
+        what = "inlet" if kind == "inlet" else "actual"
+        _note(f"{shown!r} read at the {what} conditions {p / 1e5:.6g} bar(a), {T - T_ZERO_C:.4g} °C, dry air "
+              f"(ideal gas, {_dry(p, T):.5g} kg/m³)")
+        return num, u, _dry(p, T), what
+    if kind == "actual":
+        raise InputError(f"{shown!r}: acfm is a flow at the actual conditions: give their pressure and temperature, "
+                         f"e.g. '{num:g} {unit.strip()} @ 7 bar(g), 35 degC'", param=param)
+    if kind == "inlet":
+        if tag is not None:
+            raise InputError(f"{shown!r}: icfm is at the inlet conditions; write '@ p, T' for others", param=param)
+        _note(f"{shown!r} read at the inlet conditions of the site, {p_atm / 1e5:.6g} bar(a), "
+              f"{T_amb - T_ZERO_C:.4g} °C, dry air ({_dry(p_atm, T_amb):.5g} kg/m³; give others as '@ p, T')")
+        return num, u, _dry(p_atm, T_amb), "inlet"
+    if kind == "normal":
+        if tag is not None and _state(tag, param) is not REFERENCE_STATES["din1343"]:
+            raise InputError(f"{shown!r} names two reference states (N… is normal and {tag}): keep one", param=param)
+        tag = "din1343"
+    if kind == "standard":
+        if tag is None:
+            tag = "us68"
+        elif _state(tag, param) is None or _state(tag, param) in (REFERENCE_STATES["din1343"],
+                                                                  REFERENCE_STATES["anr"]):
+            raise InputError(f"{shown!r} names two reference states (s… is US standard and {tag}): keep one, or "
+                             "name the standard: (cagi), (us68), (us60), (iso1217)", param=param)
+    if tag is None:
+        return num, u, None, None
+    st = _state(tag, param)
+    if st is None:
+        _note(f"{shown!r} read as free air at the site, {p_atm / 1e5:.6g} bar(a), {T_amb - T_ZERO_C:.4g} °C, dry "
+              f"({_dry(p_atm, T_amb):.5g} kg/m³)")
+        return num, u, _dry(p_atm, T_amb), "fad"
+    _note(f"{shown!r} read at {st.label}" + ("" if "kg/m³" in st.label else f" ({st.rho:.5g} kg/m³)"))
+    return num, u, st.rho, st.name
 
 
 def mass_flow(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFAULT,
@@ -587,7 +729,7 @@ def mass_flow(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFA
     """
     if not isinstance(value, str):
         return quantity(value, "kg/s", param, what=what, nonnegative=nonnegative)
-    num, unit, tag = _split_reference(value, param)
+    num, unit, rho, tag = _split_reference(value, param, p_atm, T_amb)
     if not unit:
         raise InputError(
             f"{param or what} {value!r} has no unit: write e.g. '{num:g} g/s', '{num:g} L/min ANR', "
@@ -613,7 +755,8 @@ def mass_flow(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFA
             param=param,
         )
     qv = quantity(f"{num} {unit}", "m^3/s", param, what=what, nonnegative=nonnegative)
-    return qv * _reference_density(tag, p_atm, T_amb)
+    assert rho is not None
+    return qv * rho
 
 
 def air_mass(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFAULT,
@@ -625,25 +768,29 @@ def air_mass(value: Any, param: str | None = None, *, p_atm: float = P_ATM_DEFAU
     """
     if not isinstance(value, str):
         return quantity(value, "kg", param, what=what, nonnegative=True)
-    num, unit, tag = _split_reference(value, param)
+    num, unit, rho, _tag = _split_reference(value, param, p_atm, T_amb)
     if not unit:
         raise InputError(f"{param or what} {value!r} has no unit: write e.g. '{num:g} kg', '{num:g} m3 FAD' "
                          f"or '{num:g} Nm3'", param=param)
-    if tag is None:
+    if rho is None:
         return quantity(f"{num} {unit}", "kg", param, what=what, nonnegative=True)
     V = quantity(f"{num} {unit}", "m^3", param, what=what, nonnegative=True)
-    return V * _reference_density(tag, p_atm, T_amb)
+    return V * rho
 
 
 def reference_density(state: str, *, p_atm: float = P_ATM_DEFAULT, T_amb: float = T_AMB_DEFAULT) -> float:
-    """Density [kg/m³] of free air at a named reference state (anr, normal, scf, fad).
+    """Density [kg/m³] of free air at a named reference state (:data:`REFERENCE_STATES`:
+    anr, iso1217, din1343 or normal, cagi, us68 or scf, us60; fad: the site's p_atm, T_amb).
 
     >>> reference_density("anr")
     1.185
+    >>> round(reference_density("cagi"), 4)
+    1.1881
     """
     s = state.lower()
-    if s not in ("anr", "normal", "scf", "fad", "free"):
-        raise InputError(f"unknown reference state {state!r}: use anr, normal, scf or fad", param="reference")
+    if s not in _STATE_NAMES:
+        raise InputError(f"unknown reference state {state!r}: use {', '.join(REFERENCE_STATES)}, normal, scf "
+                         "or fad", param="reference")
     return _reference_density(s, p_atm, T_amb)
 
 

@@ -126,8 +126,15 @@ class Calculator:
         return getattr(importlib.import_module("airtank.calc.solve"), self.function)  # type: ignore[no-any-return]
 
     def run(self, **options: Any) -> dict[str, Any]:
-        """Compute: keywords as the function takes them (text with units, or None)."""
-        data = self.load()(**options)
+        """Compute: keywords as the function takes them (text with units, or None).  The
+        reference state of each free-air volume read is added to ``assumptions``."""
+        from airtank.units import noting
+
+        with noting() as notes:
+            data = self.load()(**options)
+        if notes and isinstance(data, dict):
+            have = data.get("assumptions") or []
+            data["assumptions"] = [*have, *(n for n in notes if n not in have)]
         _bounds(data, self.path, [o for o in self.options if options.get(o.name) is not None])
         return data
 

@@ -16,17 +16,39 @@ from airtank._json import dumps_one, to_jsonable
 __all__ = ["LazyBar", "emit_json", "emit_table", "progress_bar", "stderr_is_terminal", "to_jsonable"]
 
 
+def _with_unit_notes(obj: Any) -> Any:
+    """``obj`` with the reference states of the free-air volumes read in this command
+    (:func:`airtank.units.noting`) among its ``assumptions``."""
+    from airtank.units import current_notes
+
+    notes = current_notes()
+    if not notes or not isinstance(obj, dict):
+        return obj
+    d = to_jsonable(obj)
+    have = d.get("assumptions")
+    if isinstance(have, list):
+        d["assumptions"] = [*have, *(n for n in notes if n not in have)]
+    elif have is None:
+        d["assumptions"] = notes
+    return d
+
+
 def emit_json(obj: Any) -> None:
-    """Print one JSON object on stdout."""
-    typer.echo(dumps_one(obj))
+    """Print one JSON object on stdout (with the reference states of the free-air units read
+    added to its ``assumptions``)."""
+    typer.echo(dumps_one(_with_unit_notes(obj)))
 
 
 def emit_table(title: str, rows: list[tuple[str, str]]) -> None:
-    """Print a two-column table of name/value with rich."""
+    """Print a two-column table of name/value with rich (and an ``assumed`` row for the
+    reference state of each free-air unit read)."""
     from rich.console import Console
 
     from airtank.report.text import table
+    from airtank.units import current_notes
 
+    shown = {v for _k, v in rows}
+    rows = [*rows, *(("assumed", n) for n in current_notes() if n not in shown)]
     Console().print(table(title, rows))
 
 

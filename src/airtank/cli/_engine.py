@@ -276,13 +276,53 @@ def register(app: typer.Typer) -> None:
 
             eq = ISO6358(orifice_C(comp.d, comp.cd), comp.b, note="nozzle as orifice, C = A cd K")
         C = float(eq.C)
+        given = {k: float(v) for k, v in getattr(comp, "source", {}).items() if k in ("cv", "kv")}
+        d = flow_factors(C / DM3_S_BAR, given)
         d = {"C_m3_s_Pa": C, "C_dm3_s_bar": C / DM3_S_BAR, "b": float(eq.b), "m": float(eq.m),
-             "S_m2": 5.0 * C / DM3_S_BAR * 1e-6, "cv_approx": C / DM3_S_BAR / 4.0,
-             "kv_approx": C / DM3_S_BAR / 4.78, "component": comp.to_dict(),
-             "note": "Cv and Kv are approximate (C ≈ 4.0 Cv, 4.78 Kv dm3/(s*bar))"}
+             "S_m2": 5.0 * C / DM3_S_BAR * 1e-6, **d, "component": comp.to_dict()}
         if json_:
             emit_json(d)
             return
-        emit_table("airtank convert", [("C", f"{d['C_dm3_s_bar']:.5g} dm3/(s*bar)"), ("b", f"{d['b']:.4g}"),
-                                       ("S", f"{d['S_m2'] * 1e6:.5g} mm2"), ("Cv ≈", f"{d['cv_approx']:.4g}"),
-                                       ("Kv ≈", f"{d['kv_approx']:.4g}"), ("note", d["note"])])
+        rows = [("C", f"{d['C_dm3_s_bar']:.5g} dm3/(s*bar)"), ("b", f"{d['b']:.4g}"),
+                ("S", f"{d['S_m2'] * 1e6:.5g} mm2"), ("Cv", f"{d['cv']:.4g}"), ("Kv", f"{d['kv']:.4g}"),
+                ("Cv, Kv from", d["cv_kv_basis"])]
+        if not given:
+            rows.append(("air-flow equivalents", f"Cv ≈ {d['cv_approx']:.4g} (C ≈ 4.0 Cv), "
+                                                 f"Kv ≈ {d['kv_approx']:.4g} (C ≈ 4.78 Kv)"))
+        rows.append(("note", d["note"]))
+        emit_table("airtank convert", rows)
+
+
+def flow_factors(C_dm3_s_bar: float, given: dict[str, float]) -> dict[str, Any]:
+    """Cv and Kv of a component of sonic conductance C [dm³/(s·bar)].
+
+    Cv and Kv are water-flow coefficients: one gives the other by the exact unit conversion
+    Cv = 1.156·Kv (:data:`airtank.constants.CV_PER_KV`).  ``given`` holds the one the
+    component was specified with (``{"kv": 1.0}``), which is then exact, and the other is its
+    conversion; otherwise both come from C through the air-flow approximation C ≈ 4.0·Cv
+    (REFERENCE.md §2).  ``cv_approx``/``kv_approx`` are the approximate air-flow equivalents
+    of C, C/4.0 and C/4.78 (MathWorks' gas-orifice conversions; they are not consistent with
+    each other: 4.78/4.0 = 1.195, not 1.156).
+
+    >>> d = flow_factors(4.78, {"kv": 1.0})
+    >>> round(d["kv"], 6), round(d["cv"], 5)
+    (1.0, 1.15609)
+    """
+    from airtank.constants import CV_PER_KV
+
+    out: dict[str, Any] = {"cv_approx": C_dm3_s_bar / 4.0, "kv_approx": C_dm3_s_bar / 4.78}
+    if "cv" in given:
+        cv, kv = given["cv"], given["cv"] / CV_PER_KV
+        basis = f"Cv = {cv:g} as given; Kv = Cv/{CV_PER_KV:.5g} (exact unit conversion)"
+    elif "kv" in given:
+        kv, cv = given["kv"], given["kv"] * CV_PER_KV
+        basis = f"Kv = {kv:g} as given; Cv = {CV_PER_KV:.5g}·Kv (exact unit conversion)"
+    else:
+        cv = C_dm3_s_bar / 4.0
+        kv = cv / CV_PER_KV
+        basis = f"C by the air-flow approximation C ≈ 4.0 Cv; Kv = Cv/{CV_PER_KV:.5g} (exact unit conversion)"
+    out.update(cv=cv, kv=kv, cv_kv_basis=basis,
+               note="Cv and Kv are water-flow coefficients: Cv = 1.156 Kv is exact; C from Cv or Kv (and "
+                    "Cv, Kv from C) are approximate air-flow equivalences (C ≈ 4.0 Cv, C ≈ 4.78 Kv dm3/(s*bar), "
+                    "b = 0.3): measure C and b (airtank fit flow) where it matters")
+    return out

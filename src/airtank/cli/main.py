@@ -191,8 +191,11 @@ def _main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     _plain_coercion()
     app = build_app(_command_of(args))
+    from airtank.units import noting
+
     try:
-        rv = app(args=args, prog_name="airtank", standalone_mode=False)
+        with noting():  # the reference states of free-air units, for the assumptions
+            rv = app(args=args, prog_name="airtank", standalone_mode=False)
     except AirtankError as exc:
         typer.echo(one_line(f"error: {_option_name(exc.param)}{exc.message}"), err=True)
         return 2

@@ -97,6 +97,7 @@ def calculator_rows(calc: Any, data: dict[str, Any], units: str = "si") -> list[
         if key == "cost_per_year" and cur and cur not in label:
             txt = f"{txt} {cur}"
         out.append((label, txt))
+    out += [("assumed", a) for a in data.get("assumptions") or [] if isinstance(a, str)]
     return out
 
 

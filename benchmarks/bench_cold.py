@@ -51,12 +51,16 @@ def cpu_of(cmd: list[str], env: dict[str, str]) -> float:
 
 
 def command_names(env: dict[str, str]) -> list[str]:
-    """Every command of the CLI, from the typer app itself (new commands are included)."""
-    code = ("import click, typer; from airtank.cli.main import build_app; "
-            "g = typer.main.get_group(build_app()); "
-            "print('\\n'.join(sorted(g.commands)))")
+    """Every command and sub-command of the CLI (``size general``), from the typer app itself
+    (new commands are included)."""
+    code = ("import typer; from airtank.cli.main import build_app\n"
+            "def walk(c, path):\n"
+            "    subs = getattr(c, 'commands', None) or {}\n"
+            "    if path: print(' '.join(path))\n"
+            "    for n in sorted(subs): walk(subs[n], [*path, n])\n"
+            "walk(typer.main.get_group(build_app()), [])\n")
     out = subprocess.run([PY, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
-    return [c for c in out.split() if c]
+    return [c for c in out.splitlines() if c.strip()]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -74,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     if not a.no_subcommands:
         for c in command_names(env):
-            cmds[f"airtank {c} --help"] = [PY, "-m", "airtank", c, "--help"]
+            cmds[f"airtank {c} --help"] = [PY, "-m", "airtank", *c.split(), "--help"]
     for cmd in cmds.values():  # warm-up: the file cache and the .pyc files
         cpu_of(cmd, env)
     runs: dict[str, list[float]] = {k: [] for k in cmds}

@@ -6,7 +6,7 @@ from typing import Any
 
 import typer
 
-from ._common import emit_json, emit_table
+from ._common import emit_json, emit_table, stderr_is_terminal
 
 _VARY = ("Grid axis NAME=START..STOP:N[:log] or NAME=A,B,C, e.g. 'volume=10..1000 L:20:log', "
          "'p0=5..10 bar(g):6', 'outlet.C=1..3 dm3/(s*bar):5', 'thermal=isothermal,adiabatic'. Repeat for a grid.")
@@ -31,7 +31,7 @@ def register(app: typer.Typer) -> None:
                                       "tcp://HOST:PORT, or 'local' for a LocalCluster."),
         overwrite: bool = typer.Option(False, "--overwrite", help="Discard an existing output instead of resuming."),
         progress: bool = typer.Option(None, "--progress/--no-progress", help="Progress bar on stderr "
-                                      "(default: when stderr is a terminal)."),
+                                      "(default: when stderr is a terminal, and not with --json)."),
         chart: str = typer.Option(None, "--chart", help="Write a chart (HTML): a contour of the output over the "
                                   "first two numeric axes, a line for one, a histogram for samples."),
         output: str = typer.Option("time_s", "--output", help="Output charted: time_s, T_end_K, m_end_kg, ..."),
@@ -44,7 +44,8 @@ def register(app: typer.Typer) -> None:
         from airtank.sweep import build_sweep, load_case, run_sweep
 
         sw = build_sweep(_load(case, load_case), vary or None, sample, dist or None, seed)
-        summary = run_sweep(sw, out, chunk=chunk, workers=workers, scheduler=scheduler, progress=progress,
+        show = (stderr_is_terminal() if progress is None else progress) and not json_  # never with --json
+        summary = run_sweep(sw, out, chunk=chunk, workers=workers, scheduler=scheduler, progress=show,
                             overwrite=overwrite, max_cases=max_cases)
         if chart:
             from airtank.sweep.chart import write_chart

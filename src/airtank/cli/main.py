@@ -138,7 +138,32 @@ def build_app(command: str | None = None) -> typer.Typer:
                 continue
             raise
         mod.register(app)
+    _short_helps(app)
     return app
+
+
+def _short_help(text: str | None, limit: int = 60) -> str | None:
+    """The first paragraph of a help text, cut at a word before ``limit`` characters (click
+    would cut it at the first full stop, "... (review eq.")."""
+    if not text:
+        return None
+    first = " ".join(text.strip().split("\n\n")[0].split())
+    if len(first) <= limit:
+        return first
+    return first[:limit - 1].rsplit(" ", 1)[0].rstrip(" ,;:(.") + "…"
+
+
+def _short_helps(app: typer.Typer) -> None:
+    """Give every command and group of the root listing its short help (``airtank --help``)."""
+    for c in app.registered_commands:
+        if c.short_help is None:
+            c.short_help = _short_help(c.help or (c.callback.__doc__ if c.callback else None))
+    for g in app.registered_groups:  # (typer's unset values are DefaultPlaceholder objects)
+        inst = g.typer_instance
+        if not isinstance(g.short_help, str) and inst is not None and not isinstance(inst.info.short_help, str):
+            text = g.help if isinstance(g.help, str) else inst.info.help
+            if isinstance(text, str):
+                g.short_help = _short_help(text)
 
 
 def one_line(text: str) -> str:

@@ -585,8 +585,8 @@ _SITE = ("fad", "free")  # free air at the site: p_atm and T_amb
 _STATE_NAMES = (*REFERENCE_STATES, *_STATE_ALIASES, *_SITE)
 _REF_TOKENS = re.compile(r"\s*(?:\((?P<p>[A-Za-z0-9]+)\)|\b(?P<w>ANR|anr|normal|FAD|fad|free))\s*$")
 
-#: the reference states read in this context, as text for ``assumptions`` (see :func:`noting`)
-_NOTES: ContextVar[list[str] | None] = ContextVar("airtank_unit_notes", default=None)
+#: the free-air texts read in this context by the state they were read at (see :func:`noting`)
+_NOTES: ContextVar[dict[str, list[str]] | None] = ContextVar("airtank_unit_notes", default=None)
 
 
 @contextmanager
@@ -595,28 +595,38 @@ def noting() -> Iterator[list[str]]:
     7 bar(g), 35 degC``) adds one line to the yielded list saying which reference state and
     density it was read at: the CLI prints them among the ``assumptions``.
 
+    Texts read at the same state share one line.
+
     >>> with noting() as notes:
-    ...     _ = mass_flow("100 scfm (cagi)")
+    ...     _ = mass_flow("100 scfm (cagi)"), mass_flow("2 m3/min FAD"), mass_flow("1 m3/min FAD")
     >>> notes
-    ["'100 scfm (cagi)' read at CAGI: 14.5 psia, 68 °F, 0 % RH (1.1881 kg/m³)"]
+    ["'100 scfm (cagi)' read at CAGI: 14.5 psia, 68 °F, 0 % RH (1.1881 kg/m³)", "'2 m3/min FAD', '1 m3/min FAD' read as free air at the site, 1.01325 bar(a), 20 °C, dry (1.2041 kg/m³)"]
     """
+    by_state: dict[str, list[str]] = {}
     notes: list[str] = []
-    token = _NOTES.set(notes)
+    token = _NOTES.set(by_state)
     try:
         yield notes
     finally:
         _NOTES.reset(token)
+        notes[:] = _render(by_state)
+
+
+def _render(by_state: dict[str, list[str]]) -> list[str]:
+    return [f"{', '.join(repr(t) for t in texts)} {state}" for state, texts in by_state.items()]
 
 
 def current_notes() -> list[str]:
-    """The notes of the enclosing :func:`noting` block (empty outside one)."""
-    return list(_NOTES.get() or [])
+    """The notes of the enclosing :func:`noting` block so far (empty outside one)."""
+    return _render(_NOTES.get() or {})
 
 
-def _note(text: str) -> None:
-    notes = _NOTES.get()
-    if notes is not None and text not in notes:
-        notes.append(text)
+def _note(text: str, state: str) -> None:
+    by_state = _NOTES.get()
+    if by_state is not None:
+        texts = by_state.setdefault(state, [])
+        if text not in texts:
+            texts.append(text)
 
 
 def _state(tag: str, param: str | None) -> ReferenceState | None:
@@ -678,8 +688,8 @@ def _split_reference(text: str, param: str | None, p_atm: float = P_ATM_DEFAULT,
                              param=param)
         p, T = _actual(cond, shown, param, p_atm)
         what = "inlet" if kind == "inlet" else "actual"
-        _note(f"{shown!r} read at the {what} conditions {p / 1e5:.6g} bar(a), {T - T_ZERO_C:.4g} °C, dry air "
-              f"(ideal gas, {_dry(p, T):.5g} kg/m³)")
+        _note(shown, f"read at the {what} conditions {p / 1e5:.6g} bar(a), {T - T_ZERO_C:.4g} °C, dry air "
+                     f"(ideal gas, {_dry(p, T):.5g} kg/m³)")
         return num, u, _dry(p, T), what
     if kind == "actual":
         raise InputError(f"{shown!r}: acfm is a flow at the actual conditions: give their pressure and temperature, "
@@ -687,8 +697,8 @@ def _split_reference(text: str, param: str | None, p_atm: float = P_ATM_DEFAULT,
     if kind == "inlet":
         if tag is not None:
             raise InputError(f"{shown!r}: icfm is at the inlet conditions; write '@ p, T' for others", param=param)
-        _note(f"{shown!r} read at the inlet conditions of the site, {p_atm / 1e5:.6g} bar(a), "
-              f"{T_amb - T_ZERO_C:.4g} °C, dry air ({_dry(p_atm, T_amb):.5g} kg/m³; give others as '@ p, T')")
+        _note(shown, f"read at the inlet conditions of the site, {p_atm / 1e5:.6g} bar(a), "
+                     f"{T_amb - T_ZERO_C:.4g} °C, dry air ({_dry(p_atm, T_amb):.5g} kg/m³; give others as '@ p, T')")
         return num, u, _dry(p_atm, T_amb), "inlet"
     if kind == "normal":
         if tag is not None and _state(tag, param) is not REFERENCE_STATES["din1343"]:
@@ -705,10 +715,10 @@ def _split_reference(text: str, param: str | None, p_atm: float = P_ATM_DEFAULT,
         return num, u, None, None
     st = _state(tag, param)
     if st is None:
-        _note(f"{shown!r} read as free air at the site, {p_atm / 1e5:.6g} bar(a), {T_amb - T_ZERO_C:.4g} °C, dry "
-              f"({_dry(p_atm, T_amb):.5g} kg/m³)")
+        _note(shown, f"read as free air at the site, {p_atm / 1e5:.6g} bar(a), {T_amb - T_ZERO_C:.4g} °C, dry "
+                     f"({_dry(p_atm, T_amb):.5g} kg/m³)")
         return num, u, _dry(p_atm, T_amb), "fad"
-    _note(f"{shown!r} read at {st.label}" + ("" if "kg/m³" in st.label else f" ({st.rho:.5g} kg/m³)"))
+    _note(shown, f"read at {st.label}" + ("" if "kg/m³" in st.label else f" ({st.rho:.5g} kg/m³)"))
     return num, u, st.rho, st.name
 
 

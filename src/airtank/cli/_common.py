@@ -16,27 +16,11 @@ from airtank._json import dumps_one, to_jsonable
 __all__ = ["LazyBar", "emit_json", "emit_table", "progress_bar", "stderr_is_terminal", "to_jsonable"]
 
 
-def _with_unit_notes(obj: Any) -> Any:
-    """``obj`` with the reference states of the free-air volumes read in this command
-    (:func:`airtank.units.noting`) among its ``assumptions``."""
-    from airtank.units import current_notes
-
-    notes = current_notes()
-    if not notes or not isinstance(obj, dict):
-        return obj
-    d = to_jsonable(obj)
-    have = d.get("assumptions")
-    if isinstance(have, list):
-        d["assumptions"] = [*have, *(n for n in notes if n not in have)]
-    elif have is None:
-        d["assumptions"] = notes
-    return d
-
-
 def emit_json(obj: Any) -> None:
-    """Print one JSON object on stdout (with the reference states of the free-air units read
-    added to its ``assumptions``)."""
-    typer.echo(dumps_one(_with_unit_notes(obj)))
+    """Print one JSON object on stdout: exactly the result's ``to_dict()`` (a result that
+    reads free-air volumes states their reference states in its own ``assumptions``, as the
+    calculators do through :meth:`airtank.cases.calculators.Calculator.run`)."""
+    typer.echo(dumps_one(obj))
 
 
 def emit_table(title: str, rows: list[tuple[str, str]]) -> None:

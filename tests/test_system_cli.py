@@ -110,23 +110,23 @@ def test_progress_bar_only_for_a_wait_on_a_terminal(monkeypatch):
 
     from rich.console import Console
 
-    from airtank.cli import _system as cs
+    from airtank.cli import _common as cs  # the CLI's one progress bar
 
     out = io.StringIO()
-    bar = cs._LazyBar(delay=0.0, console=Console(file=out, force_terminal=True, width=80))
+    bar = cs.LazyBar(delay=0.0, console=Console(file=out, force_terminal=True, width=80))
     bar(0.25)
     assert bar.bar is not None
     bar(0.5)
     bar.close()
     assert bar.bar is None
-    quick = cs._LazyBar(delay=3600.0)
+    quick = cs.LazyBar(delay=3600.0)
     quick(0.5)
     assert quick.bar is None
     quick.close()
     made: list[object] = []
 
     class Recorder:
-        def __init__(self) -> None:
+        def __init__(self, *args: object) -> None:
             made.append(self)
 
         def __call__(self, f: float) -> None:
@@ -135,14 +135,14 @@ def test_progress_bar_only_for_a_wait_on_a_terminal(monkeypatch):
         def close(self) -> None:
             pass
 
-    monkeypatch.setattr(cs, "_stderr_is_terminal", lambda: True)
-    monkeypatch.setattr(cs, "_LazyBar", Recorder)
+    monkeypatch.setattr(cs, "stderr_is_terminal", lambda: True)
+    monkeypatch.setattr(cs, "LazyBar", Recorder)
     assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d", "--json"]) == 0
     assert made == []  # --json: no bar
     assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d", "--no-progress"]) == 0
     assert made == []
     assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d"]) == 0
     assert len(made) == 1  # a terminal, no --json: the bar is armed (it shows after its delay)
-    monkeypatch.setattr(cs, "_stderr_is_terminal", lambda: False)
+    monkeypatch.setattr(cs, "stderr_is_terminal", lambda: False)
     assert main(["system", str(EX / "system-plant.toml"), "--duration", "1 d"]) == 0
     assert len(made) == 1  # stderr not a terminal: no bar

@@ -305,7 +305,7 @@ def test_ctrl_c_no_traceback(capsys, monkeypatch):
     def interrupted(*a, **k):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(m, "build_app", lambda: interrupted)
+    monkeypatch.setattr(m, "build_app", lambda *a, **k: interrupted)
     assert m._main(["discharge"]) == 130
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: interrupted")

@@ -305,8 +305,8 @@ def flow_factors(C_dm3_s_bar: float, given: dict[str, float]) -> dict[str, Any]:
     each other: 4.78/4.0 = 1.195, not 1.156).
 
     >>> d = flow_factors(4.78, {"kv": 1.0})
-    >>> round(d["kv"], 6), round(d["cv"], 5)
-    (1.0, 1.15609)
+    >>> round(d["kv"], 6), round(d["cv"], 6)
+    (1.0, 1.156099)
     """
     from airtank.constants import CV_PER_KV
 

@@ -71,6 +71,9 @@ def register(app: typer.Typer) -> None:
                                 "results.json, series.csv."),
         json_: bool = _JSON,
         no_report: bool = typer.Option(False, "--no-report", help="Write results.json and series.csv only."),
+        pdf: bool = typer.Option(False, "--pdf", help="Also write report.pdf (A4, static plots), printed by "
+                                 "a headless Chromium through Playwright (pip install playwright; apt-get "
+                                 "install chromium)."),
     ) -> None:
         """Run a case file and write the HTML report, results.json and series.csv.
 
@@ -87,6 +90,8 @@ def register(app: typer.Typer) -> None:
         try:
             with progress_bar(True, "running the case", as_json=json_) as bar:
                 res = run_case(c, progress=bar)
+            if no_report and pdf:
+                raise AirtankError("--pdf prints the report: it cannot be combined with --no-report", param="pdf")
             if no_report:
                 from airtank.report import results_json, series_csv
 
@@ -104,6 +109,10 @@ def register(app: typer.Typer) -> None:
                 from airtank.report import write_report
 
                 paths = write_report(res, out)
+                if pdf:
+                    from airtank.report.pdf import html_to_pdf
+
+                    paths["pdf"] = html_to_pdf(paths["report"], Path(out) / "report.pdf")
         except AirtankError as exc:
             _fail(exc)
         if json_:

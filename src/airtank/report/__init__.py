@@ -32,7 +32,15 @@ def _env() -> Any:
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     env.filters["num"] = _num
+    env.filters["wbr"] = _wbr
     return env
+
+
+def _wbr(name: Any) -> Any:
+    """A key name (``cycles_per_hour``) that may break after each ``_`` or ``.``: the tables fit the page."""
+    from markupsafe import Markup, escape
+
+    return Markup(str(escape(str(name))).replace("_", "_<wbr>").replace(".", ".<wbr>"))
 
 
 def _num(v: Any, digits: int = 5) -> str:

@@ -37,10 +37,10 @@ def _env() -> Any:
 
 
 def _wbr(name: Any) -> Any:
-    """A key name (``cycles_per_hour``) that may break after each ``_`` or ``.``: the tables fit the page."""
+    """A column name (``cycles_per_hour``) that may break after each ``_``: wide tables fit the page."""
     from markupsafe import Markup, escape
 
-    return Markup(str(escape(str(name))).replace("_", "_<wbr>").replace(".", ".<wbr>"))
+    return Markup(str(escape(str(name))).replace("_", "_<wbr>"))
 
 
 def _num(v: Any, digits: int = 5) -> str:
@@ -197,6 +197,11 @@ def render_html(case_result: Any, *, links: bool = True) -> str:
         ctx.update(_engine_context(case_result))
     else:
         ctx.update(_generic_context(case_result))
+    ctx["plant"] = None
+    if case.kind == "system":
+        from .summary import plant_summary
+
+        ctx["plant"] = plant_summary(case_result)
     return str(_env().get_template("report.html.j2").render(**ctx))
 
 

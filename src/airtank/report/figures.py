@@ -7,11 +7,12 @@ System cases: receiver and end-use pressure, compressor power.
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
 
-__all__ = ["engine_figure", "figures_for", "system_figure"]
+__all__ = ["engine_figure", "envelope", "figures_for", "hourly_figure", "system_figure"]
 
 _CHOKED = "rgba(255,140,0,0.15)"
 
@@ -67,20 +68,74 @@ def engine_figure(res: Any) -> Any:
     return fig
 
 
+MAX_BINS = 1500  # plotted points per trace <= 2 x MAX_BINS: a year's report stays a few MB
+
+
+def envelope(t: Any, y: Any, bins: int = MAX_BINS) -> tuple[Any, Any]:
+    """``(t, y)`` decimated to the min and the max of each of ``bins`` equal runs of samples,
+    in time order: every extreme survives (a pressure dip below the minimum stays visible),
+    at most ``2 * bins`` points.  Shorter series are returned as they are."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    if n <= 2 * bins:
+        return t, y
+    edges = np.linspace(0, n, bins + 1).astype(int)
+    idx = []
+    for a, b in itertools.pairwise(edges):
+        seg = y[a:b]
+        i, j = a + int(np.argmin(seg)), a + int(np.argmax(seg))
+        idx += [i, j] if i <= j else [j, i]
+    k = np.asarray(idx)
+    return t[k], y[k]
+
+
 def system_figure(res: Any) -> Any:
-    """Receiver pressure and compressor power of a system simulation."""
+    """Receiver pressure and compressor power of a system simulation (each trace decimated to
+    its min/max envelope, :func:`envelope`)."""
     from plotly.subplots import make_subplots
 
     s = res.result.series
     t_h = np.asarray(s["time_s"]) / 3600.0
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.08,
                         subplot_titles=("pressure [bar(a)]", "compressor power [kW]"))
-    fig.add_scattergl(x=t_h, y=np.asarray(s["p_Pa"]) / 1e5, name="receiver", row=1, col=1)
-    fig.add_scattergl(x=t_h, y=np.asarray(s["p_enduse_Pa"]) / 1e5, name="end use", row=1, col=1)
+    for name, y in (("receiver", s["p_Pa"]), ("end use", s["p_enduse_Pa"])):
+        x, yy = envelope(t_h, np.asarray(y) / 1e5)
+        fig.add_scattergl(x=x, y=yy, name=name, row=1, col=1)
     for c, w in zip(res.result.compressors, s["P_W"], strict=True):
-        fig.add_scattergl(x=t_h, y=np.asarray(w) / 1e3, name=c["name"], row=2, col=1)
+        x, yy = envelope(t_h, np.asarray(w) / 1e3)
+        fig.add_scattergl(x=x, y=yy, name=c["name"], row=2, col=1)
     fig.update_xaxes(title_text="time [h]", row=2, col=1)
     fig.update_layout(height=640, template="plotly_white", margin={"l": 60, "r": 20, "t": 50, "b": 50})
+    return fig
+
+
+def hourly_figure(res: Any) -> Any:
+    """Hourly energy [kWh] of each compressor (stacked bars) and the hourly mean end-use
+    pressure range: a week or a year at the scale of the question."""
+    from plotly.subplots import make_subplots
+
+    s = res.result.series
+    t = np.asarray(s["time_s"], dtype=float)
+    hour = np.floor(t[:-1] / 3600.0).astype(int)
+    dt = np.diff(t)
+    nh = int(hour.max()) + 1
+    fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.1,
+                        subplot_titles=("energy per hour [kWh]", "end-use pressure per hour: min / max [bar(a)]"))
+    x = np.arange(nh) + 0.5
+    for c, w in zip(res.result.compressors, s["P_W"], strict=True):
+        e = np.bincount(hour, weights=np.asarray(w, dtype=float)[:-1] * dt, minlength=nh) / 3.6e6
+        fig.add_bar(x=x, y=e, name=c["name"], row=1, col=1)
+    pe = np.asarray(s["p_enduse_Pa"], dtype=float)[:-1] / 1e5
+    lo = np.full(nh, np.inf)
+    hi = np.full(nh, -np.inf)
+    np.minimum.at(lo, hour, pe)
+    np.maximum.at(hi, hour, pe)
+    fig.add_scatter(x=x, y=lo, name="min", line={"color": "#d62728"}, row=2, col=1)
+    fig.add_scatter(x=x, y=hi, name="max", line={"color": "#1f77b4"}, row=2, col=1, fill="tonexty")
+    fig.update_layout(barmode="stack", height=560, template="plotly_white",
+                      margin={"l": 60, "r": 20, "t": 50, "b": 50})
+    fig.update_xaxes(title_text="time [h]", row=2, col=1)
     return fig
 
 
@@ -93,7 +148,11 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
     if KINDS.get(kind) == "engine":
         return [("Pressure, temperature and flow", engine_figure(res))]
     if kind == "system":
-        return [("Receiver pressure and compressor power", system_figure(res))]
+        figs = [("Receiver pressure and compressor power", system_figure(res))]
+        t = res.result.series["time_s"]
+        if len(t) > 1 and t[-1] - t[0] > 2 * 86400:  # longer than two days: hourly profiles too
+            figs.insert(0, ("Hourly energy and end-use pressure", hourly_figure(res)))
+        return figs
     if hasattr(res, "figure"):
         return [(kind, res.figure())]
     fig = series_figure(res)

@@ -111,18 +111,21 @@ def system_figure(res: Any) -> Any:
 
 
 def hourly_figure(res: Any) -> Any:
-    """Hourly energy [kWh] of each compressor (stacked bars) and the hourly mean end-use
-    pressure range: a week or a year at the scale of the question."""
+    """Energy [kWh] of each compressor per hour (per day for runs over 31 days; stacked bars)
+    and the end-use pressure range per hour (day): a week or a year at the scale of the question."""
     from plotly.subplots import make_subplots
 
     s = res.result.series
     t = np.asarray(s["time_s"], dtype=float)
-    hour = np.floor(t[:-1] / 3600.0).astype(int)
+    daily = t[-1] - t[0] > 31 * 86400
+    step, unit = (86400.0, "day") if daily else (3600.0, "hour")
+    hour = np.floor(t[:-1] / step).astype(int)
     dt = np.diff(t)
     nh = int(hour.max()) + 1
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.1,
-                        subplot_titles=("energy per hour [kWh]", "end-use pressure per hour: min / max [bar(a)]"))
-    x = np.arange(nh) + 0.5
+                        subplot_titles=(f"energy per {unit} [kWh]",
+                                        f"end-use pressure per {unit}: min / max [bar(a)]"))
+    x = (np.arange(nh) + 0.5) * (24.0 if daily else 1.0)
     for c, w in zip(res.result.compressors, s["P_W"], strict=True):
         e = np.bincount(hour, weights=np.asarray(w, dtype=float)[:-1] * dt, minlength=nh) / 3.6e6
         fig.add_bar(x=x, y=e, name=c["name"], row=1, col=1)
@@ -150,8 +153,9 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
     if kind == "system":
         figs = [("Receiver pressure and compressor power", system_figure(res))]
         t = res.result.series["time_s"]
-        if len(t) > 1 and t[-1] - t[0] > 2 * 86400:  # longer than two days: hourly profiles too
-            figs.insert(0, ("Hourly energy and end-use pressure", hourly_figure(res)))
+        if len(t) > 1 and t[-1] - t[0] > 2 * 86400:  # longer than two days: hourly (daily) profiles too
+            unit = "Daily" if t[-1] - t[0] > 31 * 86400 else "Hourly"
+            figs.insert(0, (f"{unit} energy and end-use pressure", hourly_figure(res)))
         return figs
     if hasattr(res, "figure"):
         return [(kind, res.figure())]

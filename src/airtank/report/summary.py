@@ -20,6 +20,11 @@ def _g(v: float, digits: int = 4) -> str:
     return f"{v:.{digits}g}"
 
 
+def _big(v: float, digits: int = 5) -> str:
+    """``350,640`` rather than ``3.5064e+05``: large totals (kWh, kg) as a reader writes them."""
+    return f"{v:,.0f}" if abs(v) >= 10 ** (digits - 1) else _g(v, digits)
+
+
 def _duration(s: float) -> str:
     if s >= 2 * 86400:
         return f"{_g(s / 86400, 3)} days ({_g(s / 3600, 4)} h)"
@@ -82,7 +87,7 @@ def plant_summary(case_result: Any) -> dict[str, Any]:
     if v_per_kg is not None:
         rows.append(("compressor capacity", f"{_g(d['capacity_kg_s'] * v_per_kg * 60.0)} m³/min FAD"))
     rows += [
-        ("electrical energy", f"{_g(d['energy_kWh'], 5)} kWh (mean power {_g(d['mean_power_kW'])} kW)"),
+        ("electrical energy", f"{_big(d['energy_kWh'])} kWh (mean power {_g(d['mean_power_kW'])} kW)"),
         ("specific energy", f"{_g(d['spc_kWh_per_m3'])} kWh/m³ FAD"),
         ("energy cost", f"{d['cost']:,.2f} {cur}".strip() + f" (at {_g(d['energy_price_per_kWh'])} {cur}/kWh)"),
         ("CO₂", (f"{_g(d['co2_kg'] / 1e3)} t" if d["co2_kg"] >= 1e3 else f"{_g(d['co2_kg'])} kg")
@@ -96,7 +101,7 @@ def plant_summary(case_result: Any) -> dict[str, Any]:
     for c in d.get("compressors", []):
         comp_rows.append([c.get("name"), c.get("control"), _g(100 * c.get("load_factor", 0.0), 3),
                           _g(c.get("cycles_per_hour", 0.0), 3), _g(c.get("starts_per_hour", 0.0), 3),
-                          _g(c.get("energy_kWh", 0.0), 5), _g(c.get("mean_power_kW", 0.0), 4),
+                          _big(c.get("energy_kWh", 0.0)), _g(c.get("mean_power_kW", 0.0), 4),
                           _g(c.get("delivered_m3", 0.0) / dur * 60.0, 4), f"{c.get('cost', 0.0):,.2f}"])
     return {"findings": findings, "rows": rows, "p_atm_Pa": pa,
             "compressors": {"cols": comp_cols, "rows": comp_rows}}

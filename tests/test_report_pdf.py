@@ -93,6 +93,15 @@ def test_missing_chromium_is_one_clear_error(demo, tmp_path, monkeypatch):
     assert not (tmp_path / "x.pdf").exists()
 
 
+def test_missing_playwright_names_the_package(demo, tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "playwright.sync_api", None)  # import raises ImportError
+    with pytest.raises(InputError, match=r"pip install playwright") as ei:
+        html_to_pdf(demo[1]["report"], tmp_path / "x.pdf")
+    assert "apt-get install chromium" in ei.value.message and ei.value.param == "pdf"
+
+
 def test_cli_pdf(tmp_path, capsys):
     import json
 

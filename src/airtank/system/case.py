@@ -11,11 +11,16 @@ Tables and keys (optional ones in brackets):
   (intake = FAD reference state).
 * ``[receiver]`` volume; [temperature] (isothermal receiver, default ambient);
   [initial_pressure] (default the highest cut-out pressure).
-* ``[[compressor]]`` name, control (load_unload | start_stop | modulation | vsd), fad,
+* ``[[compressor]]`` name, control (load_unload | start_stop | modulation | vsd |
+  modulation_unload | variable_displacement | centrifugal), fad,
   power_loaded, [power_unloaded] (default 25 % of loaded), load_pressure, unload_pressure,
   [run_on_time] ("inf" = never stops), [blowdown_time], [min_load_time], [start_time],
   [max_starts_per_hour] (a number), [min_flow], [full_flow_pressure], [min_flow_pressure],
-  [power_at_min_flow], [power_curve = [["flow", "power"], ...]], [initial_state].
+  [power_at_min_flow], [power_curve = [["flow", "power"], ...]], [initial_state];
+  a ``vsd`` with [setpoint] has a PI pressure controller with [proportional_band = "0.5 bar"]
+  (the pressure error that moves the speed over its whole range) and
+  [integral_time = "20 s"]; it starts at load_pressure and stops at unload_pressure.
+  Default part-load curves: :mod:`airtank.system.partload`.
 * ``[sequencer]`` order = [names], load_pressure, unload_pressure, [step = "0.2 bar"]: the
   n-th machine in ``order`` gets the band lowered by n x step (a cascade set by priority).
 * ``[[demand]]`` one of flow | schedule = [["start", "flow"], ...] with period | csv with
@@ -96,7 +101,8 @@ class ReceiverIn(_M):
 
 class CompressorIn(_M):
     name: str | None = None
-    control: Literal["load_unload", "start_stop", "modulation", "vsd"] = "load_unload"
+    control: Literal["load_unload", "start_stop", "modulation", "vsd", "modulation_unload",
+                     "variable_displacement", "centrifugal"] = "load_unload"
     fad: Q
     power_loaded: Q
     power_unloaded: Q | None = None
@@ -112,6 +118,9 @@ class CompressorIn(_M):
     min_flow_pressure: Q | None = None
     power_at_min_flow: Q | None = None
     power_curve: list[list[Q]] | None = None
+    setpoint: Q | None = None
+    proportional_band: Q | None = None
+    integral_time: Q | None = None
     initial_state: Literal["off", "loaded", "unloaded"] | None = None
 
 
@@ -318,6 +327,17 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             kw["min_flow_pressure"] = P(c.min_flow_pressure, f"{k}.min_flow_pressure")
         if c.power_at_min_flow is not None:
             kw["power_at_min_flow"] = Qty(c.power_at_min_flow, "W", f"{k}.power_at_min_flow", nonnegative=True)
+        if c.setpoint is not None:
+            kw["setpoint"] = P(c.setpoint, f"{k}.setpoint")
+        elif c.proportional_band is not None or c.integral_time is not None:
+            raise InputError(f"{k}.setpoint: proportional_band and integral_time tune the PI pressure "
+                             "controller of a vsd; give its setpoint too, e.g. setpoint = \"7 bar(g)\"",
+                             param=f"{k}.setpoint")
+        if c.proportional_band is not None:
+            kw["proportional_band"] = units.pressure_difference(
+                c.proportional_band, f"{k}.proportional_band", what=f"{k}.proportional_band")
+        if c.integral_time is not None:
+            kw["integral_time"] = Qty(c.integral_time, "s", f"{k}.integral_time", positive=True)
         if c.power_curve:
             pts = []
             for j, pt in enumerate(c.power_curve):

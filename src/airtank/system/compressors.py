@@ -51,11 +51,16 @@ from dataclasses import dataclass, field
 
 from airtank.errors import InputError
 
-__all__ = ["CONTROLS", "LOADED", "OFF", "STARTING", "STATE_NAMES", "UNLOADED", "Compressor", "Machine"]
+from .partload import PARTLOAD, blowdown_energy
+
+__all__ = ["CONTROLS", "LOADED", "MODULATED", "OFF", "STARTING", "STATE_NAMES", "UNLOADED", "Compressor", "Machine"]
 
 OFF, STARTING, LOADED, UNLOADED = 0, 1, 2, 3
 STATE_NAMES = ("off", "starting", "loaded", "unloaded")
-CONTROLS = ("load_unload", "start_stop", "modulation", "vsd")
+CONTROLS = ("load_unload", "start_stop", "modulation", "vsd", "modulation_unload",
+            "variable_displacement", "centrifugal")
+#: controls whose delivery follows the pressure in a band (piecewise-affine segments)
+MODULATED = ("modulation", "vsd", "modulation_unload", "variable_displacement", "centrifugal")
 _INF = math.inf
 
 
@@ -114,7 +119,12 @@ class Compressor:
     min_flow_pressure: float | None = None
     power_at_min_flow: float | None = None
     power_curve: tuple[tuple[float, float], ...] = ()
+    setpoint: float | None = None
+    proportional_band: float | None = None
+    integral_time: float | None = None
     # derived
+    flow_curve: tuple[tuple[float, float], ...] = field(init=False, repr=False, default=())
+    power_points: tuple[tuple[float, float], ...] = field(init=False, repr=False, default=())
     breakpoints: tuple[float, ...] = field(init=False, repr=False, default=())
     segments: tuple[tuple[float, float, float, float], ...] = field(init=False, repr=False, default=())
 
@@ -145,36 +155,58 @@ class Compressor:
                       "max_starts_per_hour")
         if self.control == "start_stop":
             self.run_on_time = 0.0
-        if self.control in ("modulation", "vsd"):
+        if self.setpoint is not None and self.control != "vsd":
+            raise bad(f"setpoint (a PI pressure controller) is for control = 'vsd', not {self.control!r}",
+                      "setpoint")
+        if self.setpoint is not None and (self.full_flow_pressure is not None
+                                          or self.min_flow_pressure is not None):
+            raise bad("a vsd with a PI controller (setpoint) sets its speed from the pressure error: "
+                      "full_flow_pressure/min_flow_pressure belong to the proportional vsd", "setpoint")
+        if self.control in MODULATED:
             self._build_modulated(bad)
         else:
+            self.breakpoints = ()
+            self.segments = ((self.fad, 0.0, self.power_loaded, 0.0),)
+            self.power_points = ()
+        if self.setpoint is not None:
+            self._build_pi(bad)
+            # the PI machine's speed is a state of its own: one loaded segment at full
+            # speed for the pressure-only code paths (starved receiver)
             self.breakpoints = ()
             self.segments = ((self.fad, 0.0, self.power_loaded, 0.0),)
 
     def _build_modulated(self, bad: object) -> None:
         err = bad  # callable
-        fad, p_l = self.fad, self.power_loaded
+        fad, p_l, ctl = self.fad, self.power_loaded, self.control
         if self.min_flow is None:
-            if self.control == "vsd":
+            if ctl == "vsd":
                 raise err("a vsd compressor needs min_flow (the delivery at minimum speed)", "min_flow")  # type: ignore[operator]
-            self.min_flow = 0.4 * fad
+            self.min_flow = PARTLOAD[ctl][0] * fad
         if self.power_at_min_flow is None:
-            if self.control == "vsd":
+            if ctl == "vsd":
                 raise err("a vsd compressor needs power_at_min_flow", "power_at_min_flow")  # type: ignore[operator]
-            # typical inlet-modulation curve: 70 % power at zero flow, + 30 % x capacity
-            self.power_at_min_flow = p_l * (0.7 + 0.3 * self.min_flow / fad)
+            # the control's default straight part-load line (airtank.system.partload)
+            _, a = PARTLOAD[ctl]
+            self.power_at_min_flow = p_l * (a + (1.0 - a) * self.min_flow / fad)
         qmin = self.min_flow
+        if ctl == "centrifugal" and not qmin > 0:
+            raise err("a centrifugal compressor needs a positive min_flow (the surge-line flow)", "min_flow")  # type: ignore[operator]
         if not 0 <= qmin < fad:
             raise err(f"min_flow {qmin:g} kg/s must lie in [0, fad = {fad:g} kg/s)", "min_flow")  # type: ignore[operator]
         pf = self.load_pressure if self.full_flow_pressure is None else self.full_flow_pressure
-        pm = self.unload_pressure if self.min_flow_pressure is None else self.min_flow_pressure
+        if self.min_flow_pressure is None:
+            # centrifugal: the IGV reach the surge line half way up the band, the blow-off
+            # valve opens over the upper half
+            pm = (0.5 * (pf + self.unload_pressure) if ctl == "centrifugal" else self.unload_pressure)
+        else:
+            pm = self.min_flow_pressure
         self.full_flow_pressure, self.min_flow_pressure = pf, pm
         if not pf < pm:
             raise err(f"full_flow_pressure {pf:g} Pa(a) must be below min_flow_pressure {pm:g} Pa(a)",  # type: ignore[operator]
                       "full_flow_pressure")
-        if pm > self.unload_pressure:
-            raise err(f"min_flow_pressure {pm:g} Pa(a) must not exceed unload_pressure "  # type: ignore[operator]
-                      f"{self.unload_pressure:g} Pa(a)", "min_flow_pressure")
+        if pm > self.unload_pressure or (ctl == "centrifugal" and pm >= self.unload_pressure):
+            raise err(f"min_flow_pressure {pm:g} Pa(a) must {'be below' if ctl == 'centrifugal' else 'not exceed'} "  # type: ignore[operator]
+                      f"unload_pressure {self.unload_pressure:g} Pa(a)", "min_flow_pressure")
         pts = [(qmin, float(self.power_at_min_flow))]
         for q, pw in sorted(self.power_curve):
             if not qmin < q < fad:
@@ -185,26 +217,48 @@ class Compressor:
         for _, pw in pts:
             if not 0 <= pw <= 10 * p_l:
                 raise err(f"power_curve power {pw:g} W is not plausible", "power_curve")  # type: ignore[operator]
-        # q(p) = a + b p in the band
-        b = -(fad - qmin) / (pm - pf)
-        a = fad - b * pf
+        flow_pts = [(pf, fad), (pm, qmin)]
+        if ctl == "centrifugal":
+            # blow-off: the machine keeps compressing the surge flow at the surge power and
+            # vents what the plant does not take; delivered flow falls to 0 at cut-out
+            flow_pts.append((self.unload_pressure, 0.0))
+            pts.insert(0, (0.0, float(self.power_at_min_flow)))
+        self.flow_curve = tuple(flow_pts)
+        self.power_points = tuple(pts)
+        self.breakpoints, self.segments = _affine_segments(self.flow_curve, self.power_points)
 
-        def p_of_q(q: float) -> float:
-            return pf + (fad - q) / (fad - qmin) * (pm - pf)
+    def _build_pi(self, bad: object) -> None:
+        err = bad  # callable
+        sp = self.setpoint
+        assert sp is not None
+        if not self.load_pressure < sp < self.unload_pressure:
+            raise err(f"setpoint {sp:g} Pa(a) must lie between load_pressure {self.load_pressure:g} Pa(a) "  # type: ignore[operator]
+                      f"(start) and unload_pressure {self.unload_pressure:g} Pa(a) (stop)", "setpoint")
+        if self.proportional_band is None:
+            self.proportional_band = 0.5e5
+        if self.integral_time is None:
+            self.integral_time = 20.0
+        for key in ("proportional_band", "integral_time"):
+            v = getattr(self, key)
+            if not (math.isfinite(v) and v > 0):
+                raise err(f"{key} must be positive and finite, got {v!r}", key)  # type: ignore[operator]
 
-        bps = [pf]
-        segs: list[tuple[float, float, float, float]] = [(fad, 0.0, p_l, 0.0)]
-        # curve points from high flow (low p) to low flow (high p)
-        rev = pts[::-1]
-        for (q_hi, w_hi), (q_lo, w_lo) in itertools.pairwise(rev):
-            s = (w_hi - w_lo) / (q_hi - q_lo)  # dP/dq
-            # P = w_lo + s (q - q_lo) = w_lo + s (a + b p - q_lo)
-            segs.append((a, b, w_lo + s * (a - q_lo), s * b))
-            bps.append(p_of_q(q_lo))
-        bps[-1] = pm
-        segs.append((qmin, 0.0, float(self.power_at_min_flow), 0.0))
-        self.breakpoints = tuple(bps)
-        self.segments = tuple(segs)
+    @property
+    def pi(self) -> bool:
+        """True for a ``vsd`` with a PI pressure controller (``setpoint`` given)."""
+        return self.setpoint is not None
+
+    def power_of_flow(self, q: float) -> float:
+        """Power when loaded and delivering ``q`` [W] (the power-vs-flow curve)."""
+        pts = self.power_points
+        if not pts:
+            return self.power_loaded
+        if q <= pts[0][0]:
+            return pts[0][1]
+        for (qa, wa), (qb, wb) in itertools.pairwise(pts):
+            if q <= qb:
+                return wa + (wb - wa) * (q - qa) / (qb - qa)
+        return pts[-1][1]
 
     def flow_at(self, p: float) -> float:
         """Delivery when loaded at receiver pressure ``p`` [kg/s]."""
@@ -217,12 +271,69 @@ class Compressor:
         return w0 + w1 * p
 
 
+def _affine_segments(flow_pts: tuple[tuple[float, float], ...], power_pts: tuple[tuple[float, float], ...],
+                     ) -> tuple[tuple[float, ...], tuple[tuple[float, float, float, float], ...]]:
+    """Breakpoints [Pa] and per-segment ``(q0, q1, P0, P1)`` of a piecewise-linear delivery
+    vs pressure (``flow_pts``: (p, q), p increasing, q decreasing) combined with a
+    piecewise-linear power vs delivery (``power_pts``: (q, P), q increasing)."""
+    bps: list[float] = []
+    pieces: list[tuple[float, float, float, float]] = []  # (p_a, p_b, a, b) with q = a + b p
+    for (pa, qa), (pb, qb) in itertools.pairwise(flow_pts):
+        b = -(qa - qb) / (pb - pa)
+        pieces.append((pa, pb, qa - b * pa, b))
+        bps.append(pa)
+        for q, _ in power_pts[::-1]:
+            if qb < q < qa:
+                bps.append(pa + (qa - q) / (qa - qb) * (pb - pa))
+    bps.append(flow_pts[-1][0])
+
+    def power_piece(q: float) -> tuple[float, float, float]:
+        # (q_lo, P_lo, slope) of the power piece containing q
+        for (qa, wa), (qb, wb) in itertools.pairwise(power_pts):
+            if q <= qb:
+                return qa, wa, (wb - wa) / (qb - qa)
+        (qa, wa), (qb, wb) = power_pts[-2], power_pts[-1]
+        return qa, wa, (wb - wa) / (qb - qa)
+
+    def pw(q: float) -> float:
+        q_lo, w_lo, s = power_piece(q)
+        return w_lo + s * (q - q_lo)
+
+    q_first, q_last = flow_pts[0][1], flow_pts[-1][1]
+    segs: list[tuple[float, float, float, float]] = [(q_first, 0.0, pw(q_first), 0.0)]
+    for pa, pb in itertools.pairwise(bps):
+        mid = 0.5 * (pa + pb)
+        _, _, a, b = next(pc for pc in pieces if pc[0] <= mid <= pc[1])
+        q_lo, w_lo, s = power_piece(a + b * mid)
+        segs.append((a, b, w_lo + s * (a - q_lo), s * b))
+    segs.append((q_last, 0.0, pw(q_last), 0.0))
+    return tuple(bps), tuple(segs)
+
+
 class Machine:
     """Run-time state of one compressor: control state machine and accumulators."""
 
-    __slots__ = ("E_J", "blow_extra_J", "c", "load_times", "loads", "m_kg", "min_start_interval",
-                 "p_at_unload_W", "seg", "starts", "state", "t_last_start", "t_loaded",
-                 "t_state", "t_timer", "t_unl")
+    __slots__ = (
+        "E_J",
+        "blow_extra_J",
+        "c",
+        "load_times",
+        "loads",
+        "m_kg",
+        "min_start_interval",
+        "p_at_unload_W",
+        "pi_u",
+        "pi_w",
+        "seg",
+        "starts",
+        "state",
+        "t_last_start",
+        "t_loaded",
+        "t_state",
+        "t_timer",
+        "t_unl",
+        "xi",
+    )
 
     def __init__(self, c: Compressor, state: int = OFF) -> None:
         self.c = c
@@ -241,6 +352,11 @@ class Machine:
         self.blow_extra_J = 0.0
         self.m_kg = 0.0
         self.t_state = [0.0, 0.0, 0.0, 0.0]
+        # PI vsd: integrator state (speed fraction), current speed fraction and power; seg is
+        # the mode: 0 full speed, 1 PI modulating, 2 minimum speed
+        self.xi = 0.0
+        self.pi_u = 1.0
+        self.pi_w = c.power_loaded
 
     @property
     def state_name(self) -> str:
@@ -250,6 +366,8 @@ class Machine:
         """(q0 [kg/s], q1 [kg/(s Pa)], P0 [W], P1 [W/Pa]) of the current state."""
         s = self.state
         if s == LOADED:
+            if self.c.pi:
+                return (self.c.fad * self.pi_u, 0.0, self.pi_w, 0.0)
             return self.c.segments[self.seg]
         if s == OFF:
             return (0.0, 0.0, 0.0, 0.0)
@@ -258,6 +376,11 @@ class Machine:
     def thresholds(self, t: float) -> tuple[float, float, float]:
         """(lower p [Pa], upper p [Pa], next timer [s]) that end the current state."""
         c, s = self.c, self.state
+        if s == LOADED and c.pi:
+            t_ok = self.t_loaded + c.min_load_time
+            if t >= t_ok:
+                return -_INF, c.unload_pressure, _INF
+            return -_INF, _INF, t_ok
         if s == LOADED:
             bps = c.breakpoints
             lo = bps[self.seg - 1] if self.seg > 0 else -_INF
@@ -288,17 +411,21 @@ class Machine:
         self.state = LOADED
         self.t_loaded = t
         self.seg = self._seg_for(p, sgn)
+        c = self.c
+        if c.pi:  # a VSD starts at minimum speed; the PI controller takes it from there
+            assert c.setpoint is not None and c.proportional_band is not None and c.min_flow is not None
+            self.seg = 1
+            self.pi_u = c.min_flow / c.fad
+            self.xi = self.pi_u - (c.setpoint - p) / c.proportional_band
+            self.pi_w = c.power_of_flow(c.min_flow)
         self.loads += 1
         self.load_times.append(t)
 
     def _leave_unloaded(self, t: float) -> None:
         if self.state != UNLOADED:
             return
-        tb = self.c.blowdown_time
-        dP = self.p_at_unload_W - self.c.power_unloaded
-        if tb > 0 and dP > 0:
-            tau = t - self.t_unl
-            self.blow_extra_J += dP * (tau - tau * tau / (2 * tb) if tau < tb else tb / 2)
+        self.blow_extra_J += blowdown_energy(self.p_at_unload_W - self.c.power_unloaded,
+                                             t - self.t_unl, self.c.blowdown_time)
 
     def finish(self, t: float) -> None:
         """Close the accounting at the end of the run (blow-down energy in progress)."""
@@ -321,8 +448,10 @@ class Machine:
                 else:
                     self.state = UNLOADED
                     self.t_unl = t
-                    self.p_at_unload_W = c.power_at(p)
+                    self.p_at_unload_W = self.pi_w if c.pi else c.power_at(p)
                 return True
+            if c.pi:
+                return False
             seg = self._seg_for(p, sgn)
             if seg != self.seg:
                 self.seg = seg

@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from airtank.errors import ConvergenceError
+from airtank.errors import ConvergenceError, InputError
 
 from .compressors import LOADED, STARTING, UNLOADED, Compressor, Machine
 from .demand import Demand
@@ -991,6 +991,20 @@ def run(plant: Plant, duration: float, output_step: float,
             m.t_unl = -1e300
         if s == LOADED:
             m.seg = m._seg_for(plant.p0, -1.0)
+            if m.c.pi:  # starts the run at full speed; the PI path finds its mode
+                assert m.c.setpoint is not None and m.c.proportional_band is not None
+                m.seg, m.pi_u = 0, 1.0
+                m.xi = 1.0 - (m.c.setpoint - plant.p0) / m.c.proportional_band
+    pis = [m for m in machines if m.c.pi]
+    if len(pis) > 1:
+        raise InputError(f"compressors {', '.join(m.c.name for m in pis)}: only one vsd may have a PI "
+                         "controller (setpoint): it is the trim machine; give the others a band",
+                         param="compressor.setpoint")
+    pi_path = None
+    if pis:
+        from .pi import PIPath
+
+        pi_path = PIPath(pis[0], R * T / V, plant.leak_coefficient)
     p_floor = plant.p_atm
     p_req = plant.min_pressure
     dp_pipe_coef = plant.pipe_dp / plant.pipe_flow**2 if plant.pipe_dp > 0 else 0.0
@@ -1022,7 +1036,8 @@ def run(plant: Plant, duration: float, output_step: float,
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)
     cyc = (_Cycles(fg, machines, duration)
-           if fg is not None and skip_cycles and not has_bps and _Cycles.worth_it(fg) else None)
+           if fg is not None and skip_cycles and not has_bps and pi_path is None and _Cycles.worth_it(fg)
+           else None)
     per: _Periods | None = None
     if cyc is not None and src is not None and src[2] and src[0] * src[1].size <= duration / 3.0:
         assert fg is not None
@@ -1079,6 +1094,71 @@ def run(plant: Plant, duration: float, output_step: float,
             t_end = min(t_end, t + hint * uscan.max_steps(beta, hint))
         if t_end <= t:
             t_end = min(duration, math.nextafter(t, _INF))
+        if pi_path is not None and pi_path.m.state == LOADED and not starved:
+            if lazy is not None:
+                lazy.flush(samples)
+            pm_ = pi_path.m
+            Q0 = Q1 = 0.0
+            for m, cf in zip(machines, coeffs, strict=True):
+                if m is not pm_:
+                    Q0 += cf[0]
+                    Q1 += cf[1]
+            r_ = pi_path.chunk(t, p, t_end, lo, hi, Q0, Q1, demand, output_step, samples.j,
+                               p_req, dp_pipe_coef)
+            t_new, p_new, event = r_["t_new"], r_["p_new"], r_["event"] or r_["t_new"] == t_timer
+            T_c = t_new - t
+            Ip = r_["Ip"]
+            int_p += Ip
+            demand_kg += r_["Dm"]
+            below_s += r_["below"]
+            p_min = min(p_min, r_["p_lo"])
+            p_max = max(p_max, r_["p_hi"])
+            p_eu_min = min(p_eu_min, r_["eu_min"] if dp_pipe_coef > 0.0 else r_["p_lo"])
+            if r_["samp_t"]:
+                rows = r_["samp_x"]
+                ps_, qs_, ws_ = pi_path.sample_rows(rows, r_["mode"])
+                pa_ = np.asarray(ps_)
+                samples.t.append(np.asarray(r_["samp_t"]))
+                samples.p.append(pa_)
+                samples.d.append(np.asarray([row[2] for row in rows]))
+                for i, (m, (q0, q1, w0, w1)) in enumerate(zip(machines, coeffs, strict=True)):
+                    samples.states[i].append(np.full(pa_.size, float(m.state)))
+                    if m is pm_:
+                        samples.flow[i].append(np.asarray(qs_))
+                        samples.power[i].append(np.asarray(ws_))
+                    else:
+                        samples.flow[i].append(q0 + q1 * pa_)
+                        w = w0 + w1 * pa_
+                        if m.state == UNLOADED and m.c.blowdown_time > 0:
+                            ts_ = np.asarray(r_["samp_t"])
+                            ramp = np.clip(1.0 - (ts_ - m.t_unl) / m.c.blowdown_time, 0.0, 1.0)
+                            w = w + (m.p_at_unload_W - m.c.power_unloaded) * ramp
+                        samples.power[i].append(w)
+                samples.j = r_["j_next"]
+            for m, (q0, q1, w0, w1) in zip(machines, coeffs, strict=True):
+                if m is pm_:
+                    m.E_J += r_["E"]
+                    m.m_kg += r_["m_kg"]
+                else:
+                    m.E_J += w0 * T_c + w1 * Ip
+                    m.m_kg += q0 * T_c + q1 * Ip
+                m.t_state[m.state] += T_c
+            if event:
+                n_events += 1
+                gap = t_new - last_event_t
+                last_event_t = t_new
+                span = min(max(1.25 * max(gap, prev_gap), 4.0 * hint, 1.0), span_max)
+                prev_gap = gap
+                zero_steps = zero_steps + 1 if t_new == t else 0
+                if zero_steps > 1000:  # pragma: no cover - defensive
+                    raise ConvergenceError(f"events do not advance time at t = {t:g} s", param="compressor")
+            else:
+                span = min(2.0 * span, span_max)
+            t, p = t_new, p_new
+            if progress is not None and _time.perf_counter() > wall_next:
+                progress(min(t / duration, 1.0))
+                wall_next = _time.perf_counter() + 0.25
+            continue
         if fg is not None and not starved and q1s == 0.0 and all(cf[3] == 0.0 for cf in coeffs):
             if cyc is not None:
                 if pending:

@@ -36,11 +36,10 @@ _OFF, _STARTING, _LOADED, _UNLOADED = 0, 1, 2, 3
 
 def _curves(c: Any) -> tuple[list[float], list[float], list[float], list[float]]:
     """Delivery vs pressure and power vs delivery as interpolation tables."""
-    if c.control in ("modulation", "vsd"):
-        pq = [c.full_flow_pressure, c.min_flow_pressure]
-        qq = [c.fad, c.min_flow]
-        pts = sorted([(c.min_flow, c.power_at_min_flow), *c.power_curve, (c.fad, c.power_loaded)])
-        return pq, qq, [q for q, _ in pts], [w for _, w in pts]
+    if c.flow_curve:
+        pq = [p for p, _ in c.flow_curve]
+        qq = [q for _, q in c.flow_curve]
+        return pq, qq, [q for q, _ in c.power_points], [w for _, w in c.power_points]
     return [0.0, 1.0], [c.fad, c.fad], [0.0, c.fad], [c.power_loaded, c.power_loaded]
 
 
@@ -74,6 +73,16 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
     E = [0.0] * nm
     mdel = [0.0] * nm
     interval = [3600.0 / c.max_starts_per_hour for c in comps]
+    # PI vsd: speed fraction and integrator, clamped with back-calculation (its own code)
+    xi = [0.0] * nm
+    u_pi = [1.0] * nm
+    kp_ = [1.0 / c.proportional_band if c.proportional_band else 0.0 for c in comps]
+    ki_ = [k / c.integral_time if c.integral_time else 0.0 for k, c in zip(kp_, comps, strict=True)]
+    umin_ = [(c.min_flow or 0.0) / c.fad for c in comps]
+    sp_ = [c.setpoint or 0.0 for c in comps]
+    for i, c in enumerate(comps):
+        if c.setpoint is not None and state[i] == _LOADED:
+            xi[i] = 1.0 - kp_[i] * (sp_[i] - plant.p0)
     p = float(plant.p0)
     p_min = p
     leak = dem = unserved = below = 0.0
@@ -94,6 +103,8 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
                     if p >= c.unload_pressure and t - t_loaded[i] >= c.min_load_time - 1e-9:
                         pq, qq, qw, ww = tabs[i]
                         w_now = float(np.interp(float(np.interp(p, pq, qq)), qw, ww))
+                        if c.setpoint is not None:
+                            w_now = float(np.interp(c.fad * u_pi[i], qw, ww))
                         if c.run_on_time <= 0:
                             state[i] = _OFF
                         else:
@@ -102,6 +113,8 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
                             p_unl_w[i] = w_now
                 elif s == _UNLOADED:
                     if p <= c.load_pressure:
+                        if c.setpoint is not None:
+                            xi[i] = umin_[i] - kp_[i] * (sp_[i] - p)
                         state[i] = _LOADED
                         t_loaded[i] = t
                         loads[i] += 1
@@ -115,6 +128,8 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
                             state[i] = _STARTING
                             t_timer[i] = t + c.start_time
                         else:
+                            if c.setpoint is not None:
+                                xi[i] = umin_[i] - kp_[i] * (sp_[i] - p)
                             state[i] = _LOADED
                             t_loaded[i] = t
                             loads[i] += 1
@@ -123,10 +138,21 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
                     t_loaded[i] = t
                     loads[i] += 1
 
+            for i, c in enumerate(comps):
+                if c.setpoint is not None and state[i] == _LOADED:
+                    e = sp_[i] - p
+                    un = kp_[i] * e + xi[i]
+                    u_pi[i] = min(max(un, umin_[i]), 1.0)
+                    if un != u_pi[i]:
+                        xi[i] = u_pi[i] - kp_[i] * e       # back-calculation at the limit
+                    xi[i] += ki_[i] * e * dt
+
             def qsum(pp: float) -> float:
                 q = 0.0
                 for i in range(nm):
-                    if state[i] == _LOADED:
+                    if state[i] == _LOADED and comps[i].setpoint is not None:
+                        q += comps[i].fad * u_pi[i]
+                    elif state[i] == _LOADED:
                         pq, qq, _, _ = tabs[i]
                         q += float(np.interp(pp, pq, qq)) if pq[0] > 0 else comps[i].fad
                 return q
@@ -148,6 +174,8 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
                 if s == _LOADED:
                     pq, qq, qw, ww = tabs[i]
                     q = float(np.interp(pm, pq, qq)) if pq[0] > 0 else c.fad
+                    if c.setpoint is not None:
+                        q = c.fad * u_pi[i]
                     E[i] += float(np.interp(q, qw, ww)) * dt
                     mdel[i] += q * dt
                 elif s in (_UNLOADED, _STARTING):

@@ -33,6 +33,7 @@ EXAMPLES: dict[str, str] = {
     "cylinder": "airtank cylinder --bore '50 mm' --rod '20 mm' --stroke '200 mm' --p-extend '6 bar(g)' --rate '10 /min'",
     "vehicle": "airtank vehicle examples/vehicle-htb.toml",
     "system": "airtank system examples/system-vsd-csv.toml",
+    "compressor": "airtank compressor --control load_unload --fad '10 m3/min FAD' --power-loaded '55 kW' --power-unloaded '15 kW' --load-pressure '6.5 bar(g)' --unload-pressure '7.5 bar(g)' --receiver-volume '3 m3' --blowdown-time '40 s' --load '40 %'",
     "brake": "airtank brake --case examples/brake-truck.toml",
     "recovery": "airtank recovery --case examples/recovery-fig11.toml",
     "caes": "airtank caes --case examples/caes-harvesting.toml",

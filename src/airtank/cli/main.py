@@ -24,6 +24,7 @@ _TOPICS = (
     "_measure",  # fit ... (issue 4)
     "_vehicle",  # vehicle (issue 5)
     "_system",  # system (issue 6)
+    "_compressor",  # compressor calculator (issue 17)
     "_apps",  # brake, recovery, caes (issue 7)
     "_sweep",  # sweep (issue 8)
     "_cases",  # check, run, report (issue 9)

@@ -42,26 +42,64 @@ __all__ = ["PIPath"]
 _FULL, _MOD, _MIN = 0, 1, 2
 
 
-def _blocks(A: Any, h: float) -> tuple[Any, Any, Any]:
-    """(Φ, Γ, Λ) = (e^{Ah}, ∫_0^h e^{As} ds, ∫_0^h ∫_0^s e^{Ar} dr ds) of a 2x2 ``A``."""
-    from scipy.linalg import expm
+def _mm(X: tuple[float, float, float, float], Y: tuple[float, float, float, float]
+        ) -> tuple[float, float, float, float]:
+    return (X[0] * Y[0] + X[1] * Y[2], X[0] * Y[1] + X[1] * Y[3],
+            X[2] * Y[0] + X[3] * Y[2], X[2] * Y[1] + X[3] * Y[3])
 
-    M = np.zeros((6, 6))
-    M[:2, :2] = A * h
-    M[:2, 2:4] = np.eye(2) * h
-    M[2:4, 4:6] = np.eye(2) * h
-    E = expm(M)
-    return E[:2, :2], E[:2, 2:4], E[:2, 4:6]
+
+def _blocks(A: Any, h: float) -> tuple[float, ...]:
+    """(Φ, Γ, Λ) = (e^{Ah}, ∫_0^h e^{As} ds, ∫_0^h ∫_0^s e^{Ar} dr ds) of a 2x2 ``A``,
+    flattened row by row (12 numbers).
+
+    The state is balanced first (``x' = diag(1, d) x``: pressure in Pa and the integrator
+    in fractions of speed differ by ten orders of magnitude); then Taylor series of the
+    three functions on ``h / 2^n`` (``|A| h / 2^n <= 1/4``, 14 terms: truncation below
+    1e-18) and ``n`` doublings ``Φ(2t) = Φ(t)^2``, ``Γ(2t) = (I + Φ(t)) Γ(t)``,
+    ``Λ(2t) = (I + Φ(t)) Λ(t) + t Γ(t)``: Van Loan's block exponential without a general
+    matrix exponential (SciPy's costs a millisecond on this nilpotent-structured matrix).
+    """
+    a00, a01, a10, a11 = float(A[0, 0]), float(A[0, 1]), float(A[1, 0]), float(A[1, 1])
+    if a01 != 0.0 and a10 != 0.0:
+        d = math.sqrt(abs(a01 / a10))
+    elif a10 != 0.0 and a00 != 0.0:
+        d = abs(a00 / a10)
+    else:
+        d = 1.0
+    B = (a00, a01 / d, a10 * d, a11)
+    nrm = max(abs(B[0]) + abs(B[1]), abs(B[2]) + abs(B[3])) * h
+    n = max(0, math.ceil(math.log2(nrm / 0.25))) if nrm > 0.25 else 0
+    t = h / (1 << n)
+    Bt = (B[0] * t, B[1] * t, B[2] * t, B[3] * t)
+    term = (1.0, 0.0, 0.0, 1.0)
+    P = list(term)
+    G = [t, 0.0, 0.0, t]
+    L = [0.5 * t * t, 0.0, 0.0, 0.5 * t * t]
+    fact = 1.0
+    for k in range(1, 15):
+        term = _mm(term, Bt)
+        fact *= k
+        cP, cG, cL = 1.0 / fact, t / (fact * (k + 1)), t * t / (fact * (k + 1) * (k + 2))
+        for i in range(4):
+            P[i] += term[i] * cP
+            G[i] += term[i] * cG
+            L[i] += term[i] * cL
+    Pt, Gt, Lt = tuple(P), tuple(G), tuple(L)
+    for _ in range(n):
+        IP = (1.0 + Pt[0], Pt[1], Pt[2], 1.0 + Pt[3])
+        Ln = _mm(IP, Lt)  # type: ignore[arg-type]
+        Lt = (Ln[0] + t * Gt[0], Ln[1] + t * Gt[1], Ln[2] + t * Gt[2], Ln[3] + t * Gt[3])
+        Gt = _mm(IP, Gt)  # type: ignore[arg-type]
+        Pt = _mm(Pt, Pt)  # type: ignore[arg-type]
+        t *= 2.0
+
+    def back(X: tuple[float, ...]) -> tuple[float, float, float, float]:  # D^-1 X D
+        return (X[0], X[1] * d, X[2] / d, X[3])
+
+    return back(Pt) + back(Gt) + back(Lt)
 
 
 _ZERO_BLK = (1.0, 0.0, 0.0, 1.0) + (0.0,) * 8
-
-
-def _flat(blk: tuple[Any, Any, Any]) -> tuple[float, ...]:
-    P, G, L = blk
-    return (float(P[0, 0]), float(P[0, 1]), float(P[1, 0]), float(P[1, 1]),
-            float(G[0, 0]), float(G[0, 1]), float(G[1, 0]), float(G[1, 1]),
-            float(L[0, 0]), float(L[0, 1]), float(L[1, 0]), float(L[1, 1]))
 
 
 def _prop(blk: tuple[float, ...], x0: float, x1: float, b0: float, b1: float) -> tuple[float, float]:
@@ -77,7 +115,7 @@ def _root(A: Any, x0: float, x1: float, b0: float, b1: float, e0: float, e1: flo
     side = 0
     for _ in range(100):
         s = (a * fb - b * fa) / (fb - fa)
-        y0, y1 = _prop(_flat(_blocks(A, s)), x0, x1, b0, b1) if s > 0 else (x0, x1)
+        y0, y1 = _prop(_blocks(A, s), x0, x1, b0, b1) if s > 0 else (x0, x1)
         fs = e0 * y0 + e1 * y1 + off
         if fs > 0.0:
             a, fa = s, fs
@@ -238,7 +276,7 @@ class PIPath:
                 j_next += 1
             blk_ = cache.get((mode, h))
             if blk_ is None:
-                blk_ = _flat(_blocks(A, h))
+                blk_ = _blocks(A, h)
                 if len(cache) > 64:
                     cache.clear()
                 cache[(mode, h)] = blk_
@@ -258,7 +296,7 @@ class PIPath:
                         hit, tau = name, s_
             if hit:
                 h = tau
-                blk = _flat(_blocks(A, tau)) if tau > 0.0 else _ZERO_BLK
+                blk = _blocks(A, tau) if tau > 0.0 else _ZERO_BLK
                 y0, y1 = _prop(blk, x0, x1_, b0, b1)
             if h > 0:
                 G, L = blk[4:8], blk[8:12]

@@ -21,8 +21,12 @@ Tables and keys (optional ones in brackets):
   (the pressure error that moves the speed over its whole range) and
   [integral_time = "20 s"]; it starts at load_pressure and stops at unload_pressure.
   Default part-load curves: :mod:`airtank.system.partload`.
-* ``[sequencer]`` order = [names], load_pressure, unload_pressure, [step = "0.2 bar"]: the
-  n-th machine in ``order`` gets the band lowered by n x step (a cascade set by priority).
+* ``[sequencer]`` order = [names], load_pressure, unload_pressure, [mode = "cascade"]:
+  ``cascade``: [step = "0.2 bar"], the n-th machine in ``order`` gets the band lowered by
+  n x step (a cascade set by priority); ``shared_band``: one band for all, the next
+  machine in order loads at load_pressure only [start_delay = "10 s"] after the last
+  change, the last loaded unloads at unload_pressure [stop_delay = "10 s"] after it, the order
+  rotates every [rotation_period] (:mod:`airtank.system.sequencer`).
 * ``[[demand]]`` one of flow | schedule = [["start", "flow"], ...] with period | csv with
   flow_unit, [time_column], [flow_column], [time_unit = "s"], [repeat = true]; [scale].
   Several tables add up.
@@ -128,7 +132,11 @@ class SequencerIn(_M):
     order: list[str]
     load_pressure: Q
     unload_pressure: Q
-    step: Q = "0.2 bar"
+    mode: Literal["cascade", "shared_band"] = "cascade"
+    step: Q | None = None
+    start_delay: Q | None = None
+    stop_delay: Q | None = None
+    rotation_period: Q | None = None
 
 
 class DemandIn(_M):
@@ -286,17 +294,41 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
 
     # sequencer: per-machine bands stepped down in priority order
     seq_bands: dict[str, tuple[float, float]] = {}
+    seq_spec: Any = None
     if ci.sequencer is not None:
         s = ci.sequencer
         lo = P(s.load_pressure, "sequencer.load_pressure")
         hi = P(s.unload_pressure, "sequencer.unload_pressure")
-        st = units.pressure_difference(s.step, "sequencer.step", what="sequencer.step", positive=False)
+        shared = s.mode == "shared_band"
+        if shared and s.step is not None:
+            raise InputError("sequencer.step: a shared band has no step (it is the cascade's band offset)",
+                             param="sequencer.step")
+        if not shared:
+            for key in ("start_delay", "stop_delay", "rotation_period"):
+                if getattr(s, key) is not None:
+                    raise InputError(f"sequencer.{key}: belongs to mode = \"shared_band\" (the cascade "
+                                     "staggers the bands instead)", param=f"sequencer.{key}")
+        st = (0.0 if shared else
+              units.pressure_difference(s.step or "0.2 bar", "sequencer.step", what="sequencer.step", positive=False))
         names = [c.name or f"C{i + 1}" for i, c in enumerate(ci.compressor)]
+        if len(set(s.order)) != len(s.order):
+            raise InputError("sequencer.order: a compressor is listed twice", param="sequencer.order")
         for j, nm in enumerate(s.order):
             if nm not in names:
                 raise InputError(f"sequencer.order: {nm!r} is not a compressor name ({', '.join(names)})",
                                  param="sequencer.order")
             seq_bands[nm] = (lo - j * st, hi - j * st)
+        if shared:
+            from .sequencer import SequencerSpec
+
+            def dly(v: str | None, key: str, default: float) -> float:
+                # positive: the sequencer changes one machine at a time
+                return default if v is None else Qty(v, "s", f"sequencer.{key}", positive=True)
+
+            rot = (math.inf if s.rotation_period is None or s.rotation_period.strip().lower() in ("inf", "never")
+                   else Qty(s.rotation_period, "s", "sequencer.rotation_period", positive=True))
+            seq_spec = SequencerSpec(order=tuple(s.order), start_delay=dly(s.start_delay, "start_delay", 10.0),
+                                     stop_delay=dly(s.stop_delay, "stop_delay", 10.0), rotation_period=rot)
 
     comps: list[Compressor] = []
     states: list[int] = []
@@ -381,6 +413,9 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
         kL, note = _leaks(ci.leaks, total, duration, P, F, Qty, T_rec, p_top)
     secondary = None
     if ci.secondary is not None:
+        if seq_spec is not None:
+            raise InputError("sequencer.mode: the shared-band sequencer runs on one receiver; it is not "
+                             "available with a [secondary] receiver yet (use the cascade)", param="sequencer.mode")
         sc_ = ci.secondary
         if ci.network.pipe_pressure_drop is not None:
             raise InputError("network.pipe_pressure_drop: with a [secondary] receiver the pipe is "
@@ -412,7 +447,7 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             raise InputError("network.pipe_design_flow must be positive", param="network.pipe_design_flow")
     plant = Plant(volume=V, temperature=T_rec, compressors=comps, demand=demand, leak_coefficient=kL,
                   p0=p0, p_atm=p_atm, min_pressure=p_min, pipe_dp=pipe_dp, pipe_flow=pipe_q or 1.0,
-                  R=R_AIR, initial_states=states)
+                  R=R_AIR, initial_states=states, sequencer=seq_spec)
     out_step = (Qty(ci.simulation.output_step, "s", "simulation.output_step", positive=True)
                 if ci.simulation.output_step else None)
     price, currency = 0.0, "EUR"

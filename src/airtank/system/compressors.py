@@ -48,6 +48,7 @@ import bisect
 import itertools
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 from airtank.errors import InputError
 
@@ -325,6 +326,7 @@ class Machine:
         "pi_u",
         "pi_w",
         "seg",
+        "seq",
         "starts",
         "state",
         "t_last_start",
@@ -357,6 +359,7 @@ class Machine:
         self.xi = 0.0
         self.pi_u = 1.0
         self.pi_w = c.power_loaded
+        self.seq: Any = None  # a shared-band sequencer (airtank.system.sequencer) gating load/unload
 
     @property
     def state_name(self) -> str:
@@ -375,6 +378,18 @@ class Machine:
 
     def thresholds(self, t: float) -> tuple[float, float, float]:
         """(lower p [Pa], upper p [Pa], next timer [s]) that end the current state."""
+        lo, hi, tt = self._thresholds(t)
+        sq = self.seq
+        if sq is not None:
+            s = self.state
+            if s in (OFF, UNLOADED) and not sq.may_load(self, t):
+                lo = -_INF
+            elif s == LOADED and not sq.may_unload(self, t) and hi >= self.c.unload_pressure:
+                hi = _INF
+            tt = min(tt, sq.next_time(t))
+        return lo, hi, tt
+
+    def _thresholds(self, t: float) -> tuple[float, float, float]:
         c, s = self.c, self.state
         if s == LOADED and c.pi:
             t_ok = self.t_loaded + c.min_load_time
@@ -441,8 +456,12 @@ class Machine:
         Returns True if the state or the flow segment changed.
         """
         c, s = self.c, self.state
+        sq = self.seq
         if s == LOADED:
-            if p >= c.unload_pressure and t >= self.t_loaded + c.min_load_time:
+            if (p >= c.unload_pressure and t >= self.t_loaded + c.min_load_time
+                    and (sq is None or sq.may_unload(self, t))):
+                if sq is not None:
+                    sq.changed(t)
                 if c.run_on_time <= 0:
                     self.state = OFF
                 else:
@@ -458,7 +477,9 @@ class Machine:
                 return True
             return False
         if s == UNLOADED:
-            if p <= c.load_pressure:
+            if p <= c.load_pressure and (sq is None or sq.may_load(self, t)):
+                if sq is not None:
+                    sq.changed(t)
                 self._enter_loaded(p, t, sgn)
                 return True
             if t >= self.t_unl + c.run_on_time:
@@ -467,7 +488,10 @@ class Machine:
                 return True
             return False
         if s == OFF:
-            if p <= c.load_pressure and t >= self.t_last_start + self.min_start_interval:
+            if (p <= c.load_pressure and t >= self.t_last_start + self.min_start_interval
+                    and (sq is None or sq.may_load(self, t))):
+                if sq is not None:
+                    sq.changed(t)
                 self.starts += 1
                 self.t_last_start = t
                 if c.start_time > 0:

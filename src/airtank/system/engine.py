@@ -95,6 +95,8 @@ class Plant:
     pipe_flow: float = 1.0
     R: float = 287.05
     initial_states: list[int] = field(default_factory=list)
+    #: a shared-band master sequencer (airtank.system.sequencer.SequencerSpec) or None
+    sequencer: Any = None
 
 
 @dataclass
@@ -995,6 +997,11 @@ def run(plant: Plant, duration: float, output_step: float,
                 assert m.c.setpoint is not None and m.c.proportional_band is not None
                 m.seg, m.pi_u = 0, 1.0
                 m.xi = 1.0 - (m.c.setpoint - plant.p0) / m.c.proportional_band
+    if plant.sequencer is not None:
+        from .sequencer import SharedBand
+
+        by_name = {m.c.name: m for m in machines}
+        SharedBand([by_name[n] for n in plant.sequencer.order], plant.sequencer)
     pis = [m for m in machines if m.c.pi]
     if len(pis) > 1:
         raise InputError(f"compressors {', '.join(m.c.name for m in pis)}: only one vsd may have a PI "
@@ -1036,7 +1043,8 @@ def run(plant: Plant, duration: float, output_step: float,
     nm = len(machines)
     has_bps = any(m.c.breakpoints for m in machines)
     cyc = (_Cycles(fg, machines, duration)
-           if fg is not None and skip_cycles and not has_bps and pi_path is None and _Cycles.worth_it(fg)
+           if fg is not None and skip_cycles and not has_bps and pi_path is None
+           and plant.sequencer is None and _Cycles.worth_it(fg)
            else None)
     per: _Periods | None = None
     if cyc is not None and src is not None and src[2] and src[0] * src[1].size <= duration / 3.0:

@@ -366,6 +366,11 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "n_events": raw.n_events,
         "output_step_s": case.output_step or _default_output_step(dur),
     }
+    sq = plant.sequencer
+    if sq is not None:
+        summary["sequencer"] = {"mode": "shared_band", "order": list(sq.order), "start_delay_s": sq.start_delay,
+                                "stop_delay_s": sq.stop_delay,
+                                "rotation_period_s": sq.rotation_period if math.isfinite(sq.rotation_period) else None}
     if sec is not None:
         summary["secondary"] = {
             "receiver_volume_m3": sec.volume,

@@ -1,7 +1,7 @@
 """CLI of the compressed-air system simulation (issue 6).
 
 ``airtank system CASE.toml [--duration T] [--output-step T] [--volumes "1 m3,2 m3"]
-[--json] [--csv FILE] [--plot FILE]``
+[--pressure-reductions "0.25 bar,0.5 bar"] [--json] [--csv FILE] [--plot FILE]``
 
 Runs the plant described in the case file (see ``examples/system-*.toml``) event to
 event and prints the audit figures; ``--json`` prints one object with (at least)
@@ -27,6 +27,7 @@ def register(app: typer.Typer) -> None:
         duration: str | None = typer.Option(None, "--duration", help="Simulated time, e.g. '8 h', '7 d', '365 d' (overrides simulation.duration of the case)."),
         output_step: str | None = typer.Option(None, "--output-step", help="Sampling step of the time series in --csv/--plot, e.g. '10 s' (does not change the figures)."),
         volumes: str | None = typer.Option(None, "--volumes", help="Receiver-upsizing study: comma-separated volumes, e.g. '1 m3,2 m3,4 m3' (overrides study.receiver_volumes)."),
+        pressures: str | None = typer.Option(None, "--pressure-reductions", help="Pressure-reduction study: comma-separated reductions of every compressor pressure, e.g. '0.25 bar,0.5 bar' (overrides study.pressure_reductions): air and energy saved against the review's ERR rule (eq. 93)."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key)."),
         csv: Path | None = typer.Option(None, "--csv", help="Write the pressure/compressor time series to this CSV file."),
         plot: Path | None = typer.Option(None, "--plot", help="Write an interactive HTML plot to this file."),
@@ -37,7 +38,7 @@ def register(app: typer.Typer) -> None:
         from dataclasses import replace
 
         from airtank import units
-        from airtank.system import load_case, simulate, volume_study
+        from airtank.system import load_case, simulate
 
         _not_a_plant(case)
         sc = load_case(case)
@@ -55,11 +56,16 @@ def register(app: typer.Typer) -> None:
         if volumes is not None:
             vols = [units.quantity(v.strip(), "m^3", "volumes", positive=True)
                     for v in volumes.split(",") if v.strip()]
+        if pressures is not None:
+            sc = replace(sc, study_pressures=[
+                units.pressure_difference(v.strip(), "pressure-reductions", what="pressure-reductions",
+                                          positive=False)
+                for v in pressures.split(",") if v.strip()])
         bar = _LazyBar() if progress and not as_json and _stderr_is_terminal() else None
         try:
-            res = simulate(sc, study=vols is None, progress=bar)
-            if vols:
-                res.volume_study = volume_study(sc, vols, progress=bar)
+            if vols is not None:
+                sc = replace(sc, study_volumes=vols)
+            res = simulate(sc, progress=bar)
         finally:
             if bar is not None:
                 bar.close()
@@ -210,6 +216,10 @@ def _print_human(d: dict[str, Any]) -> None:
         rows.append((f"  V = {v['receiver_volume_m3']:.4g} m3",
                      f"{v['cycles_per_hour']:.3g} cycles/h ({v['cycles_per_hour_change']:+.0%}), "
                      f"{v['energy_kWh']:.5g} kWh ({v['energy_kWh_change']:+.1%})"))
+    for v in d.get("pressure_study", []):
+        rows.append((f"  p - {v['pressure_reduction_Pa'] / 1e5:.3g} bar",
+                     f"{v['energy_kWh']:.5g} kWh, saves {v['energy_saved_fraction']:.1%} "
+                     f"(ERR rule eq. 93: {v['err_rule_fraction']:.1%}), air {v['air_saved_m3']:.4g} m3 FAD"))
     emit_table("airtank system", rows)
     for w in d["warnings"]:
         typer.echo(f"warning: {w}", err=True)

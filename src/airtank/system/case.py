@@ -29,7 +29,9 @@ Tables and keys (optional ones in brackets):
   rotates every [rotation_period] (:mod:`airtank.system.sequencer`).
 * ``[[demand]]`` one of flow | schedule = [["start", "flow"], ...] with period | csv with
   flow_unit, [time_column], [flow_column], [time_unit = "s"], [repeat = true]; [scale].
-  Several tables add up.
+  Several tables add up.  [regulated = true]; ``regulated = false`` (a constant ``flow``
+  given at [reference_pressure], default the highest cut-out) is an unregulated end use
+  whose flow follows the absolute pressure (orifice law, like the leaks).
 * ``[secondary]`` volume, pressure_drop at design_flow (pipe from the primary receiver,
   linearised: G = design_flow / pressure_drop), [leak_flow] at [leak_reference_pressure];
   demands with ``at = "secondary"`` draw from it and its pressure is the end-use pressure.
@@ -39,7 +41,9 @@ Tables and keys (optional ones in brackets):
   [pipe_pressure_drop] at [pipe_design_flow].
 * ``[simulation]`` [duration = "1 d"], [output_step].
 * ``[economics]`` [energy_price = "0.15 EUR/kWh"], [co2_intensity = "0.2958 kg/kWh"].
-* ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison).
+* ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison),
+  [pressure_reductions = ["0.5 bar", ...]] (pressure-reduction study: air and energy
+  saved against the review's ERR rule, :mod:`airtank.system.studies`).
 
 >>> case = parse_case({
 ...     "receiver": {"volume": "2 m3"},
@@ -152,6 +156,8 @@ class DemandIn(_M):
     repeat: bool = True
     scale: float | int = 1.0
     at: Literal["primary", "secondary"] = "primary"
+    regulated: bool = True
+    reference_pressure: Q | None = None
 
 
 class SecondaryIn(_M):
@@ -189,6 +195,7 @@ class EconomicsIn(_M):
 
 class StudyIn(_M):
     receiver_volumes: list[Q] = []
+    pressure_reductions: list[Q] = []
 
 
 class CaseIn(_M):
@@ -218,6 +225,7 @@ class SystemCase:
     co2_intensity: float = 0.2958  #: kg/kWh (EU 2016, review eq. 12)
     title: str = ""
     study_volumes: list[float] = field(default_factory=list)
+    study_pressures: list[float] = field(default_factory=list)  #: pressure reductions [Pa]
     leak_note: str = ""
     base_dir: Path | None = None
     t_amb: float = T_AMB_DEFAULT  #: inlet (FAD) temperature [K]
@@ -393,9 +401,29 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
     duration = Qty(ci.simulation.duration, "s", "simulation.duration", positive=True)
     parts: list[Demand] = []
     parts2: list[Demand] = []
+    p_top = max(c.unload_pressure for c in comps)
+    k_unreg = 0.0
     for i, d in enumerate(ci.demand):
+        k = f"demand[{i}]"
+        if not d.regulated:
+            # an unregulated end use is an orifice at the network pressure: its flow is
+            # proportional to the absolute pressure (choked, as the leaks)
+            if d.flow is None or d.at == "secondary":
+                raise InputError(f"{k}.regulated: an unregulated demand is a constant 'flow' at its "
+                                 "reference_pressure on the primary receiver (its flow then follows the "
+                                 "pressure)", param=f"{k}.regulated")
+            if d.scale <= 0:
+                raise InputError(f"{k}.scale must be positive, got {d.scale!r}", param=f"{k}.scale")
+            pr = P(d.reference_pressure, f"{k}.reference_pressure") if d.reference_pressure else p_top
+            if pr <= p_atm:
+                raise InputError(f"{k}.reference_pressure must be above atmospheric", param=f"{k}.reference_pressure")
+            k_unreg += float(d.scale) * F(d.flow, f"{k}.flow") / pr
+            continue
+        if d.reference_pressure is not None:
+            raise InputError(f"{k}.reference_pressure: only for an unregulated demand (regulated = false)",
+                             param=f"{k}.reference_pressure")
         (parts2 if d.at == "secondary" else parts).append(
-            _demand(d, f"demand[{i}]", F, Qty, base_dir, p_atm, T_amb))
+            _demand(d, k, F, Qty, base_dir, p_atm, T_amb))
     if parts2 and ci.secondary is None:
         raise InputError("demand: a demand is 'at = \"secondary\"' but there is no [secondary] receiver",
                          param="secondary")
@@ -404,7 +432,6 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
     demand = parts[0] if len(parts) == 1 else TotalDemand(parts)
     demand2 = (parts2[0] if len(parts2) == 1 else TotalDemand(parts2)) if parts2 else ConstantDemand(0.0)
 
-    p_top = max(c.unload_pressure for c in comps)
     p0 = P(ci.receiver.initial_pressure, "receiver.initial_pressure") if ci.receiver.initial_pressure else p_top
 
     kL, note = 0.0, ""
@@ -413,6 +440,9 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
         kL, note = _leaks(ci.leaks, total, duration, P, F, Qty, T_rec, p_top)
     secondary = None
     if ci.secondary is not None:
+        if k_unreg > 0:
+            raise InputError("demand.regulated: unregulated (pressure-dependent) demand runs on one receiver; "
+                             "not yet with a [secondary] receiver", param="demand.regulated")
         if seq_spec is not None:
             raise InputError("sequencer.mode: the shared-band sequencer runs on one receiver; it is not "
                              "available with a [secondary] receiver yet (use the cascade)", param="sequencer.mode")
@@ -447,7 +477,7 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             raise InputError("network.pipe_design_flow must be positive", param="network.pipe_design_flow")
     plant = Plant(volume=V, temperature=T_rec, compressors=comps, demand=demand, leak_coefficient=kL,
                   p0=p0, p_atm=p_atm, min_pressure=p_min, pipe_dp=pipe_dp, pipe_flow=pipe_q or 1.0,
-                  R=R_AIR, initial_states=states, sequencer=seq_spec)
+                  R=R_AIR, initial_states=states, sequencer=seq_spec, unregulated_coefficient=k_unreg)
     out_step = (Qty(ci.simulation.output_step, "s", "simulation.output_step", positive=True)
                 if ci.simulation.output_step else None)
     price, currency = 0.0, "EUR"
@@ -460,7 +490,11 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             for j, v in enumerate(ci.study.receiver_volumes)]
     return SystemCase(plant=plant, duration=duration, output_step=out_step, energy_price=price,
                       currency=currency, co2_intensity=co2, title=ci.title or "",
-                      study_volumes=vols, leak_note=note, base_dir=base_dir, t_amb=T_amb,
+                      study_volumes=vols, leak_note=note,
+                      study_pressures=[units.pressure_difference(v, f"study.pressure_reductions[{j}]",
+                                                                 what=f"study.pressure_reductions[{j}]",
+                                                                 positive=False)
+                                       for j, v in enumerate(ci.study.pressure_reductions)], base_dir=base_dir, t_amb=T_amb,
                       secondary=secondary)
 
 

@@ -97,6 +97,9 @@ class Plant:
     initial_states: list[int] = field(default_factory=list)
     #: a shared-band master sequencer (airtank.system.sequencer.SequencerSpec) or None
     sequencer: Any = None
+    #: unregulated end uses: flow ``k_u p`` [kg/(s Pa)] (open blowing, unregulated tools:
+    #: orifices choked like the leaks, so their flow follows the absolute pressure)
+    unregulated_coefficient: float = 0.0
 
 
 @dataclass
@@ -117,6 +120,7 @@ class RawRun:
     n_events: int
     machines: list[Machine]
     samples: dict[str, Any]
+    unregulated_kg: float = 0.0
 
 
 def _phi(x: F64) -> F64:
@@ -984,7 +988,8 @@ def run(plant: Plant, duration: float, output_step: float,
     the results; ``False`` gives the plain event-by-event reference."""
     V, T, R = plant.volume, plant.temperature, plant.R
     cst = R * T / V  # Pa per kg
-    kL = plant.leak_coefficient
+    k_unreg = plant.unregulated_coefficient
+    kL = plant.leak_coefficient + k_unreg  # everything that flows out in proportion to p
     demand = plant.demand
     machines = [Machine(c) for c in plant.compressors]
     for m, s in zip(machines, plant.initial_states, strict=False):
@@ -1011,7 +1016,7 @@ def run(plant: Plant, duration: float, output_step: float,
     if pis:
         from .pi import PIPath
 
-        pi_path = PIPath(pis[0], R * T / V, plant.leak_coefficient)
+        pi_path = PIPath(pis[0], R * T / V, kL)
     p_floor = plant.p_atm
     p_req = plant.min_pressure
     dp_pipe_coef = plant.pipe_dp / plant.pipe_flow**2 if plant.pipe_dp > 0 else 0.0
@@ -1397,8 +1402,9 @@ def run(plant: Plant, duration: float, output_step: float,
         progress(1.0)
     if not math.isfinite(p_eu_min):
         p_eu_min = p_min
-    leak_kg = kL * int_p
+    leak_kg = plant.leak_coefficient * int_p
+    unreg_kg = k_unreg * int_p  # part of the demand (served while the receiver is not empty)
     return RawRun(duration=duration, p_end=p, p_min=p_min, p_max=p_max, p_enduse_min=p_eu_min,
-                  int_p=int_p, demand_kg=demand_kg, leak_kg=leak_kg, unserved_kg=unserved,
+                  int_p=int_p, demand_kg=demand_kg + unreg_kg, leak_kg=leak_kg, unregulated_kg=unreg_kg, unserved_kg=unserved,
                   starved_s=starved_s, below_s=below_s, n_events=n_events, machines=machines,
                   samples=samples.arrays())

@@ -56,7 +56,7 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
         raise InputError("dt and duration must be positive", param="dt")
     n = round(duration / dt)
     cst = plant.R * plant.temperature / plant.volume
-    kL = plant.leak_coefficient
+    kL = plant.leak_coefficient + plant.unregulated_coefficient
     comps = plant.compressors
     nm = len(comps)
     tabs = [_curves(c) for c in comps]
@@ -183,8 +183,8 @@ def simulate_fixed_step(plant: Plant, duration: float, dt: float,
                     if s == _UNLOADED and c.blowdown_time > 0:
                         w += (p_unl_w[i] - c.power_unloaded) * max(0.0, 1.0 - (tm - t_unl[i]) / c.blowdown_time)
                     E[i] += w * dt
-            leak += kL * pm * dt
-            dem += d * dt
+            leak += plant.leak_coefficient * pm * dt
+            dem += (d + plant.unregulated_coefficient * pm) * dt
             unserved += starved
             if pm - dpc * d * d < p_req:
                 below += dt

@@ -49,6 +49,7 @@ class SystemResult:
     load_times: list[np.ndarray] = field(repr=False, default_factory=list)
     warnings: list[str] = field(default_factory=list)
     volume_study: list[dict[str, Any]] = field(default_factory=list)
+    pressure_study: list[dict[str, Any]] = field(default_factory=list)
 
     def __getitem__(self, key: str) -> Any:
         return self.summary[key]
@@ -59,6 +60,8 @@ class SystemResult:
         out["warnings"] = list(self.warnings)
         if self.volume_study:
             out["volume_study"] = [dict(v) for v in self.volume_study]
+        if self.pressure_study:
+            out["pressure_study"] = [dict(v) for v in self.pressure_study]
         return out
 
     def to_csv(self, path: str | Path) -> None:
@@ -161,13 +164,21 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
     if receiver_volume is not None:
         V = units.quantity(receiver_volume, "m^3", "receiver_volume", positive=True)
         case = replace(case, plant=replace(case.plant, volume=V))
-    n_runs = 1 + (len(case.study_volumes) if study else 0)
+    n_runs = 1 + ((len(case.study_volumes) + len(case.study_pressures)) if study else 0)
     res = _run_case(case, _part(progress, 0, n_runs))
     if study and case.study_volumes:
+        nv = len(case.study_volumes)
         study_progress = None if progress is None else (
-            lambda f: progress((1.0 + f * (n_runs - 1)) / n_runs))
+            lambda f: progress((1.0 + f * nv) / n_runs))
         res.volume_study = volume_study(case, case.study_volumes, progress=study_progress, _known=res)
-    elif progress is not None:
+    if study and case.study_pressures:
+        from .studies import pressure_study
+
+        n0 = 1 + len(case.study_volumes)
+        res.pressure_study = pressure_study(
+            case, case.study_pressures, run_case=_run_case, base=res,
+            progress=None if progress is None else (lambda f: progress((n0 + f * len(case.study_pressures)) / n_runs)))
+    if progress is not None:
         progress(1.0)
     return res
 
@@ -358,6 +369,10 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "leak_kg": raw.leak_kg,
         "leak_m3": raw.leak_kg / rho_fad,
         "leak_fraction": raw.leak_kg / (raw.leak_kg + served) if raw.leak_kg + served > 0 else 0.0,
+        "unregulated_kg": raw.unregulated_kg,
+        "unregulated_m3": raw.unregulated_kg / rho_fad,
+        "unregulated_model": ("none" if plant.unregulated_coefficient == 0 else
+                              "k_u p: orifice law, the flow follows the absolute pressure"),
         "leak_model": case.leak_note or ("none" if plant.leak_coefficient == 0 else "k p"),
         "unserved_kg": raw.unserved_kg,
         "starved_time_s": raw.starved_s,

@@ -208,6 +208,11 @@ def _print_human(d: dict[str, Any]) -> None:
          if d.get("min_pressure_Pa") is not None else f"{d['time_below_min_s']:.4g} s"),
         ("leaks", f"{d['leak_fraction']:.1%} of the air used"),
     ]
+    if "treatment" in d:
+        tr = d["treatment"]
+        rows.append(("treatment", f"purge {tr['purge_m3']:.4g} m3 FAD, electric {tr['electric_energy_kWh']:.4g} kWh, "
+                                  f"pressure drop {tr['pressure_drop_energy_kWh']:.4g} kWh "
+                                  f"(plant total {d['plant_energy_kWh']:.5g} kWh)"))
     for c in d["compressors"]:
         rows.append((f"  {c['name']} ({c['control']})",
                      f"{c['cycles_per_hour']:.3g} cycles/h, load {c['load_factor']:.1%}, "

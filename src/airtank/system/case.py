@@ -41,6 +41,10 @@ Tables and keys (optional ones in brackets):
   [pipe_pressure_drop] at [pipe_design_flow].
 * ``[simulation]`` [duration = "1 d"], [output_step].
 * ``[economics]`` [energy_price = "0.15 EUR/kWh"], [co2_intensity = "0.2958 kg/kWh"].
+* ``[[treatment]]`` kind (refrigerated | heatless | heated | hoc | filter), rated_flow,
+  pressure_drop (at rated flow), [purge] ("15 %" of rated flow or a flow), [power],
+  [dew_point] (stated): dryers and filters between compressors and receiver, their air
+  and energy reported apart (:mod:`airtank.system.treatment`).
 * ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison),
   [pressure_reductions = ["0.5 bar", ...]] (pressure-reduction study: air and energy
   saved against the review's ERR rule, :mod:`airtank.system.studies`).
@@ -193,6 +197,16 @@ class EconomicsIn(_M):
     co2_intensity: Q | None = None
 
 
+class TreatmentIn(_M):
+    name: str | None = None
+    kind: Literal["refrigerated", "heatless", "heated", "hoc", "filter"]
+    rated_flow: Q
+    pressure_drop: Q
+    purge: Q | None = None
+    power: Q | None = None
+    dew_point: str | None = None
+
+
 class StudyIn(_M):
     receiver_volumes: list[Q] = []
     pressure_reductions: list[Q] = []
@@ -211,6 +225,7 @@ class CaseIn(_M):
     simulation: SimulationIn = SimulationIn()
     economics: EconomicsIn = EconomicsIn()
     study: StudyIn = StudyIn()
+    treatment: list[TreatmentIn] = []
 
 
 @dataclass
@@ -230,6 +245,7 @@ class SystemCase:
     base_dir: Path | None = None
     t_amb: float = T_AMB_DEFAULT  #: inlet (FAD) temperature [K]
     secondary: Secondary | None = None  #: second receiver behind a pipe
+    treatment: list[Any] = field(default_factory=list)  #: dryers and filters (system.treatment)
 
 
 def _loc(loc: tuple[Any, ...]) -> str:
@@ -432,6 +448,35 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
     demand = parts[0] if len(parts) == 1 else TotalDemand(parts)
     demand2 = (parts2[0] if len(parts2) == 1 else TotalDemand(parts2)) if parts2 else ConstantDemand(0.0)
 
+    from .treatment import KINDS, Treatment
+
+    treats: list[Treatment] = []
+    for i, tr in enumerate(ci.treatment):
+        k = f"treatment[{i}]"
+        q_r = F(tr.rated_flow, f"{k}.rated_flow")
+        if q_r <= 0:
+            raise InputError(f"{k}.rated_flow must be positive", param=f"{k}.rated_flow")
+        dp_r = units.pressure_difference(tr.pressure_drop, f"{k}.pressure_drop", what=f"{k}.pressure_drop",
+                                         positive=False)
+        if dp_r < 0:
+            raise InputError(f"{k}.pressure_drop must not be negative", param=f"{k}.pressure_drop")
+        purge_frac, dew, cls = KINDS[tr.kind]
+        purge = purge_frac * q_r
+        if tr.purge is not None:
+            purge = (_fraction(tr.purge, f"{k}.purge") * q_r if tr.purge.strip().endswith("%")
+                     else F(tr.purge, f"{k}.purge"))
+        if purge > 0 and tr.kind in ("refrigerated", "hoc", "filter"):
+            raise InputError(f"{k}.purge: a {tr.kind} {'filter' if tr.kind == 'filter' else 'dryer'} takes no "
+                             "purge air", param=f"{k}.purge")
+        pw = Qty(tr.power, "W", f"{k}.power", nonnegative=True) if tr.power is not None else 0.0
+        if tr.kind == "refrigerated" and tr.power is None:
+            raise InputError(f"{k}.power: give the refrigerated dryer's electrical power, e.g. \"1.5 kW\"",
+                             param=f"{k}.power")
+        treats.append(Treatment(name=tr.name or f"{tr.kind}{i + 1}", kind=tr.kind, rated_flow=q_r,
+                                pressure_drop=dp_r, purge_flow=purge, power=pw,
+                                dew_point=tr.dew_point or (f"{dew} pressure dew point ({cls} of ISO 8573-1), "
+                                                           "stated, not modelled" if dew else "")))
+    purge_total = sum(t.purge_flow for t in treats)
     p0 = P(ci.receiver.initial_pressure, "receiver.initial_pressure") if ci.receiver.initial_pressure else p_top
 
     kL, note = 0.0, ""
@@ -475,6 +520,11 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
         pipe_q = F(net.pipe_design_flow, "network.pipe_design_flow")
         if pipe_q <= 0:
             raise InputError("network.pipe_design_flow must be positive", param="network.pipe_design_flow")
+    if purge_total > 0:  # dryer purge: compressed air the compressors deliver (after the leak split)
+        if secondary is not None:
+            raise InputError("treatment: dryers with purge run on one receiver; not yet with a [secondary] "
+                             "receiver", param="treatment")
+        demand = TotalDemand([demand, ConstantDemand(purge_total)])
     plant = Plant(volume=V, temperature=T_rec, compressors=comps, demand=demand, leak_coefficient=kL,
                   p0=p0, p_atm=p_atm, min_pressure=p_min, pipe_dp=pipe_dp, pipe_flow=pipe_q or 1.0,
                   R=R_AIR, initial_states=states, sequencer=seq_spec, unregulated_coefficient=k_unreg)
@@ -495,7 +545,7 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
                                                                  what=f"study.pressure_reductions[{j}]",
                                                                  positive=False)
                                        for j, v in enumerate(ci.study.pressure_reductions)], base_dir=base_dir, t_amb=T_amb,
-                      secondary=secondary)
+                      secondary=secondary, treatment=treats)
 
 
 def _price(text: str) -> tuple[float, str]:

@@ -381,6 +381,15 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "n_events": raw.n_events,
         "output_step_s": case.output_step or _default_output_step(dur),
     }
+    if case.treatment:
+        from .treatment import treatment_figures
+
+        tr = treatment_figures(case.treatment, raw.machines, dur, raw.int_p / dur, plant.p_atm, rho_fad, KWH)
+        summary["treatment"] = tr
+        extra = tr["electric_energy_kWh"] + tr["pressure_drop_energy_kWh"]
+        summary["plant_energy_kWh"] = E_kWh + extra   # compressors + treatment
+        summary["plant_cost"] = (E_kWh + extra) * case.energy_price
+        tr["cost"] = extra * case.energy_price
     sq = plant.sequencer
     if sq is not None:
         summary["sequencer"] = {"mode": "shared_band", "order": list(sq.order), "start_delay_s": sq.start_delay,

@@ -17,6 +17,7 @@
     .venv/bin/python benchmarks/bench_system.py            # a year (about a minute in all)
     .venv/bin/python benchmarks/bench_system.py --days 7   # quick
     .venv/bin/python benchmarks/bench_system.py --eq1      # review eq. (1) comparison table
+    .venv/bin/python benchmarks/bench_system.py --pi --days 1   # PI VSD trim (issue 17)
 """
 
 from __future__ import annotations
@@ -119,10 +120,14 @@ def main() -> None:
     ap.add_argument("--ref-days", type=float, default=1.0)
     ap.add_argument("--volume", type=float, default=3.0, help="receiver volume [m³]")
     ap.add_argument("--eq1", action="store_true", help="print the eq. (1) comparison table and exit")
+    ap.add_argument("--pi", action="store_true", help="the PI-VSD plant (issue 17) on the 1 s demand and exit")
     ap.add_argument("--repeat", type=int, default=3, help="runs of the CLI process (best CPU time)")
     a = ap.parse_args()
     if a.eq1:
         eq1_table()
+        return
+    if a.pi:
+        pi_plant(a.days, a.ref_days, a.volume)
         return
 
     dur = a.days * 86400.0
@@ -159,6 +164,30 @@ def main() -> None:
     print(f"fixed-step at the accuracy of dt = 0.01 s for the {a.days} d extrapolated: "
           f"{per_s_fine * dur:,.0f} s CPU -> ratio {per_s_fine * dur / t_ev:,.0f}")
     example_plant(a.days, a.repeat)
+
+
+def pi_plant(days: int, ref_days: float, V: float) -> None:
+    """Load/unload base + PI VSD trim (issue 17) on the 1 s demand: the 2-state closed-form
+    path against the fixed-step reference (its own PI code) in the same run."""
+    dem = demand_series(days)
+    base = plant(dem, V)
+    vsd = Compressor("vsd", fad=4.0 / 60 * RHO, power_loaded=25e3, power_unloaded=0.0,
+                     load_pressure=6.7e5 + P_ATM, unload_pressure=7.4e5 + P_ATM, control="vsd",
+                     min_flow=1.0 / 60 * RHO, power_at_min_flow=8e3, setpoint=6.9e5 + P_ATM,
+                     run_on_time=60.0)
+    pl = Plant(V, T, [*base.compressors, vsd], dem, leak_coefficient=base.leak_coefficient,
+               p0=base.p0, p_atm=P_ATM, min_pressure=base.min_pressure)
+    dur = days * 86400.0
+    raw, t_ev, _ = timed(lambda: run(pl, dur, max(1.0, dur / 1e5)))
+    print(f"PI-VSD plant, {days} d at 1 s: {t_ev:.2f} s CPU, {raw.n_events:,} events, "
+          f"{sum(m.E_J for m in raw.machines) / 3.6e6:,.1f} kWh")
+    rd = ref_days * 86400.0
+    raw_s, t_s, _ = timed(lambda: run(pl, rd, 60.0))
+    ref, t_ref, _ = timed(lambda: simulate_fixed_step(pl, rd, 1.0))
+    e = sum(m.E_J for m in raw_s.machines) / 3.6e6
+    print(f"same {ref_days:g} d (CPU): closed form {t_s:.2f} s, fixed-step dt = 1 s {t_ref:.2f} s "
+          f"-> ratio {t_ref / t_s:.1f}; energy {e:.3f} vs {ref['energy_kWh']:.3f} kWh "
+          f"(rel. diff {ref['energy_kWh'] / e - 1:+.1e}), loads {[m.loads for m in raw_s.machines]} vs {ref['loads']}")
 
 
 def example_plant(days: int, repeat: int) -> None:

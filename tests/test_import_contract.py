@@ -28,6 +28,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "airtank"
 PLACES: dict[str, tuple[int, int]] = {
     # foundation
     "constants": (0, 0), "errors": (0, 0), "units": (0, 0), "_json": (0, 0), "params": (0, 0), "_check": (0, 0),
+    "_extras": (0, 0), "_display": (0, 0),  # optional packages; the notebook display of results
     # models: flow components and gases; thermodynamics; the calculators (which use both)
     "gas": (1, 0), "flow": (1, 0), "thermo": (1, 1), "calc": (1, 2),
     # workflows: the engine, then what composes it

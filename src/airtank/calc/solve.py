@@ -535,7 +535,9 @@ def _delivered_mass(V: float, p1: float, p2: float, T: float, pa: float, process
     if gas == "ideal":
         m1 = p1 * V / (R_AIR * T)
         return m1 * (1.0 - (p2 / p1 if process == "isothermal" else (p2 / p1) ** (1.0 / KAPPA_AIR)))
-    import CoolProp.CoolProp as CP
+    from .._extras import require
+
+    CP = require("CoolProp.CoolProp", extra="real", what="gas='real'", param="gas")
 
     st = CP.AbstractState("HEOS", "Air")
     st.update(CP.PT_INPUTS, p1, T)
@@ -548,7 +550,9 @@ def _delivered_mass(V: float, p1: float, p2: float, T: float, pa: float, process
 
 
 def _real_mass(V: float, p: float, T: float) -> float:
-    import CoolProp.CoolProp as CP
+    from .._extras import require
+
+    CP = require("CoolProp.CoolProp", extra="real", what="gas='real'", param="gas")
 
     st = CP.AbstractState("HEOS", "Air")
     st.update(CP.PT_INPUTS, p, T)

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from airtank._extras import require
+
 from ..errors import InputError
 
 __all__ = ["APP_KINDS", "MAX_SWEEP_CASES", "AppPlan", "SweepOutcome", "SweepPlan"]
@@ -82,7 +84,7 @@ class SweepOutcome:
     rows_in_json: int = 2000
 
     def table(self) -> Any:
-        import pyarrow as pa
+        pa = require("pyarrow", extra="sweep", what="a sweep")
 
         cols = {k: (list(v) if isinstance(v, list) else v) for k, v in self.columns.items()}
         return pa.table(cols)
@@ -114,7 +116,7 @@ class SweepOutcome:
         return out
 
     def to_csv(self, path: str | Path) -> None:
-        import pyarrow.csv as pcsv
+        pcsv = require("pyarrow.csv", extra="sweep", what="a sweep")
 
         pcsv.write_csv(self.table(), str(path))
 

@@ -43,8 +43,9 @@ def register(app: typer.Typer) -> None:
         import threading
         import webbrowser
 
-        import uvicorn
+        from airtank._extras import require
 
+        uvicorn = require("uvicorn", extra="web", what="airtank serve")
         from airtank.web.app import create_app
 
         url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '::') else host}:{port}/"

@@ -17,9 +17,11 @@ from .base import FLUIDS, check_fluid, range_check
 
 @lru_cache(maxsize=1)
 def _cp() -> Any:
-    import CoolProp.CoolProp as CP
+    from .._extras import require
 
-    return CP
+    return require("CoolProp.CoolProp", extra="real", param="gas",
+                   what="the CoolProp real-gas backend (used outside the fitted EOS's range: air and "
+                        "nitrogen to 300 bar(a); other states and AIRTANK_REAL_GAS_BACKEND)")
 
 
 def _tables_dir() -> str:

@@ -58,7 +58,9 @@ def dew_temperature(fluid: str, p: float) -> float | None:
 
 @lru_cache(maxsize=4)
 def _saturation_state(name: str) -> Any:
-    import CoolProp.CoolProp as CP
+    from .._extras import require
+
+    CP = require("CoolProp.CoolProp", extra="real", what=f"the dew point of {name} (states below 140 K)")
 
     return CP.AbstractState("HEOS", name), CP.PQ_INPUTS
 

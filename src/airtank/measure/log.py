@@ -244,6 +244,9 @@ def _excel_table(src: Any, sheet: Any, name: str) -> tuple[list[str], list[list[
     """The first (or ``sheet``) sheet of a workbook (a path or a binary stream) as header and rows."""
     import pandas as pd
 
+    from .._extras import require
+
+    require("openpyxl", extra="excel", what=f"reading the Excel workbook {name}", param="log")
     try:
         df = pd.read_excel(src, sheet_name=0 if sheet is None else sheet, dtype=object, header=0)
     except ValueError as exc:

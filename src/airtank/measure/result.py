@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from airtank._extras import require
+
 from ..errors import ConvergenceError, InputError
 
 
@@ -56,7 +58,7 @@ class FitResult:
         return d
 
     def figure(self) -> Any:
-        from plotly.subplots import make_subplots
+        make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
         n = len(self.panels)
         fig = make_subplots(rows=n, cols=1, vertical_spacing=0.1 if n < 4 else 0.06,

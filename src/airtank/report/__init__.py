@@ -20,13 +20,15 @@ import math
 from pathlib import Path
 from typing import Any
 
+from airtank._extras import require
+
 __all__ = ["render_html", "results_json", "series_csv", "write_report"]
 
 P_STD = 101325.0
 
 
 def _env() -> Any:
-    import jinja2
+    jinja2 = require("jinja2", extra="report", what="a plot or report")
 
     env = jinja2.Environment(loader=jinja2.PackageLoader("airtank.report", "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
@@ -165,8 +167,8 @@ def _generic_context(case_result: Any) -> dict[str, Any]:
 
 def render_html(case_result: Any, *, links: bool = True) -> str:
     """The report as one self-contained HTML string."""
-    import plotly.io as pio
-    from plotly.offline import get_plotlyjs
+    pio = require("plotly.io", extra="report", what="a plot or report")
+    get_plotlyjs = require("plotly.offline", extra="report", what="a plot or report").get_plotlyjs
 
     from .. import __version__
     from ..cases import KINDS

@@ -11,6 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from airtank._extras import require
+
 __all__ = ["engine_figure", "figures_for", "system_figure"]
 
 _CHOKED = "rgba(255,140,0,0.15)"
@@ -18,7 +20,7 @@ _CHOKED = "rgba(255,140,0,0.15)"
 
 def engine_figure(res: Any) -> Any:
     """One figure for all steps of an :class:`~airtank.cases.engine.EngineResult`."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06,
                         subplot_titles=("pressure [bar(a)]", "temperature [°C]", "mass flow [g/s]"))
@@ -69,7 +71,7 @@ def engine_figure(res: Any) -> Any:
 
 def system_figure(res: Any) -> Any:
     """Receiver pressure and compressor power of a system simulation."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     s = res.result.series
     t_h = np.asarray(s["time_s"]) / 3600.0
@@ -102,7 +104,7 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
 
 def series_figure(res: Any, max_panels: int = 8) -> Any:
     """Generic figure of a result whose ``to_dict()`` has ``series`` with a time column."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     try:
         s = res.to_dict().get("series")

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from airtank._extras import require
+
 from .batch import OUTPUTS, evaluate_block, is_closed_form
 from .run import SweepSummary, read_table, run_sweep
 from .spec import (
@@ -52,7 +54,7 @@ def evaluate(sw: Sweep, start: int = 0, stop: int | None = None, *, engine_only:
 def table(sw: Sweep, start: int = 0, stop: int | None = None) -> Any:
     """Cases ``start..stop-1`` (default all) as a :class:`pyarrow.Table` (``.to_pandas()``
     for a DataFrame) — the same table a run writes."""
-    import pyarrow as pa
+    pa = require("pyarrow", extra="sweep", what="a sweep")
 
     from .run import _arrow
 

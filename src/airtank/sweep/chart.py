@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from airtank._extras import require
+
 from ..errors import InputError
 from .batch import OUTPUTS
 from .run import read_table
@@ -20,7 +22,7 @@ __all__ = ["figure", "write_chart"]
 
 def figure(sw: Sweep, table: Any, output: str = "time_s") -> Any:
     """A plotly figure of ``output`` from the sweep table."""
-    import plotly.graph_objects as go
+    go = require("plotly.graph_objects", extra="report", what="a plot or report")
 
     if output not in OUTPUTS:
         raise InputError(f"--output {output!r}: chart one of {', '.join(OUTPUTS)}", param="output")

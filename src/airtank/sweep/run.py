@@ -28,6 +28,8 @@ from typing import Any
 
 import numpy as np
 
+from airtank._extras import require
+
 from ..errors import InputError
 from .batch import OUTPUTS, evaluate_block, is_batchable, is_closed_form, word_values
 from .spec import Sweep
@@ -40,7 +42,7 @@ _FORMAT = 1
 
 def chunk_table(sw: Sweep, k: int, chunk: int) -> Any:
     """Chunk ``k`` of the sweep as a :class:`pyarrow.Table` (the unit of work)."""
-    import pyarrow as pa
+    pa = require("pyarrow", extra="sweep", what="a sweep")
 
     start = k * chunk
     stop = min(sw.n_cases, start + chunk)
@@ -49,7 +51,7 @@ def chunk_table(sw: Sweep, k: int, chunk: int) -> Any:
 
 def _arrow(cols: dict[str, Any]) -> dict[str, Any]:
     """Arrow arrays of a block's columns (outputs of failed cases are nulls)."""
-    import pyarrow as pa
+    pa = require("pyarrow", extra="sweep", what="a sweep")
 
     arrays = {}
     for name, v in cols.items():
@@ -131,7 +133,7 @@ def _prepare(sw: Sweep, parts: Path, chunk: int, overwrite: bool) -> set[int]:
 
 
 def _write(parts: Path, k: int, table: Any) -> None:
-    import pyarrow.parquet as pq
+    pq = require("pyarrow.parquet", extra="sweep", what="a sweep")
 
     final = parts / f"part-{k:06d}.parquet"
     tmp = parts / f".part-{k:06d}.parquet.tmp"
@@ -171,11 +173,8 @@ def _results(sw: Sweep, todo: list[int], chunk: int, workers: int, scheduler: st
 
 
 def _dask_results(sw: Sweep, todo: list[int], chunk: int, workers: int, scheduler: str) -> Iterator[tuple[int, Any]]:
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:  # pragma: no cover
-        raise InputError("--scheduler needs Dask distributed: pip install 'dask[distributed]'",
-                         param="scheduler") from None
+    _m = require("distributed", extra="sweep", what="--scheduler (Dask distributed)", param="scheduler")
+    Client, LocalCluster, as_completed = _m.Client, _m.LocalCluster, _m.as_completed
     cluster = None
     s = scheduler.strip()
     if s == "local":
@@ -211,8 +210,8 @@ def _dask_results(sw: Sweep, todo: list[int], chunk: int, workers: int, schedule
 
 def read_table(out: str | Path, columns: list[str] | None = None) -> Any:
     """The sweep's result as one pyarrow Table in case order (the parts are in case order)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
+    pa = require("pyarrow", extra="sweep", what="a sweep")
+    pq = require("pyarrow.parquet", extra="sweep", what="a sweep")
 
     parts, _ = _paths(Path(out))
     files = sorted(parts.glob("part-*.parquet"))
@@ -222,7 +221,7 @@ def read_table(out: str | Path, columns: list[str] | None = None) -> Any:
 
 
 def _stats(tab: Any) -> dict[str, Any]:
-    import pyarrow.compute as pc
+    pc = require("pyarrow.compute", extra="sweep", what="a sweep")
 
     ok = pc.is_null(tab.column("error"))
     res: dict[str, Any] = {}
@@ -317,11 +316,11 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
     bar = None
     show = sys.stderr.isatty() if progress is None else progress
     if show:
-        from tqdm import tqdm
+        tqdm = require("tqdm", extra="sweep", what="a sweep").tqdm
 
         bar = tqdm(total=sw.n_cases, initial=sum(min(ch, sw.n_cases - k * ch) for k in done), unit="case",
                    unit_scale=True, desc="sweep", file=sys.stderr, dynamic_ncols=True)
-    import pyarrow.parquet  # noqa: F401  (imports outside the timed loop)
+    require("pyarrow.parquet", extra="sweep", what="a sweep")
 
     from ..sim import closed  # noqa: F401
 
@@ -352,7 +351,7 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
         "backend": ("dask " + scheduler) if scheduler else (f"processes x{workers}" if workers > 1 else "in-process"),
     }
     if complete:
-        import pyarrow.compute as pc
+        pc = require("pyarrow.compute", extra="sweep", what="a sweep")
 
         tab = read_table(out) if csv is not None else \
             read_table(out, columns=["case", *OUTPUTS, "closed_form", "error"])
@@ -366,7 +365,7 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
                                       "error": first.column("error")[0].as_py()}
         summary["outputs"] = _stats(tab)
         if csv is not None:
-            import pyarrow.csv as pacsv
+            pacsv = require("pyarrow.csv", extra="sweep", what="a sweep")
 
             tmp = csv.with_name(csv.name + ".tmp")
             pacsv.write_csv(tab, tmp)

@@ -143,11 +143,10 @@ def review_effective_energy_density(p_store: Any, p_oper: Any, p_atm: Any = P_AT
 
 # --- the tank ------------------------------------------------------------------------
 def _real_state() -> Any:
-    try:
-        import CoolProp.CoolProp as CP
-    except ImportError as exc:  # pragma: no cover - CoolProp is a dependency
-        raise ModelRangeError("the real-gas model needs CoolProp; install it or use gas='ideal'",
-                              param="gas") from exc
+    from .._extras import require
+
+    CP = require("CoolProp.CoolProp", extra="real", what="the real-gas exergy (or use gas='ideal')",
+                 param="gas")
     return CP, CP.AbstractState("HEOS", "Air")
 
 

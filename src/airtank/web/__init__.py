@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+from airtank._extras import require
+
+# the web app needs the ``web`` extra: say so in one line before anything imports FastAPI
+for _mod in ("fastapi", "uvicorn", "jinja2", "plotly"):
+    require(_mod, extra="web", what="the web app (airtank serve)")
+
 __all__ = ["create_app"]
 
 

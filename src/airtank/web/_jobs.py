@@ -15,6 +15,8 @@ import json
 from collections.abc import Callable
 from typing import Any
 
+from airtank._extras import require
+
 __all__ = ["Kept", "fit_flow", "run_engine", "run_text"]
 
 Kept = dict[str, Any]  #: {"response": dict, "files": {name: gz bytes | (gz head, gz tail)}, "notes": [...]}
@@ -26,7 +28,7 @@ def _gz(text: str | bytes) -> bytes:
 
 def _keep(res: Any, case_toml: str, max_bytes: int) -> tuple[dict[str, Any], list[str]]:
     """The downloads of a run, compressed; the report split around plotly.js."""
-    from plotly.offline import get_plotlyjs
+    get_plotlyjs = require("plotly.offline", extra="report", what="a plot or report").get_plotlyjs
 
     from ..report import render_html, results_json, series_csv
 

@@ -13,6 +13,8 @@ import time
 from collections.abc import Iterator
 from typing import Any
 
+from airtank._extras import require
+
 __all__ = ["CHROMIUM", "CHROMIUM_ARGS", "chromium", "free_port", "serve"]
 
 CHROMIUM = os.environ.get("AIRTANK_CHROMIUM", "/usr/bin/chromium")
@@ -36,7 +38,7 @@ def free_port() -> int:
 def serve(host: str = "127.0.0.1", port: int | None = None, **app_options: Any) -> Iterator[str]:
     """Run the app with uvicorn in a daemon thread; yields its base URL (``app_options``: of
     :func:`~airtank.web.app.create_app`, e.g. ``workers``, ``timeout_s``)."""
-    import uvicorn
+    uvicorn = require("uvicorn", extra="web", what="the web app")
 
     from .app import create_app
 

@@ -62,6 +62,7 @@ EXAMPLES: dict[str, str] = {
     "fit polytropic": "airtank fit polytropic examples/logs/polytropic.csv",
     "fit heat": "airtank fit heat examples/logs/recovery.csv --vessel 'D=0.3 m, L=0.7074 m, wall=4 mm'",
     "fit leak": "airtank fit leak examples/logs/leak.csv --volume '500 L'",
+    "examples copy": "airtank examples copy ex demo.toml case-fit-flow.toml",
 }
 #: examples that are shown but not run (they do not return)
 NOT_RUN = {"serve"}

@@ -28,6 +28,7 @@ _TOPICS = (
     "_sweep",  # sweep (issue 8)
     "_cases",  # check, run, report (issue 9)
     "_web",  # serve (issue 9)
+    "_examples",  # examples, examples copy (issue 19)
 )
 
 

@@ -40,9 +40,11 @@ TITLES = {"system": "compressed-air system (compressors, receiver, demand)", "ve
 
 
 def examples_dir() -> Path | None:
-    """The ``examples/`` directory of the airtank sources (None in an installation without it)."""
-    d = Path(__file__).resolve().parents[3] / "examples"
-    return d if d.is_dir() else None
+    """The example cases: the installed package's ``airtank/examples`` (the wheel carries them),
+    else the source tree's ``examples/`` (:func:`airtank.cases.examples.examples_dir`)."""
+    from ..cases.examples import examples_dir as _dir
+
+    return _dir()
 
 
 def case_kind(data: dict[str, Any]) -> str | None:

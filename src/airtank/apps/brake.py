@@ -46,6 +46,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from airtank._display import Display
 from airtank.constants import KAPPA_AIR, PSI, R_AIR
 from airtank.errors import InputError
 
@@ -74,7 +75,7 @@ class Circuit:
 
 
 @dataclass
-class BrakeResult:
+class BrakeResult(Display):
     """Result of :func:`brake`; ``to_dict()`` is what ``airtank brake --json`` prints."""
 
     title: str

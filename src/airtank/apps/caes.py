@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
 from airtank.constants import KAPPA_AIR, R_AIR
 from airtank.errors import InputError
 
@@ -79,7 +80,7 @@ def staged_charge_work(V: float, p_start: float, p_end: float, p_atm: float, sta
 
 
 @dataclass
-class CaesResult:
+class CaesResult(Display):
     """Result of :func:`caes`; ``to_dict()`` is what ``airtank caes --json`` prints."""
 
     title: str

@@ -42,6 +42,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
+from airtank._display import Display
 from airtank.constants import HOUR, P_NORMAL, R_AIR, RHO_NORMAL
 from airtank.errors import InputError
 
@@ -53,7 +54,7 @@ _MODES = ("retract", "booster", "collect")
 
 
 @dataclass
-class RecoveryResult:
+class RecoveryResult(Display):
     """Result of :func:`recovery`; ``to_dict()`` is what ``airtank recovery --json`` prints."""
 
     title: str

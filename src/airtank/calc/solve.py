@@ -557,3 +557,10 @@ def _real_mass(V: float, p: float, T: float) -> float:
     st = CP.AbstractState("HEOS", "Air")
     st.update(CP.PT_INPUTS, p, T)
     return float(st.rhomass() * V)
+
+
+# the answers come back as airtank._display.CalcResult: the same dict, shown as a table in notebooks
+from .._display import returns_result as _returns_result  # noqa: E402
+
+for _name in __all__:
+    globals()[_name] = _returns_result(globals()[_name])

@@ -46,6 +46,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from airtank._display import Display
+
 from ..errors import AirtankError, InputError
 from ._toml import format_key, locate, parse_toml, read_toml
 
@@ -112,7 +114,7 @@ class Case:
 
 
 @dataclass
-class CaseResult:
+class CaseResult(Display):
     """The result of :func:`run_case`: the case, the area's result and run metadata."""
 
     case: Case

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from airtank._display import Display
 from airtank._extras import require
 
 from ..errors import InputError
@@ -78,7 +79,7 @@ class AppPlan:
 
 
 @dataclass
-class SweepOutcome:
+class SweepOutcome(Display):
     sweep: Any
     columns: dict[str, Any]
     rows_in_json: int = 2000
@@ -162,7 +163,7 @@ CLI_KINDS = {"calc": ("size", "indicators", "leak", "cylinder", "energy", "savin
 
 
 @dataclass
-class CliResult:
+class CliResult(Display):
     """Results of the commands of a ``calc`` or ``fit`` case (what their ``--json`` prints)."""
 
     kind: str

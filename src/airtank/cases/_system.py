@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from airtank._display import Display
+
 from ..errors import InputError
 
 __all__ = ["SystemOutcome", "SystemPlan"]
@@ -53,7 +55,7 @@ class SystemPlan:
 
 
 @dataclass
-class SystemOutcome:
+class SystemOutcome(Display):
     result: Any  #: airtank.system.workflow.SystemResult
 
     def to_dict(self, series: bool = True) -> dict[str, Any]:

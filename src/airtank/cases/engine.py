@@ -24,6 +24,8 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from airtank._display import Display
+
 from .. import params
 from ..constants import P_ATM_DEFAULT
 from ..errors import AirtankError, InputError
@@ -352,7 +354,7 @@ class StepResult:
 
 
 @dataclass
-class EngineResult:
+class EngineResult(Display):
     plan: EnginePlan
     steps: list[StepResult]
 

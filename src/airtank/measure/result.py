@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
 from airtank._extras import require
 
 from ..errors import ConvergenceError, InputError
@@ -24,7 +25,7 @@ class Panel:
 
 
 @dataclass
-class FitResult:
+class FitResult(Display):
     """Parameters identified from a log.
 
     Attributes

@@ -9,9 +9,11 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
+
 
 @dataclass
-class TankResult:
+class TankResult(Display):
     """Time response of one or more tanks (python-control's ``TimeResponseData`` style).
 
     Attributes

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
 from airtank._extras import require
 
 from ..errors import InputError
@@ -79,11 +80,31 @@ def default_chunk(sw: Sweep) -> int:
     return max(1, min(64, -(-sw.n_cases // 64)))
 
 
-class SweepSummary(dict):  # type: ignore[type-arg]
+class SweepSummary(Display, dict):  # type: ignore[type-arg]
     """The JSON summary of a sweep (a dict; ``to_dict()`` returns it)."""
 
     def to_dict(self) -> dict[str, Any]:
         return dict(self)
+
+    def _frame_columns(self) -> dict[str, Any]:
+        """The sweep's table (one row per case), read from ``out``."""
+        return self._table().to_pandas().to_dict("series")  # type: ignore[no-any-return]
+
+    def _table(self) -> Any:
+        out = Path(self["out"])
+        if out.suffix.lower() == ".csv":
+            return require("pyarrow.csv", extra="sweep", what="a sweep").read_csv(str(out))
+        return read_table(out)
+
+    def figure(self) -> Any:
+        """The chart of the sweep's first output (:func:`airtank.sweep.chart.figure`)."""
+        from .chart import figure
+
+        sw = getattr(self, "sweep_spec", None)
+        if sw is None:
+            raise InputError("this sweep summary was not made by run_sweep: chart the table with "
+                             "airtank.sweep.chart.figure(sweep, table)", param="out")
+        return figure(sw, self._table())
 
 
 def _paths(out: Path) -> tuple[Path, Path | None]:
@@ -375,4 +396,6 @@ def run_sweep(sw: Sweep, out: str | Path, *, chunk: int | None = None, workers: 
     wall = time.perf_counter() - t_wall
     summary["timing"] = {"wall_s": wall, "compute_write_s": compute_s, "cases_computed": computed,
                          "cases_per_s": computed / compute_s if compute_s > 0 and computed else 0.0}
-    return SweepSummary(summary)
+    out_summary = SweepSummary(summary)
+    out_summary.sweep_spec = sw  # type: ignore[attr-defined]  # for figure(): not in the JSON
+    return out_summary

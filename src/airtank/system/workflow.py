@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
 from airtank.constants import KWH, RHO_NORMAL
 from airtank.errors import InputError
 
@@ -40,7 +41,7 @@ __all__ = ["SystemResult", "simulate", "simulate_system", "volume_study"]
 
 
 @dataclass
-class SystemResult:
+class SystemResult(Display):
     """Result of :func:`simulate`: summary figures, per-compressor breakdown, time series."""
 
     summary: dict[str, Any]
@@ -75,8 +76,8 @@ class SystemResult:
 
         pd.DataFrame(cols).to_csv(path, index=False, float_format="%.9g")
 
-    def plot(self, path: str | Path) -> None:
-        """Write an interactive HTML plot (plotly) of pressure and compressor power."""
+    def figure(self) -> Any:
+        """The plotly figure of receiver and end-use pressure and compressor power."""
         import plotly.graph_objects as go
         from plotly.subplots import make_subplots
 
@@ -89,7 +90,11 @@ class SystemResult:
         for c, w in zip(self.compressors, s["P_W"], strict=True):
             fig.add_trace(go.Scattergl(x=t_h, y=w / 1e3, name=c["name"]), row=2, col=1)
         fig.update_xaxes(title_text="time [h]", row=2, col=1)
-        fig.write_html(str(path), include_plotlyjs="cdn")
+        return fig
+
+    def plot(self, path: str | Path) -> None:
+        """Write an interactive HTML plot (plotly) of pressure and compressor power."""
+        self.figure().write_html(str(path), include_plotlyjs="cdn")
 
 
 def _as_case(case_or_path: Any) -> SystemCase:

@@ -49,6 +49,8 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
+
 from ..constants import P_ATM_DEFAULT, T_AMB_DEFAULT
 from ..errors import InputError, ModelRangeError
 from ..sim import thermal as _thermal
@@ -363,7 +365,7 @@ class _Model:
 
 # --- results ------------------------------------------------------------------------
 @dataclass
-class VehicleResult:
+class VehicleResult(Display):
     """Result of :func:`simulate`; ``to_dict()`` is what ``airtank vehicle --json`` prints."""
 
     t: np.ndarray

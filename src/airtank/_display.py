@@ -252,25 +252,25 @@ class Display:
         return pd.DataFrame(frame_columns(self))
 
     def _repr_html_(self) -> str:
-        title = self._display_title or getattr(self, "title", None) or type(self).__name__
-        if not isinstance(title, str):
-            title = type(self).__name__
-        parts = [f'<div class="airtank-result"><p><b>{html.escape(title)}</b></p>']
+        title = self._display_title or getattr(self, "title", None) \
+            or getattr(getattr(self, "case", None), "title", None)
+        title = title if isinstance(title, str) and title else type(self).__name__
+        parts = [f'<div class="airtank-result"><p><b>{html.escape(title, quote=False)}</b></p>']
         try:
             rows = summary_rows(self)
         except Exception as exc:  # the display never raises in a notebook
             rows = [("(summary)", f"{type(exc).__name__}: {exc}")]
         parts.append('<table><thead><tr><th style="text-align:left">result</th>'
                      '<th style="text-align:right">value</th></tr></thead><tbody>')
-        parts += [f'<tr><td style="text-align:left"><code>{html.escape(k)}</code></td>'
-                  f'<td style="text-align:right">{html.escape(v)}</td></tr>' for k, v in rows]
+        parts += [f'<tr><td style="text-align:left"><code>{html.escape(k, quote=False)}</code></td>'
+                  f'<td style="text-align:right">{html.escape(v, quote=False)}</td></tr>' for k, v in rows]
         parts.append("</tbody></table>")
         try:
             fig = figure_of(self)
         except MissingExtra as exc:
-            parts.append(f"<p><i>{html.escape(str(exc))}</i></p>")
+            parts.append(f"<p><i>{html.escape(str(exc), quote=False)}</i></p>")
         except Exception as exc:
-            parts.append(f"<p><i>no plot: {html.escape(type(exc).__name__)}: {html.escape(str(exc))}</i></p>")
+            parts.append(f"<p><i>no plot: {html.escape(type(exc).__name__, quote=False)}: {html.escape(str(exc), quote=False)}</i></p>")
         else:
             if fig is not None:
                 parts.append(fig.to_html(full_html=False, include_plotlyjs="cdn"))

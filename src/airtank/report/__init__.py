@@ -210,5 +210,12 @@ def write_report(case_result: Any, out: str | Path) -> dict[str, Path]:
         paths["series"] = d / "series.csv"
         paths["series"].write_text(csv_text, encoding="utf-8")
     paths["report"] = d / "report.html"
-    paths["report"].write_text(render_html(case_result, links=True), encoding="utf-8")
+    from .._extras import MissingExtra
+
+    try:
+        page = render_html(case_result, links=True)
+    except MissingExtra as exc:  # a core install: the numbers are written, the report needs its extra
+        done = "results.json and series.csv are" if "series" in paths else "results.json is"
+        raise MissingExtra(f"{exc.message} ({done} written in {d})", param=exc.param) from None
+    paths["report"].write_text(page, encoding="utf-8")
     return paths

@@ -30,6 +30,7 @@ _TOPICS = (
     "_sweep",  # sweep (issue 8)
     "_cases",  # check, run, report (issue 9)
     "_web",  # serve (issue 9)
+    "_examples",  # examples, examples copy (issue 19)
 )
 
 #: command (or command group) -> the topic module that registers it.  ``airtank CMD ...``
@@ -49,6 +50,7 @@ _COMMANDS: dict[str, str] = {
     "sweep": "_sweep",
     "check": "_cases", "run": "_cases", "cli-reference": "_cases",
     "serve": "_web",
+    "examples": "_examples",
 }
 
 

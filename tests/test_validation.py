@@ -20,8 +20,8 @@ DOCUMENTED = {
     "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.242, "p_rel_max": 0.365, "p_span_rms": 0.021,
                                  "T_gas_rms_K": 11.4, "T_gas_max_K": 19.6, "T_wall_rms_K": 3.2,
                                  "T_wall_max_K": 5.9},
-    "thorncroft2007-air-fill-vacuum": {"p_rel_rms": 0.585, "p_rel_max": 2.187, "p_span_rms": 0.024,
-                                       "T_gas_rms_K": 10.9, "T_gas_max_K": 15.9},
+    "thorncroft2007-air-fill-vacuum": {"p_rel_rms": 0.662, "p_rel_max": 2.474, "p_span_rms": 0.021,
+                                       "T_gas_rms_K": 10.0, "T_gas_max_K": 25.2},
 }
 MARGIN_P, MARGIN_T = 0.005, 0.5
 

@@ -459,7 +459,8 @@ class _Batch:
             dy[3] = dH  # H_in
             dy[6] = q  # m_in
             if tm.has_wall:
-                nu_jet = physics.jet_nusselt(q, S["d_in"], T, self.fluid)
+                J = physics.jet_momentum(q, self.R * S["T_supply"], self.kappa, S["supply"], p, S["d_in"])
+                nu_jet = physics.jet_stirred_nusselt(J, rho, T, cp, self.fluid)
         dy[0] = dm
         V = S["V"]
         dTdt: Any = 0.0

@@ -312,6 +312,7 @@ class Model:
         Win = [0.0] * nt
         Wout = [0.0] * nt
         nu_jet = [0.0] * nt
+        J = [0.0] * nt
         qTin = [0.0] * nt
         for li, lk in enumerate(net.links):
             if lk.a < nt:
@@ -354,11 +355,17 @@ class Model:
                 qTin[dst] += aq * Tup
                 Win[dst] += aq * pvup
                 if self.jet_d[li] > 0.0:
-                    nu_jet[dst] += physics.jet_nusselt(aq, self.jet_d[li], st[dst][1], g.fluid)
+                    # the jet's momentum flux once expanded to the tank pressure; κ of the
+                    # upstream state (a tank's cp/cv, a reservoir's fixed κ)
+                    k_up = st[src][9] / st[src][6] if src < nt else self.res_kz[src - nt][0]
+                    p_up, p_dn = (pa, pb) if q > 0 else (pb, pa)
+                    J[dst] += physics.jet_momentum(aq, pvup, k_up, p_up, p_dn, self.jet_d[li])
         c0 = 3 * nt
         for i in range(nt):
             p, T, rho, Tw, u, h, cv, dudrho, m, cp = st[i]
             tk = net.tanks[i]
+            if J[i] > 0.0:
+                nu_jet[i] = physics.jet_stirred_nusselt(J[i], rho, T, cp, g.fluid)
             dTdt = 0.0
             if tm.fixed_T:
                 dTdt = tm.imposed_T_rate(g, rho, T, dm[i] / tk.V, tk.T0, tk.p0, self.rho0[i], self.n_poly)

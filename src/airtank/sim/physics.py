@@ -35,13 +35,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..thermo.heat import h_inner_jets, jet_nusselt
+from ..thermo.heat import h_inner_jets, jet_momentum, jet_nusselt, jet_stirred_nusselt
 
 __all__ = [
     "gas_temperature_rate",
     "h_inner_jets",
     "heat_for_temperature_rate",
+    "jet_momentum",
     "jet_nusselt",
+    "jet_stirred_nusselt",
     "polytropic_cv_temperature_rate",
     "polytropic_cv_temperature_rate_real",
     "polytropic_temperature",

@@ -92,6 +92,80 @@ def jet_nusselt(qm_in: Any, d_jet: Any, T: Any, fluid: str = "air") -> Any:
     return NU_JET_C * Re**NU_JET_N
 
 
+def _pos(x: Any) -> Any:
+    """max(x, 0) as plain arithmetic (floats or arrays, no branch)."""
+    return 0.5 * (x + abs(x))
+
+
+def jet_momentum(qm: Any, pv_up: Any, kappa: Any, p_up: Any, p_dn: Any, d_jet: Any) -> Any:
+    r"""Momentum flux of an inlet jet once expanded to the tank pressure [N].
+
+    The jet leaves the throat (effective diameter ``d_jet`` [m], area A = π d²/4) at the
+    pressure p_e = max(p_dn, p*) — the critical pressure p* = p_up (2/(κ+1))^{κ/(κ−1)} when
+    it is choked — with the isentropic speed v_e = √(2κ/(κ−1) (p/ρ)_up (1 − (p_e/p_up)^{(κ−1)/κ}))
+    of the upstream gas (``pv_up`` = (p/ρ)_up [J/kg], κ of the upstream state).  The momentum
+    balance of a control volume from the throat to where the (under-expanded) jet has
+    reached the tank pressure p_dn gives the momentum flux that the free jet then carries
+    unchanged into the tank (the "equivalent fully expanded jet" of the under-expanded-jet
+    literature, e.g. Birch et al. 1987, Combust. Sci. Technol. 52, 161):
+
+    .. math:: J = \dot m\,v_e + (p_e - p_{dn})\,A
+
+    Subsonic (p_e = p_dn) it is ṁ v_e.  Plain arithmetic on floats or arrays.
+
+    >>> # air from 1 bar(a), 295 K, choked through 2.48 mm into a 0.5 bar(a) tank
+    >>> round(jet_momentum(1.14e-3, 287.05 * 295.0, 1.4, 1e5, 0.5e5, 2.484e-3), 3)
+    0.372
+    """
+    r = p_dn / p_up
+    rc = (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
+    re = 0.5 * (r + rc + abs(r - rc))  # max(r, r*)
+    v = (2.0 * kappa / (kappa - 1.0) * pv_up * _pos(1.0 - re ** ((kappa - 1.0) / kappa))) ** 0.5
+    return qm * v + (re - r) * p_up * (math.pi * d_jet * d_jet / 4.0)
+
+
+#: forced convection along the wall by the jet-driven circulation: Colburn's turbulent
+#: correlation Nu = 0.023 Re^0.8 Pr^(1/3) (Colburn 1933; Incropera & DeWitt eq. 8.59)
+NU_STIR_C, NU_STIR_N = 0.023, 0.8
+#: exponent of the blend of forced and free convection, Nu³ = Nu_F³ + Nu_N³ (Churchill 1977)
+NU_MIX_N = 3.0
+
+
+def jet_stirred_nusselt(J: Any, rho: Any, T: Any, cp: Any, fluid: str = "air") -> Any:
+    r"""Nusselt number (on the vessel diameter D) of the wall of a tank stirred by inlet
+    jets of total momentum flux J [N] (:func:`jet_momentum`), gas density ρ [kg/m³],
+    temperature T [K] and c_p [J/(kg K)]:
+
+    .. math:: U = \sqrt{J/(\rho D^2)}, \qquad Re_J = \rho U D/\mu = \sqrt{J\rho}/\mu,
+        \qquad Nu_D = 0.023\,Re_J^{0.8}\,Pr^{1/3}
+
+    A free round jet conserves its momentum flux J while it entrains the gas of the tank;
+    its centre-line speed falls as √(J/ρ)/x and its width grows as x, so its local
+    Reynolds number is the same at every distance, ∝ √(Jρ)/μ, whatever the orifice —
+    for a jet of the tank's density it is (√π/2) Re_d, Re_d = 4ṁ/(π d μ) the inlet
+    Reynolds number of Woodfield et al. (2007).  The circulation the jet drives in a
+    closed vessel of size D has the speed U = √(J/(ρ D²)) (the jet-stirred-tank scaling
+    of the mixing time, t_mix ∝ D²/√(J/ρ): Fossett & Prosser 1949; Grenville & Tilton
+    1996), so Re_J does not depend on D either, and the wall sees a turbulent forced
+    convection at that Reynolds number: Colburn's law (fully developed turbulent flow,
+    Re ≳ 1e4, 0.6 ≤ Pr ≤ 160).  No coefficient here is fitted to a tank fill.
+
+    Against the inlet-diameter forms: Woodfield, Monde & Mitsutake (2007) fitted
+    Nu_D = 0.56 Re_d^0.67 to hydrogen, nitrogen and argon fills of a small vessel (Re_d
+    ≈ 1e4–1e6); Dicken & Mérida (2007) needed 0.14 Re_d^0.67 for a 74 L cylinder: the
+    coefficient is not universal.  Woodfield's form with the orifice as jet diameter
+    pinned the gas of the Thorncroft fill to the wall (h ≈ 75 W/(m² K)); with the vessel
+    diameter in Re (HydDown) the same fill overshoots.  See docs/validation.md.
+
+    >>> round(jet_stirred_nusselt(0.37, 0.58, 310.0, 1006.0), 1)     # mid-fill Thorncroft
+    66.6
+    """
+    mu = viscosity(T, fluid)
+    k = conductivity(T, fluid)
+    Re = (_pos(J) * rho) ** 0.5 / mu
+    return NU_STIR_C * Re**NU_STIR_N * (mu * cp / k) ** (1.0 / 3.0)
+
+
 def h_inner_jets(T: Any, Tw: Any, rho: Any, cp: Any, L: Any, fluid: str = "air", nu_jet: Any = 0.0,
                  D: Any = 1.0) -> Any:
     """Inner heat-transfer coefficient [W/(m² K)] from the natural convection over L [m]
@@ -107,7 +181,9 @@ def h_inner_jets(T: Any, Tw: Any, rho: Any, cp: Any, L: Any, fluid: str = "air",
     mu = viscosity(Tm, fluid)
     k = conductivity(Tm, fluid)
     Ra = G0 * abs(Tw - T) / Tm * L**3 * rho * rho * cp / (mu * k)
-    return nu_natural(Ra, mu * cp / k) * k / L + nu_jet * k / D
+    h_n = nu_natural(Ra, mu * cp / k) * k / L
+    h_f = nu_jet * k / D
+    return (h_n**NU_MIX_N + h_f**NU_MIX_N) ** (1.0 / NU_MIX_N)
 
 
 def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "air",

@@ -17,9 +17,9 @@ from airtank.sim import validation as v
 
 #: documented values (docs/validation.md, heat-transfer rows)
 DOCUMENTED = {
-    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.242, "p_rel_max": 0.365, "p_span_rms": 0.021,
-                                 "T_gas_rms_K": 11.4, "T_gas_max_K": 19.6, "T_wall_rms_K": 3.2,
-                                 "T_wall_max_K": 5.9},
+    "haque1992-n2-blowdown-I1": {"p_rel_rms": 0.242, "p_rel_max": 0.363, "p_span_rms": 0.021,
+                                 "T_gas_rms_K": 11.5, "T_gas_max_K": 19.3, "T_wall_rms_K": 2.8,
+                                 "T_wall_max_K": 4.9},
     "thorncroft2007-air-fill-vacuum": {"p_rel_rms": 0.662, "p_rel_max": 2.474, "p_span_rms": 0.021,
                                        "T_gas_rms_K": 10.0, "T_gas_max_K": 25.2},
 }
@@ -106,3 +106,29 @@ def test_real_gas_used_at_150_bar(rows):
     # the adiabatic 150-bar blowdown reaches the N2 saturation line: covered only in part
     ad = rows[("haque1992-n2-blowdown-I1", "adiabatic")]
     assert ad["note"] and 0 < ad["p_points"] < 21
+
+
+#: issue 14, item 7: the targets with the shipped data and the defaults.  Met and locked:
+#: the pressures (Thorncroft within 3 % of its span, Haque within 2.5 %).  Not met (the
+#: evidence is in docs/validation.md, "Issue 14 targets"): Thorncroft gas T RMS ≤ 5 K
+#: (10.0 K; 4.3-5.2 K through a thermocouple of τ = 1-10 s, which the source does not
+#: give), Haque gas T ≤ 10 K (11.5 K) and wall ≤ 2 K (2.8 K) — locked at their documented
+#: values above instead.
+TARGETS_MET = {("thorncroft2007-air-fill-vacuum", "p_span_rms"): 0.03,
+               ("haque1992-n2-blowdown-I1", "p_span_rms"): 0.025}
+
+
+@pytest.mark.slow
+def test_issue14_targets_that_are_met_stay_met(rows):
+    for (name, key), bar in TARGETS_MET.items():
+        assert rows[(name, "heat-transfer")][key] <= bar, (name, key)
+
+
+@pytest.mark.slow
+def test_haque_uses_the_1d_wall_and_its_outer_surface(rows):
+    # the 25 mm wall: the lumped run's conduction drop (≈ 1.9 K) exceeds the 1 K limit, so
+    # the run has the 1-D wall; its outer surface (compared with the outer series) is
+    # warmer than the inner one, as measured (4-5 K at 30-50 s)
+    r = rows[("haque1992-n2-blowdown-I1", "heat-transfer")]
+    assert r["temperature_wall_outer_rms_K"] < r["temperature_wall_inner_rms_K"]
+    assert r["T_wall_rms_K"] < 3.2  # the lumped wall's 3.2 K before the 1-D wall

@@ -259,6 +259,20 @@ TABLE: dict[str, Param] = {p.name: p for p in (
     Param("points", "--points", "integer", "1", Range(2.0, 100_000.0), 250,
           "Output samples of a run, a whole number in [2, 100000] (default 250).", "400",
           "number of output samples (points)", "model.points", ("", 1.0), "", "give e.g. 400"),
+    # issue 14: the wall model and the gas-temperature sensor (heat-transfer)
+    Param("wall", "--wall", "choice", "", None, "auto",
+          "Wall model with heat-transfer: auto (lumped unless the conduction drop across the wall exceeds 1 K, "
+          "then 1-D) | lumped | 1d.", "1d", "wall model", "model.wall", fix="use auto, lumped or 1d",
+          choices={"auto": "auto", "lumped": "lumped", "1d": "1d", "1-d": "1d"},
+          default_note="wall model not given: auto"),
+    Param("sensor_tau", "--sensor-tau", "quantity", "s", Range(0.0, 1e4), None,
+          "Time constant of a first-order gas-temperature sensor, e.g. '2 s' (default: no sensor).", "2 s",
+          "sensor time constant sensor_tau", "model.sensor_tau", ("s", 1.0), " (0 reads the gas itself)",
+          "give a duration with its unit, e.g. '2 s'", plain_si=True),
+    Param("sensor_d", "--sensor-d", "quantity", "m", Range(0.0, 0.02, lo_open=True), None,
+          "Bead diameter of a thermocouple in the gas, e.g. '0.5 mm': its time constant follows (default: "
+          "no sensor).", "0.5 mm", "thermocouple bead diameter sensor_d", "model.sensor_d", ("mm", 1e-3),
+          " (a bead up to 20 mm)", "give a length with its unit, e.g. '0.5 mm'"),
 )}
 
 

@@ -15,6 +15,7 @@ what ``airtank ... --json`` prints.
 from __future__ import annotations
 
 import itertools
+import math
 from typing import Any
 
 import numpy as np
@@ -185,6 +186,44 @@ def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]
     return params.parse("T0", T0), amb
 
 
+def _wall(wall: Any, thermal: str, assumptions: list[str]) -> str:
+    """The wall model of the run (params ``wall``: auto | lumped | 1d; heat-transfer only)."""
+    if not _thermal_models.get(thermal).has_wall:
+        if wall is not None:
+            raise InputError(f"wall is only used by a thermal model with a wall (heat-transfer), not {thermal}",
+                             param="wall")
+        return "auto"
+    return str(params.parse("wall", wall))
+
+
+def _sensed(sensor_tau: Any, sensor_d: Any, res: TankResult) -> TankResult:
+    """Add the reading of a gas-temperature sensor to a result (``sensor_tau`` [s] or a
+    thermocouple bead ``sensor_d`` [m], :func:`airtank.thermo.heat.bead_time_constant`)."""
+    if sensor_tau is None and sensor_d is None:
+        return res
+    if sensor_tau is not None and sensor_d is not None:
+        raise InputError("give the sensor as sensor_tau (time constant) or sensor_d (bead diameter), not both",
+                         param="sensor_tau")
+    from ..thermo.heat import bead_time_constant, sensor_response
+
+    T = res.T
+    if sensor_tau is not None:
+        tau = float(params.parse("sensor_tau", sensor_tau))
+        taus = np.full_like(T, tau)
+        res.sensor = {"model": "first-order", "tau_s": tau}
+        res.assumptions.append(f"sensor: first-order lag of the gas temperature, tau = {tau:.4g} s (T_sensed)")
+    else:
+        d = float(params.parse("sensor_d", sensor_d))
+        taus = bead_time_constant(d, T, res.gas["fluid"])
+        res.sensor = {"model": "thermocouple bead", "bead_d_m": d, "tau_s_min": float(taus.min()),
+                      "tau_s_max": float(taus.max())}
+        res.assumptions.append(
+            f"sensor: thermocouple bead d = {d * 1e3:.4g} mm, lumped sphere (type K, 8700 kg/m3, 450 J/(kg K)) "
+            f"in still gas (Nu = 2, the slowest case): tau = {taus.min():.3g}-{taus.max():.3g} s (T_sensed)")
+    res.T_sensed = np.array([sensor_response(res.t, T[i], taus[i]) for i in range(T.shape[0])])
+    return res
+
+
 def _wall0(T_wall0: Any, thermal: str, tamb: float, assumptions: list[str]) -> float | None:
     """Initial wall temperature [K] of a model with a wall (default: the ambient)."""
     if not _thermal_models.get(thermal).has_wall:
@@ -260,6 +299,7 @@ def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.n
     P = np.zeros((nt, ts.size))
     T = np.zeros_like(P)
     Tw = np.zeros_like(P)
+    Two = np.zeros_like(P)
     M = np.zeros_like(P)
     Qin = np.zeros_like(P)
     Qout = np.zeros_like(P)
@@ -273,13 +313,14 @@ def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.n
             p, Ti, _, twi = st[i]
             P[i, k], T[i, k], M[i, k] = p, Ti, y[3 * i]
             Tw[i, k] = twi if ht else Ti
+            Two[i, k] = y[model.wall_index(i)[-1]] if ht else Ti
         for lk, q in zip(links, model.link_flows(float(ts[k]), y, st), strict=True):
             src, dst = (lk.a, lk.b) if q > 0 else (lk.b, lk.a)
             if src < nt:
                 Qout[src, k] += abs(q)
             if dst < nt:
                 Qin[dst, k] += abs(q)
-    return {"t": ts, "p": P, "T": T, "Tw": Tw, "m": M, "qin": Qin, "qout": Qout, "Y": Y}
+    return {"t": ts, "p": P, "T": T, "Tw": Tw, "Tw_outer": Two, "m": M, "qin": Qin, "qout": Qout, "Y": Y}
 
 
 def _phases(raw: Any, model: Model, port_links: dict[str, int], t_end: float) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
@@ -353,6 +394,7 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
             points: int, extra: dict[str, Any] | None = None) -> TankResult:
     from ..gas.select import backend_name
 
+    net = raw.net  # the wall model the run chose (engine.run, wall = "auto")
     model = Model(net)
     s = _sample(raw, model, t_end, points)
     in_range = getattr(net.gas, "in_range", None)
@@ -381,10 +423,30 @@ def _finish(scenario: str, net: Network, raw: Any, t_end: float, reached: bool,
         qm_out=s["qout"], time_s=t_end, reached=reached, phases=phases, events=events,
         energy=energy, gas={"model": net.gas.name, "fluid": net.gas.fluid, "backend": backend_name(net.gas)},
         thermal=net.thermal, assumptions=assumptions, inputs=inputs,
-        tank_names=[t.name for t in net.tanks], extra=extra or {},
+        tank_names=[t.name for t in net.tanks], extra=extra or {}, Tw_outer=s["Tw_outer"],
+        wall=_wall_info(raw, model, assumptions),
     )
     res._check_finite()
     return res
+
+
+def _wall_info(raw: Any, model: Model, assumptions: list[str]) -> dict[str, Any] | None:
+    """The wall model the run used, for the result and its assumptions (None: no wall)."""
+    from .tank import WALL_DT_LIMIT_K
+
+    if not model.tm.has_wall:
+        return None
+    dT = float(raw.wall_dT)
+    if model.nw > 1:
+        why = (f"the lumped wall's conduction drop q t/k = Bi (T_w - T) reached {dT:.3g} K > "
+               f"{WALL_DT_LIMIT_K:g} K" if math.isfinite(dT) else "wall = 1d")
+        assumptions.append(f"wall: 1-D radial conduction, {model.nw} nodes from the inner to the outer surface "
+                           f"({why})")
+    else:
+        assumptions.append(f"wall: lumped, one temperature (conduction drop across the wall q t/k = Bi (T_w - T) "
+                           f"at most {dT:.3g} K; the 1-D wall above {WALL_DT_LIMIT_K:g} K)")
+    return {"model": "1d" if model.nw > 1 else "lumped", "nodes": model.nw,
+            "conduction_drop_lumped_K": dT if math.isfinite(dT) else None}
 
 
 def _tau(gas: Any, V: float, p: float, T: float, comp: Any) -> float:
@@ -411,7 +473,8 @@ def _common(p_atm: Any) -> float:
 def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, volume: Any = None,
               vessel: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
               ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, t_max: Any = None,
-              h_out: Any = 5.0, T_wall0: Any = None, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
+              h_out: Any = 5.0, T_wall0: Any = None, wall: Any = None, sensor_tau: Any = None,
+              sensor_d: Any = None, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Discharge a tank through an outlet component to a back pressure.
 
     Parameters
@@ -429,6 +492,14 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     t_max : longest simulated time [s] (default: 1000 time constants)
     h_out : outer heat-transfer coefficient [W/(m² K)] (heat-transfer only)
     T_wall0 : initial wall temperature [K] or text (heat-transfer only; default: the ambient)
+    wall : wall model (heat-transfer only): ``"auto"`` (default: the lumped wall unless the
+        conduction drop across it, Bi·|T_w − T| with the run's mean heat flux, exceeds 1 K;
+        then the run is repeated with the 1-D wall), ``"lumped"`` or ``"1d"``
+        (:data:`airtank.sim.tank.WALL_NODES` nodes through the thickness; ``Tw`` is the inner
+        surface, ``Tw_outer`` the outer one)
+    sensor_tau, sensor_d : a gas-temperature sensor: a first-order lag of time constant
+        ``sensor_tau`` [s], or a thermocouple bead of diameter ``sensor_d`` [m] whose τ follows
+        (:func:`airtank.thermo.heat.bead_time_constant`); the result's ``T_sensed``
     """
     assumptions: list[str] = []
     patm = _common(p_atm)
@@ -459,12 +530,13 @@ def discharge(p0: Any, until: Any = None, back: Any = None, outlet: Any = None, 
     _note_component(comp, assumptions, "outlet")
     tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
     net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(pb, tamb, "back")],
-                  [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out)
+                  [Link(0, 1, comp, "outlet")], g, thermal_, nn, tamb, h_out, _wall(wall, thermal_, assumptions))
     tm = _tmax(t_max, g, V, P0, t0, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, P0, t0, comp), t_max is not None)
     inputs = {"p0_Pa": P0, "until_Pa": pu, "back_Pa": pb, "V_m3": V, "T0_K": t0, "ambient_K": tamb,
               "outlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None, "T_wall0_K": tw0}
-    return _finish("discharge", net, raw, t_end, reached, {"outlet": 0}, assumptions, inputs, points)
+    return _sensed(sensor_tau, sensor_d, _finish("discharge", net, raw, t_end, reached, {"outlet": 0}, assumptions,
+                                                 inputs, points))
 
 
 def _never_opens(net: Network) -> None:
@@ -519,7 +591,8 @@ def _note_component(comp: Any, assumptions: list[str], port: str) -> None:
 def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None, inlet: Any = None,
            volume: Any = None, vessel: Any = None, thermal: str | None = None, n: Any = None,
            T0: Any = None, ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *,
-           t_max: Any = None, h_out: Any = 5.0, T_wall0: Any = None, p_atm: Any = None, rtol: Any = 1e-10,
+           t_max: Any = None, h_out: Any = 5.0, T_wall0: Any = None, wall: Any = None, sensor_tau: Any = None,
+              sensor_d: Any = None, p_atm: Any = None, rtol: Any = 1e-10,
            points: Any = 250) -> TankResult:
     """Charge a tank from a supply at fixed pressure and temperature through an inlet.
 
@@ -557,12 +630,13 @@ def charge(p0: Any, until: Any = None, supply: Any = None, T_supply: Any = None,
     _note_component(comp, assumptions, "inlet")
     tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
     net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(ps, ts, "supply")],
-                  [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out)
+                  [Link(1, 0, comp, "inlet")], g, thermal_, nn, tamb, h_out, _wall(wall, thermal_, assumptions))
     tm = _tmax(t_max, g, V, ps, ts, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, V, ps, ts, comp), t_max is not None)
     inputs = {"p0_Pa": P0, "until_Pa": pu, "supply_Pa": ps, "T_supply_K": ts, "V_m3": V, "T0_K": t0,
               "ambient_K": tamb, "inlet": comp.to_dict(), "n": nn, "vessel": ves.to_dict() if ves else None, "T_wall0_K": tw0}
-    return _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions, inputs, points)
+    return _sensed(sensor_tau, sensor_d, _finish("charge", net, raw, t_end, reached, {"inlet": 0}, assumptions,
+                                                 inputs, points))
 
 
 @_fit_range_fallback
@@ -570,7 +644,8 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
                      volume: Any = None, vessel: Any = None, until: Any = None, duration: Any = None,
                      T_supply: Any = None, thermal: str | None = None, n: Any = None, T0: Any = None,
                      ambient: Any = None, gas: Any = "auto", fluid: Any = "air", *, h_out: Any = 5.0,
-                     T_wall0: Any = None, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
+                     T_wall0: Any = None, wall: Any = None, sensor_tau: Any = None,
+              sensor_d: Any = None, p_atm: Any = None, rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Charge and discharge at once: supply → inlet → tank → outlet → back pressure.
 
     Runs until ``until`` (a pressure between p0 and the steady state), for ``duration``, or
@@ -628,7 +703,7 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     _note_component(cout, assumptions, "outlet")
     tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
     net = Network([TankNode(V, P0, t0, ves, "tank", tw0)], [Reservoir(ps, ts, "supply"), Reservoir(pb, tamb, "back")],
-                  [Link(1, 0, cin, "inlet"), Link(0, 2, cout, "outlet")], g, thermal_, nn, tamb, h_out)
+                  [Link(1, 0, cin, "inlet"), Link(0, 2, cout, "outlet")], g, thermal_, nn, tamb, h_out, _wall(wall, thermal_, assumptions))
     tau = min(_tau(g, V, ps, ts, cin), _tau(g, V, max(P0, p_ss), t0, cout))
     if duration is not None:
         tm = quantity(duration, "s", "duration", what="duration", positive=True)
@@ -641,16 +716,17 @@ def charge_discharge(p0: Any, supply: Any = None, back: Any = None, inlet: Any =
     inputs = {"p0_Pa": P0, "supply_Pa": ps, "back_Pa": pb, "until_Pa": pu, "V_m3": V, "T0_K": t0,
               "T_supply_K": ts, "ambient_K": tamb, "inlet": cin.to_dict(), "outlet": cout.to_dict(), "n": nn,
               "T_wall0_K": tw0}
-    return _finish("charge-discharge", net, raw, t_end, reached, {"inlet": 0, "outlet": 1}, assumptions, inputs,
+    return _sensed(sensor_tau, sensor_d, _finish("charge-discharge", net, raw, t_end, reached, {"inlet": 0, "outlet": 1}, assumptions, inputs,
                    points, extra={"steady_state": {"p_Pa": p_ss, "qm_kg_s": q_ss,
-                                                   "note": "isothermal steady state (inflow = outflow)"}})
+                                                   "note": "isothermal steady state (inflow = outflow)"}}))
 
 
 @_fit_range_fallback
 def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_2: Any = None,
                  vessel: Any = None, vessel_2: Any = None, until: Any = None, thermal: str | None = None,
                  n: Any = None, T0: Any = None, T0_2: Any = None, ambient: Any = None, gas: Any = "auto",
-                 fluid: Any = "air", *, t_max: Any = None, h_out: Any = 5.0, T_wall0: Any = None, p_atm: Any = None,
+                 fluid: Any = "air", *, t_max: Any = None, h_out: Any = 5.0, T_wall0: Any = None, wall: Any = None, sensor_tau: Any = None,
+              sensor_d: Any = None, p_atm: Any = None,
                  rtol: Any = 1e-10, points: Any = 250) -> TankResult:
     """Transfer air from tank 1 (p0) to tank 2 (p0_2 < p0) through a component.
 
@@ -682,13 +758,13 @@ def tank_to_tank(p0: Any, p0_2: Any, component: Any, volume: Any = None, volume_
     _note_component(comp, assumptions, "component")
     tw0 = _wall0(T_wall0, thermal_, tamb, assumptions)
     net = Network([TankNode(V1, P1, t1, ves1, "tank1", tw0), TankNode(V2, P2, t2, ves2, "tank2", tw0)], [],
-                  [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out)
+                  [Link(0, 1, comp, "transfer")], g, thermal_, nn, tamb, h_out, _wall(wall, thermal_, assumptions))
     tm = _tmax(t_max, g, min(V1, V2), P1, t1, comp)
     raw, reached, t_end = _run_until(net, tm, pu, rtol, _tau(g, min(V1, V2), P1, t1, comp), t_max is not None)
     inputs = {"p0_Pa": P1, "p0_2_Pa": P2, "V_m3": V1, "V_2_m3": V2, "T0_K": t1, "T0_2_K": t2,
               "ambient_K": tamb, "component": comp.to_dict(), "until_Pa": pu, "n": nn, "T_wall0_K": tw0}
-    return _finish("transfer", net, raw, t_end, reached, {"transfer": 0}, assumptions, inputs, points,
-                   extra={"equalisation_isothermal_p_Pa": p_eq_iso})
+    return _sensed(sensor_tau, sensor_d, _finish("transfer", net, raw, t_end, reached, {"transfer": 0}, assumptions, inputs, points,
+                   extra={"equalisation_isothermal_p_Pa": p_eq_iso}))
 
 
 def flow_rate(component: Any, p1: Any, p2: Any, T1: Any = None, *, fluid: Any = "air", gas: Any = "ideal",

@@ -158,13 +158,15 @@ def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: An
     if not given:
         raise InputError("the tank needs a size: V [m3], vessel (Vessel or SPEC, one or one per case) "
                          "or D, L, wall arrays [m]", param="V")
-    out = {k: np.empty(N) for k in ("V", "Lc", "Dj", "Ai", "Ao", "mc")}
+    out: dict[str, Any] = {k: np.empty(N) for k in ("V", "Lc", "Dj", "Ai", "Ao", "mc", "tw", "kw")}
 
     def from_vessels(vs: list[Vessel]) -> None:
         for i, v in enumerate(vs):
             out["V"][i], out["Lc"][i], out["Ai"][i], out["Ao"][i] = v.V, v.L_char, v.A_inner, v.A_outer
             out["Dj"][i] = v.D
             out["mc"][i] = v.wall_mass * v.wall_cp
+            out["tw"][i], out["kw"][i] = v.wall, MATERIALS[v.material][2]
+        out["_vessels"] = vs  # the cases a thick wall sends to the single-run engine (_thick_walls)
 
     if V is not None:
         Va = np.broadcast_to(_as_float("V", V), shape).reshape(-1)
@@ -204,6 +206,9 @@ def _geometry(shape: tuple[int, ...], N: int, V: Any, vessel: Any, D: Any, L: An
     _bad("material", np.isin(mat, list(MATERIALS)), lambda i: f"unknown wall material {mat[i]!r}: use "
          f"{', '.join(MATERIALS)}")
     # the Vessel's own property code, evaluated on arrays
+    out["tw"][:] = ns.wall
+    out["kw"][:] = [MATERIALS[str(x)][2] for x in mat]
+    out["_vessels"] = SimpleNamespace(D=ns.D, L=ns.L, wall=ns.wall, orientation=ori, material=mat)
     out["V"][:] = Vessel.V.fget(ns)  # type: ignore[attr-defined]
     out["Dj"][:] = ns.D
     ns.V = out["V"]
@@ -332,7 +337,9 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     if N == 0:
         raise InputError("the batch has no cases", param="p0")
     P: dict[str, Any] = {k: np.ascontiguousarray(np.broadcast_to(v, shape).reshape(-1)) for k, v in num.items()}
-    P.update(_geometry(shape, N, V, vessel, D, L, wall, orientation, material, tmodel.needs_vessel))
+    geo = _geometry(shape, N, V, vessel, D, L, wall, orientation, material, tmodel.needs_vessel)
+    vessels = geo.pop("_vessels", None)
+    P.update(geo)
     # --- checks, in the single-run API's words
     p0a, pu, po = P["p0"], P["until"], P[oname]
 
@@ -383,7 +390,8 @@ def _prepare(scenario: str, p0: Any, until: Any, other: Any, *, V: Any, vessel: 
     P["C"] = C_eff
     P["A"] = np.where(noz, math.pi * da**2 / 4.0 * cda, 0.0)
     P["b_ch"] = np.where(noz, critical_ratio(gas.kappa(1e5, 293.15)), ba)  # choked while p2/p1 <= b_ch
-    meta = {"scenario": scenario, "thermal": th, "gas": gas, "other": oname, "r_lam": r_lam,
+    meta = {"scenario": scenario, "thermal": th, "gas": gas, "other": oname, "r_lam": r_lam, "vessels": vessels,
+            "fluid": fluid, "port": port,
             "any_nozzle": bool(noz.any()),
             "all_nozzle": bool(noz.all()), "m_half": bool(np.all(ma == 0.5))}
     P["_meta"] = meta
@@ -839,7 +847,67 @@ def _run(scenario: str, p0: Any, until: Any, other: Any, kw: dict[str, Any]) -> 
     max_steps = int(kw.pop("max_steps"))
     P, _shape = _prepare(scenario, p0, until, other, **kw)
     res = _integrate(P, rtol, max_steps)
-    return _table(P, res)
+    df = _table(P, res)
+    return _thick_walls(P, df, rtol)
+
+
+def _thick_walls(P: dict[str, Any], df: Any, rtol: float) -> Any:
+    """The cases whose wall the single-run engine would model in 1-D (its ``wall="auto"``
+    rule, :func:`airtank.sim.engine.run`: the lumped run's conduction drop
+    :func:`airtank.sim.tank.wall_drop_of` above :data:`airtank.sim.tank.WALL_DT_LIMIT_K`)
+    are run by the single-run API, so that the batch agrees with it for every case; the
+    batch integrates the lumped wall only."""
+    from .tank import WALL_DT_LIMIT_K, wall_drop_of
+
+    meta = P["_meta"]
+    if not _thermal.get(meta["thermal"]).has_wall:
+        return df
+    t = df["time_s"].to_numpy()
+    with np.errstate(all="ignore"):
+        dT = wall_drop_of(df["Q_J"].to_numpy(), t, P["Ai"], P["tw"], P["kw"])
+    ok = df["status"].isin(["reached", "t_max"]).to_numpy()
+    thick = np.flatnonzero(ok & (t > 0) & (dT > WALL_DT_LIMIT_K))
+    if thick.size == 0:
+        return df
+    from ..errors import AirtankError
+    from ..flow.protocol import BatchParams
+    from . import api
+
+    vs = meta["vessels"]
+    for i in thick.tolist():
+        v = vs[i] if isinstance(vs, list) else Vessel(float(vs.D[i]), float(vs.L[i]), float(vs.wall[i]),
+                                                      str(vs.orientation[i]), str(vs.material[i]))
+        comp = BatchParams(float(P["C"][i]), float(P["b"][i]), float(P["m"][i]), bool(P["nozzle"][i]),
+                           float(P["d"][i]), float(P["cd"][i]), meta["r_lam"]).component()
+        kw: dict[str, Any] = {"vessel": v, "thermal": meta["thermal"], "T0": float(P["T0"][i]),
+                              "ambient": float(P["ambient"][i]), "gas": "ideal", "fluid": meta["fluid"],
+                              "h_out": float(P["h_out"][i]), "T_wall0": float(P["T_wall0"][i]), "rtol": rtol,
+                              meta["port"]: comp}
+        if "n" in P:
+            kw["n"] = float(P["n"][i])
+        if "t_max" in P:
+            kw["t_max"] = float(P["t_max"][i])
+        try:
+            if meta["scenario"] == "charge":
+                r = api.charge(float(P["p0"][i]), float(P["until"][i]), float(P["supply"][i]),
+                               T_supply=float(P["T_supply"][i]), **kw)
+            else:
+                r = api.discharge(float(P["p0"][i]), float(P["until"][i]), float(P["back"][i]), **kw)
+        except AirtankError:
+            df.loc[i, "status"] = "failed"
+            df.loc[i, "reached"] = False
+            continue
+        ch = [ph["t_end_s"] for ph in r.phases if ph["regime"] == "choked"]
+        e = r.energy[0]
+        row = {"time_s": r.time_s, "reached": r.reached, "status": "reached" if r.reached else "t_max",
+               "p_end_Pa": r.final["p_Pa"], "T_end_K": r.final["T_K"], "m_end_kg": r.final["m_kg"],
+               "Tw_end_K": r.final["Tw_K"], "T_min_K": float(r.T[0].min()), "T_max_K": float(r.T[0].max()),
+               "t_choked_end_s": ch[0] if ch else 0.0, "Q_J": e["Q_J"],
+               "energy_balance_error_J": e["energy_balance_error_J"],
+               "mass_balance_error_kg": e["mass_balance_error_kg"]}
+        for k_, val in row.items():
+            df.loc[i, k_] = val
+    return df
 
 
 def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, vessel: Any = None, D: Any = None,

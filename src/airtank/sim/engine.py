@@ -116,6 +116,11 @@ class Network:
     n: float | None = None
     T_amb: float = 293.15
     h_out: float = 5.0
+    #: wall model of a thermal model with a wall: "lumped" (one temperature), "1d" (radial
+    #: conduction through the thickness, :data:`airtank.sim.tank.WALL_NODES` nodes) or
+    #: "auto" (:func:`run` keeps the lumped wall unless the conduction drop it neglects,
+    #: q t/k = Bi (T_w − T), exceeds :data:`airtank.sim.tank.WALL_DT_LIMIT_K`)
+    wall: str = "auto"
 
     def node_is_tank(self, i: int) -> bool:
         return i < len(self.tanks)
@@ -131,6 +136,8 @@ class RawRun:
     status: str
     net: Network
     rhs_calls: int = 0
+    #: conduction drop across the wall of the lumped-wall run [K] (:func:`wall_drop`)
+    wall_dT: float = 0.0
 
 
 class Model:
@@ -140,8 +147,9 @@ class Model:
     (:mod:`airtank.sim.physics`); nothing is written into the gas backend or the
     components during a run."""
 
-    NS = 3  # m, T, Tw
+    NS = 3  # m, T, Tw (the inner surface of a 1-D wall)
     NC = 7  # H_in, H_out, Q, m_in, m_out, W_in, W_out (flow work p/ρ·dm)
+    # then, with the 1-D wall, nodes 1 … N−1 of each tank's wall (outer surface last)
 
     def __init__(self, net: Network) -> None:
         name = _thermal.resolve(net.thermal)
@@ -187,6 +195,22 @@ class Model:
                 raise InputError(f"tank '{net.tanks[i].name}' needs a vessel geometry for the {name} model",
                                  param="vessel")
             self.wall.append((v.L_char, v.D, v.A_inner, v.A_outer, v.wall_mass * v.wall_cp))
+        # the 1-D wall: capacities and conductances of its nodes per tank
+        self.nw = 1
+        self.wall_CG: list[tuple[np.ndarray, np.ndarray]] = []
+        if tm.has_wall and net.wall == "1d":
+            from .tank import WALL_NODES, wall_nodes
+
+            self.nw = WALL_NODES
+            for v in self.vessels:
+                C, G = wall_nodes(v, WALL_NODES)  # type: ignore[arg-type]
+                self.wall_CG.append((np.array(C), np.array(G)))
+        self.xw0 = (self.NS + self.NC) * self.nt  # first extra wall node in the state
+
+    def wall_index(self, i: int) -> list[int]:
+        """State indices of the wall nodes of tank i, inner surface first."""
+        extra = [self.xw0 + (self.nw - 1) * i + j for j in range(self.nw - 1)]
+        return [3 * i + 2, *extra]
 
     # -- state helpers ------------------------------------------------------------------
     def y0(self) -> np.ndarray:
@@ -198,6 +222,8 @@ class Model:
                 Tw0 = self.net.T_amb
             y += [self.rho0[i] * tk.V, tk.T0, Tw0]
         y += [0.0] * (self.NC * self.nt)
+        for i in range(self.nt):
+            y += [y[3 * i + 2]] * (self.nw - 1)
         return np.array(y, dtype=float)
 
     def _T(self, i: int, rho: float, T_state: float) -> float:
@@ -373,7 +399,13 @@ class Model:
                                   dTdt, nu_jet[i], self.wall[i], net.h_out, net.T_amb, g.fluid, self.n_poly)
             dy[3 * i] = dm[i]
             dy[3 * i + 1] = dT
-            dy[3 * i + 2] = dTw
+            if self.nw > 1:
+                idx = self.wall_index(i)
+                C, G = self.wall_CG[i]
+                dy[idx] = physics.wall_conduction_rates(y[idx], Q, net.h_out, self.wall[i][3],  # type: ignore[index]
+                                                        net.T_amb, C, G)
+            else:
+                dy[3 * i + 2] = dTw
             k = c0 + self.NC * i
             dy[k] = Hin[i]
             dy[k + 1] = Hout[i]
@@ -408,11 +440,63 @@ class Model:
         return evs
 
 
+WALLS = ("auto", "lumped", "1d")
+
+
+def wall_drop(raw: RawRun) -> float:
+    """The conduction drop across a tank wall of a run [K] (largest over the tanks):
+    ΔT_wall = q̄ t_w/k_w with q̄ = |Q|/(A_i t_end) the run's mean gas-side heat flux — the
+    mean Bi·|T_w − T|, Bi = h̄_i t_w/k_w with the mean h of the run
+    (:func:`airtank.sim.tank.wall_drop_of`, the batch engine's rule too).  0 for a model
+    without a wall or a run of zero length."""
+    from .tank import wall_drop_of
+
+    model = Model(raw.net)
+    t_end = float(raw.t[-1])
+    if not model.tm.has_wall or not t_end > 0.0:
+        return 0.0
+    worst = 0.0
+    for i, v in enumerate(model.vessels):
+        Q = float(raw.y[3 * model.nt + Model.NC * i + 2, -1])
+        if v is not None and np.isfinite(Q):
+            worst = max(worst, float(wall_drop_of(Q, t_end, v.A_inner, v.wall, v.material)))
+    return worst
+
+
 def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
         atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool | str = False,
         tau: float = 1.0) -> RawRun:
     """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
-    rate below 1e-9 per time scale ``tau`` [s])."""
+    rate below 1e-9 per time scale ``tau`` [s]).
+
+    The wall (a thermal model with a wall): ``net.wall = "auto"`` runs the lumped wall and
+    repeats the run with the 1-D wall when the conduction drop the lumped wall neglects
+    (:func:`wall_drop`) exceeds :data:`airtank.sim.tank.WALL_DT_LIMIT_K`; the returned
+    run's ``net.wall`` says which it is and ``wall_dT`` the lumped run's drop [K]."""
+    import dataclasses
+
+    from .tank import WALL_DT_LIMIT_K
+
+    if net.wall not in WALLS:
+        raise InputError(f"unknown wall model {net.wall!r}: use {', '.join(WALLS)}", param="wall")
+    kw = {"rtol": rtol, "atol_scale": atol_scale, "max_step": max_step, "equilibrium": equilibrium, "tau": tau}
+    if net.wall != "auto":
+        raw = _run_one(net, t_max, stop, **kw)  # type: ignore[arg-type]
+        raw.wall_dT = wall_drop(raw) if net.wall == "lumped" else math.nan
+        return raw
+    raw = _run_one(dataclasses.replace(net, wall="lumped"), t_max, stop, **kw)  # type: ignore[arg-type]
+    dT = wall_drop(raw)
+    raw.wall_dT = dT
+    if dT <= WALL_DT_LIMIT_K:
+        return raw
+    raw = _run_one(dataclasses.replace(net, wall="1d"), t_max, stop, **kw)  # type: ignore[arg-type]
+    raw.wall_dT = dT
+    return raw
+
+
+def _run_one(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
+             atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool | str = False,
+             tau: float = 1.0) -> RawRun:
     from scipy.integrate import solve_ivp
 
     model = Model(net)
@@ -422,7 +506,7 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
     for i, tk in enumerate(net.tanks):
         scale[3 * i] = max(y0[3 * i], 1e-9)
         scale[3 * i + 1] = tk.T0
-        scale[3 * i + 2] = tk.T0
+        scale[model.wall_index(i)] = tk.T0
     c0 = 3 * nt
     for i in range(nt):
         k = c0 + Model.NC * i

@@ -48,6 +48,7 @@ __all__ = [
     "polytropic_cv_temperature_rate_real",
     "polytropic_temperature",
     "polytropic_temperature_rate",
+    "wall_conduction_rates",
     "wall_heat",
     "wall_temperature_rate",
 ]
@@ -136,3 +137,33 @@ def wall_heat(h_i: Any, A_i: Any, Tw: Any, T: Any) -> Any:
 def wall_temperature_rate(Q: Any, h_out: Any, A_out: Any, T_amb: Any, Tw: Any, mc_wall: Any) -> Any:
     """dT_w/dt of the lumped wall [K/s]: (h_o A_o (T_amb − T_w) − Q̇) / (m_w c_w)."""
     return (h_out * A_out * (T_amb - Tw) - Q) / mc_wall
+
+
+def wall_conduction_rates(Tn: Any, Q: Any, h_out: Any, A_out: Any, T_amb: Any, C: Any, G: Any) -> Any:
+    r"""dT/dt of the nodes of a 1-D wall [K/s] (finite volumes through the thickness).
+
+    Node 0 is the inner surface (it gives the heat Q̇ [W] to the gas), node N−1 the outer
+    surface (it takes h_o A_o (T_amb − T_{N−1}) from the ambient); between nodes j and j+1
+    the conductance G_j = k A_{j+½}/Δx [W/K]; C_j [J/K] the nodes' heat capacities:
+
+    .. math:: C_j \dot T_j = G_{j-1}(T_{j-1} - T_j) + G_j (T_{j+1} - T_j) + \dot Q_j^{ext}
+
+    ``Tn``, ``C`` of length N ≥ 2, ``G`` of length N − 1 (NumPy arrays).  With G → ∞ the
+    nodes share one temperature and the sum is the lumped wall of
+    :func:`wall_temperature_rate` (its thin-wall limit).
+
+    >>> import numpy as np
+    >>> r = wall_conduction_rates(np.array([300.0, 300.0]), 10.0, 5.0, 1.0, 300.0, np.array([5.0, 5.0]),
+    ...                           np.array([1e3]))
+    >>> [round(float(x), 6) for x in r]          # the gas takes 10 W from the inner node
+    [-2.0, 0.0]
+    """
+    import numpy as np
+
+    flux = G * (Tn[1:] - Tn[:-1])  # W from node j+1 to node j
+    q = np.zeros_like(Tn)
+    q[:-1] += flux
+    q[1:] -= flux
+    q[0] -= Q
+    q[-1] += h_out * A_out * (T_amb - Tn[-1])
+    return q / C

@@ -44,12 +44,27 @@ class TankResult:
     inputs: dict[str, Any]
     tank_names: list[str]
     extra: dict[str, Any] = field(default_factory=dict)
+    #: outer-surface wall temperature per tank [K] (= Tw for the lumped wall; Tw is the
+    #: inner surface, the one the gas sees)
+    Tw_outer: np.ndarray | None = None
+    #: the wall model of the run: {"model": "lumped" | "1d", "nodes", "conduction_drop_lumped_K"}
+    wall: dict[str, Any] | None = None
+    #: the temperature a sensor in the gas reads, per tank [K] (None: no sensor model)
+    T_sensed: np.ndarray | None = None
+    #: the sensor model: {"tau_s"} or {"bead_d_m", "tau_s_min", "tau_s_max"} (None: none)
+    sensor: dict[str, Any] | None = None
 
     # convenience for the common single-tank case
     @property
     def final(self) -> dict[str, float]:
-        return {"p_Pa": float(self.p[0, -1]), "T_K": float(self.T[0, -1]), "m_kg": float(self.m[0, -1]),
-                "Tw_K": float(self.Tw[0, -1])}
+        d = {"p_Pa": float(self.p[0, -1]), "T_K": float(self.T[0, -1]), "m_kg": float(self.m[0, -1]),
+             "Tw_K": float(self.Tw[0, -1])}
+        if self.wall is not None:
+            d["Tw_inner_K"] = float(self.Tw[0, -1])
+            d["Tw_outer_K"] = float((self.Tw if self.Tw_outer is None else self.Tw_outer)[0, -1])
+        if self.T_sensed is not None:
+            d["T_sensed_K"] = float(self.T_sensed[0, -1])
+        return d
 
     def _check_finite(self) -> None:
         for name in ("t", "p", "T", "Tw", "m", "qm_in", "qm_out"):
@@ -77,6 +92,10 @@ class TankResult:
             "assumptions": self.assumptions,
             "inputs": self.inputs,
         }
+        if self.wall is not None:
+            d["wall"] = self.wall
+        if self.sensor is not None:
+            d["sensor"] = self.sensor
         d.update(self.extra)
         if len(self.tank_names) > 1:
             d["tanks"] = [
@@ -92,6 +111,8 @@ class TankResult:
                 "T_K": self.T[0].tolist(),
                 "m_kg": self.m[0].tolist(),
                 "Tw_K": self.Tw[0].tolist(),
+                **({"Tw_outer_K": self.Tw_outer[0].tolist()} if self.Tw_outer is not None and self.wall else {}),
+                **({"T_sensed_K": self.T_sensed[0].tolist()} if self.T_sensed is not None else {}),
                 "qm_in_kg_s": self.qm_in[0].tolist(),
                 "qm_out_kg_s": self.qm_out[0].tolist(),
             }

@@ -140,3 +140,59 @@ def parse_vessel(spec: Any, param: str = "vessel") -> Vessel:
     if "material" not in items:
         assumed.append("vessel wall material not given: steel")
     return Vessel(D, L, wall, orient, mat, assumed=assumed)
+
+
+#: nodes through the thickness of the 1-D wall (inner surface, outer surface and between)
+WALL_NODES = 6
+
+#: the lumped wall is kept while the temperature drop across the wall it neglects,
+#: ΔT_wall = q̄ t/k = Bi (T_w − T) with Bi = h̄_i t/k_w (q̄ the mean gas-side heat flux of
+#: the run, h̄ its mean coefficient), stays below this [K]; above it the run is repeated
+#: with the 1-D wall
+WALL_DT_LIMIT_K = 1.0
+
+
+def wall_drop_of(Q: Any, t_end: Any, A_inner: Any, wall: Any, material: Any) -> Any:
+    """ΔT_wall = |Q|/(A_i t_end) · t_w/k_w [K] of a run that exchanged the heat Q [J] over
+    t_end [s] through a wall of inner area A_i [m²], thickness t_w [m] and material (a
+    :data:`MATERIALS` key, or its conductivity [W/(m K)] as a number or array)."""
+    import numpy as np
+
+    k = MATERIALS[material][2] if isinstance(material, str) else material
+    return np.abs(Q) / (A_inner * t_end) * wall / k
+
+
+def wall_nodes(v: Vessel, n: int = WALL_NODES) -> tuple[list[float], list[float]]:
+    """Heat capacities C_j [J/K] (j = 0 the inner surface … n−1 the outer one) and the
+    conductances G_j [W/K] between nodes j and j+1 of the 1-D wall of a vessel: n nodes at
+    equal spacing Δx = t/(n−1) through the thickness t, half cells at the two surfaces, the
+    area varying linearly from the inner to the outer one; the capacities are scaled so
+    that they add up to the wall's m_w c_w (the lumped wall's), the conductance is
+    k A(x)/Δx with the material's k (:data:`MATERIALS`).
+
+    >>> C, G = wall_nodes(Vessel(0.273, 1.524, 0.025, "vertical"))
+    >>> len(C), len(G), round(sum(C) / (Vessel(0.273, 1.524, 0.025).wall_mass * 500.0), 12)
+    (6, 5, 1.0)
+    """
+    if n < 2:
+        raise ValueError("a 1-D wall needs at least 2 nodes")
+    t = v.wall
+    k = MATERIALS[v.material][2]
+    dx = t / (n - 1)
+
+    def area(x: float) -> float:
+        return v.A_inner + (v.A_outer - v.A_inner) * x / t
+
+    C = []
+    for j in range(n):
+        a, b = max(0.0, (j - 0.5) * dx), min(t, (j + 0.5) * dx)
+        C.append(0.5 * (area(a) + area(b)) * (b - a))
+    scale = v.wall_mass * v.wall_cp / sum(C)
+    C = [c * scale for c in C]
+    G = [k * area((j + 0.5) * dx) / dx for j in range(n - 1)]
+    return C, G
+
+
+def wall_conductivity(v: Vessel) -> float:
+    """Thermal conductivity of the vessel's wall material [W/(m K)]."""
+    return MATERIALS[v.material][2]

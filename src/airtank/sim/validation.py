@@ -132,7 +132,11 @@ def _common_kwargs(ds: Dataset, thermal: str, n: float | None) -> dict[str, Any]
     p_max = max(c["initial_pressure_Pa_abs"], c.get("supply_pressure_Pa_abs", 0.0))
     # real gas at high pressure (150 bar N2); the 1-bar fill is ideal to < 0.1 % in density
     gas = "real" if p_max > 20e5 else "ideal"
-    return {"p0": c["initial_pressure_Pa_abs"], "vessel": vessel, "thermal": thermal,
+    # a gas sensor where the dataset states one (its time constant or thermocouple bead); none
+    # of the shipped datasets does, so their gas temperature is compared as the model's gas
+    sensor = {k: c[key] for k, key in (("sensor_tau", "gas_sensor_tau_s"), ("sensor_d", "gas_thermocouple_bead_m"))
+              if key in c}
+    return {**sensor, "p0": c["initial_pressure_Pa_abs"], "vessel": vessel, "thermal": thermal,
             "n": n, "T0": c["initial_temperature_K"], "ambient": c["ambient_temperature_K"],
             "gas": gas, "fluid": fluid, "h_out": c.get("outer_heat_transfer_W_m2K", 5.0),
             "_component": comp}
@@ -232,14 +236,20 @@ def errors(ds: Dataset, r: Any, note: str = "") -> dict[str, Any]:
     # relative to the span of the measured pressure: robust to points near zero
     span = float(ps.y.max() - ps.y.min())
     out["p_span_rms"] = float(np.sqrt(np.mean((e * ps.y[k] / span) ** 2)))
-    for kind, attr in (("gas", "T"), ("wall", "Tw")):
+    # the gas thermocouples against the sensed temperature when the run has a sensor model
+    gas_attr = "T_sensed" if getattr(r, "T_sensed", None) is not None else "T"
+    for kind, attr in (("gas", gas_attr), ("wall", "Tw")):
         sers = ds.of_kind(kind)
         if not sers or (kind == "wall" and not _thermal_get(r.thermal).has_wall):
             continue
         allerr = []
         for s in sers:
             k = covered(s)
-            d = _interp(r, attr, s.t[k]) - s.y[k]
+            # the wall series on the outer surface against the model's outer surface (the
+            # 1-D wall; the lumped wall has one temperature for both)
+            a = "Tw_outer" if (kind == "wall" and "outer" in s.name and getattr(r, "Tw_outer", None) is not None) \
+                else attr
+            d = _interp(r, a, s.t[k]) - s.y[k]
             allerr.append(d)
             out[f"{s.name}_rms_K"] = float(np.sqrt(np.mean(d**2)))
             out[f"{s.name}_max_K"] = float(np.max(np.abs(d)))
@@ -261,6 +271,29 @@ def validate(names: list[str] | None = None, models: tuple[str, ...] = MODELS) -
                 row["n"] = POLYTROPIC_N
             rows.append(row)
     return rows
+
+
+#: sensor time constants of the sensitivity study of :func:`sensor_study` [s]
+SENSOR_TAUS = (0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0)
+
+
+def sensor_study(name: str = "thorncroft2007-air-fill-vacuum", taus: tuple[float, ...] = SENSOR_TAUS
+                 ) -> list[dict[str, float]]:
+    """Gas-temperature RMS [K] of the heat-transfer run of a dataset read through a
+    first-order sensor of each time constant in ``taus`` (the source gives no sensor
+    data: this shows how much of the error a lagging thermocouple can explain; the
+    validation table itself uses no sensor)."""
+    from ..thermo.heat import sensor_response
+
+    ds = load(name)
+    r, note = simulate(ds, "heat-transfer")
+    out = []
+    for tau in taus:
+        r.T_sensed = np.array([sensor_response(r.t, r.T[0], tau)])
+        e = errors(ds, r, note)
+        out.append({"tau_s": tau, "T_gas_rms_K": e["T_gas_rms_K"], "T_gas_max_K": e["T_gas_max_K"]})
+    r.T_sensed = None
+    return out
 
 
 def _fmt(v: Any, spec: str) -> str:
@@ -298,6 +331,10 @@ def main(argv: list[str] | None = None) -> int:
             per = ", ".join(f"{k[:-6]} {v:.1f} K" for k, v in r.items()
                             if k.endswith("_rms_K") and not k.startswith("T_"))
             print(f"{r['dataset']:32s} {r['thermal']:14s} RMS per thermocouple: {per}")
+        print()
+        print("Thorncroft fill, heat-transfer, read through a first-order sensor of time constant tau:")
+        for x in sensor_study():
+            print(f"  tau = {x['tau_s']:4g} s: gas T RMS {x['T_gas_rms_K']:.1f} K, max {x['T_gas_max_K']:.1f} K")
     return 0
 
 

@@ -206,3 +206,54 @@ def h_inner(T: float, Tw: float, rho: float, cp: float, L: float, fluid: str = "
     """
     nu = jet_nusselt(qm_in, d_in, T, fluid) if (qm_in > 0.0 and d_in > 0.0) else 0.0
     return float(h_inner_jets(T, Tw, rho, cp, L, fluid, nu, L if D is None else D))
+
+
+#: thermocouple bead: density [kg/m³] and specific heat [J/(kg K)] (chromel/alumel, type K)
+BEAD_RHO, BEAD_C = 8700.0, 450.0
+
+
+def bead_time_constant(d: Any, T: Any, fluid: str = "air") -> Any:
+    r"""Time constant of a thermocouple bead of diameter d [m] in gas at T [K] [s]: a lumped
+    sphere (ρ_b c_b d/6 per unit area, type-K alloy :data:`BEAD_RHO`, :data:`BEAD_C`) with the
+    conduction limit of a sphere, Nu = h d/k = 2 (still gas; Ranz & Marshall 1952 add
+    0.6 Re^½ Pr^⅓ in a flow, so this is the slowest the bead can be — an upper bound):
+
+    .. math:: \\tau = \\frac{\\rho_b c_b d}{6 h} = \\frac{\\rho_b c_b d^2}{12\\,k(T)}
+
+    Independent of the gas pressure (k of the dilute gas).
+
+    >>> round(bead_time_constant(0.5e-3, 295.0), 2)
+    3.17
+    """
+    return BEAD_RHO * BEAD_C * d * d / (12.0 * conductivity(T, fluid))
+
+
+def sensor_response(t: Any, T: Any, tau: Any, T_s0: float | None = None) -> Any:
+    """The reading of a first-order sensor, τ dT_s/dt = T − T_s, of the temperature series
+    T(t) (NumPy arrays, t increasing) [K]: exact on each interval for T linear in t and τ
+    constant there (τ a scalar or one value per point, the interval taking the mean of its
+    ends); T_s(0) = T(0) unless ``T_s0`` is given.  τ = 0 returns T.
+
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 10.0, 11); T = 300.0 + 2.0 * t          # a ramp, τ = 1 s
+    >>> round(float(sensor_response(t, T, 1.0)[-1]), 6), round(float(320.0 - 2.0 * (1 - np.exp(-10.0))), 6)
+    (318.000091, 318.000091)
+    """
+    import numpy as np
+
+    t = np.asarray(t, dtype=float)
+    T = np.asarray(T, dtype=float)
+    taus = np.broadcast_to(np.asarray(tau, dtype=float), T.shape)
+    out = np.empty_like(T)
+    out[0] = T[0] if T_s0 is None else T_s0
+    for k in range(1, T.size):
+        h = t[k] - t[k - 1]
+        ta = 0.5 * (taus[k] + taus[k - 1])
+        if not ta > 0.0 or not h > 0.0:
+            out[k] = T[k] if not ta > 0.0 else out[k - 1]
+            continue
+        s = (T[k] - T[k - 1]) / h
+        e = math.exp(-h / ta)
+        # T_s(t) = T(t) − τ s + (T_s0 − T0 + τ s) e^{−(t−t0)/τ} on the interval
+        out[k] = T[k] - ta * s + (out[k - 1] - T[k - 1] + ta * s) * e
+    return out

@@ -78,7 +78,8 @@ def _vessel(v: str, key: str, p_atm: float) -> Any:
 
 
 #: the shared parameters among the keys of a case (airtank.params.TABLE)
-_SHARED = ("p0", "until", "back", "supply", "T0", "T_supply", "ambient", "t_max", "h_out")
+_SHARED = ("p0", "until", "back", "supply", "T0", "T_supply", "ambient", "t_max", "h_out", "T_wall0", "sensor_tau",
+           "sensor_d")
 
 #: how each key of a case is read (the same function checks the web form's fields live)
 FIELD_PARSERS: dict[str, Callable[[str, str, float], Any]] = {
@@ -248,6 +249,10 @@ def build_plan(data: dict[str, Any]) -> EnginePlan:
             raise InputError(f"model.h_out is only used with thermal = \"heat-transfer\" (got {m.thermal!r})",
                              param="model.h_out")
         put("h_out", parse_field("h_out", m.h_out, "model.h_out", p_atm), "model.h_out", parse=False)
+    if m.wall is not None:
+        put("wall", m.wall, "model.wall", parse=False)
+    put("sensor_tau", m.sensor_tau, "model.sensor_tau")
+    put("sensor_d", m.sensor_d, "model.sensor_d")
     common["points"] = m.points
     keys["points"] = "model.points"
 
@@ -258,6 +263,7 @@ def build_plan(data: dict[str, Any]) -> EnginePlan:
     put("volume", tk.volume, "tank.volume")
     put("vessel", tk.vessel, "tank.vessel")
     put("T0", tk.T0, "tank.T0")
+    put("T_wall0", tk.T_wall0, "tank.T_wall0")
     if tk.p0 is not None:
         put("p0", tk.p0, "tank.p0")
 

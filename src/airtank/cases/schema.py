@@ -105,7 +105,7 @@ class _M(BaseModel):
     _PARAMS: ClassVar[dict[str, str]] = {}
     #: shared parameters whose value is replaced by the canonical one (words, numbers);
     #: quantities keep the text as written (parsed again with the site's p_atm)
-    _CANONICAL: ClassVar[frozenset[str]] = frozenset({"gas", "fluid", "n", "points"})
+    _CANONICAL: ClassVar[frozenset[str]] = frozenset({"gas", "fluid", "n", "points", "wall"})
 
     @field_validator("*")
     @classmethod
@@ -131,7 +131,7 @@ class SiteIn(_M):
 class ModelIn(_M):
     """``[model]``: thermal model and gas backend."""
 
-    _PARAMS = {"n": "n", "gas": "gas", "fluid": "fluid", "h_out": "h_out", "points": "points"}
+    _PARAMS = {"n": "n", "gas": "gas", "fluid": "fluid", "h_out": "h_out", "points": "points", "wall": "wall"}
     thermal: str | None = Field(default=None, description="Thermal model: " + _thermal.describe("engine"),
                                 json_schema_extra={"enum": list(_thermal.names("engine"))})
     n: float | None = Field(default=None, description=_d("n"), json_schema_extra=_bounds("n"))
@@ -140,6 +140,9 @@ class ModelIn(_M):
     fluid: str = Field(default=params.get("fluid").default, description=_d("fluid"),
                        json_schema_extra={"enum": ["air", "nitrogen"]})
     h_out: Q | None = Field(default=None, description=_d("h_out"))
+    wall: str | None = Field(default=None, description=_d("wall"), json_schema_extra={"enum": ["auto", "lumped", "1d"]})
+    sensor_tau: Q | None = Field(default=None, description=_d("sensor_tau"))
+    sensor_d: Q | None = Field(default=None, description=_d("sensor_d"))
     points: int = Field(default=400, le=MAX_CASE_POINTS,
                         description=f"{_d('points')[:-1]}; 400 in a case, at most {MAX_CASE_POINTS}.")
 
@@ -163,6 +166,7 @@ class TankIn(_M):
     vessel: Spec | None = Field(default=None, description="'D=0.3 m, L=0.7 m, wall=5 mm[, orientation=vertical]'")
     p0: Q | None = Field(default=None, description=_d("p0"))
     T0: Q | None = Field(default=None, description=_d("T0"))
+    T_wall0: Q | None = Field(default=None, description=_d("T_wall0"))
 
 
 class ScenarioIn(_M):

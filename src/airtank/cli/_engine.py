@@ -39,6 +39,9 @@ _GAS = _opt("gas", _params.get("gas").default)
 _FLUID = _opt("fluid", _params.get("fluid").default)
 _H_OUT = _opt("h_out")
 _T_WALL0 = _opt("T_wall0")
+_WALL = _opt("wall")
+_SENSOR_TAU = _opt("sensor_tau")
+_SENSOR_D = _opt("sensor_d")
 _T_MAX = _opt("t_max")
 _P_ATM = _opt("p_atm")
 _RTOL = _opt("rtol")
@@ -66,6 +69,12 @@ def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: st
         ("gas", f"{d['gas']['model']} ({d['gas']['fluid']}, {d['gas']['backend']})"),
         ("thermal model", d["thermal"]),
     ]
+    if d.get("wall"):
+        w = d["wall"]
+        rows.append(("wall", f"{w['model']} ({w['nodes']} node{'s' if w['nodes'] > 1 else ''}): final inner "
+                             f"{d['final']['Tw_inner_K']:.5g} K, outer {d['final']['Tw_outer_K']:.5g} K"))
+    if d.get("sensor"):
+        rows.append(("sensed temperature", f"{d['final']['T_sensed_K']:.5g} K at the end ({d['sensor']['model']})"))
     tanks = d.get("tanks") or []
     if len(tanks) > 1:  # tank-to-tank: the rows above are tank 1's; every other tank too
         rows[1:5] = [(f"{k} (tank 1)", v) for k, v in rows[1:5]]
@@ -111,6 +120,9 @@ def register(app: typer.Typer) -> None:
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -122,7 +134,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import discharge
 
         kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out,
-                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         res = discharge(p0=p0, until=until, back=back, outlet=outlet, volume=volume, vessel=vessel,
                         thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank discharge", kw["p_atm"])
@@ -145,6 +157,9 @@ def register(app: typer.Typer) -> None:
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -156,7 +171,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import charge
 
         kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max,
-                     h_out=h_out, T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     h_out=h_out, T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         res = charge(p0=p0, until=until, supply=supply, inlet=inlet, volume=volume, vessel=vessel,
                      thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank charge", kw["p_atm"])
@@ -181,6 +196,9 @@ def register(app: typer.Typer) -> None:
         fluid: str = _FLUID,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -192,7 +210,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import charge_discharge
 
         kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, h_out=h_out,
-                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         res = charge_discharge(p0=p0, supply=supply, back=back, inlet=inlet, outlet=outlet, volume=volume,
                                vessel=vessel, until=until, duration=duration, thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank both", kw["p_atm"])
@@ -217,6 +235,9 @@ def register(app: typer.Typer) -> None:
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -228,7 +249,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import tank_to_tank
 
         kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out,
-                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         T0_2v = None if T0_2 is None else _params.parse("T0", T0_2, param="T0_2")
         res = tank_to_tank(p0=p0, p0_2=p0_2, component=component, volume=volume, volume_2=volume_2,
                            vessel=vessel, vessel_2=vessel_2, until=until, thermal=thermal, T0_2=T0_2v, **kw)

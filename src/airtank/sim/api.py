@@ -189,7 +189,7 @@ def _temps(T0: Any, ambient: Any, assumptions: list[str]) -> tuple[float, float]
 def _wall(wall: Any, thermal: str, assumptions: list[str]) -> str:
     """The wall model of the run (params ``wall``: auto | lumped | 1d; heat-transfer only)."""
     if not _thermal_models.get(thermal).has_wall:
-        if wall is not None:
+        if wall is not None and params.parse("wall", wall) != "auto":
             raise InputError(f"wall is only used by a thermal model with a wall (heat-transfer), not {thermal}",
                              param="wall")
         return "auto"
@@ -436,6 +436,11 @@ def _wall_info(raw: Any, model: Model, assumptions: list[str]) -> dict[str, Any]
 
     if not model.tm.has_wall:
         return None
+    assumptions.append(
+        "inner heat transfer: free convection Churchill-Chu (vertical surface over the vessel's vertical extent) "
+        "blended with the inlet jets' forced convection as Nu^3 = Nu_F^3 + Nu_N^3; jet: momentum flux J of the "
+        "expanded jet, Re_J = sqrt(J rho)/mu, Nu_D = 0.023 Re_J^0.8 Pr^(1/3) (jet-stirred tank); dilute-gas "
+        "transport properties")
     dT = float(raw.wall_dT)
     if model.nw > 1:
         why = (f"the lumped wall's conduction drop q t/k = Bi (T_w - T) reached {dT:.3g} K > "

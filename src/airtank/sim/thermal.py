@@ -283,8 +283,8 @@ class PolytropicReview(ThermalModel):
 class HeatTransfer(ThermalModel):
     name = "heat-transfer"
     aliases = ("ht", "heat", "heattransfer")
-    summary = ("natural convection and the inlet jet inside, a lumped wall, h_out outside "
-               "(airtank.thermo.heat)")
+    summary = ("free convection (Churchill-Chu) and the jet-stirred inlet jet (Colburn) inside, "
+               "a lumped or 1-D wall, h_out outside (airtank.thermo.heat)")
     needs_vessel = True
     has_wall = True
     contexts = frozenset(CONTEXTS)

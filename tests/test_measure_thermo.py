@@ -125,3 +125,20 @@ def test_heat_refuses_a_record_with_the_valve_open(tmp_path):
     with pytest.raises(InputError, match="the valve seems to be open") as e:
         fit_heat(log, "5 L")
     assert e.value.param == "t_start"
+
+
+def test_polytropic_secant_is_undefined_at_the_first_sample(tmp_path):
+    # issue 18: at t = 0, ln(p/p0) = ln(T/T0) = 0 and the secant n of eq. (57) is 0/0: it is
+    # reported as undefined (null in JSON), never as n = 0
+    import json
+
+    log, _truth = _log(tmp_path, "polytropic")
+    r = fit_polytropic(log)
+    inst = r.series["instantaneous"]
+    assert not inst["secant_valid"][0] and inst["n_secant"][0] is None
+    d = json.loads(json.dumps(r.to_dict()))
+    assert d["instantaneous"]["n_secant"][0] is None
+    assert all(v is None for v, ok in zip(d["instantaneous"]["n_secant"], d["instantaneous"]["secant_valid"],
+                                          strict=True) if not ok)
+    assert all(isinstance(v, float) for v, ok in zip(d["instantaneous"]["n_local"],
+                                                     d["instantaneous"]["local_valid"], strict=True) if ok)

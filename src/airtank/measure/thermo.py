@@ -135,8 +135,10 @@ def fit_polytropic(log: Log, *, volume: Any = None, component: Any = None, back:
               "scenario": scenario, "method": "slope of ln T against ln p (review eqs. 56–57)",
               "ci_method": f"t-interval of the regression slope ({d['dof']} dof, AR(1)-inflated), {level:.0%}",
               "n_points": int(t.size), "T0_K": float(T[0]), "p0_Pa": float(p[0])}
-    series = {"instantaneous": {"time_s": t, "n_secant": np.where(sec_ok, n_sec, 0.0), "secant_valid": sec_ok,
-                                "n_local": np.where(loc_ok, n_loc, 0.0), "local_valid": loc_ok}}
+    # where n is undefined (the first sample: ln p/p0 = ln T/T0 = 0; noise-level changes) the
+    # series holds None (null in JSON), never a number
+    series = {"instantaneous": {"time_s": t, "n_secant": _undefined_as_none(n_sec, sec_ok), "secant_valid": sec_ok,
+                                "n_local": _undefined_as_none(n_loc, loc_ok), "local_valid": loc_ok}}
     xs = np.linspace(x.min(), x.max(), 50)
     panels = [Panel("ln T against ln p", "ln(p/p0)", "ln(T/T0)",
                     [("data", x, y, "markers"), ("fit", xs, d["intercept"] + a * xs, "lines")]),
@@ -144,6 +146,13 @@ def fit_polytropic(log: Log, *, volume: Any = None, component: Any = None, back:
               Panel("instantaneous n", "t [s]", "n", [("secant (eq. 57)", t[sec_ok], n_sec[sec_ok], "markers"),
                                                       ("local slope", t[loc_ok], n_loc[loc_ok], "markers")])]
     return FitResult("polytropic", values, series, warnings, list(lg.notes), panels)
+
+
+def _undefined_as_none(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """``x`` where ``ok``, None elsewhere (an object array: JSON null, no number printed)."""
+    out = np.asarray(x, dtype=float).astype(object)
+    out[~np.asarray(ok, dtype=bool)] = None
+    return out
 
 
 def _polytropic_from_p(lg: Log, volume: Any, component: Any, back: Any, supply: Any, T0: Any,

@@ -142,3 +142,15 @@ def test_polytropic_secant_is_undefined_at_the_first_sample(tmp_path):
                                           strict=True) if not ok)
     assert all(isinstance(v, float) for v, ok in zip(d["instantaneous"]["n_local"],
                                                      d["instantaneous"]["local_valid"], strict=True) if ok)
+
+
+def test_heat_recovery_with_the_known_sensor_lag(tmp_path):
+    # the log's thermocouple has a 2 s lag (make_logs: the truth); given it as sensor_tau,
+    # the lag is not fitted and the temperature's τ still agrees with the pressure's to 10 %
+    log, truth = _log(tmp_path, "recovery")
+    r = fit_heat(log, vessel=truth["vessel"], sensor_tau=f"{truth['sensor_lag_s']} s")
+    assert r["sensor_lag_s"] == truth["sensor_lag_s"] and r["sensor_lag_s_ci"] == [truth["sensor_lag_s"]] * 2
+    assert r["tau_T_s"] == pytest.approx(r["tau_s"], rel=0.1)
+    assert any("known tau" in a for a in r.assumptions)
+    with pytest.raises(InputError, match="needs sensor_lag"):
+        fit_heat(log, vessel=truth["vessel"], sensor_tau="2 s", sensor_lag=False)

@@ -202,6 +202,8 @@ def register(app: typer.Typer) -> None:
         T_wall: str = typer.Option(None, "--T-wall", help="Wall/ambient temperature (default: fitted or 20 °C)."),
         law: str = typer.Option("natural", "--law", help="natural (h ∝ ΔT^β) or exponential (constant h)."),
         sensor_lag: bool = typer.Option(True, "--sensor-lag/--no-sensor-lag", help="Fit the T-sensor lag."),
+        sensor_tau: str = typer.Option(None, "--sensor-tau", help="Known T-sensor time constant, e.g. '2 s' "
+                                       "(the lag is then not fitted)."),
         t_start: str = typer.Option(None, "--t-start"), t_end: str = typer.Option(None, "--t-end"),
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
@@ -214,7 +216,7 @@ def register(app: typer.Typer) -> None:
 
         r = fits.heat(log, volume=volume, vessel=vessel, T_wall=T_wall, law=law, sensor_lag=sensor_lag,
                       t_start=t_start, t_end=t_end, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
-                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
+                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet, sensor_tau=sensor_tau)
         v = r.values
         rows = [("τ (pressure)", _fmt_ci(v["tau_s"], v["tau_s_ci"], 1, "s", 4)),
                 ("h inner", _fmt_ci(v["h_W_m2K"], v["h_W_m2K_ci"], 1, "W/(m² K)", 4))]

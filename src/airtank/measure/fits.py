@@ -117,14 +117,15 @@ def heat(log: Any, *, volume: str | None = None, vessel: str | None = None, T_wa
          law: str = "natural", sensor_lag: bool = True, t_start: str | None = None,
          t_end: str | None = None, time_col: str | None = None, p_col: str | None = None,
          T_col: str | None = None, t_unit: str | None = None, p_unit: str | None = None,
-         T_unit: str | None = None, p_atm: str | None = None, sheet: str | None = None) -> Any:
+         T_unit: str | None = None, p_atm: str | None = None, sheet: str | None = None,
+         sensor_tau: str | None = None) -> Any:
     """Thermal time constant and inner heat-transfer coefficient from the recovery of a closed tank."""
     from .thermo import fit_heat
 
     lg = read(log, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit, p_unit=p_unit,
               T_unit=T_unit, p_atm=p_atm, sheet=sheet)
     return fit_heat(lg, volume, vessel=vessel, T_wall=T_wall, law=law, sensor_lag=sensor_lag,
-                    t_start=t_start, t_end=t_end)
+                    t_start=t_start, t_end=t_end, sensor_tau=sensor_tau)
 
 
 def leak(log: Any, *, volume: str | None = None, n: float = 1.0, T: str | None = None,

@@ -226,7 +226,7 @@ def recovery_start(t: np.ndarray, p: np.ndarray) -> int:
 
 def fit_heat(log: Log, volume: Any = None, *, vessel: Any = None, T_wall: Any = None,
              t_start: Any = None, t_end: Any = None, sensor_lag: bool = True, law: str = "natural",
-             level: float = 0.95, fluid: str = "air") -> FitResult:
+             level: float = 0.95, fluid: str = "air", sensor_tau: Any = None) -> FitResult:
     """Thermal time constant τ and inner heat-transfer coefficient h from the recovery of
     a closed tank after a charge or discharge.
 
@@ -237,6 +237,9 @@ def fit_heat(log: Log, volume: Any = None, *, vessel: Any = None, T_wall: Any = 
     T_wall : wall/ambient temperature the gas relaxes to [K] (default: fitted from T,
         else 293.15 K) — needed for the gas mass when the log has no temperature
     sensor_lag : fit the first-order lag of the temperature sensor
+    sensor_tau : the sensor's known time constant [s] or text (a thermocouple's data sheet):
+        the lag is then this, not fitted (:func:`airtank.thermo.heat.sensor_response`, the
+        engine's sensor model)
 
     Returns
     -------
@@ -262,6 +265,14 @@ def fit_heat(log: Log, volume: Any = None, *, vessel: Any = None, T_wall: Any = 
     g = get_gas(fluid, "ideal")
     R = float(g.R)
     cv = R / (KAPPA_AIR - 1.0)
+    from .. import params as _params
+
+    tau_known = None if sensor_tau is None else float(_params.parse("sensor_tau", sensor_tau))
+    if tau_known is not None:
+        if not sensor_lag:
+            raise InputError("sensor_tau gives the sensor's lag: it needs sensor_lag (drop --no-sensor-lag)",
+                             param="sensor_tau")
+        assumptions.append(f"temperature sensor: first-order lag of the known tau = {tau_known:g} s (not fitted)")
     lg = _tw(log, t_start, t_end)
     i0 = recovery_start(lg.t, lg.p) if t_start is None else 0
     if i0 > 0:
@@ -342,6 +353,10 @@ def fit_heat(log: Log, volume: Any = None, *, vessel: Any = None, T_wall: Any = 
                 gas_T = Tinf_ + dT_ * shape(tf, tau_, beta)
                 if not sensor_lag:
                     return np.interp(tT, tf, gas_T)
+                if tau_known is not None:  # the known lag: the engine's sensor model
+                    from ..thermo.heat import sensor_response
+
+                    return np.interp(tT, tf, sensor_response(tf, gas_T, tau_known, T_s0=float(x[3])))
                 lag_, y0_ = x[3], x[4]
                 a_ = np.exp(-hstep / lag_)
                 # first-order sensor, y' = (T - y)/lag, on the fine grid (step << lag)
@@ -350,24 +365,29 @@ def fit_heat(log: Log, volume: Any = None, *, vessel: Any = None, T_wall: Any = 
                 y = lfilter([1.0 - a_], [1.0, -a_], gas_T[1:], zi=[a_ * y0_])[0]
                 return np.interp(tT, tf, np.concatenate([[y0_], y]))
 
-            Tn = ["T_inf", "dT", "tau"] + (["lag", "y0"] if sensor_lag else [])
+            fit_lag = sensor_lag and tau_known is None
+            Tn = ["T_inf", "dT", "tau"] + (["lag", "y0"] if fit_lag else ["y0"] if sensor_lag else [])
             fT = None
-            for frac in ((0.02, 0.2) if sensor_lag else (0.0,)):
-                x0 = [float(TT[-1]), dT * 1.2, fp.x["tau"]] + ([max(frac * fp.x["tau"], 2 * hstep), float(TT[0])]
-                                                                if sensor_lag else [])
+            for frac in ((0.02, 0.2) if fit_lag else (0.0,)):
+                x0 = [float(TT[-1]), dT * 1.2, fp.x["tau"]] + ([max(frac * fp.x["tau"], 2 * hstep)] if fit_lag
+                                                                else []) + ([float(TT[0])] if sensor_lag else [])
                 f_ = least_squares_ci(lambda x: model_T(x) - TT, x0, names=Tn,
                                       lower=[TT.min() - abs(dT), -5 * abs(dT) - 1, span / 1e4]
-                                      + ([hstep / 10, TT.min() - abs(dT)] if sensor_lag else []),
+                                      + ([hstep / 10] if fit_lag else []) + ([TT.min() - abs(dT)] if sensor_lag else []),
                                       upper=[TT.max() + abs(dT), 5 * abs(dT) + 1, 50 * span]
-                                      + ([span, TT.max() + abs(dT)] if sensor_lag else []),
-                                      log=[False, False, True, True, False][: len(Tn)], level=level)
+                                      + ([span] if fit_lag else []) + ([TT.max() + abs(dT)] if sensor_lag else []),
+                                      log=([False, False, True, True, False] if fit_lag
+                                           else [False, False, True, False])[: len(Tn)], level=level)
                 if fT is None or f_.rmse < fT.rmse:
                     fT = f_
             assert fT is not None
             Tfit = model_T(np.array([fT.x[k] for k in Tn]))
-            if sensor_lag:
+            if fit_lag:
                 values["sensor_lag_s"] = fT.x["lag"]
                 values["sensor_lag_s_ci"] = list(fT.ci["lag"])
+            elif tau_known is not None:
+                values["sensor_lag_s"] = tau_known
+                values["sensor_lag_s_ci"] = [tau_known, tau_known]
             warnings.extend(f"temperature fit: {w}" for w in fT.warnings)
             values["tau_T_s"] = fT.x["tau"]
             values["tau_T_s_ci"] = list(fT.ci["tau"])

@@ -227,6 +227,8 @@ def errors(ds: Dataset, r: Any, note: str = "") -> dict[str, Any]:
 
     out: dict[str, Any] = {"dataset": ds.name, "thermal": r.thermal, "gas": r.gas["model"], "note": note,
                            "t_covered_s": t_cov}
+    if getattr(r, "wall", None):
+        out["wall"] = r.wall["model"]
     ps = ds.of_kind("pressure")[0]
     k = covered(ps)
     e = (_interp(r, "p", ps.t[k]) - ps.y[k]) / ps.y[k]
@@ -306,7 +308,8 @@ def table(rows: list[dict[str, Any]]) -> str:
             "T gas max [K] | T wall RMS [K] | T wall max [K] |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
-        model = r["thermal"] + (f" (n = {r['n']:g})" if "n" in r else "") + (" *" if r["note"] else "")
+        model = (r["thermal"] + (f" (n = {r['n']:g})" if "n" in r else "")
+                 + (" (1-D wall)" if r.get("wall") == "1d" else "") + (" *" if r["note"] else ""))
         lines.append(
             f"| {r['dataset']} | {model} | {r['gas']} | {_fmt(100 * r['p_rel_rms'], '.1f')} | "
             f"{_fmt(100 * r['p_rel_max'], '.1f')} | {_fmt(100 * r['p_span_rms'], '.1f')} | "

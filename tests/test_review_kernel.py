@@ -327,15 +327,17 @@ def test_single_run_choked_end_equals_the_closed_form():
 
 # -- the batch's choked phase entered later ------------------------------------------------
 def test_batch_locates_a_choked_phase_entered_after_the_start():
-    # a heat-transfer charge of a warm tank (T0 302.75 K, supply 283 K, wall 273 K) from
-    # p0/p_s = 0.542 > b: the gas cools faster than it fills, p falls below b p_s at 1.22 s
-    # and the inlet chokes until 7.53 s; the batch said t_choked_end_s = 0 ("never choked")
-    # (hypothesis found it: tests/test_batch_engine.py::test_random_charges_batch_equals_loop)
+    # a heat-transfer charge of a warm tank (T0 380 K, supply 283 K, wall 263 K) from
+    # p0/p_s = 0.542 > b: the gas cools faster than it fills, p falls below b p_s at 2.7 s
+    # and the inlet chokes until 22.7 s; the batch said t_choked_end_s = 0 ("never choked")
+    # (hypothesis found it: tests/test_batch_engine.py::test_random_charges_batch_equals_loop,
+    # at T0 302.75 K / wall 273 K with the inlet-jet law before issue 14, whose stronger jet
+    # cooled the gas faster)
     from airtank.flow.components import Orifice
     from airtank.sim.batch import batch_charge
 
     c = Orifice(0.005, 0.605930699682069)
-    kw = dict(T0=302.7547981293382, ambient=273.15, thermal="heat-transfer")
+    kw = dict(T0=380.0, ambient=263.15, thermal="heat-transfer")
     p0, pu, ps, V, Ts = 163336.41039750283, 217894.99781867722, 301276.2204260656, 0.544694550039127, 283.15
     d = batch_charge(p0, pu, ps, T_supply=Ts, V=V, inlet=c, **kw)
     r = airtank.charge(p0, pu, ps, Ts, c, volume=V, gas="ideal", **kw)

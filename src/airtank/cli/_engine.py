@@ -71,8 +71,11 @@ def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: st
     ]
     if d.get("wall"):
         w = d["wall"]
-        rows.append(("wall", f"{w['model']} ({w['nodes']} node{'s' if w['nodes'] > 1 else ''}): final inner "
-                             f"{d['final']['Tw_inner_K']:.5g} K, outer {d['final']['Tw_outer_K']:.5g} K"))
+        if w["nodes"] > 1:
+            rows.append(("wall", f"1-D ({w['nodes']} nodes): final inner surface {d['final']['Tw_inner_K']:.5g} K, "
+                                 f"outer {d['final']['Tw_outer_K']:.5g} K"))
+        else:
+            rows.append(("wall", f"lumped: final {d['final']['Tw_K']:.5g} K"))
     if d.get("sensor"):
         rows.append(("sensed temperature", f"{d['final']['T_sensed_K']:.5g} K at the end ({d['sensor']['model']})"))
     tanks = d.get("tanks") or []

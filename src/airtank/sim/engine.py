@@ -316,8 +316,9 @@ class Model:
                 return np.full_like(y, np.nan)
             try:
                 T = self._T(i, rho, y[3 * i + 1])
-                if not T > 1.0:
-                    # a trial step of the explicit solver overshot: NaN makes it reject the step
+                if not (T > 1.0 and Tw > 1.0):
+                    # a trial step of the explicit solver overshot (the gas, or the wall's inner
+                    # surface of a stiff 1-D wall): NaN makes it reject the step
                     self.bad_trials += 1
                     return np.full_like(y, np.nan)
                 if need_cp:

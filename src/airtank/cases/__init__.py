@@ -42,9 +42,12 @@ import importlib
 import importlib.util
 import re
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from airtank._display import Display
 
 from ..errors import AirtankError, InputError
 from ._toml import format_key, locate, parse_toml, read_toml
@@ -112,7 +115,7 @@ class Case:
 
 
 @dataclass
-class CaseResult:
+class CaseResult(Display):
     """The result of :func:`run_case`: the case, the area's result and run metadata."""
 
     case: Case
@@ -363,8 +366,12 @@ def loads_case(text: str, name: str = "case.toml", files: dict[str, bytes] | Non
     return parse_case(data, source=name, text=text, files=files)
 
 
-def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:
-    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result."""
+def run_case(case: Case | str | Path | dict[str, Any], *,
+             progress: Callable[[float], None] | None = None) -> CaseResult:
+    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result.
+
+    ``progress`` is called with the completed fraction (0..1) of an engine case's steps
+    before each step (the CLI's progress bar)."""
     from .. import __version__
 
     if isinstance(case, str | Path):
@@ -376,7 +383,7 @@ def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:
         if KINDS[case.kind] == "engine":
             from .engine import run_plan
 
-            res = run_plan(case.plan)
+            res = run_plan(case.plan, None if progress is None else (lambda k, n, _name: progress(k / n)))
         else:
             res = case.plan.run()
     except AirtankError as exc:

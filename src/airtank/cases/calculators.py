@@ -126,8 +126,15 @@ class Calculator:
         return getattr(importlib.import_module("airtank.calc.solve"), self.function)  # type: ignore[no-any-return]
 
     def run(self, **options: Any) -> dict[str, Any]:
-        """Compute: keywords as the function takes them (text with units, or None)."""
-        data = self.load()(**options)
+        """Compute: keywords as the function takes them (text with units, or None).  The
+        reference state of each free-air volume read is added to ``assumptions``."""
+        from airtank.units import noting
+
+        with noting() as notes:
+            data = self.load()(**options)
+        if notes and isinstance(data, dict):
+            have = data.get("assumptions") or []
+            data["assumptions"] = [*have, *(n for n in notes if n not in have)]
         _bounds(data, self.path, [o for o in self.options if options.get(o.name) is not None])
         return data
 
@@ -207,6 +214,8 @@ GAS = Option("gas", "'ideal' or 'real' (CoolProp HEOS air; use above ~50 bar).",
 _COST_ROWS = (("power", "P_W", "P"), ("energy", "energy_kWh_per_year", "kWh"),
               ("cost per year", "cost_per_year", ""), ("CO₂", "co2_kg_per_year", "co2"))
 _DENSITY_ROWS = (("air tank, per volume", "E_J_per_m3", "kWh/m3"),
+                 ("review eq. 90, per volume", "E_eq90_J_per_m3", "kWh/m3"),
+                 ("tank exergy, per volume", "E_tank_exergy_J_per_m3", "kWh/m3"),
                  ("air tank, per mass (tank + air)", "E_J_per_kg", "Wh/kg"),
                  ("tank wall mass", "tank_mass_kg_per_m3", "kg/m3"),
                  ("", "comparison", "comparison"))  # one row per battery or fuel compared
@@ -509,6 +518,9 @@ CALCULATORS: tuple[Calculator, ...] = (
                    Option("material_density", "Wall material density, e.g. '1600 kg/m3'."),
                    Option("aspect", "Tank length/diameter (1 = sphere).", float, 3.0),
                    GAS,
+                   Option("form", "'tank' (default: what a tank delivers as its pressure falls) or 'review' "
+                          "(the review's eq. 90, adiabatic expansion work of a gas volume; eq. 92 with --p-end).",
+                          str, "tank"),
                    P_ATM,
                    TEMPERATURE,
                ), units_with_json=False),
@@ -586,6 +598,97 @@ CALCULATORS: tuple[Calculator, ...] = (
                    EI,
                    P_ATM,
                    TEMPERATURE,
+               )),
+)
+
+#: issue 18: the review's eqs. (6), (7), the inlet-temperature rule (§1), humidity (§7.4)
+CALCULATORS += (
+    Calculator("mass-balance", "mass_balance", "Mass balance of a tank (eq. 6)",
+               "Review eq. (6): mass change of a tank between two states, dm = V/R (p2/T2 - p1/T1).",
+               rows=(
+                   ("mass change", "dm_kg", "m"),
+                   ("mass at the start", "m_start_kg", "m"),
+                   ("mass at the end", "m_end_kg", "m"),
+                   ("as free air", "free_air_m3", "free"),
+               ),
+               options=(
+                   Option("volume", "Tank volume, e.g. '1 m3'."),
+                   Option("p_start", "First pressure, e.g. '0 bar(g)'."),
+                   Option("t_start", "First temperature, e.g. '20 degC' (default --temperature)."),
+                   Option("p_end", "Second pressure, e.g. '7 bar(g)'."),
+                   Option("t_end", "Second temperature (default the first)."),
+                   P_ATM,
+                   TEMPERATURE,
+               )),
+    Calculator("air-power", "air_power", "Isothermal air power (eq. 7)",
+               "Review eq. (7): isothermal power of a flow of compressed air, P = q p ln(p/p_a).",
+               rows=(
+                   ("isothermal air power", "P_isothermal_W", "P"),
+                   ("adiabatic (one stage)", "P_adiabatic_W", "P"),
+                   ("free-air flow", "q_free_m3_s", "q"),
+                   ("flow at line pressure, m³/s", "q_line_m3_s", ""),
+               ),
+               options=(
+                   Option("flow", "Flow: free air with its reference state ('600 L/min ANR'), or with --form review "
+                          "the volume flow at the line pressure ('0.1 m3/min')."),
+                   Option("pressure", "Line pressure, e.g. '6 bar(g)'."),
+                   Option("form", "'free-air' (default) or 'review' (eq. 7 as printed: flow at line pressure).",
+                          str, "free-air"),
+                   P_ATM,
+                   TEMPERATURE,
+               )),
+    Calculator("inlet-savings", "inlet_savings", "Cooler intake savings",
+               "Savings from a cooler compressor intake for the same delivered air (P proportional to T_in).",
+               rows=(
+                   ("new power", "P_W", "P"),
+                   ("power saved", "P_saved_W", "P"),
+                   ("fraction saved", "fraction_saved", "%"),
+                   ("saving per kelvin", "saving_per_K", "%"),
+                   ("review §1 rule (3 × relative T reduction)", "review_rule_fraction", "%"),
+                   ("energy saved", "energy_kWh_per_year", "kWh"),
+                   ("cost saved per year", "cost_per_year", ""),
+                   ("CO₂ saved", "co2_kg_per_year", "co2"),
+               ),
+               options=(
+                   Option("power", "Present compressor power, e.g. '90 kW'."),
+                   Option("t_old", "Present intake temperature, e.g. '35 degC'."),
+                   Option("t_new", "New intake temperature (e.g. outside air), e.g. '25 degC'."),
+                   Option("hours", "Operating hours per year."),
+                   Option("rate", "Electricity price, e.g. '0.15 EUR/kWh'."),
+                   Option("ei", "CO2 intensity, e.g. '0.2958 kg/kWh'."),
+                   P_ATM,
+                   TEMPERATURE,
+               )),
+    Calculator("humidity", "humidity", "Humidity, condensate and drying",
+               "Water and condensate of compressed air in the receiver, and the energy of drying it.",
+               rows=(
+                   ("water taken in, kg/h", "water_in_kg_per_h", ""),
+                   ("condensate in aftercooler + receiver, kg/h", "condensate_kg_per_h", ""),
+                   ("condensate per m³ free air, g", "condensate_g_per_m3", ""),
+                   ("relative humidity in the receiver", "rh_receiver", "%"),
+                   ("dryer power", "dryer_P_W", "P"),
+                   ("drying energy, kWh/m³ free air", "drying_kWh_per_m3", ""),
+                   ("water removed by the dryer, kg/h", "dryer_water_kg_per_h", ""),
+                   ("drying energy", "energy_kWh_per_year", "kWh"),
+               ),
+               options=(
+                   Option("flow", "Free air delivery with reference state, e.g. '10 m3/min FAD'."),
+                   Option("pressure", "Receiver pressure, e.g. '7 bar(g)'."),
+                   Option("rh", "Relative humidity of the intake air, 0-1 (0.7 for 70 %).", float, None),
+                   Option("dew_point", "Atmospheric dew point of the intake air (instead of --rh), e.g. '14 degC'."),
+                   Option("t_receiver", "Air temperature in the receiver (after the aftercooler), e.g. '25 degC' "
+                          "(default --temperature)."),
+                   Option("dryer", "none (default), refrigerated, desiccant-heatless or desiccant-heated.", str, "none"),
+                   Option("pdp", "Pressure dew point after the dryer (default 3 degC refrigerated, -40 degC desiccant)."),
+                   Option("cop", "Refrigerated dryer: COP of the refrigeration circuit.", float, 3.0),
+                   Option("precooler", "Refrigerated dryer: effectiveness of the air-to-air pre-cooler (0-1).", float, 0.5),
+                   Option("purge", "Desiccant dryer: purge share of the dried air (default 0.15 heatless, 0.02 heated).",
+                          float, None),
+                   Option("spc", "Specific power for the purge air (default the review's 0.10 kWh/Nm3)."),
+                   Option("hours", "Operating hours per year (yearly drying energy)."),
+                   P_ATM,
+                   Option("temperature", "Intake air temperature, e.g. '20 degC' (default 20 °C); also the "
+                          "free-air reference temperature."),
                )),
 )
 

@@ -39,6 +39,9 @@ _GAS = _opt("gas", _params.get("gas").default)
 _FLUID = _opt("fluid", _params.get("fluid").default)
 _H_OUT = _opt("h_out")
 _T_WALL0 = _opt("T_wall0")
+_WALL = _opt("wall")
+_SENSOR_TAU = _opt("sensor_tau")
+_SENSOR_D = _opt("sensor_d")
 _T_MAX = _opt("t_max")
 _P_ATM = _opt("p_atm")
 _RTOL = _opt("rtol")
@@ -66,6 +69,15 @@ def _outputs(res: Any, json_: bool, csv: str | None, plot: str | None, title: st
         ("gas", f"{d['gas']['model']} ({d['gas']['fluid']}, {d['gas']['backend']})"),
         ("thermal model", d["thermal"]),
     ]
+    if d.get("wall"):
+        w = d["wall"]
+        if w["nodes"] > 1:
+            rows.append(("wall", f"1-D ({w['nodes']} nodes): final inner surface {d['final']['Tw_inner_K']:.5g} K, "
+                                 f"outer {d['final']['Tw_outer_K']:.5g} K"))
+        else:
+            rows.append(("wall", f"lumped: final {d['final']['Tw_K']:.5g} K"))
+    if d.get("sensor"):
+        rows.append(("sensed temperature", f"{d['final']['T_sensed_K']:.5g} K at the end ({d['sensor']['model']})"))
     tanks = d.get("tanks") or []
     if len(tanks) > 1:  # tank-to-tank: the rows above are tank 1's; every other tank too
         rows[1:5] = [(f"{k} (tank 1)", v) for k, v in rows[1:5]]
@@ -111,6 +123,9 @@ def register(app: typer.Typer) -> None:
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -122,7 +137,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import discharge
 
         kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out,
-                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         res = discharge(p0=p0, until=until, back=back, outlet=outlet, volume=volume, vessel=vessel,
                         thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank discharge", kw["p_atm"])
@@ -145,6 +160,9 @@ def register(app: typer.Typer) -> None:
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -156,7 +174,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import charge
 
         kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max,
-                     h_out=h_out, T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     h_out=h_out, T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         res = charge(p0=p0, until=until, supply=supply, inlet=inlet, volume=volume, vessel=vessel,
                      thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank charge", kw["p_atm"])
@@ -181,6 +199,9 @@ def register(app: typer.Typer) -> None:
         fluid: str = _FLUID,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -192,7 +213,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import charge_discharge
 
         kw = _shared(T_supply=T_supply, n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, h_out=h_out,
-                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         res = charge_discharge(p0=p0, supply=supply, back=back, inlet=inlet, outlet=outlet, volume=volume,
                                vessel=vessel, until=until, duration=duration, thermal=thermal, **kw)
         _outputs(res, json_, csv, plot, "airtank both", kw["p_atm"])
@@ -217,6 +238,9 @@ def register(app: typer.Typer) -> None:
         t_max: str = _T_MAX,
         h_out: str = _H_OUT,
         T_wall0: str = _T_WALL0,
+        wall: str = _WALL,
+        sensor_tau: str = _SENSOR_TAU,
+        sensor_d: str = _SENSOR_D,
         p_atm: str = _P_ATM,
         rtol: str = _RTOL,
         points: str = _POINTS,
@@ -228,7 +252,7 @@ def register(app: typer.Typer) -> None:
         from airtank.sim.api import tank_to_tank
 
         kw = _shared(n=n, T0=T0, ambient=ambient, gas=gas, fluid=fluid, t_max=t_max, h_out=h_out,
-                     T_wall0=T_wall0, p_atm=p_atm, rtol=rtol, points=points)
+                     T_wall0=T_wall0, wall=wall, sensor_tau=sensor_tau, sensor_d=sensor_d, p_atm=p_atm, rtol=rtol, points=points)
         T0_2v = None if T0_2 is None else _params.parse("T0", T0_2, param="T0_2")
         res = tank_to_tank(p0=p0, p0_2=p0_2, component=component, volume=volume, volume_2=volume_2,
                            vessel=vessel, vessel_2=vessel_2, until=until, thermal=thermal, T0_2=T0_2v, **kw)
@@ -276,13 +300,53 @@ def register(app: typer.Typer) -> None:
 
             eq = ISO6358(orifice_C(comp.d, comp.cd), comp.b, note="nozzle as orifice, C = A cd K")
         C = float(eq.C)
+        given = {k: float(v) for k, v in getattr(comp, "source", {}).items() if k in ("cv", "kv")}
+        d = flow_factors(C / DM3_S_BAR, given)
         d = {"C_m3_s_Pa": C, "C_dm3_s_bar": C / DM3_S_BAR, "b": float(eq.b), "m": float(eq.m),
-             "S_m2": 5.0 * C / DM3_S_BAR * 1e-6, "cv_approx": C / DM3_S_BAR / 4.0,
-             "kv_approx": C / DM3_S_BAR / 4.78, "component": comp.to_dict(),
-             "note": "Cv and Kv are approximate (C ≈ 4.0 Cv, 4.78 Kv dm3/(s*bar))"}
+             "S_m2": 5.0 * C / DM3_S_BAR * 1e-6, **d, "component": comp.to_dict()}
         if json_:
             emit_json(d)
             return
-        emit_table("airtank convert", [("C", f"{d['C_dm3_s_bar']:.5g} dm3/(s*bar)"), ("b", f"{d['b']:.4g}"),
-                                       ("S", f"{d['S_m2'] * 1e6:.5g} mm2"), ("Cv ≈", f"{d['cv_approx']:.4g}"),
-                                       ("Kv ≈", f"{d['kv_approx']:.4g}"), ("note", d["note"])])
+        rows = [("C", f"{d['C_dm3_s_bar']:.5g} dm3/(s*bar)"), ("b", f"{d['b']:.4g}"),
+                ("S", f"{d['S_m2'] * 1e6:.5g} mm2"), ("Cv", f"{d['cv']:.4g}"), ("Kv", f"{d['kv']:.4g}"),
+                ("Cv, Kv from", d["cv_kv_basis"])]
+        if not given:
+            rows.append(("air-flow equivalents", f"Cv ≈ {d['cv_approx']:.4g} (C ≈ 4.0 Cv), "
+                                                 f"Kv ≈ {d['kv_approx']:.4g} (C ≈ 4.78 Kv)"))
+        rows.append(("note", d["note"]))
+        emit_table("airtank convert", rows)
+
+
+def flow_factors(C_dm3_s_bar: float, given: dict[str, float]) -> dict[str, Any]:
+    """Cv and Kv of a component of sonic conductance C [dm³/(s·bar)].
+
+    Cv and Kv are water-flow coefficients: one gives the other by the exact unit conversion
+    Cv = 1.156·Kv (:data:`airtank.constants.CV_PER_KV`).  ``given`` holds the one the
+    component was specified with (``{"kv": 1.0}``), which is then exact, and the other is its
+    conversion; otherwise both come from C through the air-flow approximation C ≈ 4.0·Cv
+    (REFERENCE.md §2).  ``cv_approx``/``kv_approx`` are the approximate air-flow equivalents
+    of C, C/4.0 and C/4.78 (MathWorks' gas-orifice conversions; they are not consistent with
+    each other: 4.78/4.0 = 1.195, not 1.156).
+
+    >>> d = flow_factors(4.78, {"kv": 1.0})
+    >>> round(d["kv"], 6), round(d["cv"], 6)
+    (1.0, 1.156099)
+    """
+    from airtank.constants import CV_PER_KV
+
+    out: dict[str, Any] = {"cv_approx": C_dm3_s_bar / 4.0, "kv_approx": C_dm3_s_bar / 4.78}
+    if "cv" in given:
+        cv, kv = given["cv"], given["cv"] / CV_PER_KV
+        basis = f"Cv = {cv:g} as given; Kv = Cv/{CV_PER_KV:.5g} (exact unit conversion)"
+    elif "kv" in given:
+        kv, cv = given["kv"], given["kv"] * CV_PER_KV
+        basis = f"Kv = {kv:g} as given; Cv = {CV_PER_KV:.5g}·Kv (exact unit conversion)"
+    else:
+        cv = C_dm3_s_bar / 4.0
+        kv = cv / CV_PER_KV
+        basis = f"C by the air-flow approximation C ≈ 4.0 Cv; Kv = Cv/{CV_PER_KV:.5g} (exact unit conversion)"
+    out.update(cv=cv, kv=kv, cv_kv_basis=basis,
+               note="Cv and Kv are water-flow coefficients: Cv = 1.156 Kv is exact; C from Cv or Kv (and "
+                    "Cv, Kv from C) are approximate air-flow equivalences (C ≈ 4.0 Cv, C ≈ 4.78 Kv dm3/(s*bar), "
+                    "b = 0.3): measure C and b (airtank fit flow) where it matters")
+    return out

@@ -16,7 +16,7 @@ from typing import Any
 import typer
 
 from airtank import params
-from airtank.cli._common import emit_json, emit_table
+from airtank.cli._common import emit_json, emit_table, progress_bar
 
 _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key, _ci = [low, high]).")
 _PLOT = typer.Option(None, "--plot", help="Write data, fit and residuals to this .html file.")
@@ -103,11 +103,14 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """C, b (and m) of a component from a tank discharge or charge record (ISO 6358-2 tank method)."""
         from airtank.measure import fits
+        from airtank.measure.fitting import reporting
 
-        r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=_shared("T_supply", T_supply), thermal=thermal, n=n, b=b,
-                      m=m, fit_m=fit_m, T0=_shared("T0", T0), vessel=vessel, t_start=t_start, t_end=t_end, bootstrap=bootstrap,
-                      fluid=_shared("fluid", fluid), gas=gas, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
-                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
+        with progress_bar(bootstrap > 0, "bootstrap refits", as_json=json_out) as bar, reporting(bar):
+            r = fits.flow(log, volume=volume, back=back, supply=supply, T_supply=_shared("T_supply", T_supply), thermal=thermal, n=n, b=b,
+                          m=m, fit_m=fit_m, T0=_shared("T0", T0), vessel=vessel, t_start=t_start, t_end=t_end,
+                          bootstrap=bootstrap, fluid=_shared("fluid", fluid), gas=gas, time_col=time_col, p_col=p_col,
+                          T_col=T_col, t_unit=t_unit, p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm),
+                          sheet=sheet)
         v = r.values
         rows = [("C", _fmt_ci(v["C_m3_s_Pa"], v["C_m3_s_Pa_ci"], 1e8, "dm³/(s·bar)")),
                 ("b", _fmt_ci(v["b"], None if v["b_fixed"] else v["b_ci"]) + (" (fixed)" if v["b_fixed"] else "")),
@@ -202,6 +205,8 @@ def register(app: typer.Typer) -> None:
         T_wall: str = typer.Option(None, "--T-wall", help="Wall/ambient temperature (default: fitted or 20 °C)."),
         law: str = typer.Option("natural", "--law", help="natural (h ∝ ΔT^β) or exponential (constant h)."),
         sensor_lag: bool = typer.Option(True, "--sensor-lag/--no-sensor-lag", help="Fit the T-sensor lag."),
+        sensor_tau: str = typer.Option(None, "--sensor-tau", help="Known T-sensor time constant, e.g. '2 s' "
+                                       "(the lag is then not fitted)."),
         t_start: str = typer.Option(None, "--t-start"), t_end: str = typer.Option(None, "--t-end"),
         time_col: str = typer.Option(None, "--time-col"), p_col: str = typer.Option(None, "--p-col"),
         T_col: str = typer.Option(None, "--T-col"), t_unit: str = typer.Option(None, "--t-unit"),
@@ -214,7 +219,7 @@ def register(app: typer.Typer) -> None:
 
         r = fits.heat(log, volume=volume, vessel=vessel, T_wall=T_wall, law=law, sensor_lag=sensor_lag,
                       t_start=t_start, t_end=t_end, time_col=time_col, p_col=p_col, T_col=T_col, t_unit=t_unit,
-                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet)
+                      p_unit=p_unit, T_unit=T_unit, p_atm=_shared("p_atm", p_atm), sheet=sheet, sensor_tau=sensor_tau)
         v = r.values
         rows = [("τ (pressure)", _fmt_ci(v["tau_s"], v["tau_s_ci"], 1, "s", 4)),
                 ("h inner", _fmt_ci(v["h_W_m2K"], v["h_W_m2K_ci"], 1, "W/(m² K)", 4))]

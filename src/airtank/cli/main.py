@@ -25,6 +25,7 @@ _TOPICS = (
     "_measure",  # fit ... (issue 4)
     "_vehicle",  # vehicle (issue 5)
     "_system",  # system (issue 6)
+    "_compressor",  # compressor calculator (issue 17)
     "_audit",  # audit (issue 17 item 8)
     "_apps",  # brake, recovery, caes (issue 7)
     "_sweep",  # sweep (issue 8)
@@ -46,6 +47,7 @@ _COMMANDS: dict[str, str] = {
     "vehicle": "_vehicle",
     "system": "_system",
     "audit": "_audit",
+    "compressor": "_compressor",
     "brake": "_apps", "recovery": "_apps", "caes": "_apps",
     "sweep": "_sweep",
     "check": "_cases", "run": "_cases", "cli-reference": "_cases",

@@ -50,6 +50,7 @@ class SystemResult(Display):
     load_times: list[np.ndarray] = field(repr=False, default_factory=list)
     warnings: list[str] = field(default_factory=list)
     volume_study: list[dict[str, Any]] = field(default_factory=list)
+    pressure_study: list[dict[str, Any]] = field(default_factory=list)
 
     def __getitem__(self, key: str) -> Any:
         return self.summary[key]
@@ -60,6 +61,8 @@ class SystemResult(Display):
         out["warnings"] = list(self.warnings)
         if self.volume_study:
             out["volume_study"] = [dict(v) for v in self.volume_study]
+        if self.pressure_study:
+            out["pressure_study"] = [dict(v) for v in self.pressure_study]
         return out
 
     def to_csv(self, path: str | Path) -> None:
@@ -166,13 +169,21 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
     if receiver_volume is not None:
         V = units.quantity(receiver_volume, "m^3", "receiver_volume", positive=True)
         case = replace(case, plant=replace(case.plant, volume=V))
-    n_runs = 1 + (len(case.study_volumes) if study else 0)
+    n_runs = 1 + ((len(case.study_volumes) + len(case.study_pressures)) if study else 0)
     res = _run_case(case, _part(progress, 0, n_runs))
     if study and case.study_volumes:
+        nv = len(case.study_volumes)
         study_progress = None if progress is None else (
-            lambda f: progress((1.0 + f * (n_runs - 1)) / n_runs))
+            lambda f: progress((1.0 + f * nv) / n_runs))
         res.volume_study = volume_study(case, case.study_volumes, progress=study_progress, _known=res)
-    elif progress is not None:
+    if study and case.study_pressures:
+        from .studies import pressure_study
+
+        n0 = 1 + len(case.study_volumes)
+        res.pressure_study = pressure_study(
+            case, case.study_pressures, run_case=_run_case, base=res,
+            progress=None if progress is None else (lambda f: progress((n0 + f * len(case.study_pressures)) / n_runs)))
+    if progress is not None:
         progress(1.0)
     return res
 
@@ -363,6 +374,10 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "leak_kg": raw.leak_kg,
         "leak_m3": raw.leak_kg / rho_fad,
         "leak_fraction": raw.leak_kg / (raw.leak_kg + served) if raw.leak_kg + served > 0 else 0.0,
+        "unregulated_kg": raw.unregulated_kg,
+        "unregulated_m3": raw.unregulated_kg / rho_fad,
+        "unregulated_model": ("none" if plant.unregulated_coefficient == 0 else
+                              "k_u p: orifice law, the flow follows the absolute pressure"),
         "leak_model": case.leak_note or ("none" if plant.leak_coefficient == 0 else "k p"),
         "unserved_kg": raw.unserved_kg,
         "starved_time_s": raw.starved_s,
@@ -371,6 +386,20 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "n_events": raw.n_events,
         "output_step_s": case.output_step or _default_output_step(dur),
     }
+    if case.treatment:
+        from .treatment import treatment_figures
+
+        tr = treatment_figures(case.treatment, raw.machines, dur, raw.int_p / dur, plant.p_atm, rho_fad, KWH)
+        summary["treatment"] = tr
+        extra = tr["electric_energy_kWh"] + tr["pressure_drop_energy_kWh"]
+        summary["plant_energy_kWh"] = E_kWh + extra   # compressors + treatment
+        summary["plant_cost"] = (E_kWh + extra) * case.energy_price
+        tr["cost"] = extra * case.energy_price
+    sq = plant.sequencer
+    if sq is not None:
+        summary["sequencer"] = {"mode": "shared_band", "order": list(sq.order), "start_delay_s": sq.start_delay,
+                                "stop_delay_s": sq.stop_delay,
+                                "rotation_period_s": sq.rotation_period if math.isfinite(sq.rotation_period) else None}
     if sec is not None:
         summary["secondary"] = {
             "receiver_volume_m3": sec.volume,

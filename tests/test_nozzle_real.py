@@ -308,11 +308,11 @@ class PerfectGasNozzle(Nozzle):
     """The nozzle as it was before issue 14: the perfect-gas formula with the upstream κ, Z
     (from the engine's kz) for a real gas too, and the critical ratio of κ."""
 
-    def _G(self, p1, T1, p2, gas, kz1):
-        k, Z, R = self._kz(p1, T1, gas, kz1)
+    def _G(self, p1, T1, p2, gas, kz, side):
+        k, Z, R = self._kz(p1, T1, gas, kz, side)
         return nozzle_mass_flow(self.A, p1, T1, p2, k, R, Z)
 
-    def critical(self, p1, T1, gas=None):
+    def critical(self, p1, T1, gas=None, rho1=None):
         return critical_ratio(self._kz(p1, T1, gas)[0])
 
 

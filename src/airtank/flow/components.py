@@ -22,6 +22,7 @@ from typing import Any
 
 from ..constants import DM3_S_BAR, KAPPA_AIR, P_ANR, R_AIR, R_ANR, T_ANR
 from ..errors import InputError
+from .isentropic import critical_state, isentropic_flux
 from .iso6358 import R_LAM_DEFAULT, regime, signed_mass_flow_scalar
 from .protocol import KZ, BatchParams, jet_diameter
 
@@ -147,7 +148,7 @@ class ISO6358:
         """Choked (maximum) mass flow at upstream p1, T1 [kg/s]."""
         return self.qm(p1, T1, 0.0, T1, gas)
 
-    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
+    def critical(self, p1: float, T1: float, gas: Any = None, rho1: float | None = None) -> float:
         """Critical pressure ratio [-]: ``b``, whatever the upstream state."""
         return self.b
 
@@ -242,11 +243,13 @@ class Nozzle:
             raise InputError(f"discharge coefficient cd = {self.cd:g} is outside (0, 1]", param="cd")
         self.A = math.pi * self.d**2 / 4.0 * self.cd
 
-    def _kz(self, p1: float, T1: float, gas: Any, kz1: tuple[float, float] | None = None) -> tuple[float, float, float]:
-        """(κ, Z, R) at the upstream state: ``kz1`` if the engine passed it, else from ``gas``."""
+    # (the engine's (κ, Z) pair ``kz`` travels whole with the index ``side`` of the upstream
+    # end, and every None test is on an argument: the methods compile, airtank.sim._compiled)
+    def _kz(self, p1: float, T1: float, gas: Any, kz: KZ | None = None, side: int = 0) -> tuple[float, float, float]:
+        """(κ, Z, R) at the upstream state: ``kz[side]`` if the engine passed it, else from ``gas``."""
         R = R_AIR if gas is None else float(gas.R)
-        if kz1 is not None:
-            return float(kz1[0]), float(kz1[1]), R
+        if kz is not None:
+            return float(kz[side][0]), float(kz[side][1]), R
         if gas is None:
             return KAPPA_AIR, 1.0, R_AIR
         if gas.name == "ideal":
@@ -255,54 +258,47 @@ class Nozzle:
         rho = gas.rho(p1, T1)
         return k, p1 / (rho * R * T1), R
 
-    @staticmethod
-    def _rho1(p1: float, T1: float, gas: Any, kz1: tuple[float, float] | None) -> float | None:
-        """Upstream density [kg/m³] from Z of ``kz1`` (Z = p/(ρRT)), None to flash (p, T)."""
-        if kz1 is None:
-            return None
-        return p1 / (float(kz1[1]) * float(gas.R) * T1)
-
-    def _G(self, p1: float, T1: float, p2: float, gas: Any, kz1: tuple[float, float] | None) -> float:
-        """Mass flow for p1 > p2 ≥ 0 without the laminar band [kg/s]."""
+    def _G(self, p1: float, T1: float, p2: float, gas: Any, kz: KZ | None, side: int) -> float:
+        """Mass flow for p1 > p2 ≥ 0 without the laminar band [kg/s]; the upstream density
+        from Z of ``kz[side]`` (Z = p/(ρRT)) when given, else the expansion flashes (p, T)."""
         if gas is None or gas.name == "ideal":
-            k, Z, R = self._kz(p1, T1, gas, kz1)
+            k, Z, R = self._kz(p1, T1, gas, kz, side)
             return nozzle_mass_flow(self.A, p1, T1, p2, k, R, Z)
-        from .isentropic import isentropic_flux
+        if kz is None:
+            return self.A * isentropic_flux(gas, p1, T1, p2).G
+        return self.A * isentropic_flux(gas, p1, T1, p2, p1 / (float(kz[side][1]) * float(gas.R) * T1)).G
 
-        return self.A * isentropic_flux(gas, p1, T1, p2, self._rho1(p1, T1, gas, kz1)).G
-
-    def _q(self, p1: float, T1: float, p2: float, gas: Any, kz1: tuple[float, float] | None = None) -> float:
+    def _q(self, p1: float, T1: float, p2: float, gas: Any, kz: KZ | None = None, side: int = 0) -> float:
         r = p2 / p1
         if self.r_lam < 1.0 and r > self.r_lam:
-            ql = self._G(p1, T1, self.r_lam * p1, gas, kz1)
+            ql = self._G(p1, T1, self.r_lam * p1, gas, kz, side)
             return ql * (1.0 - r) / (1.0 - self.r_lam)
-        return self._G(p1, T1, p2, gas, kz1)
+        return self._G(p1, T1, p2, gas, kz, side)
 
     def qm(self, pa: float, Ta: float, pb: float, Tb: float, gas: Any = None, kz: KZ | None = None) -> float:
         """Signed mass flow a → b [kg/s]: the perfect-gas formula for the ideal gas (κ and Z
         of the upstream side from ``kz`` or ``gas``), the real-gas isentropic expansion for a
         real-gas backend (the upstream density from Z in ``kz``)."""
         if pa >= pb:
-            return self._q(pa, Ta, pb, gas, None if kz is None else kz[0]) if pa > pb else 0.0
+            return self._q(pa, Ta, pb, gas, kz, 0) if pa > pb else 0.0
         if not self.reverse:
             return 0.0
-        return -self._q(pb, Tb, pa, gas, None if kz is None else kz[1])
+        return -self._q(pb, Tb, pa, gas, kz, 1)
 
     def qm_max(self, p1: float, T1: float, gas: Any = None) -> float:
         """Choked mass flow at upstream p1, T1 [kg/s]."""
         return self._q(p1, T1, 0.0, gas)
 
-    def critical(self, p1: float, T1: float, gas: Any = None) -> float:
-        """Critical pressure ratio p*/p1 [-] at the upstream state p1, T1: (2/(κ+1))^(κ/(κ−1))
+    def critical(self, p1: float, T1: float, gas: Any = None, rho1: float | None = None) -> float:
+        """Critical pressure ratio p*/p1 [-] at the upstream state p1, T1 (density ``rho1``
+        [kg/m³] if known, else flashed from (p1, T1)): (2/(κ+1))^(κ/(κ−1))
         with κ of the ideal gas (review eq. 52); for a real gas the sonic state of the
         isentropic expansion (:func:`airtank.flow.isentropic.critical_state`; 0.410 for air
         at 500 bar(a), 300 K, where the perfect-gas value with κ = c_p/c_v is 0.481)."""
         if gas is None or gas.name == "ideal":
             k = KAPPA_AIR if gas is None else self._kz(p1, T1, gas)[0]
             return critical_ratio(k)
-        from .isentropic import critical_state
-
-        return critical_state(gas, p1, T1).p / p1
+        return critical_state(gas, p1, T1, rho1).p / p1
 
     @property
     def b(self) -> float:

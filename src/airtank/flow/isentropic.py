@@ -68,6 +68,27 @@ _ACCEPT = 1e-5
 _MAX_IT = 80
 
 
+def _fail(code: int, a: float = 0.0, b: float = 0.0, c: float = 0.0) -> None:
+    """Raise this module's errors: code 0/1 a bad upstream pressure/temperature ``a``, 2/3 a
+    throat/downstream pressure ``a`` outside (0, p1 = ``b``], 4 no critical state and 5 no
+    state at pressure ``c`` from the upstream state (``a`` [Pa], ``b`` [K]).  One function, so
+    that the expansion itself is plain arithmetic that compiles (:mod:`airtank.sim._compiled`
+    gives compiled callers this function with fixed messages)."""
+    if code == 0:
+        raise InputError(f"upstream pressure must be positive, got {a:g} Pa", param="p1")
+    if code == 1:
+        raise InputError(f"upstream temperature must be positive, got {a:g} K", param="T1")
+    if code == 2:
+        raise InputError(f"throat pressure {a:g} Pa is outside (0, p1 = {b:g} Pa]", param="p")
+    if code == 3:
+        raise InputError(f"downstream pressure {a:g} Pa is outside [0, p1 = {b:g} Pa]", param="p2")
+    if code == 4:
+        raise ConvergenceError(f"critical (sonic) state of the isentropic expansion from {a / 1e5:.6g} bar(a), "
+                               f"{b:.6g} K not found")
+    raise ConvergenceError(f"isentropic expansion from {a / 1e5:.6g} bar(a), {b:.6g} K to "
+                           f"{c / 1e5:.6g} bar(a) did not converge")
+
+
 class Throat(NamedTuple):
     """A state on the isentrope of an upstream state (SI).
 
@@ -157,9 +178,9 @@ def _nudge(a: _Point, dx: float, slope_w: float) -> _Point:
 
 def _start(gas: Any, p1: float, T1: float, rho1: float | None) -> _Point:
     if not (math.isfinite(p1) and p1 > 0.0):
-        raise InputError(f"upstream pressure must be positive, got {p1:g} Pa", param="p1")
+        _fail(0, p1)
     if not (math.isfinite(T1) and T1 > 0.0):
-        raise InputError(f"upstream temperature must be positive, got {T1:g} K", param="T1")
+        _fail(1, T1)
     r1 = gas.rho(p1, T1) if rho1 is None else float(rho1)
     p, h, gam, w2 = _local(gas, r1, T1)
     return _Point(math.log(r1), math.log(T1), p, h, gam, w2)
@@ -208,8 +229,8 @@ def _critical(gas: Any, s1: _Point, a: _Point | None = None) -> _Point:
         if hi - lo < _ACCEPT:
             return a
         prev, a = a, _march(gas, a, x_new)
-    raise ConvergenceError(f"critical (sonic) state of the isentropic expansion from {s1.p / 1e5:.6g} bar(a), "
-                           f"{math.exp(s1.y):.6g} K not found")
+    _fail(4, s1.p, math.exp(s1.y))
+    return a
 
 
 def _at_pressure(gas: Any, s1: _Point, p: float, a: _Point | None = None) -> _Point:
@@ -238,12 +259,13 @@ def _at_pressure(gas: Any, s1: _Point, p: float, a: _Point | None = None) -> _Po
             if a.x != prev.x:
                 slope_w = math.log(a.w2 / prev.w2) / (a.x - prev.x)
                 dn = (n - _exponent(prev)) / (a.x - prev.x)
-            return _nudge(a, dx - 0.5 * dn * dx * dx / n, slope_w)._replace(p=p)
+            b = _nudge(a, dx - 0.5 * dn * dx * dx / n, slope_w)
+            return _Point(b.x, b.y, p, b.h, b.gam, b.w2)
         if hi - lo < _ACCEPT:
             return a
         prev, a = a, _march(gas, a, x_new)
-    raise ConvergenceError(f"isentropic expansion from {s1.p / 1e5:.6g} bar(a), {math.exp(s1.y):.6g} K to "
-                           f"{p / 1e5:.6g} bar(a) did not converge")
+    _fail(5, s1.p, math.exp(s1.y), p)
+    return a
 
 
 def critical_state(gas: Any, p1: float, T1: float, rho1: float | None = None) -> Throat:
@@ -271,7 +293,7 @@ def expand(gas: Any, p1: float, T1: float, p: float, rho1: float | None = None) 
     False: this is not a nozzle's answer below p*, see :func:`isentropic_flux`)."""
     s1 = _start(gas, p1, T1, rho1)
     if not (0.0 < p <= p1):
-        raise InputError(f"throat pressure {p:g} Pa is outside (0, p1 = {p1:g} Pa]", param="p")
+        _fail(2, p, p1)
     return _throat(_at_pressure(gas, s1, p), s1.h, False)
 
 
@@ -302,7 +324,7 @@ def isentropic_flux(gas: Any, p1: float, T1: float, p2: float, rho1: float | Non
     """
     s1 = _start(gas, p1, T1, rho1)
     if not (0.0 <= p2 <= p1):
-        raise InputError(f"downstream pressure {p2:g} Pa is outside [0, p1 = {p1:g} Pa]", param="p2")
+        _fail(3, p2, p1)
     if p2 == p1:
         return _throat(s1, s1.h, False)
     n = _exponent(s1)

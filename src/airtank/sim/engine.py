@@ -403,12 +403,27 @@ class Model:
 
 def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
         atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool | str = False,
-        tau: float = 1.0) -> RawRun:
+        tau: float = 1.0, engine: str | None = None) -> RawRun:
     """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
-    rate below 1e-9 per time scale ``tau`` [s])."""
+    rate below 1e-9 per time scale ``tau`` [s]).  ``engine``: "python" (SciPy, the
+    reference), "compiled" (:mod:`airtank.sim._compiled`, where it covers the network) or
+    "auto" (default, or ``$AIRTANK_ENGINE``): see :func:`airtank.sim.engine_choice.choose`."""
     from scipy.integrate import solve_ivp
 
     model = Model(net)
+    from .engine_choice import choose
+
+    if choose(net, equilibrium, engine):
+        from . import _compiled
+
+        try:
+            raw_c = _compiled.run(net, t_max, stop, rtol, atol_scale, max_step, STIFF_CALLS)
+        except (ModelRangeError, InputError):
+            raise
+        except (ValueError, ZeroDivisionError, FloatingPointError, ConvergenceError):
+            raw_c = None  # the reference path decides (and words the error)
+        if raw_c is not None:
+            return raw_c
     y0 = model.y0()
     nt = model.nt
     scale = np.ones_like(y0)

@@ -50,16 +50,23 @@ _TRANSPORT = {
 NU_JET_C, NU_JET_N = 0.56, 0.67  #: Woodfield forced (inlet jet) correlation
 
 
+def transport(fluid: str) -> tuple[float, float, float, float, float]:
+    """(μ_ref [Pa s], T_ref [K], S [K], k_ref [W/(m K)], exponent) of ``fluid``: the one
+    lookup of the transport laws' constants (the compiled kernel, :mod:`airtank.sim._compiled`,
+    gives compiled callers the same table; dict lookups do not compile)."""
+    return _TRANSPORT[fluid]
+
+
 def viscosity(T: float, fluid: str = "air") -> float:
     """Dynamic viscosity of the dilute gas (Sutherland) [Pa s]."""
-    mu0, T0, S, *_ = _TRANSPORT[fluid]
-    return mu0 * (T / T0) ** 1.5 * (T0 + S) / (T + S)
+    c = transport(fluid)
+    return c[0] * (T / c[1]) ** 1.5 * (c[1] + c[2]) / (T + c[2])
 
 
 def conductivity(T: float, fluid: str = "air") -> float:
     """Thermal conductivity of the dilute gas [W/(m K)]."""
-    *_, k0, e = _TRANSPORT[fluid]
-    return k0 * (T / 273.15) ** e
+    c = transport(fluid)
+    return c[3] * (T / 273.15) ** c[4]
 
 
 def nu_natural(Ra: float, Pr: float) -> float:

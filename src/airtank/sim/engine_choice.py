@@ -1,0 +1,61 @@
+"""Which integration runs a single-run network: the compiled kernel or the Python path.
+
+The policy (issue 13), in one place:
+
+* ``engine="python"``: SciPy ``solve_ivp`` on :meth:`airtank.sim.engine.Model.rhs`, the
+  reference;
+* ``engine="compiled"``: the Numba kernel (:mod:`airtank.sim._compiled`) where it covers the
+  network (:func:`airtank.sim._compiled.supports`), else the reference; InputError if Numba is
+  not installed (``pip install 'airtank[fast]'``);
+* ``engine="auto"`` (the default): the compiled kernel where it covers the network **and**
+  Numba is already imported in the process (a batch, a sweep, a benchmark or a server that
+  asked for it) — a plain CLI run does not pay Numba's import (≈ 0.4 s of CPU) and the
+  loading of the compiled code for one 20 ms integration.
+
+``$AIRTANK_ENGINE`` (python | compiled | auto) sets the default of a process.  This module
+imports nothing heavy.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any
+
+from ..errors import InputError
+
+ENGINES = ("auto", "python", "compiled")
+
+
+def resolve(engine: str | None) -> str:
+    """The engine choice of ``engine`` (None: ``$AIRTANK_ENGINE`` or "auto"); InputError
+    naming the choices for anything else."""
+    e = engine if engine is not None else os.environ.get("AIRTANK_ENGINE", "auto")
+    e = str(e).strip().lower()
+    if e not in ENGINES:
+        raise InputError(f"unknown engine {engine!r}: use {', '.join(ENGINES)}", param="engine")
+    return e
+
+
+def numba_available() -> bool:
+    """True if Numba can be imported (without importing it)."""
+    if "numba" in sys.modules:
+        return True
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
+
+
+def choose(net: Any, equilibrium: Any = False, engine: str | None = None) -> bool:
+    """True if the compiled kernel runs ``net``."""
+    e = resolve(engine)
+    if e == "python":
+        return False
+    if e == "auto" and "numba" not in sys.modules:
+        return False
+    if e == "compiled" and not numba_available():
+        raise InputError("engine 'compiled' needs Numba: pip install 'airtank[fast]' (or use engine 'python')",
+                         param="engine")
+    from . import _compiled
+
+    return _compiled.supports(net, equilibrium) is None

@@ -1,0 +1,135 @@
+"""The compiled kernel (issue 13, airtank.sim._compiled) against the reference Python path.
+
+The compiled loop replicates SciPy's DOP853 (initial step, error norm, controller, dense
+output, events) on the same functions, so the two paths take the same steps: their traces
+must agree to rounding.  Tolerance 1e-6 relative (the issue's "same traces to 1e-6"); in
+practice they agree to ~1e-11, the rounding of a few hundred steps.  The reference is the
+engine's own default (rtol 1e-10), not a tighter one, because the steps are the same.
+
+Compile time: the first run of a (gas, component) pair compiles for 10–25 s; Numba's cache
+makes every later process load it in ~1 s.  Two pairs are compiled here (fitted EOS +
+nozzle, ideal gas + ISO 6358), once per module.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from airtank.errors import InputError
+from airtank.flow.components import ISO6358, Nozzle, Orifice
+from airtank.gas import get_gas
+from airtank.gas.fast import FastGas
+from airtank.sim import engine_choice
+from airtank.sim.engine import Link, Network, Reservoir, Stop, TankNode, run
+from airtank.sim.tank import Vessel
+
+numba = pytest.importorskip("numba")
+
+VES = Vessel(0.3, 0.05 / (math.pi * 0.3**2 / 4.0), 0.005, "horizontal", "steel")
+
+
+def _blowdown(gas, thermal):
+    # the benchmark case (benchmarks/bench_engine.py): 50 L, 10 bar(a) -> 1.5 bar(a), 3 mm nozzle
+    return Network([TankNode(VES.V, 10e5, 293.15, VES, Tw0=293.15)], [Reservoir(101325.0, 293.15)],
+                   [Link(0, 1, Nozzle(0.003, 0.84))], gas, thermal, None, 293.15, 5.0), Stop(0, 1.5e5)
+
+
+def _charge(gas, thermal):
+    # a heat-transfer charge through an orifice (inlet jet, choked then subsonic)
+    return Network([TankNode(VES.V, 1.2e5, 293.15, VES, Tw0=293.15)], [Reservoir(8e5, 300.0)],
+                   [Link(1, 0, Orifice(0.002, 0.8))], gas, thermal, None, 293.15, 5.0), Stop(0, 6e5)
+
+
+CASES = {
+    "blowdown-fast-ht": lambda: _blowdown(FastGas("air"), "heat-transfer"),
+    "blowdown-fast-ad": lambda: _blowdown(FastGas("air"), "adiabatic"),
+    "charge-ideal-ht": lambda: _charge(get_gas("air", "ideal"), "heat-transfer"),
+    "charge-ideal-ad": lambda: _charge(get_gas("air", "ideal"), "adiabatic"),
+}
+
+
+@pytest.fixture(scope="module")
+def runs():
+    out = {}
+    for name, make in CASES.items():
+        net, stop = make()
+        out[name] = (run(net, 1e4, stop, engine="compiled"), run(net, 1e4, stop, engine="python"))
+    return out
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_compiled_traces_equal_the_reference(runs, name):
+    c, p = runs[name]
+    assert c.status.startswith("DOP853 (compiled")
+    assert not p.status.startswith("DOP853 (compiled")
+    assert c.stopped and p.stopped
+    assert abs(c.t[-1] / p.t[-1] - 1.0) < 1e-6
+    ts = np.linspace(0.0, p.t[-1], 301)
+    a, b = c.sol(ts), p.sol(ts)
+    for k in range(3):  # m, T, Tw
+        assert np.max(np.abs(a[k] - b[k]) / np.abs(b[k])) < 1e-6
+    # the cumulative balances (H_in, H_out, Q, m_in, m_out) on their own scale
+    for k in range(3, 8):
+        assert np.max(np.abs(a[k] - b[k])) <= 1e-6 * max(np.max(np.abs(b[k])), 1e-12)
+    # the same events (choked/subsonic switch, laminar band, stop) at the same times
+    assert [len(e) for e in c.t_events] == [len(e) for e in p.t_events]
+    for ec, ep in zip(c.t_events, p.t_events, strict=True):
+        assert np.allclose(ec, ep, rtol=1e-6, atol=0.0)
+    # and the same steps (the loop is SciPy's DOP853, step for step)
+    assert c.rhs_calls == p.rhs_calls and len(c.t) == len(p.t)
+
+
+def test_whole_discharge_through_the_api_equals_the_reference(runs, monkeypatch):
+    import airtank
+
+    kw = dict(p0=10e5, until=1.5e5, back=101325.0, outlet="nozzle, d=3 mm, cd=0.84",
+              vessel=f"D=0.3 m, L={VES.L} m, wall=0.005 m, orientation=horizontal, material=steel",
+              thermal="heat-transfer", T0=293.15, ambient=293.15, gas=FastGas("air"), h_out=5.0)
+    monkeypatch.setenv("AIRTANK_ENGINE", "compiled")
+    rc = airtank.discharge(**kw)
+    monkeypatch.setenv("AIRTANK_ENGINE", "python")
+    rp = airtank.discharge(**kw)
+    assert abs(rc.time_s / rp.time_s - 1.0) < 1e-6
+    assert abs(rc.T[0].min() / rp.T[0].min() - 1.0) < 1e-6
+    assert [ph["regime"] for ph in rc.phases] == [ph["regime"] for ph in rp.phases]
+
+
+def test_models_outside_the_coverage_run_the_python_path():
+    net, stop = _blowdown(get_gas("air", "ideal"), "isothermal")
+    r = run(net, 1e4, stop, engine="compiled")
+    assert not r.status.startswith("DOP853 (compiled") and r.stopped
+    net2 = Network([TankNode(0.05, 10e5, 293.15)], [Reservoir(1e5, 293.15)],
+                   [Link(0, 1, ISO6358(1e-8, 0.4, dp_crack=1e4))], get_gas("air", "ideal"), "adiabatic")
+    from airtank.sim import _compiled
+
+    assert "cracking" in _compiled.supports(net2)
+    assert "equilibrium" in _compiled.supports(net, equilibrium=True)
+
+
+def test_engine_choice_policy(monkeypatch):
+    net, _stop = _blowdown(FastGas("air"), "adiabatic")
+    monkeypatch.delenv("AIRTANK_ENGINE", raising=False)
+    assert engine_choice.choose(net, engine="python") is False
+    assert engine_choice.choose(net, engine="compiled") is True
+    assert engine_choice.choose(net) is True  # auto: numba is imported in this process
+    with pytest.raises(InputError, match="unknown engine"):
+        engine_choice.resolve("fortran")
+    monkeypatch.setenv("AIRTANK_ENGINE", "python")
+    assert engine_choice.choose(net) is False
+
+
+def test_without_numba_the_python_path_runs(monkeypatch):
+    # a process without numba: auto runs the Python path, "compiled" says what to install
+    net, stop = _blowdown(get_gas("air", "ideal"), "adiabatic")
+    monkeypatch.delenv("AIRTANK_ENGINE", raising=False)
+    monkeypatch.delitem(sys.modules, "numba")
+    monkeypatch.setattr(engine_choice, "numba_available", lambda: False)
+    assert engine_choice.choose(net) is False
+    with pytest.raises(InputError, match=r"pip install 'airtank\[fast\]'"):
+        engine_choice.choose(net, engine="compiled")
+    r = run(net, 1e4, stop)
+    assert r.stopped and not r.status.startswith("DOP853 (compiled")

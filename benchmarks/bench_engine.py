@@ -41,6 +41,13 @@ ORIFICE_D, CD = 0.003, 0.84
 HD_STEP = 0.05
 
 
+def _engine(engine: str) -> None:
+    """Select the single-run engine of this process (airtank.sim.engine_choice)."""
+    import os
+
+    os.environ["AIRTANK_ENGINE"] = engine
+
+
 def run_airtank(thermal: str, rtol: float = 1e-10, gas: Any = "real") -> Any:
     """``airtank.discharge`` of the case; ``gas="real"`` is CoolProp HEOS, or a backend object
     (e.g. the fitted EOS, :class:`airtank.gas.fast.FastGas`)."""
@@ -52,7 +59,7 @@ def run_airtank(thermal: str, rtol: float = 1e-10, gas: Any = "real") -> Any:
         thermal=thermal, T0=T0, ambient=T0, gas=gas, fluid="air", h_out=H_OUT, rtol=rtol)
 
 
-def run_engine_only(thermal: str, rtol: float = 1e-10) -> Any:
+def run_engine_only(thermal: str, rtol: float = 1e-10, gas: Any = "real") -> Any:
     """The integration alone (airtank.sim.engine.run, no result sampling/phases/energy)."""
     from airtank.flow.spec import component
     from airtank.gas import get_gas
@@ -61,7 +68,8 @@ def run_engine_only(thermal: str, rtol: float = 1e-10) -> Any:
 
     ves = Vessel(D, L, WALL, "horizontal", "steel")
     net = Network([TankNode(ves.V, P0, T0, ves)], [Reservoir(PB, T0)],
-                  [Link(0, 1, component(f"nozzle, d={ORIFICE_D} m, cd={CD}"))], get_gas("air", "real"),
+                  [Link(0, 1, component(f"nozzle, d={ORIFICE_D} m, cd={CD}"))],
+                  get_gas("air", "real") if isinstance(gas, str) else gas,
                   thermal, None, T0, H_OUT)
     return run(net, 1e4, Stop(0, P_END), rtol=rtol)
 
@@ -151,6 +159,49 @@ def fitted_eos(thermal: str, r_ref: Any, t_ref: float) -> dict[str, Any]:
             "T_max_diff_K": float(np.max(np.abs(r.T[0] - T_ref)))}
 
 
+def bench_compiled(res: dict[str, Any]) -> dict[str, Any] | None:
+    """The same runs on the compiled kernel (airtank.sim._compiled, issue 13) with the fitted
+    EOS (what ``gas="auto"`` picks for this case; the kernel does not call CoolProp), against
+    the reference Python path on the same backend: time, and the largest difference of the
+    traces (which must be rounding: the compiled loop takes the same steps)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        print("  numba not installed: skipping the compiled kernel")
+        return None
+    from airtank.gas.fast import FastGas
+
+    g = FastGas("air", "std")
+    t = time.process_time()
+    from airtank.sim import _compiled  # noqa: F401
+
+    _engine("compiled")
+    run_engine_only("heat-transfer", gas=g)
+    run_engine_only("adiabatic", gas=g)
+    first = time.process_time() - t
+    print(f"  compiled kernel: import + first runs (load from Numba's cache, or compile) {first:.2f} s CPU")
+    out: dict[str, Any] = {"first_runs_s": first}
+    for thermal in ("heat-transfer", "adiabatic"):
+        _engine("compiled")
+        t_c, rc = best_time(lambda thermal=thermal: run_airtank(thermal, gas=g), 20)
+        t_e, raw = best_time(lambda thermal=thermal: run_engine_only(thermal, gas=g), 50)
+        _engine("python")
+        t_p, rp = best_time(lambda thermal=thermal: run_airtank(thermal, gas=g), 5)
+        t_pe, rawp = best_time(lambda thermal=thermal: run_engine_only(thermal, gas=g), 5)
+        assert raw.status.startswith("DOP853 (compiled") and not rawp.status.startswith("DOP853 (compiled")
+        ts = np.linspace(0.0, rawp.t[-1], 401)
+        a, b = raw.sol(ts), rawp.sol(ts)
+        diff = float(max(np.max(np.abs(a[k] - b[k]) / np.abs(b[k])) for k in range(3)))
+        out[thermal] = {"airtank_s": t_c, "engine_run_only_s": t_e, "python_airtank_s": t_p,
+                        "python_engine_run_only_s": t_pe, "rhs_calls": raw.rhs_calls,
+                        "trace_max_rel_diff": diff, "time_rel_diff": rc.time_s / rp.time_s - 1.0}
+        print(f"  compiled {thermal:13s}: airtank.discharge {t_c * 1e3:7.2f} ms CPU (Python path {t_p * 1e3:.1f} ms, "
+              f"{t_p / t_c:.0f}x), integration alone {t_e * 1e3:.3f} ms ({t_pe / t_e:.0f}x; {raw.rhs_calls} rhs calls); "
+              f"traces vs the Python path: max rel. diff {diff:.1e}, time to 1.5 bar(a) {rc.time_s / rp.time_s - 1.0:+.1e}")
+    _engine("python")
+    return out
+
+
 def bench_closed_form() -> dict[str, float]:
     from airtank.flow.components import Orifice
     from airtank.sim.closed import discharge_time
@@ -191,6 +242,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     print(f"Engine benchmark: 50 L steel tank D = {D} m, L = {L:.4f} m, wall {WALL * 1e3:g} mm, "
           f"10 bar(a) -> {P_END / 1e5:g} bar(a) through a {ORIFICE_D * 1e3:g} mm orifice (Cd {CD}), real-gas air")
     print(f"machine: {out['machine']}")
+    _engine("python")  # the reference path first (and for the rows of issue 2)
     run_airtank("heat-transfer")  # warm-up: CoolProp import and state set-up
     res = {}
     for thermal in ("heat-transfer", "adiabatic"):
@@ -209,6 +261,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         print(f"      on the fitted EOS ({fe['backend']}): {fe['airtank_s'] * 1e3:8.1f} ms = "
               f"{fe['ratio_coolprop_over_fitted']:.2f}x the CoolProp run's speed; time to 1.5 bar(a) "
               f"{fe['time_rel_diff']:+.1e} rel., max |dp|/p {fe['p_max_rel_diff']:.1e}, max |dT| {fe['T_max_diff_K']:.1e} K")
+    comp = bench_compiled(res)
+    out["compiled"] = comp
     try:
         import hyddown  # noqa: F401
     except ImportError:
@@ -252,6 +306,11 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
             print(f"  HydDown {thermal:13s}: {t_hd * 1e3:8.1f} ms CPU at its {HD_STEP} s step "
                   f"-> airtank is {t_hd / t_at:.0f}x faster (integration alone: "
                   f"{t_hd / out[thermal]['engine_run_only_s']:.0f}x)")
+            if comp is not None:
+                c = comp[thermal]
+                c.update({"speed_ratio": t_hd / c["airtank_s"], "engine_only_ratio": t_hd / c["engine_run_only_s"]})
+                print(f"      compiled kernel (numba, fitted EOS): airtank.discharge {t_hd / c['airtank_s']:.0f}x "
+                      f"faster than HydDown, the integration alone {t_hd / c['engine_run_only_s']:.0f}x")
             print(f"      traces: max |dp|/p = {100 * cmp_['p_max_rel_diff']:.2f} %, max |dT| gas = "
                   f"{cmp_['T_max_diff_K']:.2f} K{wall}; T_min airtank "
                   f"{cmp_['T_min_airtank_K']:.2f} K vs HydDown {cmp_['T_min_hyddown_K']:.2f} K; "

@@ -342,6 +342,33 @@ def _rhs(y: Any, dy: Any, gas: Any, comp: Any, P: Any, tank_a: bool, model: int,
 
 
 @numba.njit(cache=True)
+def _sample_flows(Y: Any, gas: Any, comp: Any, P: Any, tank_a: bool, real: bool) -> Any:
+    """(p [Pa], signed link flow a → b [kg/s]) at the states Y (n, m): engine.Model.states
+    and link_flows for one tank, one reservoir, one link (api._sample's loop)."""
+    V = P[_V]
+    m = Y.shape[1]
+    p_out = np.empty(m)
+    q_out = np.empty(m)
+    kz_r = (P[_RK], P[_RZ])
+    pr, Tr = P[_RP], P[_RT]
+    for k in range(m):
+        rho = Y[0, k] / V
+        T = Y[1, k]
+        p, _u, _h, cv, _d, cp = gas.props_cp(rho, T)
+        if real:
+            kz_t = (cp / cv, p / (rho * gas.R * T))
+        else:
+            kz_t = (gas.kappa(p, T), 1.0)
+        if tank_a:
+            q = comp.qm(p, T, pr, Tr, gas, (kz_t, kz_r))
+        else:
+            q = comp.qm(pr, Tr, p, T, gas, (kz_r, kz_t))
+        p_out[k] = p
+        q_out[k] = q
+    return p_out, q_out
+
+
+@numba.njit(cache=True)
 def _events(y: Any, g: Any, gas: Any, comp: Any, P: Any, tank_a: bool, real: bool, n_lam: int,
             p_stop: float, has_stop: bool) -> None:
     """The engine's event functions at y: the link's choked/subsonic switch ("b"), its
@@ -676,7 +703,7 @@ def supports(net: Any, equilibrium: Any = False) -> str | None:
 
 
 def run(net: Any, t_max: float, stop: Any, rtol: float, atol_scale: float, max_step: float,
-        budget: int) -> Any:
+        budget: int, model: Any = None) -> Any:
     """The compiled twin of :func:`airtank.sim.engine.run` for a network :func:`supports`
     covers; None when the run must go to the Python path (too stiff for DOP853 within
     ``budget`` right-hand sides, or a step size underflow)."""
@@ -685,7 +712,7 @@ def run(net: Any, t_max: float, stop: Any, rtol: float, atol_scale: float, max_s
     global _TAB
     if _TAB is None:
         _TAB = _tableau()
-    model = Model(net)
+    model = Model(net) if model is None else model
     y0 = model.y0()
     tk = net.tanks[0]
     res = net.reservoirs[0]
@@ -725,4 +752,24 @@ def run(net: Any, t_max: float, stop: Any, rtol: float, atol_scale: float, max_s
     sol = DenseSolution(ts[:-1], hs, ys[:-1], Fs)
     msg = ("A termination event occurred." if status == 1 else "The solver successfully reached the end of the "
            "integration interval.")
-    return RawRun(ts, ys.T.copy(), sol, t_events, status == 1, f"DOP853 (compiled, numba): {msg}", net, int(calls))
+    raw = RawRun(ts, ys.T.copy(), sol, t_events, status == 1, f"DOP853 (compiled, numba): {msg}", net, int(calls))
+    has_wall = thermal.get(net.thermal).has_wall
+
+    def T_of(t: Any, i: int = 0) -> Any:
+        """Gas temperature [K] of the tank at t (the state: no fixed-T model is compiled)."""
+        return sol(t)[1]
+
+    def sample(ts_: np.ndarray) -> dict[str, np.ndarray]:
+        """api._sample's table at the times ``ts_``, from the compiled states and flows."""
+        Y = sol(ts_)
+        p, q = _sample_flows(np.ascontiguousarray(Y), g, comp, P, tank_a, g.name != "ideal")
+        out_of_tank = (q > 0.0) == tank_a
+        aq = np.abs(q)
+        T = Y[1][None, :].copy()
+        return {"t": ts_, "p": p[None, :], "T": T, "Tw": Y[2][None, :].copy() if has_wall else T.copy(),
+                "m": Y[0][None, :].copy(), "qin": np.where(out_of_tank | (q == 0.0), 0.0, aq)[None, :],
+                "qout": np.where(out_of_tank & (q != 0.0), aq, 0.0)[None, :], "Y": Y}
+
+    raw.T_of = T_of  # type: ignore[attr-defined]
+    raw.sample = sample  # type: ignore[attr-defined]
+    return raw

@@ -228,8 +228,9 @@ def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
         return np.empty(0)
     out: list[float] = []
     Y = raw.sol(ts)
+    T_of = getattr(raw, "T_of", None)  # a compiled run's T(t) (airtank.sim._compiled)
     for i in range(model.nt):
-        T = np.array([model.tank_state(Y[:, k], i)[1] for k in range(ts.size)])
+        T = T_of(ts, i) if T_of else np.array([model.tank_state(Y[:, k], i)[1] for k in range(ts.size)])
         d1, d2 = T[1:-1] - T[:-2], T[2:] - T[1:-1]
         floor = 1e-10 * np.abs(T[1:-1])
         turn = np.flatnonzero((d1 * d2 < 0.0) & (np.abs(d1) > floor) & (np.abs(d2) > floor)) + 1
@@ -243,7 +244,7 @@ def _temperature_extrema(raw: Any, model: Model, ts: np.ndarray) -> np.ndarray:
             a, b = float(ts[k - 1]), float(ts[k + 1])
 
             def f(t: float, i: int = i, sign: float = sign) -> float:
-                return sign * model.tank_state(raw.sol(t), i)[1]
+                return sign * (T_of(t, i) if T_of else model.tank_state(raw.sol(t), i)[1])
 
             r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-10 * (b - a) + 1e-300})
             out.append(float(r.x))
@@ -256,6 +257,8 @@ def _sample(raw: Any, model: Model, t_end: float, points: int) -> dict[str, np.n
     if ev_times:
         ts = np.union1d(ts, np.concatenate(ev_times)[np.concatenate(ev_times) <= t_end])
     ts = np.union1d(ts, _temperature_extrema(raw, model, ts))
+    if getattr(raw, "sample", None) is not None:  # a compiled run samples itself (sim._compiled)
+        return raw.sample(ts)  # type: ignore[no-any-return]
     nt = model.nt
     P = np.zeros((nt, ts.size))
     T = np.zeros_like(P)

@@ -417,7 +417,7 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
         from . import _compiled
 
         try:
-            raw_c = _compiled.run(net, t_max, stop, rtol, atol_scale, max_step, STIFF_CALLS)
+            raw_c = _compiled.run(net, t_max, stop, rtol, atol_scale, max_step, STIFF_CALLS, model)
         except (ModelRangeError, InputError):
             raise
         except (ValueError, ZeroDivisionError, FloatingPointError, ConvergenceError):

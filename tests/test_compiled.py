@@ -133,3 +133,24 @@ def test_without_numba_the_python_path_runs(monkeypatch):
         engine_choice.choose(net, engine="compiled")
     r = run(net, 1e4, stop)
     assert r.stopped and not r.status.startswith("DOP853 (compiled")
+
+
+def test_a_replaced_law_runs_the_python_path(monkeypatch):
+    # the kernel compiles the functions themselves; a law replaced at run time (a patch, a
+    # diagnostic) is only read by the Python path, so the run goes there
+    from airtank.sim import _compiled, physics
+
+    net, stop = _blowdown(FastGas("air"), "heat-transfer")
+    assert _compiled.supports(net) is None
+    monkeypatch.setattr(physics, "h_inner_jets", lambda *a: 0.0)
+    assert "h_inner_jets" in _compiled.supports(net)
+    r = run(net, 1e4, stop, engine="compiled")
+    assert not r.status.startswith("DOP853 (compiled")
+
+
+def test_dense_solution_scalar_and_array_calls_agree(runs):
+    c, _p = runs["blowdown-fast-ht"]
+    ts = np.array([0.0, 1.234, 40.0, c.t[5], c.t[-1]])
+    Y = c.sol(ts)
+    for k, t in enumerate(ts):
+        assert np.array_equal(c.sol(float(t)), Y[:, k])

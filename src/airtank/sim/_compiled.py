@@ -240,14 +240,22 @@ _struct_type(ISO6358Type, ISO6358, [("C", _F8), ("b", _F8), ("m", _F8), ("dp_cra
 _methods(NozzleType, Nozzle, ("qm", "_q", "_G", "_kz", "critical"))
 _methods(ISO6358Type, ISO6358, ("qm", "critical"))
 
-for _f in (_iso6358.phi_scalar, _iso6358.signed_mass_flow_scalar, _components.nozzle_mass_flow,
+_MODULES = (_iso6358, _components, _isentropic, physics, _heat)
+_JITABLE_FNS = (_iso6358.phi_scalar, _iso6358.signed_mass_flow_scalar, _components.nozzle_mass_flow,
            _components.critical_ratio, _isentropic._local, _isentropic._gamma, _isentropic._march,
            _isentropic._nudge, _isentropic._start, _isentropic._exponent, _isentropic._throat,
            _isentropic._critical, _isentropic._at_pressure, _isentropic.isentropic_flux,
            _isentropic.critical_state, physics.gas_temperature_rate, physics.wall_heat,
            physics.wall_temperature_rate, physics.h_inner_jets, physics.jet_nusselt,
-           physics.heat_for_temperature_rate, _heat.viscosity, _heat.conductivity, _heat.nu_natural):
+           physics.heat_for_temperature_rate, _heat.viscosity, _heat.conductivity, _heat.nu_natural)
+for _f in _JITABLE_FNS:
     register_jitable(_f)
+
+#: (module, name, function) of everything compiled from a module attribute: a run whose
+#: module attribute was replaced since (a patched law, e.g. bench_engine's diagnostic) goes to
+#: the Python path, which reads the attribute at call time
+_JITABLE = {id(f) for f in _JITABLE_FNS}
+_COMPILED = [(mod, name, fn) for mod in _MODULES for name, fn in vars(mod).items() if id(fn) in _JITABLE]
 
 _TR_AIR, _TR_N2 = _heat.transport("air"), _heat.transport("nitrogen")
 
@@ -665,6 +673,15 @@ class DenseSolution:
         self.t_max = float(t_old[-1] + h[-1]) if t_old.size else 0.0
 
     def __call__(self, t: Any) -> np.ndarray:
+        if isinstance(t, float | int):
+            k = min(max(int(np.searchsorted(self.t_old, t, side="left")) - 1, 0), self.t_old.size - 1)
+            x = (t - self.t_old[k]) / self.h[k]
+            F = self.F[k]
+            y = np.zeros(F.shape[1])
+            for i in range(F.shape[0] - 1, -1, -1):
+                y += F[i]
+                y *= x if (F.shape[0] - 1 - i) % 2 == 0 else 1.0 - x
+            return y + self.y_old[k]
         ta = np.asarray(t, dtype=float)
         tt = np.atleast_1d(ta)
         k = np.searchsorted(self.t_old, tt, side="left") - 1
@@ -686,11 +703,16 @@ def supports(net: Any, equilibrium: Any = False) -> str | None:
     """None if the compiled kernel covers the network, else the reason it does not."""
     if equilibrium:
         return "runs to equilibrium"
+    for mod, name, fn in _COMPILED:
+        if getattr(mod, name, None) is not fn:
+            return f"{mod.__name__}.{name} was replaced after the kernel was compiled"
     if len(net.tanks) != 1 or len(net.reservoirs) != 1 or len(net.links) != 1:
         return "networks other than one tank, one reservoir, one link"
     name = thermal.resolve(net.thermal)
     if name not in THERMAL_IDS:
         return f"the {name} model"
+    if thermal.get(name).rates is not (_rates_ad, _rates_ht)[THERMAL_IDS[name]]:
+        return f"the {name} model's rates were replaced after the kernel was compiled"
     g = net.gas
     if type(g) not in (IdealGas, FastGas):
         return f"the gas backend {type(g).__name__}"

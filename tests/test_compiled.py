@@ -115,7 +115,9 @@ def test_engine_choice_policy(monkeypatch):
     monkeypatch.delenv("AIRTANK_ENGINE", raising=False)
     assert engine_choice.choose(net, engine="python") is False
     assert engine_choice.choose(net, engine="compiled") is True
-    assert engine_choice.choose(net) is True  # auto: numba is imported in this process
+    assert engine_choice.choose(net) is False  # auto: the Python path for a single run
+    monkeypatch.setenv("AIRTANK_ENGINE", "compiled")
+    assert engine_choice.choose(net) is True
     with pytest.raises(InputError, match="unknown engine"):
         engine_choice.resolve("fortran")
     monkeypatch.setenv("AIRTANK_ENGINE", "python")
@@ -123,7 +125,7 @@ def test_engine_choice_policy(monkeypatch):
 
 
 def test_without_numba_the_python_path_runs(monkeypatch):
-    # a process without numba: auto runs the Python path, "compiled" says what to install
+    # a process without numba: the Python path runs, "compiled" says what to install
     net, stop = _blowdown(get_gas("air", "ideal"), "adiabatic")
     monkeypatch.delenv("AIRTANK_ENGINE", raising=False)
     monkeypatch.delitem(sys.modules, "numba")

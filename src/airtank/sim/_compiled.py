@@ -684,15 +684,14 @@ class DenseSolution:
             return y + self.y_old[k]
         ta = np.asarray(t, dtype=float)
         tt = np.atleast_1d(ta)
-        k = np.searchsorted(self.t_old, tt, side="left") - 1
-        k = np.clip(k, 0, self.t_old.size - 1)
-        x = (tt - self.t_old[k]) / self.h[k]
-        F = self.F[k]  # (m, 7, n)
+        ks = np.clip(np.searchsorted(self.t_old, tt, side="left") - 1, 0, self.t_old.size - 1)
+        x = (tt - self.t_old[ks]) / self.h[ks]
+        F = self.F[ks]  # (m, 7, n)
         y = np.zeros((tt.size, self.y_old.shape[1]))
         for i in range(F.shape[1] - 1, -1, -1):
             y += F[:, i, :]
             y *= (x if (F.shape[1] - 1 - i) % 2 == 0 else 1.0 - x)[:, None]
-        y += self.y_old[k]
+        y += self.y_old[ks]
         return y[0] if ta.ndim == 0 else y.T
 
 

@@ -407,7 +407,8 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
     """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
     rate below 1e-9 per time scale ``tau`` [s]).  ``engine``: "python" (SciPy, the
     reference), "compiled" (:mod:`airtank.sim._compiled`, where it covers the network) or
-    "auto" (default, or ``$AIRTANK_ENGINE``): see :func:`airtank.sim.engine_choice.choose`."""
+    "auto" (default, or ``$AIRTANK_ENGINE``; the Python path for a single run): see
+    :mod:`airtank.sim.engine_choice`."""
     from scipy.integrate import solve_ivp
 
     model = Model(net)

@@ -7,10 +7,12 @@ The policy (issue 13), in one place:
 * ``engine="compiled"``: the Numba kernel (:mod:`airtank.sim._compiled`) where it covers the
   network (:func:`airtank.sim._compiled.supports`), else the reference; InputError if Numba is
   not installed (``pip install 'airtank[fast]'``);
-* ``engine="auto"`` (the default): the compiled kernel where it covers the network **and**
-  Numba is already imported in the process (a batch, a sweep, a benchmark or a server that
-  asked for it) — a plain CLI run does not pay Numba's import (≈ 0.4 s of CPU) and the
-  loading of the compiled code for one 20 ms integration.
+* ``engine="auto"`` (the default): the Python path for a single run.  The compiled kernel
+  has a fixed cost per process (Numba's import and the loading of its cached code, ≈ 1.2 s
+  of CPU) that one 20 ms integration never pays back, and a run's result must not depend on
+  what else the process imported (the two paths agree to ~1e-11, not bit for bit).  A
+  long-lived process that runs many single runs (a server, a sweep, a benchmark) asks for
+  ``compiled``.
 
 ``$AIRTANK_ENGINE`` (python | compiled | auto) sets the default of a process.  This module
 imports nothing heavy.
@@ -49,9 +51,7 @@ def numba_available() -> bool:
 def choose(net: Any, equilibrium: Any = False, engine: str | None = None) -> bool:
     """True if the compiled kernel runs ``net``."""
     e = resolve(engine)
-    if e == "python":
-        return False
-    if e == "auto" and "numba" not in sys.modules:
+    if e in ("python", "auto"):
         return False
     if e == "compiled" and not numba_available():
         raise InputError("engine 'compiled' needs Numba: pip install 'airtank[fast]' (or use engine 'python')",

@@ -156,3 +156,53 @@ def test_dense_solution_scalar_and_array_calls_agree(runs):
     Y = c.sol(ts)
     for k, t in enumerate(ts):
         assert np.array_equal(c.sol(float(t)), Y[:, k])
+
+
+# -- the compiled batch (sim._compiled_batch) against the NumPy batch -----------------------
+def _batch_cases(n=60, seed=3):
+    rng = np.random.default_rng(seed)
+    p0 = np.exp(rng.uniform(np.log(2e5), np.log(40e5), n))
+    return dict(p0=p0, V=np.exp(rng.uniform(np.log(5e-3), np.log(5.0), n)),
+                d=np.exp(rng.uniform(np.log(3e-3), np.log(0.1), n)), cd=rng.uniform(0.6, 0.9, n),
+                T0=rng.uniform(263.0, 313.0, n), nozzle=rng.uniform(size=n) < 0.3, u=rng.uniform(0.05, 0.9, n))
+
+
+@pytest.mark.parametrize("scenario", ["discharge", "charge"])
+@pytest.mark.parametrize("thermal", ["heat-transfer", "adiabatic"])
+def test_compiled_batch_equals_the_numpy_batch(scenario, thermal):
+    # random cases over the review's ranges (orifices and nozzles; discharges reach T_min < 140 K,
+    # whose dew-line check the compiled batch hands back to NumPy): the same algorithm on the
+    # same functions, so the columns agree to rounding; 1e-6 asserted (measured ~1e-11)
+    from airtank.sim.batch import batch_charge, batch_discharge
+
+    c = _batch_cases()
+    kw = dict(V=c["V"], d=c["d"], cd=c["cd"], nozzle=c["nozzle"], T0=c["T0"], ambient=c["T0"], thermal=thermal)
+    if scenario == "discharge":
+        until = 101325.0 + (c["p0"] - 101325.0) * c["u"]
+        args = (c["p0"], until, 101325.0)
+        fn = batch_discharge
+    else:
+        p0 = np.full(c["p0"].size, 1.2e5)
+        args = (p0, p0 + (c["p0"] - p0) * c["u"], c["p0"])
+        fn = batch_charge
+        kw["p0"] = None
+        del kw["p0"]
+    a = fn(*args, **kw, engine="compiled")
+    b = fn(*args, **kw, engine="python")
+    assert list(a["status"]) == list(b["status"]) and (a["steps"] == b["steps"]).all()
+    for col in ("time_s", "p_end_Pa", "T_end_K", "Tw_end_K", "T_min_K", "T_max_K", "t_choked_end_s", "m_end_kg"):
+        x, y = a[col].to_numpy(float), b[col].to_numpy(float)
+        assert np.allclose(x, y, rtol=1e-6, atol=0.0), col
+    assert np.allclose(a["Q_J"], b["Q_J"], rtol=1e-6, atol=1e-6 * np.abs(b["Q_J"]).max())
+
+
+def test_compiled_batch_needs_numba_and_covers_the_ideal_gas_only(monkeypatch):
+    from airtank.sim.batch import batch_discharge
+
+    monkeypatch.setattr(engine_choice, "numba_available", lambda: False)
+    with pytest.raises(InputError, match="needs Numba"):
+        batch_discharge(10e5, 2e5, 1e5, V=0.05, C=1e-8, b=0.5, engine="compiled")
+    monkeypatch.undo()
+    # isothermal is not compiled: the NumPy batch runs it, same closed-form answer
+    df = batch_discharge([10e5, 8e5], 2e5, 1e5, V=0.05, C=1e-8, b=0.5, thermal="isothermal", engine="compiled")
+    assert [round(t, 3) for t in df["time_s"]] == [80.701, 69.512]

@@ -698,20 +698,30 @@ class DenseSolution:
 _TAB: tuple[np.ndarray, ...] | None = None
 
 
+def replaced(model_name: str) -> str | None:
+    """What was replaced since the kernel was compiled (a module attribute among the compiled
+    laws, or the thermal model's rates), None if nothing: a patched law is only read by the
+    Python path."""
+    for mod, name, fn in _COMPILED:
+        if getattr(mod, name, None) is not fn:
+            return f"{mod.__name__}.{name} was replaced after the kernel was compiled"
+    if thermal.get(model_name).rates is not (_rates_ad, _rates_ht)[THERMAL_IDS[model_name]]:
+        return f"the {model_name} model's rates were replaced after the kernel was compiled"
+    return None
+
+
 def supports(net: Any, equilibrium: Any = False) -> str | None:
     """None if the compiled kernel covers the network, else the reason it does not."""
     if equilibrium:
         return "runs to equilibrium"
-    for mod, name, fn in _COMPILED:
-        if getattr(mod, name, None) is not fn:
-            return f"{mod.__name__}.{name} was replaced after the kernel was compiled"
     if len(net.tanks) != 1 or len(net.reservoirs) != 1 or len(net.links) != 1:
         return "networks other than one tank, one reservoir, one link"
     name = thermal.resolve(net.thermal)
     if name not in THERMAL_IDS:
         return f"the {name} model"
-    if thermal.get(name).rates is not (_rates_ad, _rates_ht)[THERMAL_IDS[name]]:
-        return f"the {name} model's rates were replaced after the kernel was compiled"
+    why = replaced(name)
+    if why is not None:
+        return why
     g = net.gas
     if type(g) not in (IdealGas, FastGas):
         return f"the gas backend {type(g).__name__}"

@@ -588,7 +588,7 @@ def _take(S: dict[str, Any], idx: np.ndarray) -> dict[str, Any]:
     return {k: (v[idx] if isinstance(v, np.ndarray) and v.ndim == 1 else v) for k, v in S.items()}
 
 
-def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.ndarray]:
+def _integrate(P: dict[str, Any], rtol: float, max_steps: int, engine: str = "python") -> dict[str, np.ndarray]:
     model = _Batch(P)
     rk = _RK(model, rtol)
     N = P["p0"].size
@@ -617,6 +617,24 @@ def _integrate(P: dict[str, Any], rtol: float, max_steps: int) -> dict[str, np.n
         q0 = model.flow(P, P["supply"], P["T_supply"], np.zeros(N))
         tau = P["supply"] / (R * P["T_supply"]) * P["V"] / np.maximum(q0, 1e-30)
     t_max = P["t_max"] if "t_max" in P else 1000.0 * tau + 1.0
+    if engine == "compiled":
+        from . import _compiled_batch
+
+        if _compiled_batch.supports(P):
+            tm_a = np.broadcast_to(np.asarray(t_max, dtype=float), (N,)).copy()
+            res_c = _compiled_batch.integrate(P, rtol, max_steps, tau, tm_a, p_ch)
+            cold_i = np.flatnonzero(res_c["status"] == 5)  # cold: the dew-line check runs in NumPy
+            if cold_i.size:
+                Pb = _take(P, cold_i)
+                Pb["_meta"] = P["_meta"]
+                if "t_max" in P:
+                    Pb["t_max"] = tm_a[cold_i]
+                rb = _integrate(Pb, rtol, max_steps)
+                for col in ("t", "status", "tch", "Tmin", "Tmax", "steps"):
+                    res_c[col][cold_i] = rb[col]
+                res_c["yend"][:, cold_i] = rb["yend"]
+            res_c["rhs_calls"] = np.array(0)
+            return res_c
     f0 = model.rhs(y0, P)
     # initial step (Hairer's algorithm, as SciPy's select_initial_step), per case
     scale0 = atol_all + np.abs(y0) * rtol
@@ -836,8 +854,11 @@ def _table(P: dict[str, Any], res: dict[str, np.ndarray]) -> Any:
 def _run(scenario: str, p0: Any, until: Any, other: Any, kw: dict[str, Any]) -> Any:
     rtol = float(params.parse("rtol", kw.pop("rtol")))
     max_steps = int(kw.pop("max_steps"))
+    from .engine_choice import choose_batch
+
+    engine = choose_batch(kw.pop("engine", None))
     P, _shape = _prepare(scenario, p0, until, other, **kw)
-    res = _integrate(P, rtol, max_steps)
+    res = _integrate(P, rtol, max_steps, engine)
     return _table(P, res)
 
 
@@ -846,7 +867,8 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
                     C: Any = None, b: Any = None, m: Any = None, d: Any = None, cd: Any = None,
                     nozzle: Any = False, outlet: Any = None, T0: Any = None, ambient: Any = None,
                     thermal: str | None = None, n: Any = None, h_out: Any = 5.0, fluid: str = "air",
-                    t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None) -> Any:
+                    t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None,
+                    engine: str | None = None) -> Any:
     """Discharge many tanks at once (ideal gas, one component each) — the batch twin of
     :func:`airtank.discharge`; every numeric argument is an SI scalar or array, and they
     broadcast together to the cases (flattened in C order).
@@ -872,6 +894,9 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
     fluid : air | nitrogen (ideal gas)
     t_max : longest simulated time [s] (default 1000 time constants + 1 s, as the API)
     rtol : relative tolerance of the per-case error control (the engine's default 1e-10)
+    engine : "python" (NumPy, the reference), "compiled" (the Numba kernel of
+        :mod:`airtank.sim._compiled_batch`: ideal gas, adiabatic or heat-transfer; else NumPy)
+        or "auto" (default, or ``$AIRTANK_ENGINE``: NumPy), see :mod:`airtank.sim.engine_choice`
 
     Returns
     -------
@@ -892,7 +917,7 @@ def batch_discharge(p0: Any, until: Any, back: Any = None, *, V: Any = None, ves
     kw = dict(V=V, vessel=vessel, D=D, L=L, wall=wall, orientation=orientation, material=material, C=C, b=b,
               m=m, d=d, cd=cd, nozzle=nozzle, component=outlet, T0=T0, ambient=ambient, T_supply=None,
               thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps,
-              T_wall0=T_wall0)
+              T_wall0=T_wall0, engine=engine)
     return _run("discharge", p0, until, back, kw)
 
 
@@ -901,7 +926,8 @@ def batch_charge(p0: Any, until: Any, supply: Any, *, T_supply: Any = None, V: A
                  material: Any = "steel", C: Any = None, b: Any = None, m: Any = None, d: Any = None,
                  cd: Any = None, nozzle: Any = False, inlet: Any = None, T0: Any = None, ambient: Any = None,
                  thermal: str | None = None, n: Any = None, h_out: Any = 5.0, fluid: str = "air",
-                 t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None) -> Any:
+                 t_max: Any = None, rtol: float = 1e-10, max_steps: int = 100_000, T_wall0: Any = None,
+                 engine: str | None = None) -> Any:
     """Charge many tanks at once from a supply — the batch twin of :func:`airtank.charge`.
 
     Parameters as :func:`batch_discharge`, with ``supply`` [Pa abs] (p0 < until < supply),
@@ -916,5 +942,5 @@ def batch_charge(p0: Any, until: Any, supply: Any, *, T_supply: Any = None, V: A
     kw = dict(V=V, vessel=vessel, D=D, L=L, wall=wall, orientation=orientation, material=material, C=C, b=b,
               m=m, d=d, cd=cd, nozzle=nozzle, component=inlet, T0=T0, ambient=ambient, T_supply=T_supply,
               thermal=thermal, n=n, h_out=h_out, fluid=fluid, t_max=t_max, rtol=rtol, max_steps=max_steps,
-              T_wall0=T_wall0)
+              T_wall0=T_wall0, engine=engine)
     return _run("charge", p0, until, supply, kw)

@@ -59,3 +59,17 @@ def choose(net: Any, equilibrium: Any = False, engine: str | None = None) -> boo
     from . import _compiled
 
     return _compiled.supports(net, equilibrium) is None
+
+
+def choose_batch(engine: str | None = None) -> str:
+    """"compiled" or "python" for a batch (:mod:`airtank.sim.batch`): the compiled kernel when
+    asked for ("compiled", or ``$AIRTANK_ENGINE=compiled``; InputError without Numba),
+    else the NumPy batch — "auto" too, for the reasons of a single run (a fixed cost per
+    process, and results that do not depend on what else was imported)."""
+    e = resolve(engine)
+    if e != "compiled":
+        return "python"
+    if not numba_available():
+        raise InputError("engine 'compiled' needs Numba: pip install 'airtank[fast]' (or use engine 'python')",
+                         param="engine")
+    return "compiled"

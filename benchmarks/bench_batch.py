@@ -1,6 +1,8 @@
 """Throughput of the batched engine (issue 8): ``airtank.sim.batch.batch_discharge`` on
 N heat-transfer discharges against ``airtank.discharge`` called in a loop on a sample of
-the same cases, measured in the same run (target: ≥ 20× the loop's cases per second).
+the same cases, measured in the same run (target: ≥ 20× the loop's cases per second), and
+the same batch on the compiled kernel (``engine="compiled"``, issue 13: ≥ 10 000
+heat-transfer discharges per second on one core) when Numba is installed.
 
     .venv/bin/python benchmarks/bench_batch.py              # N = 1000 and 10000, ~1 min
     .venv/bin/python benchmarks/bench_batch.py --n 2000 --sample 20 --json
@@ -74,6 +76,7 @@ def run(n: int, sample: int, scenario: str = "discharge") -> dict[str, Any]:
     else:
         df, cpu_b, wall_b = timed(lambda: batch_charge(c["p0"], c["until"], c["supply"], V=c["V"], d=c["d"],
                                                        cd=c["cd"], T0=c["T0"], thermal="heat-transfer"))
+    comp = compiled(c, scenario, df)
     idx = np.linspace(0, n - 1, sample).astype(int)
     loop(c, idx[:1], scenario)  # warm-up (imports)
     res, cpu_l, wall_l = timed(lambda: loop(c, idx, scenario))
@@ -85,7 +88,27 @@ def run(n: int, sample: int, scenario: str = "discharge") -> dict[str, Any]:
             "batch_cases_per_s": n / cpu_b, "loop_sample": sample, "loop_cpu_s": cpu_l, "loop_wall_s": wall_l,
             "loop_cases_per_s": sample / cpu_l, "ratio": per_l / per_b, "max_rel_dt": dt, "max_rel_dT": dT,
             "max_rel_dTw": dTw, "all_reached": bool(df["reached"].all()), "steps_median": float(df["steps"].median()),
-            "steps_max": int(df["steps"].max())}
+            "steps_max": int(df["steps"].max()), **comp}
+
+
+def compiled(c: dict[str, np.ndarray], scenario: str, ref: Any) -> dict[str, Any]:
+    """The same batch on the compiled kernel (``engine="compiled"``, issue 13), timed after a
+    warm-up (Numba's import and its cached code), and compared with the NumPy batch ``ref``."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return {}
+    fn, other = (batch_discharge, "back") if scenario == "discharge" else (batch_charge, "supply")
+    kw = dict(V=c["V"], d=c["d"], cd=c["cd"], T0=c["T0"], thermal="heat-transfer", engine="compiled")
+    t0 = time.process_time()
+    fn(c["p0"][:8], c["until"][:8], c[other][:8], **{k: (v[:8] if isinstance(v, np.ndarray) else v)
+                                                      for k, v in kw.items()})
+    first = time.process_time() - t0
+    df, cpu, wall = timed(lambda: fn(c["p0"], c["until"], c[other], **kw))
+    diff = {col: float(np.nanmax(np.abs(df[col].to_numpy(float) / ref[col].to_numpy(float) - 1.0)))
+            for col in ("time_s", "T_end_K", "Tw_end_K", "T_min_K")}
+    return {"compiled_first_call_s": first, "compiled_cpu_s": cpu, "compiled_wall_s": wall,
+            "compiled_cases_per_s": c["p0"].size / cpu, "compiled_max_rel_diff_vs_numpy": diff}
 
 
 def sweep_run(n_side: int, sample: int) -> dict[str, Any]:
@@ -133,6 +156,13 @@ def main() -> None:
               f"= {r['loop_cases_per_s']:.1f} cases/s | ratio x{r['ratio']:.1f} | max rel diff time "
               f"{r['max_rel_dt']:.1e}, T {r['max_rel_dT']:.1e}, Tw {r['max_rel_dTw']:.1e} | steps median "
               f"{r['steps_median']:.0f}, max {r['steps_max']}")
+        if "compiled_cpu_s" in r:
+            d = r["compiled_max_rel_diff_vs_numpy"]
+            print(f"          compiled kernel: {r['compiled_cpu_s']:.3f} s CPU = {r['compiled_cases_per_s']:.0f} cases/s "
+                  f"(x{r['batch_cpu_s'] / r['compiled_cpu_s']:.1f} the NumPy batch, x"
+                  f"{r['compiled_cases_per_s'] / r['loop_cases_per_s']:.0f} the loop); vs NumPy: time "
+                  f"{d['time_s']:.1e}, T_end {d['T_end_K']:.1e}, Tw_end {d['Tw_end_K']:.1e}, T_min {d['T_min_K']:.1e} "
+                  f"(first call, Numba import + cache load: {r['compiled_first_call_s']:.2f} s)")
 
 
 if __name__ == "__main__":

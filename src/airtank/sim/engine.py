@@ -466,9 +466,12 @@ def wall_drop(raw: RawRun) -> float:
 
 def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
         atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool | str = False,
-        tau: float = 1.0) -> RawRun:
+        tau: float = 1.0, engine: str | None = None) -> RawRun:
     """Integrate a network until ``stop`` (terminal), ``t_max`` or equilibrium (relative mass
-    rate below 1e-9 per time scale ``tau`` [s]).
+    rate below 1e-9 per time scale ``tau`` [s]).  ``engine``: "python" (the reference),
+    "compiled" (:mod:`airtank.sim._compiled`, where it covers the network: the lumped wall
+    only) or "auto" (default, or ``$AIRTANK_ENGINE``; the Python path for a single run): see
+    :mod:`airtank.sim.engine_choice`.
 
     The wall (a thermal model with a wall): ``net.wall = "auto"`` runs the lumped wall and
     repeats the run with the 1-D wall when the conduction drop the lumped wall neglects
@@ -480,7 +483,8 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
 
     if net.wall not in WALLS:
         raise InputError(f"unknown wall model {net.wall!r}: use {', '.join(WALLS)}", param="wall")
-    kw = {"rtol": rtol, "atol_scale": atol_scale, "max_step": max_step, "equilibrium": equilibrium, "tau": tau}
+    kw = {"rtol": rtol, "atol_scale": atol_scale, "max_step": max_step, "equilibrium": equilibrium, "tau": tau,
+          "engine": engine}
     if net.wall != "auto":
         raw = _run_one(net, t_max, stop, **kw)  # type: ignore[arg-type]
         raw.wall_dT = wall_drop(raw) if net.wall == "lumped" else math.nan
@@ -497,10 +501,23 @@ def run(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1
 
 def _run_one(net: Network, t_max: float, stop: Stop | None = None, *, rtol: float = 1e-10,
              atol_scale: float = 1e-12, max_step: float = math.inf, equilibrium: bool | str = False,
-             tau: float = 1.0) -> RawRun:
+             tau: float = 1.0, engine: str | None = None) -> RawRun:
     from ._ode import solver_for
 
     model = Model(net)
+    from .engine_choice import choose
+
+    if choose(net, equilibrium, engine):
+        from . import _compiled
+
+        try:
+            raw_c = _compiled.run(net, t_max, stop, rtol, atol_scale, max_step, STIFF_CALLS, model)
+        except (ModelRangeError, InputError):
+            raise
+        except (ValueError, ZeroDivisionError, FloatingPointError, ConvergenceError):
+            raw_c = None  # the reference path decides (and words the error)
+        if raw_c is not None:
+            return raw_c
     y0 = model.y0()
     nt = model.nt
     scale = np.ones_like(y0)

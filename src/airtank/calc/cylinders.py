@@ -119,6 +119,24 @@ def expansion_energy(V: Any, p: Any, p_atm: Any = P_ATM_DEFAULT, kappa: float = 
     (the technical work of the air that fills ``V`` at ``p`` when it flows through an
     ideal adiabatic expander; the same as :func:`airtank.thermo.energy.expansion_work`).
 
+    Parameters
+    ----------
+    V : float or array_like
+        Volume of the gas [m³].
+    p : float or array_like
+        Its pressure [Pa abs].
+    p_atm : float or array_like
+        Pressure it expands to [Pa abs].
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Expansion work [J].
+
+    Examples
+    --------
     >>> round(expansion_energy(1e-3, 1e5, p_atm=1e5), 12)
     0.0
     """
@@ -132,9 +150,33 @@ def cylinder_energy(bore: Any, rod: Any, stroke: Any, p_extend: Any, p_retract: 
                     dead_volume: Any = 0.0, kappa: float = KAPPA_AIR) -> dict[str, Any]:
     """Energy of the compressed air a cylinder takes per cycle (eq. 37 applied to each chamber).
 
-    Returns ``E_J`` per cycle (with ``E_extend_J`` and ``E_retract_J``) and, with
-    ``rate``, the power ``P_W`` drawn from the receiver.
+    Parameters
+    ----------
+    bore, rod, stroke : float or array_like
+        Piston diameter, rod diameter and stroke [m].
+    p_extend : float or array_like
+        Supply pressure of the extend stroke [Pa abs].
+    p_retract : float or array_like, optional
+        Supply pressure of the retract stroke [Pa abs] (default ``p_extend``).
+    rate : float or array_like, optional
+        Cycles per second [1/s].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    double_acting : bool
+        False for a single-acting (spring-return) cylinder: extend stroke only.
+    dead_volume : float or array_like
+        Dead volume of each chamber incl. tubing [m³].
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
 
+    Returns
+    -------
+    dict
+        ``E_J`` per cycle [J] (with ``E_extend_J`` and ``E_retract_J``) and, with
+        ``rate``, the power ``P_W`` drawn from the receiver [W].
+
+    Examples
+    --------
     >>> r = cylinder_energy(0.05, 0.0, 0.1, 7e5, 7e5, p_atm=1e5)
     >>> round(r["E_extend_J"], 3) == round(expansion_energy(math.pi / 4 * 0.05**2 * 0.1, 7e5, 1e5), 3)
     True
@@ -166,6 +208,24 @@ def energy_consumption_rate(p_r: Any, p_ref: Any = 7e5, p_atm: Any = P_ATM_DEFAU
 
     (the review multiplies by 100 %; here it is a fraction).
 
+    Parameters
+    ----------
+    p_r : float or array_like
+        Retract supply pressure [Pa abs].
+    p_ref : float or array_like
+        Reference pressure p_r7 [Pa abs] (the review's 7 bar).
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Energy consumption rate ECR [-], a fraction.
+
+    Examples
+    --------
     >>> round(energy_consumption_rate(7e5), 12)
     1.0
     """
@@ -184,6 +244,24 @@ def retract_reduction(p_new: Any, p_old: Any, p_atm: Any = P_ATM_DEFAULT,
                       kappa: float = KAPPA_AIR) -> tuple[Any, Any]:
     """Fractional reduction of retract-side air (eq. 36) and energy (eq. 38), p_old → p_new.
 
+    Parameters
+    ----------
+    p_new, p_old : float or array_like
+        New and old retract supply pressures [Pa abs].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    air : float or numpy.ndarray
+        Fractional reduction of the retract-side free air [-] (review eq. 36).
+    energy : float or numpy.ndarray
+        Fractional reduction of its energy [-] (review eq. 38).
+
+    Examples
+    --------
     >>> a, e = retract_reduction(6e5, 7e5, p_atm=1e5)
     >>> round(a, 4), round(e, 4)
     (0.1429, 0.1948)

@@ -66,11 +66,31 @@ def nozzle_mass_flow(area: Any, p0: Any, T0: Any, p_back: Any, kappa: float = KA
 
     Parameters
     ----------
-    area : throat area [m²]
-    p0 : upstream stagnation pressure [Pa abs]
-    T0 : upstream stagnation temperature [K]
-    p_back : downstream pressure [Pa abs]
+    area : float or array_like
+        Throat area [m²].
+    p0 : float or array_like
+        Upstream stagnation pressure [Pa abs].
+    T0 : float or array_like
+        Upstream stagnation temperature [K].
+    p_back : float or array_like
+        Downstream (back) pressure [Pa abs].
+    kappa : float
+        Ratio of specific heats [-], > 1 (1.4 for air).
+    R : float
+        Specific gas constant [J/(kg·K)].
 
+    Returns
+    -------
+    float or numpy.ndarray
+        Mass flow [kg/s].
+
+    References
+    ----------
+    The isentropic nozzle of ISO 6358-1 (its ideal limit C·ρ₀ with b = 0.528) and of
+    REFERENCE.md §4 (the orifice leak table).
+
+    Examples
+    --------
     >>> round(nozzle_mass_flow(1e-6, 1e6, 293.15, 1e5) * 1e3, 4)   # g/s through 1 mm²
     2.3605
     """
@@ -96,12 +116,24 @@ def orifice_leak(diameter: Any, p: Any, cd: Any = 1.0, T: Any = T_AMB_DEFAULT,
 
     Parameters
     ----------
-    diameter : hole diameter [m]
-    p : line pressure upstream of the hole [Pa abs]
-    cd : discharge coefficient [-], 0 < C_d ≤ 1
-    T : air temperature in the line [K]
-    p_atm : pressure outside [Pa abs]
+    diameter : float or array_like
+        Hole diameter [m].
+    p : float or array_like
+        Line pressure upstream of the hole [Pa abs].
+    cd : float or array_like
+        Discharge coefficient [-], 0 < C_d ≤ 1.
+    T : float or array_like
+        Air temperature in the line [K].
+    p_atm : float or array_like
+        Pressure outside [Pa abs].
 
+    Returns
+    -------
+    float or numpy.ndarray
+        Leak mass flow [kg/s].
+
+    Examples
+    --------
     >>> round(orifice_leak(0.001, 8e5, cd=0.61, T=293.15, p_atm=1e5) * 1e3, 4)
     0.9047
     """
@@ -131,12 +163,26 @@ def decay_leak(V: Any, p_start: Any, p_end: Any, duration: Any, p_atm: Any = P_A
 
     Parameters
     ----------
-    V : volume of receiver plus piping under test [m³]
-    p_start, p_end : pressures at the start and end of the test [Pa abs]
-    duration : test duration [s]
-    n : polytropic index [-], 1 ≤ n ≤ 1.4 for air
-    factor : practice factor [-] (1 or 1.25)
+    V : float or array_like
+        Volume of receiver plus piping under test [m³].
+    p_start, p_end : float or array_like
+        Pressures at the start and end of the test [Pa abs].
+    duration : float or array_like
+        Test duration [s].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs], the reference state of the free air.
+    n : float or array_like
+        Polytropic index [-], 1 ≤ n ≤ 1.4 for air.
+    factor : float or array_like
+        Practice factor k [-] (1 or 1.25).
 
+    Returns
+    -------
+    float or numpy.ndarray
+        Leak free-air flow [m³/s at p_atm].
+
+    Examples
+    --------
     >>> round(decay_leak(1.0, 8e5, 7e5, 100.0, p_atm=1e5), 12)
     0.01
     """
@@ -168,13 +214,20 @@ def timing_leak(t_load: Any, t_unload: Any, capacity: Any = None) -> tuple[Any, 
 
     Parameters
     ----------
-    t_load, t_unload : average loaded and unloaded times [s]
-    capacity : compressor free-air delivery [m³/s], optional
+    t_load, t_unload : float or array_like
+        Average loaded and unloaded times [s].
+    capacity : float or array_like, optional
+        Compressor free-air delivery [m³/s].
 
     Returns
     -------
-    (share [0..1], leak flow in the units of ``capacity`` or None)
+    share : float or numpy.ndarray
+        Leak share of the capacity [-], 0..1.
+    flow : float or numpy.ndarray or None
+        Leak flow in the units of ``capacity`` [m³/s], None without ``capacity``.
 
+    Examples
+    --------
     >>> timing_leak(20.0, 60.0, 0.4)
     (0.25, 0.1)
     """
@@ -195,6 +248,24 @@ def log_decay_flow(V: Any, p_up: Any, p_down: Any, duration: Any, n: Any = 1.0) 
     proportional to the pressure (a choked hole), i.e. when the pressure decays
     exponentially.  Multiply by ``p/p_a`` for the free-air flow at pressure ``p``.
 
+    Parameters
+    ----------
+    V : float or array_like
+        Volume [m³].
+    p_up, p_down : float or array_like
+        Pressures at the start and end of the interval [Pa abs].
+    duration : float or array_like
+        Length of the interval [s].
+    n : float or array_like
+        Polytropic index [-].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Volume flow at the tank pressure [m³/s].
+
+    Examples
+    --------
     >>> round(log_decay_flow(1.0, 8e5, 8e5 / np.e, 100.0), 12)
     0.01
     """
@@ -238,6 +309,26 @@ def two_interval_log(q_ref: Any, p_up1: Any, p_down1: Any, t1: Any, p_up2: Any, 
     leak and the controlled flow are proportional to the pressure (choked); ``q_L``
     comes out in the units and reference state of ``q_ref``.
 
+    Parameters
+    ----------
+    q_ref : float or array_like
+        The known (controlled) flow open during interval 2 [m³/s], any reference state.
+    p_up1, p_down1 : float or array_like
+        Start and end pressures of interval 1, leaks only [Pa abs].
+    t1 : float or array_like
+        Duration of interval 1 [s].
+    p_up2, p_down2 : float or array_like
+        Start and end pressures of interval 2, leaks plus ``q_ref`` [Pa abs].
+    t2 : float or array_like
+        Duration of interval 2 [s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Leak flow [m³/s] in the reference state of ``q_ref``.
+
+    Examples
+    --------
     >>> round(two_interval_log(1.0, 8e5, 8e5 * np.exp(-0.1), 10.0, 8e5, 8e5 * np.exp(-0.3), 10.0), 12)
     0.5
     """
@@ -257,6 +348,26 @@ def two_interval_linear(q_ref: Any, p_up1: Any, p_down1: Any, t1: Any, p_up2: An
     It is the first-order form of :func:`two_interval_log` (ln(p_u/p_d) ≈ Δp/p_u):
     keep the drops small (a few % of p) for it to agree.
 
+    Parameters
+    ----------
+    q_ref : float or array_like
+        The flow of the calibrated orifice open during interval 2 [m³/s], any reference state.
+    p_up1, p_down1 : float or array_like
+        Start and end pressures of interval 1, leaks only [Pa abs].
+    t1 : float or array_like
+        Duration of interval 1 [s].
+    p_up2, p_down2 : float or array_like
+        Start and end pressures of interval 2, leaks plus ``q_ref`` [Pa abs].
+    t2 : float or array_like
+        Duration of interval 2 [s].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Leak flow [m³/s] in the reference state of ``q_ref``.
+
+    Examples
+    --------
     >>> round(two_interval_linear(1.0, 8e5, 7.9e5, 10.0, 8e5, 7.7e5, 10.0), 12)
     0.5
     """
@@ -272,6 +383,26 @@ def bag_leak(bag_volume: Any, fill_time: Any, count: Any = 1) -> Any:
     site's atmospheric pressure and temperature.  MEASUR's bag method takes the bag as a
     cylinder of diameter d and height h: ``V = π d² h / 4``.
 
+    Parameters
+    ----------
+    bag_volume : float or array_like
+        Volume of the bag [m³].
+    fill_time : float or array_like
+        Time the leak takes to fill it [s].
+    count : float or array_like
+        Number of similar leaks [-].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Free-air leak flow [m³/s].
+
+    References
+    ----------
+    The bag method of the U.S. DOE MEASUR tool (compressed-air leak survey).
+
+    Examples
+    --------
     >>> bag_leak(0.05, 10.0, count=2)
     0.01
     """
@@ -294,17 +425,25 @@ def leak_cost(flow: Any, spc: Any, hours: Any, rate: Any = 0.0, intensity: Any =
 
     Parameters
     ----------
-    flow : leak flow [m³/s] in the reference state of ``spc`` (e.g. Nm³ for kWh/Nm³)
-    spc : specific power [J/m³]
-    hours : hours per year the system is pressurised [h/year]
-    rate : electricity price [currency/kWh]
-    intensity : CO₂ intensity EI [kg/kWh]
+    flow : float or array_like
+        Leak flow [m³/s] in the reference state of ``spc`` (e.g. Nm³ for kWh/Nm³).
+    spc : float or array_like
+        Specific power [J/m³].
+    hours : float or array_like
+        Hours per year the system is pressurised [h/year].
+    rate : float or array_like
+        Electricity price [currency/kWh].
+    intensity : float or array_like
+        CO₂ intensity EI [kg/kWh].
 
     Returns
     -------
-    dict with ``P_W``, ``energy_kWh_per_year``, ``cost_per_year``, ``co2_kg_per_year``,
-    ``co2_kg_per_m3`` (eq. 22).
+    dict
+        ``P_W``, ``energy_kWh_per_year``, ``cost_per_year``, ``co2_kg_per_year``,
+        ``co2_kg_per_m3`` (eq. 22).
 
+    Examples
+    --------
     >>> r = leak_cost(10 / 3600, 0.1 * 3.6e6, 8760, 0.2, 0.667)   # 10 Nm³/h at 0.1 kWh/Nm³
     >>> round(r["P_W"]), round(r["energy_kWh_per_year"]), round(r["co2_kg_per_year"], 1)
     (1000, 8760, 5842.9)

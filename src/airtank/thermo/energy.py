@@ -81,6 +81,26 @@ def compression_work(V_in: Any, p_in: Any, p_out: Any, process: str = "adiabatic
     which counts only the air that was in the tank at p₁.  To fill a tank use
     :func:`charge_work`.
 
+    Parameters
+    ----------
+    V_in : float or array_like
+        Volume of the gas at the intake state [m³].
+    p_in : float or array_like
+        Intake pressure [Pa abs].
+    p_out : float or array_like
+        Delivery pressure [Pa abs].
+    process : {'isothermal', 'adiabatic'}
+        The ideal process.
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Compression work [J].
+
+    Examples
+    --------
     >>> round(compression_work(1.0, 1e5, 1e5 * np.e, process="isothermal"), 9)
     100000.0
     """
@@ -108,6 +128,26 @@ def expansion_work(V: Any, p: Any, p_atm: Any = P_ATM_DEFAULT, process: str = "a
     expander to ``p_a`` at constant inlet state — not the energy of a tank, whose
     pressure falls as it empties (that is :func:`usable_energy`).
 
+    Parameters
+    ----------
+    V : float or array_like
+        Volume of the gas at ``p`` [m³].
+    p : float or array_like
+        Its pressure [Pa abs].
+    p_atm : float or array_like
+        Pressure it expands to [Pa abs].
+    process : {'isothermal', 'adiabatic'}
+        The ideal process.
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Expansion work [J].
+
+    Examples
+    --------
     >>> round(expansion_work(1.0, 1e5 * np.e, 1e5, process="isothermal"), 6)
     271828.182846
     """
@@ -132,6 +172,24 @@ def review_effective_energy_density(p_store: Any, p_oper: Any, p_atm: Any = P_AT
     review; the energy a tank actually delivers between the two pressures is
     :func:`usable_energy` (smaller, see the module docstring).
 
+    Parameters
+    ----------
+    p_store : float or array_like
+        Storage pressure p₂ [Pa abs].
+    p_oper : float or array_like
+        Operating pressure p_o [Pa abs].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    dict
+        ``E_d_J_m3`` (eq. 90), ``E_du_J_m3`` (eq. 91) and ``E_de_J_m3`` (eq. 92) [J/m³].
+
+    Examples
+    --------
     >>> r = review_effective_energy_density(8e5, 1e5, 1e5)
     >>> round(r["E_d_J_m3"] / 1e6, 3), r["E_du_J_m3"]
     (1.254, 0.0)
@@ -186,6 +244,31 @@ def tank_exergy(V: Any, p: Any, T: Any = T_AMB_DEFAULT, p_atm: Any = P_ATM_DEFAU
     The most work any process can get from the tank contents with the atmosphere at
     (p₀, T₀) — the isothermal discharge to ``p_atm`` through an ideal expander.
 
+    Parameters
+    ----------
+    V : float or array_like
+        Tank volume [m³].
+    p : float or array_like
+        Tank pressure [Pa abs].
+    T : float or array_like
+        Tank and ambient temperature [K].
+    p_atm : float or array_like
+        Atmospheric (dead-state) pressure p₀ [Pa abs].
+    gas : {'ideal', 'real'}
+        Ideal gas, or real air (CoolProp HEOS).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Exergy [J].
+
+    References
+    ----------
+    The exergy of a closed system (Çengel & Boles, *Thermodynamics: an engineering
+    approach*, ch. 8); the review's energy densities, eqs. (90)–(92), for comparison.
+
+    Examples
+    --------
     >>> round(tank_exergy(1.0, 8e5, p_atm=1e5) / 1e6, 4)
     0.9636
     """
@@ -224,14 +307,35 @@ def usable_energy(V: Any, p_start: Any, p_end: Any, p_atm: Any = P_ATM_DEFAULT,
 
     Parameters
     ----------
-    V : tank volume [m³]
-    p_start : initial tank pressure [Pa abs]
-    p_end : pressure at which the discharge stops (operating pressure) [Pa abs]
-    p_atm : atmospheric pressure [Pa abs]
-    process : 'isothermal' or 'adiabatic'
-    T : initial (= ambient) temperature [K]
-    gas : 'ideal' or 'real' (CoolProp HEOS)
+    V : float or array_like
+        Tank volume [m³].
+    p_start : float or array_like
+        Initial tank pressure [Pa abs].
+    p_end : float or array_like
+        Pressure at which the discharge stops (operating pressure) [Pa abs].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    process : {'isothermal', 'adiabatic'}
+        The ideal process.
+    T : float or array_like
+        Initial (= ambient) temperature [K].
+    gas : {'ideal', 'real'}
+        Ideal gas, or real air (CoolProp HEOS).
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
 
+    Returns
+    -------
+    float or numpy.ndarray
+        Recoverable work [J].
+
+    References
+    ----------
+    Derived from the exergy of a closed system (see :func:`tank_exergy`); it replaces the
+    review's eq. (92) as the energy a tank delivers between two pressures.
+
+    Examples
+    --------
     >>> round(usable_energy(1.0, 8e5, 7e5, 1e5) / 1e3, 1)   # kJ in the top bar, about V·Δp·ln(7.5)
     201.4
     """
@@ -294,6 +398,29 @@ def regulated_energy(V: Any, p_start: Any, p_reg: Any, p_atm: Any = P_ATM_DEFAUL
 
     The difference to :func:`usable_energy` is the exergy destroyed in the regulator.
 
+    Parameters
+    ----------
+    V : float or array_like
+        Tank volume [m³].
+    p_start : float or array_like
+        Initial tank pressure [Pa abs].
+    p_reg : float or array_like
+        Regulator set pressure [Pa abs].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Energy delivered [J].
+
+    References
+    ----------
+    Isothermal expansion work of the throttled air (the review's eq. (37) in its
+    isothermal limit, per volume as in eq. (90)).
+
+    Examples
+    --------
     >>> round(regulated_energy(1.0, 8e5, 7e5, 1e5) / 1e3, 1)
     194.6
     """
@@ -319,6 +446,31 @@ def charge_work(V: Any, p_start: Any, p_end: Any, p_atm: Any = P_ATM_DEFAULT,
     .. math:: W = \frac{\kappa V}{\kappa - 1}\left[\frac{p^{1+e}}{(1+e)\,p_a^{e}} - p\right]_{p_s}^{p_e},
               \quad e = \frac{\kappa-1}{\kappa}
 
+    Parameters
+    ----------
+    V : float or array_like
+        Tank volume [m³].
+    p_start, p_end : float or array_like
+        Tank pressures before and after the charge [Pa abs].
+    p_atm : float or array_like
+        Intake (atmospheric) pressure [Pa abs].
+    process : {'isothermal', 'adiabatic'}
+        The ideal process.
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Compressor work [J].
+
+    References
+    ----------
+    The review's eq. (88) integrated over the charge (the delivery pressure follows the
+    tank pressure); isothermal: the exergy difference (see :func:`tank_exergy`).
+
+    Examples
+    --------
     >>> round(charge_work(1.0, 1e5, 8e5, 1e5) / 1e6, 4) == round(tank_exergy(1.0, 8e5, p_atm=1e5) / 1e6, 4)
     True
     """
@@ -381,6 +533,35 @@ def tank_mass(V: Any, p: Any, p_atm: Any = P_ATM_DEFAULT, material: str = "steel
     long cylinder tends to 2 p_g V ρ/σ).  No corrosion allowance, nozzles or supports: a
     lower bound for the real tank.
 
+    Parameters
+    ----------
+    V : float or array_like
+        Tank volume [m³].
+    p : float or array_like
+        Design pressure [Pa abs].
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    material : str
+        A key of ``MATERIALS`` (density and allowable stress), e.g. ``'steel'``.
+    aspect : float or array_like
+        Overall length / diameter [-], ≥ 1.
+    rho_material : float, optional
+        Wall density [kg/m³], overrides the material's.
+    stress : float, optional
+        Allowable wall stress [Pa], overrides the material's.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Wall mass [kg].
+
+    References
+    ----------
+    Membrane stresses of thin-walled pressure vessels (Roark's *Formulas for Stress and
+    Strain*, thin-walled pressure vessels).
+
+    Examples
+    --------
     >>> rho, sigma, _ = MATERIALS["steel"]
     >>> round(tank_mass(1.0, 1e6 + 1e5, 1e5, aspect=1.0) / (1.5 * 1e6 * rho / sigma), 12)
     1.0
@@ -420,6 +601,41 @@ def energy_density(p_start: Any, p_end: Any | None = None, p_atm: Any = P_ATM_DE
     ``p_start`` (the ratio is independent of size for thin walls).  The air's own mass is
     included in the mass figure.
 
+    Parameters
+    ----------
+    p_start : float or array_like
+        Storage (and design) pressure [Pa abs].
+    p_end : float or array_like, optional
+        Pressure the discharge stops at [Pa abs], default ``p_atm``.
+    p_atm : float or array_like
+        Atmospheric pressure [Pa abs].
+    process : {'isothermal', 'adiabatic'}
+        The ideal process (:func:`usable_energy`).
+    T : float or array_like
+        Ambient temperature [K].
+    gas : {'ideal', 'real'}
+        Ideal gas, or real air (CoolProp HEOS).
+    material : str
+        A key of ``MATERIALS``.
+    aspect : float or array_like
+        Overall length / diameter [-], ≥ 1.
+    rho_material : float, optional
+        Wall density [kg/m³].
+    stress : float, optional
+        Allowable wall stress [Pa].
+
+    Returns
+    -------
+    dict
+        ``E_J_per_m3`` [J/m³], ``E_J_per_kg`` [J/kg], ``tank_mass_kg_per_m3`` and
+        ``air_mass_kg_per_m3`` [kg/m³].
+
+    References
+    ----------
+    Compare the review's energy densities, eqs. (90)–(92).
+
+    Examples
+    --------
     >>> r = energy_density(300e5 + 1e5, p_atm=1e5)
     >>> round(r["E_J_per_m3"] / 3.6e6, 1), round(r["E_J_per_kg"] / 3.6e3, 2)   # kWh/m³, Wh/kg
     (39.4, 11.06)

@@ -13,7 +13,8 @@ units       every parameter annotated ``float``, an array or ``Any`` (a number i
             (``p : float`` / ``Absolute pressure [Pa].``; a dimensionless one writes ``[-]``);
 returns     a ``Returns`` (or ``Yields``) section, for a function that returns something;
 reference   the review's equation number or the source: ``eq.``, ``equation``, ``review``,
-            ``§``, a ``References`` section, or a standard (ISO, IEC, JIS, CAGI, DIN, EN);
+            ``§``, a ``References`` section, a standard (ISO, IEC, JIS, CAGI, DIN, EN), or for
+            code without physics the design it follows (REFERENCE.md, DESIGN.md, docs/*.md);
 example     an example that runs as a doctest (a ``>>>`` line).
 """
 
@@ -33,9 +34,13 @@ CHECKS = ("summary", "parameters", "units", "returns", "reference", "example")
 
 _HEADER = re.compile(r"^\s*([A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)
 _REF = re.compile(r"\beqs?\.|\bequations?\b|\breview\b|§|\bISO\b|\bIEC\b|\bJIS\b|\bCAGI\b|\bDIN\b|\bEN \d|"
-                  r"\bReferences\b", re.I)
+                  r"\bReferences\b|REFERENCE\.md|DESIGN\.md|docs/[\w-]+\.md", re.I)
 # a quantity: a float or an array, or Any (in airtank, a number in SI or a string with its unit)
-_NUMERIC = re.compile(r"\bfloat\b|ndarray|ArrayLike|NDArray|\bnp\.|\bAny\b")
+_NUMERIC = re.compile(r"^\s*(?:float|Any)\s*$|ndarray|ArrayLike|NDArray|\bnp\.|\[float\]")
+
+
+def _is_quantity(annotation: str) -> bool:
+    return any(_NUMERIC.search(part) for part in annotation.split("|"))
 
 
 def _load_names() -> Any:
@@ -130,7 +135,7 @@ def missing(obj: Any) -> list[str]:
         entries.update(_entries(secs.get(title, "")))
     if params and not all(name in entries for name, _ in params):
         lack.append("parameters")
-    numeric = [name for name, ann in params if _NUMERIC.search(ann)]
+    numeric = [name for name, ann in params if _is_quantity(ann)]
     if any("[" not in entries.get(name, "") for name in numeric):
         lack.append("units")
     if _returns_something(obj) and not ({"Returns", "Yields"} & set(secs)):

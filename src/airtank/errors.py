@@ -27,6 +27,16 @@ class AirtankError(Exception):
         What is wrong, with the value, the limit and the fix.
     param : str, optional
         Name of the parameter (API keyword / CLI option without dashes) at fault.
+
+    References
+    ----------
+    The error style of DESIGN.md (one line naming the parameter, the value and the fix).
+
+    Examples
+    --------
+    >>> err = AirtankError("p0 must be positive", param="p0")
+    >>> err.param, err.message
+    ('p0', 'p0 must be positive')
     """
 
     def __init__(self, message: str, param: str | None = None) -> None:
@@ -39,12 +49,64 @@ class AirtankError(Exception):
 
 
 class InputError(AirtankError, ValueError):
-    """A user-supplied value is missing, malformed, out of range or inconsistent."""
+    """A user-supplied value is missing, malformed, out of range or inconsistent.
+
+    Also a ``ValueError``.  The CLI prints it as ``error: --PARAM: message`` and exits
+    with code 2 (DESIGN.md, error style).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, with the value, the limit and the fix.
+    param : str, optional
+        Name of the parameter (API keyword / CLI option without dashes) at fault.
+
+    Examples
+    --------
+    >>> from airtank.units import pressure
+    >>> try:
+    ...     pressure("7 bar", "p0")
+    ... except InputError as exc:
+    ...     print(exc.param)
+    p0
+    """
 
 
 class ModelRangeError(AirtankError, ValueError):
-    """A request lies outside the validity range of a model (e.g. a gas backend)."""
+    """A request lies outside the validity range of a model (e.g. a gas backend).
+
+    Also a ``ValueError``; the message names the model and its range (DESIGN.md, error
+    style).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, with the value, the limit and the fix.
+    param : str, optional
+        Name of the parameter (API keyword / CLI option without dashes) at fault.
+
+    Examples
+    --------
+    >>> issubclass(ModelRangeError, ValueError)
+    True
+    """
 
 
 class ConvergenceError(AirtankError, RuntimeError):
-    """A numerical method did not converge."""
+    """A numerical method did not converge.
+
+    Also a ``RuntimeError``: not the user's fault, but the message says what to change
+    (DESIGN.md, error style).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, with the value, the limit and the fix.
+    param : str, optional
+        Name of the parameter (API keyword / CLI option without dashes) at fault.
+
+    Examples
+    --------
+    >>> str(ConvergenceError("the solver did not converge in 50 steps", param="tol"))
+    'the solver did not converge in 50 steps'
+    """

@@ -42,6 +42,18 @@ __all__ = [
 def psi_max(kappa: float = KAPPA_AIR) -> float:
     """Maximum flow function Ψ_max (review eq. 51); 0.4842 for κ = 1.4.
 
+    Parameters
+    ----------
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float
+        Ψ_max [-].
+
+    Examples
+    --------
     >>> round(psi_max(1.4), 4)
     0.4842
     """
@@ -51,6 +63,18 @@ def psi_max(kappa: float = KAPPA_AIR) -> float:
 def critical_ratio(kappa: float = KAPPA_AIR) -> float:
     """Critical pressure ratio of an isentropic nozzle (review eq. 52); 0.5283 for κ = 1.4.
 
+    Parameters
+    ----------
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float
+        p*/p₁ [-].
+
+    Examples
+    --------
     >>> round(critical_ratio(1.4), 4)
     0.5283
     """
@@ -71,8 +95,22 @@ def orifice_C(d: float, cd: float = 1.0, kappa: float = KAPPA_AIR) -> float:
 
     Parameters
     ----------
-    d : float — orifice diameter [m]
-    cd : float — discharge coefficient [-]
+    d : float
+        Orifice diameter [m].
+    cd : float
+        Discharge coefficient [-].
+    kappa : float
+        Ratio of specific heats [-] (1.4 for air).
+
+    Returns
+    -------
+    float
+        Sonic conductance C [m³/(s·Pa)].
+
+    Examples
+    --------
+    >>> round(orifice_C(1e-3, 1.0) / 1e-8, 4)   # 1 mm, C_d = 1: C in dm³/(s·bar)
+    0.1563
     """
     return math.pi * d * d / 4.0 * cd * orifice_K(kappa)
 
@@ -80,6 +118,18 @@ def orifice_C(d: float, cd: float = 1.0, kappa: float = KAPPA_AIR) -> float:
 def S_to_C(S: float) -> float:
     """JIS B 8390 effective area S [m²] → C [m³/(s·Pa)]: S[mm²] = 5·C[dm³/(s·bar)].
 
+    Parameters
+    ----------
+    S : float
+        Effective area [m²].
+
+    Returns
+    -------
+    float
+        Sonic conductance C [m³/(s·Pa)].
+
+    Examples
+    --------
     >>> round(S_to_C(5e-6) / 1e-8, 9)
     1.0
     """
@@ -87,12 +137,52 @@ def S_to_C(S: float) -> float:
 
 
 def cv_to_C(cv: float) -> float:
-    """Cv → C ≈ 4.0·Cv dm³/(s·bar) (approximation, used with b = 0.3)."""
+    """Cv → C ≈ 4.0·Cv dm³/(s·bar) (approximation, used with b = 0.3).
+
+    Parameters
+    ----------
+    cv : float
+        Flow coefficient Cv [US gal/min at 1 psi ΔP of water].
+
+    Returns
+    -------
+    float
+        Sonic conductance C [m³/(s·Pa)].
+
+    References
+    ----------
+    Cv of ANSI/NFPA T3.21.3; the conversion of REFERENCE.md §2 (approximate).
+
+    Examples
+    --------
+    >>> round(cv_to_C(1.0) / 1e-8, 9)   # dm³/(s·bar)
+    4.0
+    """
     return 4.0 * cv * DM3_S_BAR
 
 
 def kv_to_C(kv: float) -> float:
-    """Kv → C ≈ 4.78·Kv dm³/(s·bar) (approximation, used with b = 0.3)."""
+    """Kv → C ≈ 4.78·Kv dm³/(s·bar) (approximation, used with b = 0.3).
+
+    Parameters
+    ----------
+    kv : float
+        Flow coefficient Kv [m³/h of water at 1 bar ΔP].
+
+    Returns
+    -------
+    float
+        Sonic conductance C [m³/(s·Pa)].
+
+    References
+    ----------
+    Kv of VDI/VDE 2173; the conversion of REFERENCE.md §2 (approximate).
+
+    Examples
+    --------
+    >>> round(kv_to_C(1.0) / 1e-8, 9)   # dm³/(s·bar)
+    4.78
+    """
     return 4.78 * kv * DM3_S_BAR
 
 
@@ -106,12 +196,34 @@ class ISO6358:
 
     Parameters
     ----------
-    C : float — sonic conductance [m³/(s·Pa)]
-    b : float — critical pressure ratio, 0 < b < 1
-    m : float — subsonic index (0.5 = ISO 6358:1989 ellipse), 0 < m ≤ 2
-    dp_crack : float — cracking pressure [Pa] (check valves); 0 for none
-    reverse : bool — allow reverse flow (False for a check valve)
-    r_lam : float — start of the laminar band (1 disables it)
+    C : float
+        Sonic conductance [m³/(s·Pa)].
+    b : float
+        Critical pressure ratio [-], 0 < b < 1.
+    m : float
+        Subsonic index [-] (0.5 = ISO 6358:1989 ellipse), 0 < m ≤ 2.
+    dp_crack : float
+        Cracking pressure [Pa] (check valves); 0 for none.
+    reverse : bool
+        Allow reverse flow (False for a check valve).
+    r_lam : float
+        Pressure ratio where the laminar band starts [-] (1 disables it).
+    kind : str
+        Kind written by ``to_dict()`` (``'iso6358'``, ``'orifice'``).
+    note : str
+        Free text carried to ``to_dict()``.
+    source : dict
+        The parameters the component was made from (e.g. ``d_m``, ``cd``), for ``to_dict()``.
+
+    References
+    ----------
+    ISO 6358-1:2013 (and ISO 6358:1989 for m = 0.5); the review's eqs. (46)–(47).
+
+    Examples
+    --------
+    >>> v = ISO6358(C=2e-8, b=0.3)                  # 2 dm³/(s·bar)
+    >>> round(v.qm(5e5, 293.15, 4e5, 293.15) * 1e3, 4), v.regime(5e5, 4e5)   # g/s: C p1 ρ0 √(1 − ((0.8−b)/(1−b))²)
+    (8.2933, 'subsonic')
     """
 
     C: float
@@ -183,6 +295,24 @@ def Orifice(d: float, cd: float = 0.8, b: float | None = None, m: float = 0.5) -
     """Orifice of diameter ``d`` [m] and discharge coefficient ``cd`` as an ISO 6358
     component, C = A·C_d·K (review eqs. 48–52), b = 0.528 unless given.
 
+    Parameters
+    ----------
+    d : float
+        Orifice diameter [m].
+    cd : float
+        Discharge coefficient [-], 0 < C_d ≤ 1.
+    b : float, optional
+        Critical pressure ratio [-] (default 0.528).
+    m : float
+        Subsonic index [-].
+
+    Returns
+    -------
+    ISO6358
+        The component, ``kind='orifice'``.
+
+    Examples
+    --------
     >>> o = Orifice(3e-3, 0.84)
     >>> round(o.C / 1e-8, 4), o.b
     (1.1813, 0.528)
@@ -202,6 +332,32 @@ def nozzle_mass_flow(A_eff: float, p1: float, T1: float, p2: float, kappa: float
     .. math:: \\dot m = A_{eff}\\,p_1\\sqrt{\\frac{2\\kappa}{(\\kappa-1) Z R T_1}
               \\bigl(r^{2/\\kappa}-r^{(\\kappa+1)/\\kappa}\\bigr)}
 
+    with r = max(p₂/p₁, b) and b the critical ratio (review eqs. 49–52, de Saint-Venant–Wantzel).
+
+    Parameters
+    ----------
+    A_eff : float
+        Effective area C_d·A [m²].
+    p1 : float
+        Upstream stagnation pressure [Pa abs].
+    T1 : float
+        Upstream stagnation temperature [K].
+    p2 : float
+        Downstream pressure [Pa abs].
+    kappa : float
+        Ratio of specific heats [-].
+    R : float
+        Specific gas constant [J/(kg·K)].
+    Z : float
+        Compressibility factor at the upstream state [-].
+
+    Returns
+    -------
+    float
+        Mass flow [kg/s], 0 when p1 ≤ p2.
+
+    Examples
+    --------
     >>> q = nozzle_mass_flow(1e-6, 8e5, 293.15, 1e5, 1.4, 287.05)
     >>> round(q * 1e3, 4)      # choked: A p1 Ψmax √(2/(R T1))
     1.8884
@@ -227,6 +383,30 @@ class Nozzle:
     ``kz`` (no (p, T) flash) when the engine passes it.  Near p2/p1 → 1 a laminar band
     (r > ``r_lam``, 0.999) keeps the slope finite, as for ISO 6358: the flow at r_lam
     times (1 − r)/(1 − r_lam).  The nozzle never writes into the gas backend.
+
+    Parameters
+    ----------
+    d : float
+        Diameter [m].
+    cd : float
+        Discharge coefficient [-].
+    reverse : bool
+        Allow reverse flow.
+    r_lam : float
+        Pressure ratio where the laminar band starts [-].
+    kind : str
+        Kind written by ``to_dict()``.
+
+    References
+    ----------
+    The isentropic nozzle of the review's eqs. (49)–(52); real gas: the isentropic
+    expansion of the equation of state (:mod:`airtank.flow.isentropic`).
+
+    Examples
+    --------
+    >>> n = Nozzle(1e-3, 0.84)
+    >>> round(n.qm(8e5, 293.15, 1e5, 293.15) * 1e3, 4), round(n.critical(8e5, 293.15), 4)
+    (1.2458, 0.5283)
     """
 
     d: float

@@ -39,8 +39,15 @@ _REF = re.compile(r"\beqs?\.|\bequations?\b|\breview\b|§|\bISO\b|\bIEC\b|\bJIS\
 _NUMERIC = re.compile(r"^\s*(?:float|Any)\s*$|ndarray|ArrayLike|NDArray|\bnp\.|\[float\]")
 
 
-def _is_quantity(annotation: str) -> bool:
-    return any(_NUMERIC.search(part) for part in annotation.split("|"))
+def _is_quantity(annotation: str, entry: str = "") -> bool:
+    """A float or array parameter; or ``Any`` unless its documented type is not a number."""
+    parts = [a.strip() for a in annotation.split("|")]
+    if any(p != "Any" and _NUMERIC.search(p) for p in parts):
+        return True
+    if "Any" not in parts:
+        return False
+    doc_type = entry.split("\n")[0].partition(":")[2].strip()
+    return not doc_type or bool(re.search(r"float|array|int|number|quantity", doc_type))
 
 
 def _load_names() -> Any:
@@ -135,7 +142,7 @@ def missing(obj: Any) -> list[str]:
         entries.update(_entries(secs.get(title, "")))
     if params and not all(name in entries for name, _ in params):
         lack.append("parameters")
-    numeric = [name for name, ann in params if _is_quantity(ann)]
+    numeric = [name for name, ann in params if _is_quantity(ann, entries.get(name, ""))]
     if any("[" not in entries.get(name, "") for name in numeric):
         lack.append("units")
     if _returns_something(obj) and not ({"Returns", "Yields"} & set(secs)):

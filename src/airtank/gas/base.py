@@ -32,6 +32,34 @@ def check_fluid(fluid: str) -> str:
 
 
 class GasModel(Protocol):
+    """The interface every gas backend implements (ideal, CoolProp real, fitted fast).
+
+    States are given as (ρ [kg/m³], T [K]) — the engine's state variables — or (p [Pa abs],
+    T [K]); energies are specific [J/kg].  ``props`` returns ``(p, u, h, cv, (∂u/∂ρ)_T)``,
+    ``kappa`` the isentropic exponent [-], ``Z`` the compressibility factor [-], and
+    ``check`` raises :class:`airtank.errors.ModelRangeError` outside the backend's range.
+
+    Attributes
+    ----------
+    name : str
+        ``"ideal"``, ``"real"`` or ``"fast"``.
+    fluid : str
+        ``"air"`` or ``"nitrogen"``.
+    R : float
+        Specific gas constant [J/(kg·K)].
+
+    References
+    ----------
+    The gas layer of docs/architecture.md; equations of state: REFERENCE.md §3.
+
+    Examples
+    --------
+    >>> from airtank.gas import get_gas
+    >>> g: GasModel = get_gas("air")
+    >>> round(g.rho(1e5, 293.15), 4), g.Z(1.2, 293.15)
+    (1.1884, 1.0)
+    """
+
     name: str
     fluid: str
     R: float
@@ -69,7 +97,16 @@ class IdealGas:
     ----------
     fluid : str
         ``"air"`` (R = 287.05 J/(kg K), κ = 1.4) or ``"nitrogen"`` (R = 296.80, κ = 1.4).
+    kappa : float, optional
+        Ratio of specific heats [-], to override the fluid's.
 
+    References
+    ----------
+    The calorically perfect gas that the review's equations assume (constant κ = 1.4 for
+    air); the gas constants of :mod:`airtank.constants` (R = 287.05 J/(kg·K), dry air).
+
+    Examples
+    --------
     >>> g = IdealGas("air")
     >>> p, u, h, cv, dudrho = g.props(1.2, 290.0)
     >>> round(p, 1), round(h - u - p / 1.2, 9)

@@ -22,6 +22,27 @@ def virial_Z(fluid: str, p: float, T: float) -> float:
     B1 = 0.139 − 0.172/T_r^4.2.  Good to a few 0.1 % of Z below ≈ 50 bar near ambient —
     enough to decide whether the ideal gas is within 0.5 %.
 
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+        The gas.
+    p : float
+        Pressure [Pa abs].
+    T : float
+        Temperature [K].
+
+    Returns
+    -------
+    float
+        Compressibility factor Z [-].
+
+    References
+    ----------
+    Tsonopoulos, C. (1974), An empirical correlation of second virial coefficients,
+    AIChE J. 20(2), 263–272 (the Pitzer–Curl form for simple fluids).
+
+    Examples
+    --------
     >>> round(virial_Z("air", 10e5, 293.15), 4)   # CoolProp: 0.9965
     0.9963
     """
@@ -32,7 +53,30 @@ def virial_Z(fluid: str, p: float, T: float) -> float:
 
 
 def choose_model(fluid: str, p_max: float, T_min: float, T_max: float) -> str:
-    """Return ``"ideal"`` if the ideal-gas density is within 0.5 % over the envelope."""
+    """Return ``"ideal"`` if the ideal-gas density is within 0.5 % over the envelope.
+
+    Z from :func:`virial_Z` at ``p_max`` and three temperatures of the envelope; the
+    tolerance is ``AUTO_TOLERANCE`` (0.5 %, docs/architecture.md, gas models).
+
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+        The gas.
+    p_max : float
+        Highest pressure of the run [Pa abs].
+    T_min, T_max : float
+        Temperature envelope [K].
+
+    Returns
+    -------
+    str
+        ``"ideal"`` or ``"real"``.
+
+    Examples
+    --------
+    >>> choose_model("air", 2e5, 280.0, 320.0), choose_model("air", 200e5, 250.0, 320.0)
+    ('ideal', 'real')
+    """
     worst = 0.0
     for T in (T_min, 0.5 * (T_min + T_max), T_max):
         worst = max(worst, abs(virial_Z(fluid, p_max, T) - 1.0))
@@ -40,14 +84,61 @@ def choose_model(fluid: str, p_max: float, T_min: float, T_max: float) -> str:
 
 
 def choose_model_path(fluid: str, points: list[tuple[float, float]]) -> tuple[str, float]:
-    """``("ideal" | "real", worst |Z − 1|)`` over (p [Pa], T [K]) points of a run's path."""
+    """``("ideal" | "real", worst |Z − 1|)`` over (p [Pa], T [K]) points of a run's path.
+
+    As :func:`choose_model` (Z from :func:`virial_Z`, docs/architecture.md, gas models), for
+    the states a run passes through.
+
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+        The gas.
+    points : list of (float, float)
+        States (p [Pa abs], T [K]).
+
+    Returns
+    -------
+    model : str
+        ``"ideal"`` or ``"real"``.
+    worst : float
+        The largest |Z − 1| over the points [-].
+
+    Examples
+    --------
+    >>> model, worst = choose_model_path("air", [(10e5, 293.15), (300e5, 293.15)])
+    >>> model, round(worst, 3)
+    ('real', 0.111)
+    """
     worst = max(abs(virial_Z(fluid, p, T) - 1.0) for p, T in points)
     return ("real" if worst > AUTO_TOLERANCE else "ideal"), worst
 
 
 def dew_temperature(fluid: str, p: float) -> float | None:
     """Dew-point temperature [K] of air / nitrogen at p [Pa abs] (None above the critical
-    pressure).  Uses CoolProp (imported only when a state is cold enough to need it)."""
+    pressure).  Uses CoolProp (imported only when a state is cold enough to need it).
+
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+        The gas.
+    p : float
+        Pressure [Pa abs].
+
+    Returns
+    -------
+    float or None
+        Dew-point temperature [K]; None at or above the critical pressure.
+
+    References
+    ----------
+    The saturation line of CoolProp's HEOS (Lemmon et al. 2000 for air, Span et al. 2000
+    for nitrogen).
+
+    Examples
+    --------
+    >>> round(dew_temperature("air", 10e5), 1), dew_temperature("air", 50e5)
+    (108.1, None)
+    """
     from .base import FLUIDS
 
     name, _R, _k, _Tc, pc, _w = FLUIDS[check_fluid(fluid)]
@@ -77,6 +168,33 @@ COLD_CHECK_K = 140.0
 def check_gas_phase(fluid: str, p: float, T: float, param: str | None = None, when: str = "") -> None:
     """Raise ModelRangeError if (p, T) is liquid or two-phase (the engine models a gas).
 
+    States colder than ``COLD_CHECK_K`` are compared with :func:`dew_temperature`
+    (CoolProp HEOS saturation line).
+
+    Parameters
+    ----------
+    fluid : {"air", "nitrogen"}
+        The gas.
+    p : float
+        Pressure [Pa abs].
+    T : float
+        Temperature [K].
+    param : str, optional
+        Parameter named in the error.
+    when : str
+        Context added to the message (e.g. ``" at the end of the discharge"``).
+
+    Raises
+    ------
+    ModelRangeError
+        If the state is liquid or condensing.
+
+    References
+    ----------
+    The dew line of CoolProp's HEOS (see :func:`dew_temperature`).
+
+    Examples
+    --------
     >>> check_gas_phase("air", 10e5, 293.15)   # fine
     >>> check_gas_phase("air", 10e5, 100.0)
     Traceback (most recent call last):
@@ -134,13 +252,28 @@ def real_backend(fluid: str = "air", p_max: float | None = None, T_min: float | 
     Parameters
     ----------
     fluid : {"air", "nitrogen"}
+        The gas.
     p_max : float, optional
-        Highest pressure of the run [Pa abs]; with ``T_min``, ``T_max`` [K] the rectangle
+        Highest pressure of the run [Pa abs]; with ``T_min``, ``T_max`` the rectangle
         p ≤ p_max, T_min ≤ T ≤ T_max must lie in the range.
+    T_min, T_max : float, optional
+        Temperature envelope [K].
     points : list of (p [Pa abs], T [K]), optional
         States of the run's path (e.g. the adiabat of ``sim.api._path``): each must lie in
         the range.  Give the rectangle, the points, or both (then both must hold).
 
+    Returns
+    -------
+    GasModel
+        :class:`airtank.gas.fast.FastGas` or :class:`airtank.gas.real.RealGas`.
+
+    References
+    ----------
+    CoolProp's HEOS (Lemmon et al. 2000 for air), which the fitted EOS reproduces within
+    0.05 % in its ranges (:mod:`airtank.gas.fast`); why a real gas: REFERENCE.md §3.
+
+    Examples
+    --------
     >>> real_backend("air", 12e5, 200.0, 300.0).backend
     'airtank fitted EOS (HEOS fit, 100–450 K, ≤ 40 bar)'
     >>> real_backend("air", points=[(200e5, 293.15), (10e5, 150.0)]).range_name
@@ -172,6 +305,18 @@ def backend_name(gas: Any) -> str:
     """What to print in ``assumptions``: ``"ideal gas"``, ``"CoolProp HEOS"`` or the fitted
     EOS's name with its range.
 
+    Parameters
+    ----------
+    gas : GasModel
+        A backend from :func:`get_gas` or :func:`real_backend`.
+
+    Returns
+    -------
+    str
+        The backend's name (the ``assumptions`` convention of DESIGN.md).
+
+    Examples
+    --------
     >>> backend_name(get_gas("air", "ideal"))
     'ideal gas'
     """
@@ -189,12 +334,38 @@ def get_gas(fluid: str = "air", model: str = "ideal", *, p_max: float | None = N
     Parameters
     ----------
     fluid : {"air", "nitrogen"}
+        The gas.
     model : {"ideal", "real", "auto"}
-        ``auto`` needs ``p_max`` [Pa abs] and the temperature envelope [K].
+        ``auto`` chooses with :func:`choose_model` (or :func:`choose_model_path` with
+        ``points``).
+    p_max : float, optional
+        Highest pressure of the run [Pa abs] (needed by ``auto``).
+    T_min, T_max : float
+        Temperature envelope [K].
     fast : bool
         If the model is (or ``auto`` chooses) ``real``: return :func:`real_backend` for the
         envelope (``p_max``, ``T_min``, ``T_max`` and/or ``points``), i.e. the fitted EOS
         where it is accurate.  Default False: CoolProp, as before.
+    points : list of (float, float), optional
+        States of the run's path (p [Pa abs], T [K]).
+
+    Returns
+    -------
+    GasModel
+        :class:`airtank.gas.base.IdealGas`, :class:`airtank.gas.real.RealGas` (CoolProp
+        HEOS) or :class:`airtank.gas.fast.FastGas`.
+
+    References
+    ----------
+    The gas models and the automatic choice: docs/architecture.md and REFERENCE.md §3.
+
+    Examples
+    --------
+    >>> g = get_gas("air")
+    >>> type(g).__name__, g.R
+    ('IdealGas', 287.05)
+    >>> type(get_gas("air", "auto", p_max=300e5)).__name__
+    'RealGas'
     """
     f = check_fluid(fluid)
     m = str(model).lower().strip()

@@ -51,6 +51,29 @@ def decay_intervals(t: np.ndarray, p: np.ndarray, min_samples: int = 10, trim: i
     smoothed pressure does not rise significantly, at least ``min_samples`` long, with
     ``trim`` samples cut at each end (valve and compressor transients).
 
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    p : numpy.ndarray
+        Tank pressure [Pa abs].
+    min_samples : int
+        Shortest interval kept [samples].
+    trim : int
+        Samples cut at each end of an interval.
+
+    Returns
+    -------
+    list of (int, int)
+        Index ranges [i, j) of the intervals.
+
+    References
+    ----------
+    The intervals of the review's pressure-decay (eq. 18) and two-interval methods
+    (eqs. 28–35).
+
+    Examples
+    --------
     >>> t = np.arange(60.0)
     >>> p = np.where(t < 30, 8e5 - 1e3 * t, 8e5 - 1e3 * (t - 30))   # decay, reload, decay
     >>> p[30:33] = [7.8e5, 7.9e5, 8e5]
@@ -103,24 +126,60 @@ def fit_leak(log: Log, volume: Any, *, n: float = 1.0, T: Any = None, reference_
 
     Parameters
     ----------
-    log : the record
-    volume : volume under test (receiver and piping) [m³] or text
-    n : polytropic index of the gas during the test (1 slow/isothermal … 1.4 fast)
-    T : gas temperature [K] (default: mean of the T column, else 293.15 K)
-    reference_flow : the known extra flow of the second interval (``"50 L/min ANR"``,
-        kg/s); needed for the two-interval method
-    interval1, interval2 : ``"t_a..t_b"`` time ranges [s] of the intervals (default: the
-        ``mark`` column, or the automatic split)
-    split : split a long record into its decay intervals (else: one interval, the whole log)
-    spc : specific power of the compressed air, per normal m³ (default 0.1 kWh/Nm³,
-        the review's value); hours [h/year], rate [currency/kWh], intensity [kg CO₂/kWh]
+    log : Log
+        The record (:func:`airtank.measure.log.read_log`).
+    volume : float or str
+        Volume under test (receiver and piping) [m³], or text with a unit (``"500 L"``).
+    n : float
+        Polytropic index of the gas during the test [-] (1 slow/isothermal … 1.4 fast).
+    T : float or str, optional
+        Gas temperature [K] (default: mean of the T column, else 293.15 K).
+    reference_flow : float or str, optional
+        The known extra flow of the second interval [kg/s], or text (``"50 L/min ANR"``);
+        needed for the two-interval method.
+    interval1, interval2 : str, optional
+        ``"t_a..t_b"`` time ranges [s] of the intervals (default: the ``mark`` column, or
+        the automatic split).
+    split : bool
+        Split a long record into its decay intervals (else: one interval, the whole log).
+    min_samples : int
+        Shortest decay interval kept [samples].
+    spc : float or str
+        Specific power of the compressed air [J/Nm³] or text (default 0.1 kWh/Nm³, the
+        review's value).
+    hours : float
+        Hours per year the system is pressurised [h/year].
+    rate : float
+        Electricity price [currency/kWh].
+    intensity : float
+        CO₂ intensity [kg/kWh].
+    level : float
+        Confidence level of the intervals [-].
 
     Returns
     -------
-    FitResult with ``qm_kg_s``, ``qm_kg_s_ci``, ``q_free_m3_s``, ``q_free_m3_s_ci``,
-    ``q_normal_m3_s``, ``tau_s``, ``tau_s_ci``, ``q_free_eq18_m3_s`` (…``_ci``), the
-    cost keys of :func:`airtank.calc.leaks.leak_cost` and ``intervals``; for two
-    intervals ``method = "two-interval"`` and ``q_free_eq32_m3_s``, ``q_free_eq35_m3_s``.
+    FitResult
+        ``qm_kg_s``, ``qm_kg_s_ci``, ``q_free_m3_s``, ``q_free_m3_s_ci``,
+        ``q_normal_m3_s``, ``tau_s``, ``tau_s_ci``, ``q_free_eq18_m3_s`` (…``_ci``), the
+        cost keys of :func:`airtank.calc.leaks.leak_cost` and ``intervals``; for two
+        intervals ``method = "two-interval"`` and ``q_free_eq32_m3_s``, ``q_free_eq35_m3_s``.
+
+    References
+    ----------
+    The review's eqs. (18), (25) (pressure decay), (19)–(22) (cost) and (28)–(35)
+    (two-interval methods).
+
+    Examples
+    --------
+    A choked leak empties the tank exponentially, p = p₀ exp(−t/τ); the fit recovers τ:
+
+    >>> import io
+    >>> from airtank.measure.log import read_log
+    >>> t = np.arange(0.0, 200.0)
+    >>> rows = "\\n".join(f"{a:g},{8e5 * np.exp(-a / 1000.0):.1f}" for a in t)
+    >>> log = read_log(io.StringIO("t [s],p [Pa(a)]\\n" + rows))
+    >>> round(fit_leak(log, 0.1, T=293.15)["tau_s"])
+    1000
     """
     from scipy import stats
 

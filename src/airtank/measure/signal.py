@@ -27,7 +27,35 @@ __all__ = ["LocalFit", "default_window", "local_poly", "noise_sigma"]
 
 @dataclass
 class LocalFit:
-    """Output of :func:`local_poly` (arrays on the input times)."""
+    """Output of :func:`local_poly` (arrays on the input times).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    y : numpy.ndarray
+        Smoothed value [unit of the samples].
+    dy : numpy.ndarray
+        First derivative [unit/s].
+    se_y : numpy.ndarray
+        Standard error of ``y`` [unit].
+    se_dy : numpy.ndarray
+        Standard error of ``dy`` [unit/s].
+    valid : numpy.ndarray
+        True where the window held enough real samples.
+
+    References
+    ----------
+    Local polynomial regression (Savitzky–Golay on an irregular time base; Fan & Gijbels,
+    *Local Polynomial Modelling and Its Applications*, 1996).
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 30.0, 0.5)
+    >>> fit = local_poly(t, t**2, window=3.0)
+    >>> isinstance(fit, LocalFit), round(float(fit.dy[20]), 6)   # d(t²)/dt at t = 10 s
+    (True, 20.0)
+    """
 
     t: np.ndarray
     y: np.ndarray  #: smoothed value
@@ -41,6 +69,23 @@ def noise_sigma(y: np.ndarray) -> float:
     """Robust white-noise level of a smooth record from its third differences
     (MAD; a smooth trend contributes nothing to first order).
 
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Samples [any unit], evenly or unevenly spaced.
+
+    Returns
+    -------
+    float
+        Standard deviation of the white noise [unit of ``y``].
+
+    References
+    ----------
+    The median absolute deviation, σ ≈ 1.4826·MAD (Hampel 1974), of the third differences,
+    whose variance is 20 σ² for white noise.
+
+    Examples
+    --------
     >>> rng = np.random.default_rng(1)
     >>> s = noise_sigma(np.linspace(0, 5, 4000) ** 2 + rng.normal(0, 0.01, 4000))
     >>> bool(abs(s - 0.01) < 0.001)
@@ -54,7 +99,30 @@ def noise_sigma(y: np.ndarray) -> float:
 
 
 def default_window(t: np.ndarray, points: int = 15) -> float:
-    """A window [s] holding about ``points`` samples at the median spacing."""
+    """A window [s] holding about ``points`` samples at the median spacing.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    points : int
+        Samples in the window.
+
+    Returns
+    -------
+    float
+        Window width [s].
+
+    References
+    ----------
+    The derivative window of the receiving-tank method, review eq. (16)
+    (:func:`airtank.measure.receiving.receiving_flow`).
+
+    Examples
+    --------
+    >>> round(default_window(np.arange(0.0, 10.0, 0.1)), 9)
+    1.5
+    """
     dt = float(np.median(np.diff(t)))
     return points * dt
 
@@ -64,10 +132,30 @@ def local_poly(t: np.ndarray, y: np.ndarray, window: float | None = None, order:
 
     Parameters
     ----------
-    t : sample times [s], strictly increasing
-    y : samples
-    window : full width of the local window [s] (default: 15 median sample spacings)
-    order : polynomial degree (1 or 2 … 4)
+    t : numpy.ndarray
+        Sample times [s], strictly increasing.
+    y : numpy.ndarray
+        Samples [any unit].
+    window : float, optional
+        Full width of the local window [s] (default: 15 median sample spacings).
+    order : int
+        Polynomial degree, 1 to 4.
+
+    Returns
+    -------
+    LocalFit
+        Smoothed values, first derivative [unit/s] and their standard errors.
+
+    References
+    ----------
+    Local polynomial regression (Fan & Gijbels, *Local Polynomial Modelling and Its
+    Applications*, 1996); a Savitzky–Golay filter on an irregular time base.
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 30.0, 0.5)
+    >>> round(float(local_poly(t, t**2, window=3.0).dy[20]), 6)   # 2 t at t = 10 s
+    20.0
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)

@@ -53,16 +53,42 @@ _ROLE_WORDS: dict[str, tuple[str, ...]] = {
 class Log:
     """A measurement record in SI units.
 
-    Attributes
+    Made by :func:`read_log`.
+
+    Parameters
     ----------
-    t : times of the pressure samples [s] (strictly increasing)
-    p : tank pressure [Pa abs]
-    channels : every recognised channel as ``name -> (t [s], values)`` with its own gaps
+    t : numpy.ndarray
+        Times of the pressure samples [s] (strictly increasing).
+    p : numpy.ndarray
+        Tank pressure [Pa abs].
+    channels : dict
+        Every recognised channel as ``name -> (t [s], values)`` with its own gaps
         removed (``"p"``, ``"T"`` [K], ``"p1"`` [Pa abs], ``"u"`` [as logged], ``"mark"``,
-        further temperatures ``"T2"``...)
-    columns : the original header of each channel
-    source : file name or ``"<memory>"``
-    notes : what the reader did (gaps, units taken from options)
+        further temperatures ``"T2"``...).
+    columns : dict
+        The original header of each channel.
+    source : str
+        File name or ``"<memory>"``.
+    notes : list of str
+        What the reader did (gaps, units taken from options).
+    p_atm : float
+        Atmospheric pressure used for gauge values [Pa abs].
+    units : dict
+        Unit written in the header of each ``others`` channel (``"kW"``, ``""``).
+    start : str, optional
+        Clock time of the first row (ISO 8601) when the time column holds clock times.
+
+    References
+    ----------
+    The log format of docs/cli.md (``airtank fit``) and the units layer of DESIGN.md
+    (gauge or absolute explicit).
+
+    Examples
+    --------
+    >>> import io
+    >>> log = read_log(io.StringIO("t [s],p [bar(g)],T [degC]\\n0,7,20\\n1,6.9,19.8\\n2,6.8,19.6\\n"))
+    >>> log.p.tolist(), log.T.round(2).tolist(), log.columns["p"]
+    ([801325.0, 791325.0, 781325.0], [293.15, 292.95, 292.75], 'p [bar(g)]')
     """
 
     t: np.ndarray
@@ -319,6 +345,19 @@ def read_log(
     Returns
     -------
     Log
+        The record in SI units.
+
+    References
+    ----------
+    The log format of docs/cli.md (``airtank fit``); units: DESIGN.md (gauge or absolute
+    explicit, e.g. ``p [bar(g)]``).
+
+    Examples
+    --------
+    >>> import io
+    >>> log = read_log(io.StringIO("time [min];pressure [bar(a)]\\n0;8\\n0.5;7.5\\n1;7\\n"))
+    >>> log.t.tolist(), log.p.tolist()
+    ([0.0, 30.0, 60.0], [800000.0, 750000.0, 700000.0])
     """
     headers, rows, name, line0, sep = _read_table(src, sheet)
     if not rows:

@@ -59,20 +59,50 @@ def receiving_flow(log: Log, volume: Any, *, p1: Any = None, T1: Any = None, kap
 
     Parameters
     ----------
-    log : record with the receiving-tank pressure ``p`` (and optionally ``p1``, the
-        expansion/supply pressure, and ``u``, the control signal)
-    volume : receiving tank volume V_i [m³] or text
-    p1 : upstream pressure [Pa abs] when the log has no ``p1`` column
-    T1 : upstream gas temperature [K] (default 293.15 K)
-    kappa : adiabatic index
-    method : "energy" (adiabatic tank, energy balance) | "review" (eq. 16) | "isothermal"
-    window : derivative window [s] (default 15 sample spacings)
+    log : Log
+        Record with the receiving-tank pressure ``p`` (and optionally ``p1``, the
+        expansion/supply pressure, and ``u``, the control signal).
+    volume : float or str
+        Receiving tank volume V_i [m³], or text with a unit.
+    p1 : float or str, optional
+        Upstream pressure [Pa abs] when the log has no ``p1`` column.
+    T1 : float or str, optional
+        Upstream gas temperature [K] (default 293.15 K).
+    kappa : float
+        Adiabatic index [-].
+    method : {"energy", "review", "isothermal"}
+        Adiabatic tank by the energy balance, the review's eq. (16), or isothermal tank.
+    window : float or str, optional
+        Derivative window [s] (default 15 sample spacings).
+    level : float
+        Confidence level of the intervals [-].
+    max_levels : int
+        Most signal levels of the characteristic ``u`` → q.
 
     Returns
     -------
-    FitResult with series ``flow`` (time_s, qm_kg_s, qm_se_kg_s, qv1_m3_s (eq. 17, at the
-    upstream state), q_anr_m3_s) and, with a ``u`` column, ``characteristic`` (u, qm_kg_s,
-    qm_kg_s_ci_low/high, q_anr_m3_s, p_mean_Pa, samples).
+    FitResult
+        Series ``flow`` (time_s, qm_kg_s, qm_se_kg_s, qv1_m3_s (eq. 17, at the upstream
+        state), q_anr_m3_s) and, with a ``u`` column, ``characteristic`` (u, qm_kg_s,
+        qm_kg_s_ci_low/high, q_anr_m3_s, p_mean_Pa, samples).
+
+    References
+    ----------
+    The receiving-tank method of the review, eqs. (13)–(17).
+
+    Examples
+    --------
+    A pressure rising at 10 kPa/s in 10 L at 293.15 K (isothermal): q_m = V ṗ/(R T):
+
+    >>> import io
+    >>> import numpy as np
+    >>> from airtank.measure.log import read_log
+    >>> t = np.arange(0.0, 30.0, 0.5)
+    >>> rows = "\\n".join(f"{a:g},{1e5 + 1e4 * a:.1f}" for a in t)
+    >>> log = read_log(io.StringIO("t [s],p [Pa(a)]\\n" + rows))
+    >>> r = receiving_flow(log, 0.01, p1=8e5, T1=293.15, method="isothermal")
+    >>> round(float(np.median(r.series["flow"]["qm_kg_s"])) * 1e3, 4), round(0.01 * 1e4 / (287.05 * 293.15) * 1e3, 4)
+    (1.1884, 1.1884)
     """
     V = quantity(volume, "m^3", "volume", what="receiving tank volume", positive=True)
     meth = str(method).lower()

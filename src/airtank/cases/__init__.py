@@ -71,6 +71,23 @@ KINDS: dict[str, str] = {
 def parse_key(key: str) -> tuple[Any, ...]:
     """``"step[1].outlet"`` → ``("step", 1, "outlet")``.
 
+    Parameters
+    ----------
+    key : str
+        A dotted TOML key with list indices, as in an error's ``param``.
+
+    Returns
+    -------
+    tuple
+        Its parts: table names (str) and list indices (int).
+
+    References
+    ----------
+    The case-file format of DESIGN.md (TOML, every quantity a string with its unit) and
+    docs/cli.md (``airtank check``, ``airtank run``).
+
+    Examples
+    --------
     >>> parse_key("compressor[0].fad"), parse_key("tank.p0")
     (('compressor', 0, 'fad'), ('tank', 'p0'))
     """
@@ -85,7 +102,40 @@ def parse_key(key: str) -> tuple[Any, ...]:
 
 @dataclass
 class Case:
-    """A validated case file, ready to run."""
+    """A validated case file, ready to run (made by :func:`parse_case` or :func:`load_case`).
+
+    Parameters
+    ----------
+    kind : str
+        What the case runs (``"discharge"``, ``"system"``, ... ; see ``KINDS``).
+    title : str
+        Its title.
+    data : dict
+        The case as read (TOML tables as dicts).
+    plan : object
+        The area's parsed case (engine: :class:`~airtank.cases.engine.EnginePlan`).
+    source : str, optional
+        File name for messages.
+    text : str, optional
+        TOML text (for line numbers).
+    base_dir : pathlib.Path, optional
+        Directory that relative side-file paths are read from.
+    notes : list of str
+        Assumptions made by the case layer.
+
+    References
+    ----------
+    The case-file format of DESIGN.md (TOML, every quantity a string with its unit) and
+    docs/cli.md (``airtank check``, ``airtank run``).
+
+    Examples
+    --------
+    >>> case = parse_case({"kind": "discharge", "model": {"gas": "ideal", "thermal": "isothermal"},
+    ...          "tank": {"volume": "50 L", "p0": "10 bar(a)"},
+    ...          "discharge": {"outlet": "C=1 dm3/(s*bar), b=0.5", "until": "2 bar(a)", "back": "1 bar(a)"}})
+    >>> case.kind, case.describe()["steps"][0]["function"]
+    ('discharge', 'airtank.discharge')
+    """
 
     kind: str
     title: str
@@ -113,7 +163,32 @@ class Case:
 
 @dataclass
 class CaseResult:
-    """The result of :func:`run_case`: the case, the area's result and run metadata."""
+    """The result of :func:`run_case`: the case, the area's result and run metadata.
+
+    Parameters
+    ----------
+    case : Case
+        The case that ran.
+    result : object
+        The area's result (e.g. :class:`airtank.TankResult` for an engine case).
+    elapsed_s : float
+        Run time [s].
+    version : str
+        airtank version that ran it.
+
+    References
+    ----------
+    The case-file format of DESIGN.md (TOML, every quantity a string with its unit) and
+    docs/cli.md (``airtank check``, ``airtank run``).
+
+    Examples
+    --------
+    >>> r = run_case({"kind": "discharge", "model": {"gas": "ideal", "thermal": "isothermal"},
+    ...          "tank": {"volume": "50 L", "p0": "10 bar(a)"},
+    ...          "discharge": {"outlet": "C=1 dm3/(s*bar), b=0.5", "until": "2 bar(a)", "back": "1 bar(a)"}})
+    >>> r.kind, sorted(r.to_dict())[:3]
+    ('discharge', ['airtank_version', 'assumptions', 'case'])
+    """
 
     case: Case
     result: Any
@@ -256,6 +331,41 @@ def parse_case(data: dict[str, Any], *, source: str | None = None, text: str | N
     ``files``: the side files that came with the case (a web request), by name; when given,
     the case's ``log`` / ``csv`` keys must name one of them, no path is opened, ``base_dir`` and
     ``source`` are not looked up on disk.  None (the CLI): they are paths relative to ``base_dir``.
+
+    Parameters
+    ----------
+    data : dict
+        The case's tables.
+    source : str, optional
+        File name for messages (``file:line:``).
+    text : str, optional
+        TOML text, for line numbers in messages.
+    base_dir : pathlib.Path, optional
+        Directory of relative side-file paths.
+    files : dict of str to bytes, optional
+        Side files by name (a web request).
+
+    Returns
+    -------
+    Case
+        The validated case.
+
+    Raises
+    ------
+    InputError
+        With ``param`` the TOML key at fault (``"tank.p0"``).
+
+    References
+    ----------
+    The case-file format of DESIGN.md (TOML, every quantity a string with its unit) and
+    docs/cli.md (``airtank check``, ``airtank run``).
+
+    Examples
+    --------
+    >>> parse_case({"kind": "discharge", "tank": {"volume": "50 L", "p0": "7 bar"}})
+    Traceback (most recent call last):
+    ...
+    airtank.errors.InputError: tank.p0 '7 bar' does not say gauge or absolute: write '7 bar(g)' (gauge) or '7 bar(a)' (absolute)
     """
     if not isinstance(data, dict):
         raise InputError("a case must be a table of keys (a TOML document / JSON object)", param="case")
@@ -350,7 +460,37 @@ class _AreaPlan:
 
 
 def load_case(path: str | Path) -> Case:
-    """Read and validate a TOML case file."""
+    """Read and validate a TOML case file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The ``.toml`` file; side files (logs, CSV) are relative to its directory.
+
+    Returns
+    -------
+    Case
+        The validated case.
+
+    References
+    ----------
+    The case-file format of DESIGN.md (TOML, every quantity a string with its unit) and
+    docs/cli.md (``airtank check``, ``airtank run``).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (d / "tank.toml").write_text('''kind = "discharge"
+    ... [tank]
+    ... volume = "50 L"
+    ... p0 = "10 bar(a)"
+    ... [discharge]
+    ... outlet = "d=3 mm, cd=0.8"
+    ... ''')
+    >>> load_case(d / "tank.toml").kind
+    'discharge'
+    """
     p = Path(path)
     data, text = read_toml(p)
     return parse_case(data, source=str(path), text=text, base_dir=p.resolve().parent)
@@ -364,7 +504,35 @@ def loads_case(text: str, name: str = "case.toml", files: dict[str, bytes] | Non
 
 
 def run_case(case: Case | str | Path | dict[str, Any]) -> CaseResult:
-    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result."""
+    """Run a case (a :class:`Case`, a TOML path or a case dict) and return its result.
+
+    Parameters
+    ----------
+    case : Case or str or pathlib.Path or dict
+        The case, a TOML file, or the case's tables.
+
+    Returns
+    -------
+    CaseResult
+        The area's result with the case and run metadata.
+
+    References
+    ----------
+    The case-file format of DESIGN.md (TOML, every quantity a string with its unit) and
+    docs/cli.md (``airtank check``, ``airtank run``).
+
+    Examples
+    --------
+    An isothermal choked discharge of 50 L from 10 to 2 bar(a) through C = 1 dm³/(s·bar):
+    t = V/(R T C ρ₀)·ln(p₀/p₁), ρ₀ = 1.185 kg/m³ (ISO 6358 reference air):
+
+    >>> import math
+    >>> r = run_case({"kind": "discharge", "model": {"gas": "ideal", "thermal": "isothermal"},
+    ...          "tank": {"volume": "50 L", "p0": "10 bar(a)"},
+    ...          "discharge": {"outlet": "C=1 dm3/(s*bar), b=0.5", "until": "2 bar(a)", "back": "1 bar(a)"}})
+    >>> round(r.to_dict()["result"]["total_time_s"], 1), round(0.05 / (287.05 * 293.15 * 1e-8 * 1.185) * math.log(5), 1)
+    (80.7, 80.7)
+    """
     from .. import __version__
 
     if isinstance(case, str | Path):

@@ -42,7 +42,7 @@ class LocalFit:
     se_dy : numpy.ndarray
         Standard error of ``dy`` [unit/s].
     valid : numpy.ndarray
-        True where the window held enough real samples.
+        True where the window held enough real samples [-].
 
     References
     ----------

@@ -121,7 +121,16 @@ class _M(BaseModel):
 
 
 class SiteIn(_M):
-    """``[site]``: the surroundings."""
+    """``[site]``: the surroundings.
+
+    The help text and range of each key come from the parameter table :mod:`airtank.params`
+    (one definition; DESIGN.md, case files).
+
+    Examples
+    --------
+    >>> SiteIn(atmospheric_pressure="1.01325 bar(a)").atmospheric_pressure
+    '1.01325 bar(a)'
+    """
 
     _PARAMS = {"atmospheric_pressure": "p_atm"}
     atmospheric_pressure: Q | None = Field(default=None, description=_d("p_atm"))
@@ -129,7 +138,17 @@ class SiteIn(_M):
 
 
 class ModelIn(_M):
-    """``[model]``: thermal model and gas backend."""
+    """``[model]``: thermal model and gas backend.
+
+    The help text and range of each key come from the parameter table :mod:`airtank.params`
+    (one definition; DESIGN.md, case files).
+
+    Examples
+    --------
+    >>> m = ModelIn(thermal="isothermal")
+    >>> m.thermal, m.gas, m.points
+    ('isothermal', 'auto', 400)
+    """
 
     _PARAMS = {"n": "n", "gas": "gas", "fluid": "fluid", "h_out": "h_out", "points": "points"}
     thermal: str | None = Field(default=None, description="Thermal model: " + _thermal.describe("engine"),
@@ -157,7 +176,16 @@ class ModelIn(_M):
 
 
 class TankIn(_M):
-    """``[tank]`` (and ``[tank2]`` for a transfer): size and initial state."""
+    """``[tank]`` (and ``[tank2]`` for a transfer): size and initial state.
+
+    The help text and range of each key come from the parameter table :mod:`airtank.params`
+    (one definition; DESIGN.md, case files).
+
+    Examples
+    --------
+    >>> TankIn(volume="50 L", p0="8 bar(g)").p0
+    '8 bar(g)'
+    """
 
     volume: Q | None = Field(default=None, description="e.g. '50 L'")
     vessel: Spec | None = Field(default=None, description="'D=0.3 m, L=0.7 m, wall=5 mm[, orientation=vertical]'")
@@ -166,7 +194,16 @@ class TankIn(_M):
 
 
 class ScenarioIn(_M):
-    """``[discharge]``, ``[charge]``, ``[charge-discharge]`` or ``[transfer]``."""
+    """``[discharge]``, ``[charge]``, ``[charge-discharge]`` or ``[transfer]``.
+
+    The help text and range of each key come from the parameter table :mod:`airtank.params`
+    (one definition; DESIGN.md, case files).
+
+    Examples
+    --------
+    >>> ScenarioIn(outlet="d=3 mm, cd=0.8", until="1 bar(g)").until
+    '1 bar(g)'
+    """
 
     p0: Q | None = Field(default=None, description=_d("p0"))
     T0: Q | None = Field(default=None, description=_d("T0"))
@@ -182,14 +219,34 @@ class ScenarioIn(_M):
 
 
 class StepIn(ScenarioIn):
-    """One ``[[step]]`` of a sequence."""
+    """One ``[[step]]`` of a sequence.
+
+    The help text and range of each key come from the parameter table :mod:`airtank.params`
+    (one definition; DESIGN.md, case files).
+
+    Examples
+    --------
+    >>> StepIn(scenario="discharge", outlet="d=3 mm, cd=0.8", duration="10 s").scenario
+    'discharge'
+    """
 
     scenario: Scenario
     name: Annotated[str, StringConstraints(max_length=80)] | None = None
 
 
 class EngineCaseIn(_M):
-    """A whole engine case file."""
+    """A whole engine case file.
+
+    The help text and range of each key come from the parameter table :mod:`airtank.params`
+    (one definition; DESIGN.md, case files).
+
+    Examples
+    --------
+    >>> c = EngineCaseIn(kind="discharge", tank={"volume": "50 L", "p0": "7 bar(g)"},
+    ...                  discharge={"outlet": "d=3 mm, cd=0.8"})
+    >>> c.kind, c.tank.volume
+    ('discharge', '50 L')
+    """
 
     kind: Literal["discharge", "charge", "charge-discharge", "transfer", "sequence"]
     title: Text | None = None

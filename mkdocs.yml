@@ -29,6 +29,9 @@ markdown_extensions:
   - pymdownx.highlight
   - pymdownx.arithmatex:
       generic: true
+# the docstrings' math (arithmatex writes \( \) and \[ \], MathJax's default delimiters)
+extra_javascript:
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
 plugins:
   - search
   - mkdocs-jupyter:

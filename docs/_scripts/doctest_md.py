@@ -2,7 +2,9 @@
 line) outside fenced code become ``pycon`` code blocks, so that a docstring's free-text
 examples render as code (and their ``[a][b]`` or ``x(y)`` are not read as links); and ``] [``
 or ``][`` outside code, as in units in brackets ``T [K] [kg/s]`` or the CLI's optional
-arguments ``a=1[, b=2]``, is escaped so that it is not read as a reference link."""
+arguments ``a=1[, b=2]``, is escaped so that it is not read as a reference link.  The
+docstrings' reST markup is translated: ``.. math::`` blocks and ``:math:`` roles to
+arithmatex math, ``:func:`x``` (and the other Python roles) to code."""
 
 from __future__ import annotations
 
@@ -12,12 +14,16 @@ from markdown import Extension
 from markdown.preprocessors import Preprocessor
 
 _FENCE = re.compile(r"^\s*(```|~~~)")
+_ROLE = re.compile(r":(?:func|class|mod|meth|attr|data|exc|obj|py:\w+):`~?([^`]+)`")
+_MATH_ROLE = re.compile(r":math:`([^`]+)`")
 _CODE = re.compile(r"(`+)(?:(?!\1).)+?\1")
 # units in brackets, 'T [K] [kg/s]', and optional arguments, 'a=1[, b=2]', are not references
 _NOT_REF = re.compile(r"\]( ?)\[(?=[^\]]*\])")
 
 
 def _unref(line: str) -> str:
+    if ":" in line:  # reST roles of the docstrings: :func:`x` -> `x`, :math:`x` -> $x$
+        line = _MATH_ROLE.sub(lambda m: "$" + m.group(1) + "$", _ROLE.sub(r"`\1`", line))
     if "[" not in line:
         return line
     parts, last = [], 0
@@ -46,6 +52,18 @@ class _Doctests(Preprocessor):
                 i += 1
                 continue
             stripped = line.lstrip()
+            if fence is None and stripped.startswith(".. math::"):
+                # reST display math (the docstrings' Sphinx markup) -> arithmatex $$ ... $$
+                indent = len(line) - len(stripped)
+                body = [stripped[len(".. math::"):].strip()]
+                i += 1
+                while i < len(lines) and (not lines[i].strip() or len(lines[i]) - len(lines[i].lstrip()) > indent):
+                    body.append(lines[i].strip())
+                    i += 1
+                while body and not body[-1]:
+                    body.pop()
+                out += ["", "$$", *[b for b in body if b], "$$", ""]
+                continue
             if fence is None and (stripped.startswith(">>> ") or stripped == ">>>"):
                 indent = len(line) - len(stripped)
                 block = []

@@ -36,7 +36,7 @@ _HEADER = re.compile(r"^\s*([A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)
 _REF = re.compile(r"\beqs?\.|\bequations?\b|\breview\b|§|\bISO\b|\bIEC\b|\bJIS\b|\bCAGI\b|\bDIN\b|\bEN \d|"
                   r"\bReferences\b|REFERENCE\.md|DESIGN\.md|docs/[\w-]+\.md", re.I)
 # a quantity: a float or an array, or Any (in airtank, a number in SI or a string with its unit)
-_NUMERIC = re.compile(r"^\s*(?:float|Any)\s*$|ndarray|ArrayLike|NDArray|\bnp\.|\[float\]")
+_NUMERIC = re.compile(r"^\s*(?:float|Any)\s*$|ndarray|ArrayLike|NDArray|\bnp\.|\b(?:list|Sequence|tuple|Iterable)\[float\]")
 
 
 def _is_quantity(annotation: str, entry: str = "") -> bool:

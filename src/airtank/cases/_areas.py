@@ -18,6 +18,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from airtank._display import Display
+from airtank._extras import require
+
 from ..errors import InputError
 
 __all__ = ["APP_KINDS", "MAX_SWEEP_CASES", "AppPlan", "SweepOutcome", "SweepPlan"]
@@ -76,13 +79,13 @@ class AppPlan:
 
 
 @dataclass
-class SweepOutcome:
+class SweepOutcome(Display):
     sweep: Any
     columns: dict[str, Any]
     rows_in_json: int = 2000
 
     def table(self) -> Any:
-        import pyarrow as pa
+        pa = require("pyarrow", extra="sweep", what="a sweep")
 
         cols = {k: (list(v) if isinstance(v, list) else v) for k, v in self.columns.items()}
         return pa.table(cols)
@@ -114,7 +117,7 @@ class SweepOutcome:
         return out
 
     def to_csv(self, path: str | Path) -> None:
-        import pyarrow.csv as pcsv
+        pcsv = require("pyarrow.csv", extra="sweep", what="a sweep")
 
         pcsv.write_csv(self.table(), str(path))
 
@@ -167,7 +170,7 @@ CLI_KINDS = {"calc": _calc_words(),
 
 
 @dataclass
-class CliResult:
+class CliResult(Display):
     """Results of the commands of a ``calc`` or ``fit`` case (what their ``--json`` prints)."""
 
     kind: str

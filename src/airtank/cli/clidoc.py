@@ -68,6 +68,7 @@ EXAMPLES: dict[str, str] = {
     "air-power": "airtank air-power --flow '1 m3/min' --pressure '6 bar(g)' --form review",
     "inlet-savings": "airtank inlet-savings --power '90 kW' --t-old '35 degC' --t-new '25 degC' --hours '6000 h'",
     "humidity": "airtank humidity --flow '10 m3/min FAD' --pressure '7 bar(g)' --rh 0.7 --t-receiver '35 degC' --dryer refrigerated",
+    "examples copy": "airtank examples copy ex demo.toml case-fit-flow.toml",
 }
 #: examples that are shown but not run (they do not return)
 NOT_RUN = {"serve"}

@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint typecheck venv clean bench dist
+.PHONY: demo test lint typecheck venv clean bench dist docs
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -36,3 +36,4 @@ dist: $(STAMP)
 
 clean:
 	rm -rf $(VENV) demo-out build dist *.egg-info src/*.egg-info
+docs: $(STAMP) ; $(BIN)/mkdocs build --strict  # the documentation site into site/ (mkdocs.yml)

@@ -9,8 +9,10 @@ runs through the case API (``/api/case/check``, ``/api/case/run``): no physics h
 
 >>> form = form_from_case({"title": "t", "receiver": {"volume": "2 m3"},
 ...                        "compressor": [{"name": "A", "fad": "6.5 m3/min FAD"}]})
->>> [(s["title"], [f["key"] for f in s["fields"]]) for s in form]
+>>> [(s["title"], [f["key"] for f in s["fields"] if not f.get("optional")]) for s in form]
 [('general', ['title']), ('receiver', ['receiver.volume']), ('compressor 1', ['compressor[0].name', 'compressor[0].fad'])]
+>>> form[1]["fields"][0]["label"], form[1]["fields"][0]["help"]
+('Volume', "Receiver volume, e.g. '2 m3' or '500 L'.")
 >>> fields = [{"path": f["path"], "type": f["type"], "value": f["value"]} for s in form for f in s["fields"]]
 >>> assemble(fields) == {"title": "t", "receiver": {"volume": "2 m3"},
 ...                      "compressor": [{"name": "A", "fad": "6.5 m3/min FAD"}]}
@@ -137,8 +139,9 @@ def _key(path: list[Any]) -> str:
     return format_key(path)
 
 
-def _field(path: list[Any], v: Any, label: str) -> dict[str, Any]:
+def _field(path: list[Any], v: Any, label: str, kind: str | None = None) -> dict[str, Any]:
     from ..cases._toml import case_to_toml
+    from ._labels import describe
 
     val: str | bool
     if isinstance(v, bool):
@@ -155,13 +158,50 @@ def _field(path: list[Any], v: Any, label: str) -> dict[str, Any]:
             val = "[\n" + "".join("  " + case_to_toml({"x": x})[len("x = "):].strip() + ",\n" for x in v) + "]"
     else:  # anything deeper: the TOML text of this key
         typ, val = "toml", case_to_toml({str(path[-1]): v}).strip()
-    return {"key": _key(path), "path": path, "label": label, "type": typ, "value": val}
+    out = {"key": _key(path), "path": path, "label": label, "type": typ, "value": val}
+    d = describe(kind, path)
+    if typ != "toml":
+        out["label"] = d["label"]
+    out["help"] = d["help"]
+    if typ == "str" and d["choices"]:  # a dropdown; a value the schema does not list stays one
+        out["choices"] = list(d["choices"]) + ([val] if val and val not in d["choices"] else [])
+    return out
 
 
-def form_from_case(data: dict[str, Any]) -> list[dict[str, Any]]:
+def _absent(kind: str | None, path: list[Any], present: set[str]) -> list[dict[str, Any]]:
+    """Empty fields for the schema's keys of a table the case leaves out (the defaults apply
+    while they stay empty: :func:`assemble` drops empty values)."""
+    from ._labels import schema_keys
+
+    if not kind:
+        return []
+    prefix = ".".join(str(p) for p in path if not isinstance(p, int))
+    prefix = prefix + "." if prefix else ""
+    out = []
+    for key, info in schema_keys(kind).items():
+        if not key.startswith(prefix):
+            continue
+        name = key[len(prefix):]
+        if "." in name or name in present or (not prefix and kind in ("brake", "recovery", "caes")):
+            continue
+        typ = info.get("type", "str")
+        f = _field([*path, name], "", name, kind)
+        f["type"] = "bool?" if typ == "bool" else typ
+        f["optional"] = True
+        if typ == "bool":
+            f["choices"] = ["", "true", "false"]
+        out.append(f)
+    return out
+
+
+def form_from_case(data: dict[str, Any], kind: str | None = None) -> list[dict[str, Any]]:
     """The sections of the form of a case dict: ``[{title, key, group?, fields: [{key, path, label,
-    type, value}]}]``; ``type`` is str/int/float/bool, ``array`` (a TOML array literal) or
-    ``toml`` (a TOML fragment for a part too deep for fields)."""
+    help, choices?, optional?, type, value}]}]``; ``type`` is str/int/float/bool, ``bool?`` (empty,
+    true or false), ``array`` (a TOML array literal) or ``toml`` (a TOML fragment for a part too
+    deep for fields).  Labels, help (with units) and choices come from the case schema of
+    ``kind`` (default: the case's own) through :mod:`airtank.web._labels`; the schema's keys the
+    case leaves out of its tables are empty ``optional`` fields."""
+    kind = kind or case_kind(data)
     sections: list[dict[str, Any]] = []
     top: dict[str, Any] = {"title": "general", "key": "", "fields": []}  # the keys outside any table
     sections.append(top)
@@ -172,7 +212,8 @@ def form_from_case(data: dict[str, Any]) -> list[dict[str, Any]]:
             if isinstance(v, dict) or (isinstance(v, list) and v and all(isinstance(x, dict) for x in v)):
                 subs.append((k, v))
             else:
-                sec["fields"].append(_field([*path, k], v, k))
+                sec["fields"].append(_field([*path, k], v, k, kind))
+        sec["fields"].extend(_absent(kind, path, set(tbl)))
         for k, v in subs:
             p = [*path, k]
             if isinstance(v, dict):
@@ -185,9 +226,10 @@ def form_from_case(data: dict[str, Any]) -> list[dict[str, Any]]:
                                          "group_path": p, "fields": []}
                     sections.append(g)
                     for k2, v2 in it.items():
-                        g["fields"].append(_field([*p, i, k2], v2, k2))
+                        g["fields"].append(_field([*p, i, k2], v2, k2, kind))
+                    g["fields"].extend(_absent(kind, [*p, i], set(it)))
             else:
-                sec["fields"].append(_field(p, v, f"{k} (TOML)"))
+                sec["fields"].append(_field(p, v, f"{k} (TOML)", kind))
 
     table(data, [], top)
     if not top["fields"]:
@@ -197,6 +239,10 @@ def form_from_case(data: dict[str, Any]) -> list[dict[str, Any]]:
 
 def _convert(f: dict[str, Any], key: str) -> Any:
     typ, v = f.get("type", "str"), f.get("value")
+    if typ == "bool?":  # an optional flag: empty = not given
+        if v is None or str(v).strip() == "":
+            return None
+        typ = "bool"
     if typ == "bool":
         if isinstance(v, bool):
             return v

@@ -245,7 +245,7 @@ class FormField(BaseModel):
     model_config = ConfigDict(extra="ignore")
     path: list[Annotated[str, Field(max_length=100)] | Annotated[int, Field(ge=0, le=999)]] = Field(
         ..., min_length=1, max_length=12)
-    type: Literal["str", "int", "float", "bool", "array", "toml"] = "str"
+    type: Literal["str", "int", "float", "bool", "bool?", "array", "toml"] = "str"
     value: Annotated[str, Field(max_length=MAX_BODY)] | bool | None = None
 
 
@@ -584,7 +584,7 @@ def create_app(port: int | None = None, *, workers: int | None = None, timeout_s
                 "kind", f"no workflow {kind!r}: one of {', '.join(WORKFLOW_KINDS)}")]})
         name, text = example_text(kind, example)
         return {"kind": kind, "title": TITLES[kind], "examples": examples_for(kind), "example": name,
-                "toml": text, "form": form_from_case(_toml_data(text, name))}
+                "toml": text, "form": form_from_case(_toml_data(text, name), kind)}
 
     @app.post("/api/workflow/form", summary="Read a TOML case file into a workflow form (the page's 'load')",
               responses={422: _ERR_422, 413: _ERR_413})

@@ -21,7 +21,7 @@
   function idOf(key) { return "w-" + key.replace(/[^A-Za-z0-9_-]+/g, "-"); }
 
   function fieldEl(f, sub) {
-    const wide = f.type === "toml" || ((f.type === "array" || f.type === "str") && String(f.value).length > 40);
+    const wide = f.type === "toml" || ((f.type === "array" || f.type === "str") && String(f.value).length > 40 && !f.choices);
     const d = el("div", { "class": "field" + (wide ? " wide" : "") });
     const id = idOf(f.key);
     let input;
@@ -33,34 +33,65 @@
       d.appendChild(lab);
     } else {
       d.appendChild(el("label", { "for": id }, f.label));
-      const lines = String(f.value).split("\n").length;
-      input = f.type === "toml" || lines > 1 ? el("textarea", { id: id, rows: String(Math.min(Math.max(lines, 3), 16)) })
-                                             : el("input", { id: id });
-      input.value = f.value;
+      if (f.choices) {  // an enumeration of the schema: a dropdown (empty = the default)
+        input = el("select", { id: id });
+        const opts = f.optional && f.choices.indexOf("") < 0 ? [""].concat(f.choices) : f.choices;
+        opts.forEach(function (c) { input.appendChild(el("option", { value: c }, c === "" ? "(default)" : c)); });
+        input.value = f.value;
+      } else {
+        const lines = String(f.value).split("\n").length;
+        input = f.type === "toml" || lines > 1 ? el("textarea", { id: id, rows: String(Math.min(Math.max(lines, 3), 16)) })
+                                               : el("input", { id: id });
+        input.value = f.value;
+      }
       d.appendChild(input);
     }
     input.dataset.type = f.type;
     input.dataset.key = f.key;
+    if (f.help) {
+      const h = el("div", { "class": "help", id: id + "-help" }, f.help);
+      input.setAttribute("aria-describedby", id + "-help");
+      d.appendChild(h);
+    }
     if (sub !== undefined) input.dataset.sub = sub; else input.dataset.path = JSON.stringify(f.path);
     const err = el("div", { "class": "error" }); err.dataset.error = f.key;
     d.appendChild(err);
     return d;
   }
 
+  // one folding section a TOML table: the keys the case gives, then the schema's other keys
+  // folded under "more keys" (empty: the defaults apply)
+  function sectionEl(s, sub) {
+    const fs = el("fieldset", { "class": "section" });
+    const det = el("details", { open: "" });
+    det.appendChild(el("summary", {}, s.title));
+    const grid = el("div", { "class": "grid" });
+    const given = s.fields.filter(function (f) { return !f.optional; });
+    const more = s.fields.filter(function (f) { return f.optional; });
+    given.forEach(function (f) { grid.appendChild(fieldEl(f, sub ? f.path[f.path.length - 1] : undefined)); });
+    det.appendChild(grid);
+    if (more.length) {
+      const m = el("details", { "class": "more" });
+      m.appendChild(el("summary", {}, "more keys (" + more.length + ", empty: the defaults apply)"));
+      const g2 = el("div", { "class": "grid" });
+      more.forEach(function (f) { g2.appendChild(fieldEl(f, sub ? f.path[f.path.length - 1] : undefined)); });
+      m.appendChild(g2);
+      det.appendChild(m);
+    }
+    fs.appendChild(det);
+    return fs;
+  }
+
   function render(sections) {
     box.innerHTML = "";
     sections.forEach(function (s, i) {
-      const fs = el("fieldset", {});
-      fs.appendChild(el("legend", {}, s.title));
+      const fs = sectionEl(s, !!s.group);
       if (s.group) {
         fs.dataset.group = s.group;
         fs.dataset.groupPath = JSON.stringify(s.group_path);
-        s.fields.forEach(function (f) { fs.appendChild(fieldEl(f, f.path[f.path.length - 1])); });
         const rm = el("button", { type: "button", "class": "remove" }, "remove");
         rm.addEventListener("click", function () { fs.remove(); renumber(); changed(); });
-        fs.appendChild(rm);
-      } else {
-        s.fields.forEach(function (f) { fs.appendChild(fieldEl(f)); });
+        fs.querySelector("details").appendChild(rm);
       }
       box.appendChild(fs);
       const next = sections[i + 1];
@@ -82,7 +113,7 @@
     const seen = {};
     box.querySelectorAll("fieldset[data-group]").forEach(function (g) {
       const n = seen[g.dataset.group] = (seen[g.dataset.group] || 0) + 1;
-      g.querySelector("legend").textContent = g.dataset.group + " " + n;
+      g.querySelector("summary").textContent = g.dataset.group + " " + n;
       g.querySelectorAll("[data-sub]").forEach(function (inp) {
         const key = g.dataset.group + "[" + (n - 1) + "]." + inp.dataset.sub;
         inp.dataset.key = key;
@@ -90,6 +121,8 @@
         const fd = inp.closest(".field");
         const lab = fd.querySelector("label");
         if (lab && lab.htmlFor !== undefined) lab.htmlFor = inp.id;
+        const h = fd.querySelector(".help");
+        if (h) { h.id = inp.id + "-help"; inp.setAttribute("aria-describedby", h.id); }
         fd.querySelector("[data-error]").dataset.error = key;
       });
     });

@@ -122,6 +122,25 @@ def test_system_form_in_the_browser(tmp_path):
         pg.locator("fieldset[data-group=compressor]").last.locator(".remove").click()
         pg.wait_for_function("() => document.getElementById('status').textContent.startsWith('valid')",
                              timeout=20000)
+        # the demand schedule is a table with a live plot; the form still sends it as TOML
+        rows = pg.locator("#w-demand-0-schedule").locator("xpath=..").locator("tr[data-row]")
+        n_rows = rows.count()
+        assert n_rows > 3 and pg.is_hidden("#w-demand-0-schedule")
+        assert pg.locator(".table-editor th").first.text_content() == "start time"
+        curve = pg.get_attribute(".table-editor svg path.curve", "d")
+        assert curve.startswith("M ") and curve.count(" H ") >= n_rows
+        cell = rows.nth(1).locator("input").nth(1)
+        cell.fill("9.5 m3/min FAD")
+        assert '"9.5 m3/min FAD"' in pg.input_value("#w-demand-0-schedule")
+        assert pg.get_attribute(".table-editor svg path.curve", "d") != curve      # the plot follows
+        rows.nth(0).locator("button.row-add").click()
+        assert rows.count() == n_rows + 1
+        rows.nth(1).locator("button.row-remove").click()
+        cell.fill("7.5 m3/min FAD")
+        case = tomllib.loads((ROOT / "examples" / "system-plant.toml").read_text())
+        assert tomllib.loads("x = " + pg.input_value("#w-demand-0-schedule"))["x"] == case["demand"][0]["schedule"]
+        pg.wait_for_function("() => document.getElementById('status').textContent.startsWith('valid')",
+                             timeout=20000)
         pg.screenshot(path=str(shot), full_page=True)
         assert shot.stat().st_size > 10000
         assert not errors, errors

@@ -48,6 +48,7 @@
     }
     input.dataset.type = f.type;
     input.dataset.key = f.key;
+    if (f.help) input.dataset.help = f.help;
     if (f.help) {
       const h = el("div", { "class": "help", id: id + "-help" }, f.help);
       input.setAttribute("aria-describedby", id + "-help");
@@ -56,7 +57,127 @@
     if (sub !== undefined) input.dataset.sub = sub; else input.dataset.path = JSON.stringify(f.path);
     const err = el("div", { "class": "error" }); err.dataset.error = f.key;
     d.appendChild(err);
+    if (f.type === "array") tableEditor(d, input, f);
     return d;
+  }
+
+  // ---- a table of [x, y] rows (demand schedule, power curve, drive cycle) with a live plot
+  const SVG = "http://www.w3.org/2000/svg";
+  function rowsOf(text) {  // the TOML array as written by the server: strings in double quotes
+    try {
+      const v = JSON.parse(String(text).replace(/,\s*\]/g, "]"));
+      if (Array.isArray(v) && v.length && v.every(function (r) {
+        return Array.isArray(r) && r.length === 2 && r.every(function (c) { return typeof c === "string"; });
+      })) return v;
+    } catch (e) { /* not a table of two columns: the text stays */ }
+    return null;
+  }
+  function columnsOf(help) {  // "rows of [flow, power]" / "Steps of [start time, flow]" in the help
+    const m = /\[([^\[\]"]+?),\s*([^\[\]"]+?)\]/.exec(help || "");
+    return m ? [m[1].trim(), m[2].trim()] : ["x", "y"];
+  }
+  function split(q) {  // "6 h" -> [6, "h"]; null if not a number with a unit
+    const m = /^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$/.exec(q);
+    return m ? [parseFloat(m[1]), m[2]] : null;
+  }
+  function tableEditor(d, input, f) {
+    const rows = rowsOf(f.value);
+    if (!rows) return;
+    d.classList.add("wide", "table-field");
+    input.hidden = true;                       // the TOML text is still what the form sends
+    const cols = columnsOf(f.help);
+    const wrap = el("div", { "class": "table-editor" });
+    const tbl = el("table", { "class": "rows" });
+    const head = el("tr", {});
+    cols.concat([""]).forEach(function (c) { head.appendChild(el("th", {}, c)); });
+    tbl.appendChild(head);
+    const plot = document.createElementNS(SVG, "svg");
+    plot.setAttribute("class", "mini-plot");
+    plot.setAttribute("viewBox", "0 0 420 220");
+    const note = el("div", { "class": "help" });
+    const step = /schedule/.test(f.key);       // a schedule holds each value until the next start
+    function values() {
+      return Array.from(tbl.querySelectorAll("tr[data-row]")).map(function (tr) {
+        return Array.from(tr.querySelectorAll("input")).map(function (i) { return i.value; });
+      });
+    }
+    function sync() {
+      const v = values();
+      input.value = "[\n" + v.map(function (r) { return "  " + JSON.stringify(r) + ",\n"; }).join("") + "]";
+      draw(v);
+      input.dispatchEvent(new Event("input", { bubbles: true }));
+    }
+    function addRow(r, after) {
+      const tr = el("tr", {}); tr.dataset.row = "";
+      r.forEach(function (c, j) {
+        const td = el("td", {});
+        const i = el("input", { "aria-label": cols[j] });
+        i.value = c;
+        i.addEventListener("input", function (ev) { ev.stopPropagation(); sync(); });
+        td.appendChild(i); tr.appendChild(td);
+      });
+      const td = el("td", {});
+      const plus = el("button", { type: "button", "class": "row-add", title: "add a row below" }, "+");
+      plus.addEventListener("click", function () { addRow(r.slice(), tr); sync(); });
+      const minus = el("button", { type: "button", "class": "row-remove", title: "remove this row" }, "−");
+      minus.addEventListener("click", function () { if (tbl.querySelectorAll("tr[data-row]").length > 1) { tr.remove(); sync(); } });
+      td.appendChild(plus); td.appendChild(minus); tr.appendChild(td);
+      if (after) after.after(tr); else tbl.appendChild(tr);
+    }
+    function draw(v) {
+      while (plot.firstChild) plot.removeChild(plot.firstChild);
+      const pts = v.map(function (r) { return [split(r[0]), split(r[1])]; });
+      const ok = pts.every(function (p) { return p[0] && p[1]; });
+      const ux = ok ? pts[0][0][1] : "", uy = ok ? pts[0][1][1] : "";
+      if (!ok || !pts.every(function (p) { return p[0][1] === ux && p[1][1] === uy; })) {
+        note.textContent = "not plotted: every row needs a number with the same unit in each column";
+        return;
+      }
+      note.textContent = "";
+      const xs = pts.map(function (p) { return p[0][0]; }), ys = pts.map(function (p) { return p[1][0]; });
+      let x0 = Math.min.apply(null, xs), x1 = Math.max.apply(null, xs);
+      const y0 = Math.min(0, Math.min.apply(null, ys)), y1 = Math.max.apply(null, ys) || 1;
+      if (step && period()) { const p = split(period()); if (p && p[1] === ux && p[0] > x1) x1 = p[0]; }
+      if (x1 === x0) x1 = x0 + 1;
+      const L = 50, R = 410, T = 26, B = 185;
+      const X = function (x) { return L + (x - x0) / (x1 - x0) * (R - L); };
+      const Y = function (y) { return B - (y - y0) / ((y1 - y0) || 1) * (B - T); };
+      function line(a, b, c, e, cls) {
+        const l = document.createElementNS(SVG, "line");
+        [["x1", a], ["y1", b], ["x2", c], ["y2", e]].forEach(function (k) { l.setAttribute(k[0], String(k[1])); });
+        l.setAttribute("class", cls); plot.appendChild(l);
+      }
+      function text(x, y, t, anchor) {
+        const e = document.createElementNS(SVG, "text");
+        e.setAttribute("x", String(x)); e.setAttribute("y", String(y)); e.setAttribute("text-anchor", anchor);
+        e.setAttribute("class", "tick"); e.textContent = t; plot.appendChild(e);
+      }
+      line(L, B, R, B, "axis"); line(L, B, L, T, "axis");
+      text(L, B + 14, String(x0), "middle"); text(R, B + 14, String(x1), "middle");
+      text((L + R) / 2, B + 30, cols[0] + " [" + ux + "]", "middle");
+      text(L - 4, B, String(y0), "end"); text(L - 4, T + 4, String(y1), "end");
+      text(L - 4, 12, cols[1] + " [" + uy + "]", "start");
+      const order = xs.map(function (x, i) { return i; }).sort(function (a, b) { return xs[a] - xs[b]; });
+      let dpath = "";
+      order.forEach(function (i, k) {
+        dpath += (k ? (step ? " H " + X(xs[i]) + " V " : " L " + X(xs[i]) + " ") : "M " + X(xs[i]) + " ") + Y(ys[i]);
+      });
+      if (step) dpath += " H " + X(x1);
+      const p = document.createElementNS(SVG, "path");
+      p.setAttribute("d", dpath); p.setAttribute("class", "curve"); plot.appendChild(p);
+    }
+    function period() {  // the schedule's period next to it (same table), for the last step
+      const fs = d.closest("fieldset");
+      const pin = fs && Array.from(fs.querySelectorAll("[data-key]")).find(function (i) { return /\.period$|^period$/.test(i.dataset.key); });
+      return pin ? pin.value : "";
+    }
+    rows.forEach(function (r) { addRow(r); });
+    wrap.appendChild(tbl);
+    const side = el("div", { "class": "plot-side" });
+    side.appendChild(plot); side.appendChild(note);
+    wrap.appendChild(side);
+    d.insertBefore(wrap, input);
+    draw(rows);
   }
 
   // one folding section a TOML table: the keys the case gives, then the schema's other keys
@@ -133,6 +254,11 @@
     const last = gs[gs.length - 1];
     const copy = last.cloneNode(true);
     copy.querySelector(".remove").addEventListener("click", function () { copy.remove(); renumber(); changed(); });
+    copy.querySelectorAll(".table-field").forEach(function (fd) {  // a clone has no listeners: rebuild its tables
+      fd.querySelector(".table-editor").remove();
+      const inp = fd.querySelector("[data-type=array]");
+      tableEditor(fd, inp, { value: inp.value, help: inp.dataset.help, key: inp.dataset.key });
+    });
     box.insertBefore(copy, before);
     renumber();
     changed();

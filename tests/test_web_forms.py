@@ -90,13 +90,39 @@ def test_optional_fields_once_filled_go_into_the_case():
 browser = pytest.mark.skipif(not Path(CHROMIUM).exists(), reason=f"{CHROMIUM} is not installed")
 
 
-@browser
-@pytest.mark.browser
-def test_system_form_in_the_browser(tmp_path):
+@pytest.fixture(scope="module")
+def served():
     from airtank.web._testing import chromium, serve
 
-    shot = Path(os.environ.get("AIRTANK_SCREENSHOTS", tmp_path)) / "workflow-system-form.png"
     with serve() as url, chromium() as b:
+        yield url, b
+
+
+@browser
+@pytest.mark.browser
+@pytest.mark.parametrize("kind", [k for k in WORKFLOW_KINDS if k != "system"])
+def test_every_workflow_form_shows_labels_and_checks(served, kind, tmp_path):
+    url, b = served
+    shot = Path(os.environ.get("AIRTANK_SCREENSHOTS", tmp_path)) / f"workflow-{kind}-form.png"
+    pg = b.new_page(viewport={"width": 1280, "height": 900})
+    errors: list[str] = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(url + f"/workflow/{kind}")
+    pg.wait_for_function("() => document.getElementById('status').textContent.startsWith('valid')", timeout=20000)
+    labels = pg.locator("#sections .field > label").all_text_contents()
+    assert labels and not [t for t in labels if "_" in t and "(TOML)" not in t]
+    assert pg.locator("#sections .field .help").count() >= len(labels) - 2
+    pg.screenshot(path=str(shot), full_page=True)
+    assert not errors, errors
+    pg.close()
+
+
+@browser
+@pytest.mark.browser
+def test_system_form_in_the_browser(served, tmp_path):
+    url, b = served
+    shot = Path(os.environ.get("AIRTANK_SCREENSHOTS", tmp_path)) / "workflow-system-form.png"
+    if True:
         pg = b.new_page(viewport={"width": 1280, "height": 900})
         errors: list[str] = []
         pg.on("pageerror", lambda e: errors.append(str(e)))

@@ -205,7 +205,16 @@ _GENERIC = {"kind": "Kind of the case.", "title": "Title of the case (report hea
             "description": "Description of the case (in the report).",
             "scenario": "What the engine runs: discharge, charge, charge-discharge or transfer.",
             "step.scenario": "What this step runs: discharge, charge, charge-discharge or transfer.",
-            "step.name": "Name of the step.", "name": "Name of the run."}
+            "step.name": "Name of the step.", "name": "Name of the run.",
+            "sweep.vary": "Grid axes 'name=lo..hi UNIT:n[:log]', e.g. [\"volume=20..200 L:4:log\", "
+                          "\"outlet.d=2..5 mm:3\"] (the first varies slowest).",
+            "sweep.dist": "Sampled parameters 'name=normal(mean, sd) UNIT' | uniform(lo, hi) | "
+                          "triangular(lo, mode, hi), e.g. [\"outlet.b=uniform(0.25, 0.35)\"].",
+            "sweep.sample": "How many parameter sets are drawn: 'monte-carlo:N' or 'lhs:N'.",
+            "sweep.seed": "Seed of the random draws (a whole number: the same seed, the same sample)."}
+#: keys every case kind may have at its top
+_TOP = {"kind": "Kind of the case (which workflow runs it).", "title": "Title of the case (report heading).",
+        "description": "Description of the case (in the report)."}
 
 
 def _models() -> dict[str, Any]:
@@ -375,6 +384,28 @@ def _app_docs(kind: str) -> dict[str, tuple[str | None, list[str] | None]]:
     return out
 
 
+def _sub_keys(text: str) -> dict[str, str]:
+    """The keys of a sub-table written in a parameter's text as ``{name, reservoir [m³ or '30 L'],
+    chambers ('4 x 1.2 L'...), ...}`` or ``{delivery: [[pressure, flow], ...]}``: key -> its text."""
+    out: dict[str, str] = {}
+    for body in re.findall(r"\{((?:[^{}]|\{[^{}]*\})*)\}", text):
+        depth, item, items = 0, "", []
+        for ch in body:
+            if ch == "," and depth == 0:
+                items.append(item)
+                item = ""
+                continue
+            depth += 1 if ch in "([{" else -1 if ch in ")]}" else 0
+            item += ch
+        items.append(item)
+        for it in items:
+            m = re.match(r"\s*(\w+)\s*:?\s*(.*)$", it, re.S)
+            if m:
+                name, rest = m.group(1), " ".join(m.group(2).split())
+                out.setdefault(name, humanise(name) + (": " + rest if rest else ""))
+    return out
+
+
 def _table_key(path: list[Any]) -> str:
     """``["compressor", 0, "fad"]`` -> ``"compressor.fad"`` (indexes dropped)."""
     return ".".join(str(p) for p in path if not isinstance(p, int))
@@ -386,5 +417,11 @@ def describe(kind: str | None, path: list[Any]) -> dict[str, Any]:
     key = _table_key(path)
     name = str(next((p for p in reversed(path) if not isinstance(p, int)), ""))
     info = schema_keys(kind).get(key, {}) if kind else {}
-    hlp = HELP.get((kind or "", key)) or info.get("help") or (_GENERIC.get(key) if info else None)
+    hlp = (HELP.get((kind or "", key)) or info.get("help") or (_GENERIC.get(key) if info else None)
+           or _TOP.get(key) or (_GENERIC.get(key) if key.startswith("sweep.") else None))
+    if hlp is None and kind in ("brake", "recovery", "caes"):
+        if key.startswith("reference."):
+            hlp = "A note on where the example's values come from (the run does not read it)."
+        elif key.count(".") == 2:  # a key of a sub-table documented in its parameter's text
+            hlp = _sub_keys(schema_keys(kind).get(key.rsplit(".", 1)[0], {}).get("help") or "").get(name)
     return {"label": humanise(name), "help": hlp, "choices": info.get("choices")}

@@ -400,6 +400,7 @@
     caseName = data.example;
     render(data.form);
     statusEl.textContent = "example " + data.example;
+    check();
   }
   exSel.addEventListener("change", function () { loadExample(exSel.value); });
   loadExample(null);

@@ -48,6 +48,7 @@ def test_enumerations_are_the_schema_literals():
     from airtank.sim import thermal
 
     assert describe("sweep", ["thermal"])["choices"] == list(thermal.names("engine"))
+    assert describe("vehicle", ["tank", "thermal"])["choices"] == list(thermal.names("vehicle"))
     assert describe("recovery", ["recovery", "mode"])["choices"] == ["retract", "booster", "collect"]
     assert describe("caes", ["caes", "plant"])["choices"] == ["tank", "cavern"]
 

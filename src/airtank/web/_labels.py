@@ -200,6 +200,8 @@ HELP.update({(_V, f"motor.correction.{k}"): f"{k.capitalize()} of the row." for 
 
 #: keys of a case parsed by a shared parameter of :data:`airtank.params.TABLE` (its choices)
 _SHARED = {"vehicle": {"tank.gas": "gas"}}
+#: keys naming a thermal model of the registry (:mod:`airtank.sim.thermal`), with its context
+_THERMAL = {"vehicle": {"tank.thermal": "vehicle"}}
 
 _GENERIC = {"kind": "Kind of the case.", "title": "Title of the case (report heading).",
             "description": "Description of the case (in the report).",
@@ -307,6 +309,10 @@ def schema_keys(kind: str) -> dict[str, dict[str, Any]]:
         walk(models[kind], "")
         for key, name in _SHARED.get(kind, {}).items():  # keys parsed by a shared parameter
             out[key]["choices"] = list(dict.fromkeys(params.TABLE[name].choices.values()))
+        from ..sim import thermal
+
+        for key, context in _THERMAL.get(kind, {}).items():
+            out[key]["choices"] = list(thermal.names(context))
         if kind == "sweep":  # a sweep case writes the engine's keys flat, next to [sweep]
             for k, v in list(out.items()):
                 out.setdefault(k.rsplit(".", 1)[-1], v)

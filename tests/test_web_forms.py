@@ -171,3 +171,16 @@ def test_system_form_in_the_browser(served, tmp_path):
         pg.screenshot(path=str(shot), full_page=True)
         assert shot.stat().st_size > 10000
         assert not errors, errors
+
+
+def test_sweep_form_offers_only_the_keys_of_its_scenario():
+    from airtank.sweep.spec import SWEEP_KEYS
+    from airtank.web._labels import sweep_scenario_keys
+
+    _, text = example_text("sweep", None)
+    data = tomllib.loads(text)
+    form = form_from_case(data, "sweep")
+    allowed = set(sweep_scenario_keys(data["scenario"])) | {"scenario"} | {f"sweep.{k}" for k in SWEEP_KEYS}
+    keys = [f["key"] for s in form for f in s["fields"]]
+    assert set(keys) <= allowed and "back" in keys and "supply" not in keys   # discharge: no supply
+    assert describe("sweep", ["n"])["help"].startswith("Polytropic index")    # params.TABLE's text

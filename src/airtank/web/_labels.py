@@ -224,7 +224,7 @@ def _models() -> dict[str, Any]:
     from ..system.case import CaseIn as SystemIn
     from ..vehicle.case import CaseIn as VehicleIn
 
-    return {"system": SystemIn, "vehicle": VehicleIn, "sweep": EngineCaseIn}
+    return {"system": SystemIn, "vehicle": VehicleIn, "engine": EngineCaseIn}
 
 
 def _model_of(ann: Any) -> Any:
@@ -249,6 +249,55 @@ def _literal(ann: Any) -> list[str] | None:
             if lit:
                 return lit
     return None
+
+
+_SECOND = {"p0_2": "p0", "T0_2": "T0", "volume_2": "volume", "vessel_2": "vessel"}
+
+
+def sweep_scenario_keys(scenario: Any) -> list[str] | None:
+    """The keys a sweep case of ``scenario`` may write next to ``[sweep]``: the parameters of the
+    engine function it runs (:func:`airtank.sweep.spec` refuses others); None if unknown."""
+    import inspect
+
+    from ..sim import api
+    from ..sweep.spec import SCENARIOS
+
+    fn = SCENARIOS.get(str(scenario).strip().lower())
+    if fn is None:
+        return None
+    return [k for k in inspect.signature(getattr(api, fn)).parameters if k != "points"]
+
+
+def _sweep_keys() -> dict[str, dict[str, Any]]:
+    """A sweep case: ``scenario``, the engine function's keyword parameters, ``[sweep]``."""
+    import inspect
+
+    from .. import params
+    from ..sim import api, thermal
+    from ..sweep.spec import SCENARIOS, SWEEP_KEYS
+
+    engine = schema_keys("engine")
+    flat = {k.rsplit(".", 1)[-1]: v for k, v in engine.items() if v.get("help")}
+    out: dict[str, dict[str, Any]] = {"scenario": {"help": _GENERIC["scenario"], "choices": list(SCENARIOS),
+                                                   "type": "str"}}
+    for fn in dict.fromkeys(SCENARIOS.values()):
+        for name, prm in inspect.signature(getattr(api, fn)).parameters.items():
+            if name == "points" or name in out:
+                continue
+            base = _SECOND.get(name, name)
+            p = params.TABLE.get(base)
+            hlp = p.help if p else (flat.get(base) or {}).get("help")
+            if hlp and name in _SECOND:
+                hlp = "Second tank: " + hlp[:1].lower() + hlp[1:]
+            choices = list(thermal.names("engine")) if base == "thermal" else (
+                list(dict.fromkeys(p.choices.values())) if p and p.choices else None)
+            kinds = {"number": "float", "integer": "int"}
+            typ = kinds.get(p.kind, "str") if p else "bool" if isinstance(prm.default, bool) else "str"
+            out[name] = {"help": hlp, "choices": choices, "type": typ}
+    for k in SWEEP_KEYS:
+        out[f"sweep.{k}"] = {"help": _GENERIC[f"sweep.{k}"], "choices": None,
+                             "type": "array" if k in ("vary", "dist") else "int" if k == "seed" else "str"}
+    return out
 
 
 def _type(ann: Any) -> str:
@@ -294,6 +343,8 @@ def schema_keys(kind: str) -> dict[str, dict[str, Any]]:
 
     out: dict[str, dict[str, Any]] = {}
     models = _models()
+    if kind == "sweep":
+        return _sweep_keys()
     if kind in models:
         def walk(model: Any, prefix: str) -> None:
             for name, f in model.model_fields.items():
@@ -313,12 +364,6 @@ def schema_keys(kind: str) -> dict[str, dict[str, Any]]:
 
         for key, context in _THERMAL.get(kind, {}).items():
             out[key]["choices"] = list(thermal.names(context))
-        if kind == "sweep":  # a sweep case writes the engine's keys flat, next to [sweep]
-            for k, v in list(out.items()):
-                out.setdefault(k.rsplit(".", 1)[-1], v)
-            for name, p in params.TABLE.items():
-                if name in out and not out[name]["help"]:
-                    out[name]["help"] = p.help
     elif kind in ("brake", "recovery", "caes"):
         for key, (hlp, choices) in _app_docs(kind).items():
             out[f"{kind}.{key}"] = {"help": hlp, "choices": choices, "type": _app_type(kind, key)}
@@ -423,8 +468,7 @@ def describe(kind: str | None, path: list[Any]) -> dict[str, Any]:
     key = _table_key(path)
     name = str(next((p for p in reversed(path) if not isinstance(p, int)), ""))
     info = schema_keys(kind).get(key, {}) if kind else {}
-    hlp = (HELP.get((kind or "", key)) or info.get("help") or (_GENERIC.get(key) if info else None)
-           or _TOP.get(key) or (_GENERIC.get(key) if key.startswith("sweep.") else None))
+    hlp = HELP.get((kind or "", key)) or info.get("help") or (_GENERIC.get(key) if info else None) or _TOP.get(key)
     if hlp is None and kind in ("brake", "recovery", "caes"):
         if key.startswith("reference."):
             hlp = "A note on where the example's values come from (the run does not read it)."

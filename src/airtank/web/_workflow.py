@@ -168,13 +168,16 @@ def _field(path: list[Any], v: Any, label: str, kind: str | None = None) -> dict
     return out
 
 
-def _absent(kind: str | None, path: list[Any], present: set[str]) -> list[dict[str, Any]]:
+def _absent(kind: str | None, path: list[Any], present: set[str], data: dict[str, Any]) -> list[dict[str, Any]]:
     """Empty fields for the schema's keys of a table the case leaves out (the defaults apply
     while they stay empty: :func:`assemble` drops empty values)."""
-    from ._labels import schema_keys
+    from ._labels import schema_keys, sweep_scenario_keys
 
     if not kind:
         return []
+    if kind == "sweep" and not path:  # the keys of the scenario's engine function only
+        allowed = sweep_scenario_keys(data.get("scenario")) or []
+        present = present | {k for k in schema_keys(kind) if "." not in k and k not in allowed}
     prefix = ".".join(str(p) for p in path if not isinstance(p, int))
     prefix = prefix + "." if prefix else ""
     out = []
@@ -213,7 +216,7 @@ def form_from_case(data: dict[str, Any], kind: str | None = None) -> list[dict[s
                 subs.append((k, v))
             else:
                 sec["fields"].append(_field([*path, k], v, k, kind))
-        sec["fields"].extend(_absent(kind, path, set(tbl)))
+        sec["fields"].extend(_absent(kind, path, set(tbl), data))
         for k, v in subs:
             p = [*path, k]
             if isinstance(v, dict):
@@ -227,7 +230,7 @@ def form_from_case(data: dict[str, Any], kind: str | None = None) -> list[dict[s
                     sections.append(g)
                     for k2, v2 in it.items():
                         g["fields"].append(_field([*p, i, k2], v2, k2, kind))
-                    g["fields"].extend(_absent(kind, [*p, i], set(it)))
+                    g["fields"].extend(_absent(kind, [*p, i], set(it), data))
             else:
                 sec["fields"].append(_field(p, v, f"{k} (TOML)", kind))
 

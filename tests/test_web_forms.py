@@ -156,6 +156,10 @@ def test_system_form_in_the_browser(served, tmp_path):
         assert pg.locator(".table-editor th").first.text_content() == "start time"
         curve = pg.get_attribute(".table-editor svg path.curve", "d")
         assert curve.startswith("M ") and curve.count(" H ") >= n_rows
+        assert "168" in pg.locator(".table-editor svg text").all_text_contents()  # to the period's end
+        pg.fill("#w-demand-0-period", "200 h")
+        assert "200" in pg.locator(".table-editor svg text").all_text_contents()
+        pg.fill("#w-demand-0-period", "168 h")
         cell = rows.nth(1).locator("input").nth(1)
         cell.fill("9.5 m3/min FAD")
         assert '"9.5 m3/min FAD"' in pg.input_value("#w-demand-0-schedule")

@@ -177,7 +177,13 @@
     side.appendChild(plot); side.appendChild(note);
     wrap.appendChild(side);
     d.insertBefore(wrap, input);
-    draw(rows);
+    setTimeout(function () {  // once the field is in its section: the period sets the last step's end
+      const fs = d.closest("fieldset");
+      if (step && fs) fs.addEventListener("input", function (ev) {
+        if (/period$/.test((ev.target.dataset && ev.target.dataset.key) || "")) draw(values());
+      });
+      draw(values());
+    }, 0);
   }
 
   // one folding section a TOML table: the keys the case gives, then the schema's other keys

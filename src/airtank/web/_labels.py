@@ -428,6 +428,8 @@ def _app_docs(kind: str) -> dict[str, tuple[str | None, list[str] | None]]:
         hlp = docs.get(key) or generic.get(key)
         if hlp is None and key in params.TABLE:
             hlp = params.TABLE[key].help
+        if hlp and hlp[:1] in "'[{(":  # the text is only the values: say what they are of
+            hlp = f"{humanise(key)}: {hlp}"
         if hlp:
             hlp = hlp[:1].upper() + hlp[1:]
         lists = (hlp or "").lower().startswith(("list", "{"))  # alternatives inside a sub-table

@@ -564,7 +564,9 @@ def _delivered_mass(V: float, p1: float, p2: float, T: float, pa: float, process
     if gas == "ideal":
         m1 = p1 * V / (R_AIR * T)
         return m1 * (1.0 - (p2 / p1 if process == "isothermal" else (p2 / p1) ** (1.0 / KAPPA_AIR)))
-    import CoolProp.CoolProp as CP
+    from .._extras import require
+
+    CP = require("CoolProp.CoolProp", extra="real", what="gas='real'", param="gas")
 
     st = CP.AbstractState("HEOS", "Air")
     st.update(CP.PT_INPUTS, p1, T)
@@ -577,7 +579,9 @@ def _delivered_mass(V: float, p1: float, p2: float, T: float, pa: float, process
 
 
 def _real_mass(V: float, p: float, T: float) -> float:
-    import CoolProp.CoolProp as CP
+    from .._extras import require
+
+    CP = require("CoolProp.CoolProp", extra="real", what="gas='real'", param="gas")
 
     st = CP.AbstractState("HEOS", "Air")
     st.update(CP.PT_INPUTS, p, T)
@@ -734,3 +738,8 @@ def _spc_review_free(pa: float, T: float) -> float:
     """The review's SPC 0.10 kWh/Nm³ as J per free-air m³ at (pa, T)."""
     return float(ind.SPC_REVIEW / RHO_NORMAL * pa / (R_AIR * T))
 
+# the answers come back as airtank._display.CalcResult: the same dict, shown as a table in notebooks
+from .._display import returns_result as _returns_result  # noqa: E402
+
+for _name in __all__:
+    globals()[_name] = _returns_result(globals()[_name])

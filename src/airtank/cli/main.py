@@ -25,11 +25,13 @@ _TOPICS = (
     "_measure",  # fit ... (issue 4)
     "_vehicle",  # vehicle (issue 5)
     "_system",  # system (issue 6)
+    "_compressor",  # compressor calculator (issue 17)
     "_audit",  # audit (issue 17 item 8)
     "_apps",  # brake, recovery, caes (issue 7)
     "_sweep",  # sweep (issue 8)
     "_cases",  # check, run, report (issue 9)
     "_web",  # serve (issue 9)
+    "_examples",  # examples, examples copy (issue 19)
 )
 
 #: command (or command group) -> the topic module that registers it.  ``airtank CMD ...``
@@ -45,10 +47,12 @@ _COMMANDS: dict[str, str] = {
     "vehicle": "_vehicle",
     "system": "_system",
     "audit": "_audit",
+    "compressor": "_compressor",
     "brake": "_apps", "recovery": "_apps", "caes": "_apps",
     "sweep": "_sweep",
     "check": "_cases", "run": "_cases", "cli-reference": "_cases",
     "serve": "_web",
+    "examples": "_examples",
 }
 
 

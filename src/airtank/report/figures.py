@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from airtank._extras import require
+
 __all__ = ["engine_figure", "envelope", "figures_for", "hourly_figure", "system_figure"]
 
 _CHOKED = "rgba(255,140,0,0.15)"
@@ -19,7 +21,7 @@ _CHOKED = "rgba(255,140,0,0.15)"
 
 def engine_figure(res: Any) -> Any:
     """One figure for all steps of an :class:`~airtank.cases.engine.EngineResult`."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06,
                         subplot_titles=("pressure [bar(a)]", "temperature [°C]", "mass flow [g/s]"))
@@ -93,7 +95,7 @@ def envelope(t: Any, y: Any, bins: int = MAX_BINS) -> tuple[Any, Any]:
 def system_figure(res: Any) -> Any:
     """Receiver pressure and compressor power of a system simulation (each trace decimated to
     its min/max envelope, :func:`envelope`)."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     s = res.result.series
     t_h = np.asarray(s["time_s"]) / 3600.0
@@ -113,7 +115,7 @@ def system_figure(res: Any) -> Any:
 def hourly_figure(res: Any) -> Any:
     """Energy [kWh] of each compressor per hour (per day for runs over 31 days; stacked bars)
     and the end-use pressure range per hour (day): a week or a year at the scale of the question."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     s = res.result.series
     t = np.asarray(s["time_s"], dtype=float)
@@ -165,7 +167,7 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
 
 def series_figure(res: Any, max_panels: int = 8) -> Any:
     """Generic figure of a result whose ``to_dict()`` has ``series`` with a time column."""
-    from plotly.subplots import make_subplots
+    make_subplots = require("plotly.subplots", extra="report", what="a plot or report").make_subplots
 
     try:
         s = res.to_dict().get("series")

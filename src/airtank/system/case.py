@@ -11,16 +11,27 @@ Tables and keys (optional ones in brackets):
   (intake = FAD reference state).
 * ``[receiver]`` volume; [temperature] (isothermal receiver, default ambient);
   [initial_pressure] (default the highest cut-out pressure).
-* ``[[compressor]]`` name, control (load_unload | start_stop | modulation | vsd), fad,
+* ``[[compressor]]`` name, control (load_unload | start_stop | modulation | vsd |
+  modulation_unload | variable_displacement | centrifugal), fad,
   power_loaded, [power_unloaded] (default 25 % of loaded), load_pressure, unload_pressure,
   [run_on_time] ("inf" = never stops), [blowdown_time], [min_load_time], [start_time],
   [max_starts_per_hour] (a number), [min_flow], [full_flow_pressure], [min_flow_pressure],
-  [power_at_min_flow], [power_curve = [["flow", "power"], ...]], [initial_state].
-* ``[sequencer]`` order = [names], load_pressure, unload_pressure, [step = "0.2 bar"]: the
-  n-th machine in ``order`` gets the band lowered by n x step (a cascade set by priority).
+  [power_at_min_flow], [power_curve = [["flow", "power"], ...]], [initial_state];
+  a ``vsd`` with [setpoint] has a PI pressure controller with [proportional_band = "0.5 bar"]
+  (the pressure error that moves the speed over its whole range) and
+  [integral_time = "20 s"]; it starts at load_pressure and stops at unload_pressure.
+  Default part-load curves: :mod:`airtank.system.partload`.
+* ``[sequencer]`` order = [names], load_pressure, unload_pressure, [mode = "cascade"]:
+  ``cascade``: [step = "0.2 bar"], the n-th machine in ``order`` gets the band lowered by
+  n x step (a cascade set by priority); ``shared_band``: one band for all, the next
+  machine in order loads at load_pressure only [start_delay = "10 s"] after the last
+  change, the last loaded unloads at unload_pressure [stop_delay = "10 s"] after it, the order
+  rotates every [rotation_period] (:mod:`airtank.system.sequencer`).
 * ``[[demand]]`` one of flow | schedule = [["start", "flow"], ...] with period | csv with
   flow_unit, [time_column], [flow_column], [time_unit = "s"], [repeat = true]; [scale].
-  Several tables add up.
+  Several tables add up.  [regulated = true]; ``regulated = false`` (a constant ``flow``
+  given at [reference_pressure], default the highest cut-out) is an unregulated end use
+  whose flow follows the absolute pressure (orifice law, like the leaks).
 * ``[secondary]`` volume, pressure_drop at design_flow (pipe from the primary receiver,
   linearised: G = design_flow / pressure_drop), [leak_flow] at [leak_reference_pressure];
   demands with ``at = "secondary"`` draw from it and its pressure is the end-use pressure.
@@ -30,7 +41,13 @@ Tables and keys (optional ones in brackets):
   [pipe_pressure_drop] at [pipe_design_flow].
 * ``[simulation]`` [duration = "1 d"], [output_step].
 * ``[economics]`` [energy_price = "0.15 EUR/kWh"], [co2_intensity = "0.2958 kg/kWh"].
-* ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison).
+* ``[[treatment]]`` kind (refrigerated | heatless | heated | hoc | filter), rated_flow,
+  pressure_drop (at rated flow), [purge] ("15 %" of rated flow or a flow), [power],
+  [dew_point] (stated): dryers and filters between compressors and receiver, their air
+  and energy reported apart (:mod:`airtank.system.treatment`).
+* ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison),
+  [pressure_reductions = ["0.5 bar", ...]] (pressure-reduction study: air and energy
+  saved against the review's ERR rule, :mod:`airtank.system.studies`).
 
 >>> case = parse_case({
 ...     "receiver": {"volume": "2 m3"},
@@ -96,7 +113,8 @@ class ReceiverIn(_M):
 
 class CompressorIn(_M):
     name: str | None = None
-    control: Literal["load_unload", "start_stop", "modulation", "vsd"] = "load_unload"
+    control: Literal["load_unload", "start_stop", "modulation", "vsd", "modulation_unload",
+                     "variable_displacement", "centrifugal"] = "load_unload"
     fad: Q
     power_loaded: Q
     power_unloaded: Q | None = None
@@ -112,6 +130,9 @@ class CompressorIn(_M):
     min_flow_pressure: Q | None = None
     power_at_min_flow: Q | None = None
     power_curve: list[list[Q]] | None = None
+    setpoint: Q | None = None
+    proportional_band: Q | None = None
+    integral_time: Q | None = None
     initial_state: Literal["off", "loaded", "unloaded"] | None = None
 
 
@@ -119,7 +140,11 @@ class SequencerIn(_M):
     order: list[str]
     load_pressure: Q
     unload_pressure: Q
-    step: Q = "0.2 bar"
+    mode: Literal["cascade", "shared_band"] = "cascade"
+    step: Q | None = None
+    start_delay: Q | None = None
+    stop_delay: Q | None = None
+    rotation_period: Q | None = None
 
 
 class DemandIn(_M):
@@ -135,6 +160,8 @@ class DemandIn(_M):
     repeat: bool = True
     scale: float | int = 1.0
     at: Literal["primary", "secondary"] = "primary"
+    regulated: bool = True
+    reference_pressure: Q | None = None
 
 
 class SecondaryIn(_M):
@@ -170,8 +197,19 @@ class EconomicsIn(_M):
     co2_intensity: Q | None = None
 
 
+class TreatmentIn(_M):
+    name: str | None = None
+    kind: Literal["refrigerated", "heatless", "heated", "hoc", "filter"]
+    rated_flow: Q
+    pressure_drop: Q
+    purge: Q | None = None
+    power: Q | None = None
+    dew_point: str | None = None
+
+
 class StudyIn(_M):
     receiver_volumes: list[Q] = []
+    pressure_reductions: list[Q] = []
 
 
 class CaseIn(_M):
@@ -187,6 +225,7 @@ class CaseIn(_M):
     simulation: SimulationIn = SimulationIn()
     economics: EconomicsIn = EconomicsIn()
     study: StudyIn = StudyIn()
+    treatment: list[TreatmentIn] = []
 
 
 @dataclass
@@ -201,10 +240,12 @@ class SystemCase:
     co2_intensity: float = 0.2958  #: kg/kWh (EU 2016, review eq. 12)
     title: str = ""
     study_volumes: list[float] = field(default_factory=list)
+    study_pressures: list[float] = field(default_factory=list)  #: pressure reductions [Pa]
     leak_note: str = ""
     base_dir: Path | None = None
     t_amb: float = T_AMB_DEFAULT  #: inlet (FAD) temperature [K]
     secondary: Secondary | None = None  #: second receiver behind a pipe
+    treatment: list[Any] = field(default_factory=list)  #: dryers and filters (system.treatment)
 
 
 def _loc(loc: tuple[Any, ...]) -> str:
@@ -277,17 +318,41 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
 
     # sequencer: per-machine bands stepped down in priority order
     seq_bands: dict[str, tuple[float, float]] = {}
+    seq_spec: Any = None
     if ci.sequencer is not None:
         s = ci.sequencer
         lo = P(s.load_pressure, "sequencer.load_pressure")
         hi = P(s.unload_pressure, "sequencer.unload_pressure")
-        st = units.pressure_difference(s.step, "sequencer.step", what="sequencer.step", positive=False)
+        shared = s.mode == "shared_band"
+        if shared and s.step is not None:
+            raise InputError("sequencer.step: a shared band has no step (it is the cascade's band offset)",
+                             param="sequencer.step")
+        if not shared:
+            for key in ("start_delay", "stop_delay", "rotation_period"):
+                if getattr(s, key) is not None:
+                    raise InputError(f"sequencer.{key}: belongs to mode = \"shared_band\" (the cascade "
+                                     "staggers the bands instead)", param=f"sequencer.{key}")
+        st = (0.0 if shared else
+              units.pressure_difference(s.step or "0.2 bar", "sequencer.step", what="sequencer.step", positive=False))
         names = [c.name or f"C{i + 1}" for i, c in enumerate(ci.compressor)]
+        if len(set(s.order)) != len(s.order):
+            raise InputError("sequencer.order: a compressor is listed twice", param="sequencer.order")
         for j, nm in enumerate(s.order):
             if nm not in names:
                 raise InputError(f"sequencer.order: {nm!r} is not a compressor name ({', '.join(names)})",
                                  param="sequencer.order")
             seq_bands[nm] = (lo - j * st, hi - j * st)
+        if shared:
+            from .sequencer import SequencerSpec
+
+            def dly(v: str | None, key: str, default: float) -> float:
+                # positive: the sequencer changes one machine at a time
+                return default if v is None else Qty(v, "s", f"sequencer.{key}", positive=True)
+
+            rot = (math.inf if s.rotation_period is None or s.rotation_period.strip().lower() in ("inf", "never")
+                   else Qty(s.rotation_period, "s", "sequencer.rotation_period", positive=True))
+            seq_spec = SequencerSpec(order=tuple(s.order), start_delay=dly(s.start_delay, "start_delay", 10.0),
+                                     stop_delay=dly(s.stop_delay, "stop_delay", 10.0), rotation_period=rot)
 
     comps: list[Compressor] = []
     states: list[int] = []
@@ -318,6 +383,17 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             kw["min_flow_pressure"] = P(c.min_flow_pressure, f"{k}.min_flow_pressure")
         if c.power_at_min_flow is not None:
             kw["power_at_min_flow"] = Qty(c.power_at_min_flow, "W", f"{k}.power_at_min_flow", nonnegative=True)
+        if c.setpoint is not None:
+            kw["setpoint"] = P(c.setpoint, f"{k}.setpoint")
+        elif c.proportional_band is not None or c.integral_time is not None:
+            raise InputError(f"{k}.setpoint: proportional_band and integral_time tune the PI pressure "
+                             "controller of a vsd; give its setpoint too, e.g. setpoint = \"7 bar(g)\"",
+                             param=f"{k}.setpoint")
+        if c.proportional_band is not None:
+            kw["proportional_band"] = units.pressure_difference(
+                c.proportional_band, f"{k}.proportional_band", what=f"{k}.proportional_band")
+        if c.integral_time is not None:
+            kw["integral_time"] = Qty(c.integral_time, "s", f"{k}.integral_time", positive=True)
         if c.power_curve:
             pts = []
             for j, pt in enumerate(c.power_curve):
@@ -341,9 +417,29 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
     duration = Qty(ci.simulation.duration, "s", "simulation.duration", positive=True)
     parts: list[Demand] = []
     parts2: list[Demand] = []
+    p_top = max(c.unload_pressure for c in comps)
+    k_unreg = 0.0
     for i, d in enumerate(ci.demand):
+        k = f"demand[{i}]"
+        if not d.regulated:
+            # an unregulated end use is an orifice at the network pressure: its flow is
+            # proportional to the absolute pressure (choked, as the leaks)
+            if d.flow is None or d.at == "secondary":
+                raise InputError(f"{k}.regulated: an unregulated demand is a constant 'flow' at its "
+                                 "reference_pressure on the primary receiver (its flow then follows the "
+                                 "pressure)", param=f"{k}.regulated")
+            if d.scale <= 0:
+                raise InputError(f"{k}.scale must be positive, got {d.scale!r}", param=f"{k}.scale")
+            pr = P(d.reference_pressure, f"{k}.reference_pressure") if d.reference_pressure else p_top
+            if pr <= p_atm:
+                raise InputError(f"{k}.reference_pressure must be above atmospheric", param=f"{k}.reference_pressure")
+            k_unreg += float(d.scale) * F(d.flow, f"{k}.flow") / pr
+            continue
+        if d.reference_pressure is not None:
+            raise InputError(f"{k}.reference_pressure: only for an unregulated demand (regulated = false)",
+                             param=f"{k}.reference_pressure")
         (parts2 if d.at == "secondary" else parts).append(
-            _demand(d, f"demand[{i}]", F, Qty, base_dir, p_atm, T_amb))
+            _demand(d, k, F, Qty, base_dir, p_atm, T_amb))
     if parts2 and ci.secondary is None:
         raise InputError("demand: a demand is 'at = \"secondary\"' but there is no [secondary] receiver",
                          param="secondary")
@@ -352,7 +448,35 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
     demand = parts[0] if len(parts) == 1 else TotalDemand(parts)
     demand2 = (parts2[0] if len(parts2) == 1 else TotalDemand(parts2)) if parts2 else ConstantDemand(0.0)
 
-    p_top = max(c.unload_pressure for c in comps)
+    from .treatment import KINDS, Treatment
+
+    treats: list[Treatment] = []
+    for i, tr in enumerate(ci.treatment):
+        k = f"treatment[{i}]"
+        q_r = F(tr.rated_flow, f"{k}.rated_flow")
+        if q_r <= 0:
+            raise InputError(f"{k}.rated_flow must be positive", param=f"{k}.rated_flow")
+        dp_r = units.pressure_difference(tr.pressure_drop, f"{k}.pressure_drop", what=f"{k}.pressure_drop",
+                                         positive=False)
+        if dp_r < 0:
+            raise InputError(f"{k}.pressure_drop must not be negative", param=f"{k}.pressure_drop")
+        purge_frac, dew, cls = KINDS[tr.kind]
+        purge = purge_frac * q_r
+        if tr.purge is not None:
+            purge = (_fraction(tr.purge, f"{k}.purge") * q_r if tr.purge.strip().endswith("%")
+                     else F(tr.purge, f"{k}.purge"))
+        if purge > 0 and tr.kind in ("refrigerated", "hoc", "filter"):
+            raise InputError(f"{k}.purge: a {tr.kind} {'filter' if tr.kind == 'filter' else 'dryer'} takes no "
+                             "purge air", param=f"{k}.purge")
+        pw = Qty(tr.power, "W", f"{k}.power", nonnegative=True) if tr.power is not None else 0.0
+        if tr.kind == "refrigerated" and tr.power is None:
+            raise InputError(f"{k}.power: give the refrigerated dryer's electrical power, e.g. \"1.5 kW\"",
+                             param=f"{k}.power")
+        treats.append(Treatment(name=tr.name or f"{tr.kind}{i + 1}", kind=tr.kind, rated_flow=q_r,
+                                pressure_drop=dp_r, purge_flow=purge, power=pw,
+                                dew_point=tr.dew_point or (f"{dew} pressure dew point ({cls} of ISO 8573-1), "
+                                                           "stated, not modelled" if dew else "")))
+    purge_total = sum(t.purge_flow for t in treats)
     p0 = P(ci.receiver.initial_pressure, "receiver.initial_pressure") if ci.receiver.initial_pressure else p_top
 
     kL, note = 0.0, ""
@@ -361,6 +485,12 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
         kL, note = _leaks(ci.leaks, total, duration, P, F, Qty, T_rec, p_top)
     secondary = None
     if ci.secondary is not None:
+        if k_unreg > 0:
+            raise InputError("demand.regulated: unregulated (pressure-dependent) demand runs on one receiver; "
+                             "not yet with a [secondary] receiver", param="demand.regulated")
+        if seq_spec is not None:
+            raise InputError("sequencer.mode: the shared-band sequencer runs on one receiver; it is not "
+                             "available with a [secondary] receiver yet (use the cascade)", param="sequencer.mode")
         sc_ = ci.secondary
         if ci.network.pipe_pressure_drop is not None:
             raise InputError("network.pipe_pressure_drop: with a [secondary] receiver the pipe is "
@@ -390,9 +520,14 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
         pipe_q = F(net.pipe_design_flow, "network.pipe_design_flow")
         if pipe_q <= 0:
             raise InputError("network.pipe_design_flow must be positive", param="network.pipe_design_flow")
+    if purge_total > 0:  # dryer purge: compressed air the compressors deliver (after the leak split)
+        if secondary is not None:
+            raise InputError("treatment: dryers with purge run on one receiver; not yet with a [secondary] "
+                             "receiver", param="treatment")
+        demand = TotalDemand([demand, ConstantDemand(purge_total)])
     plant = Plant(volume=V, temperature=T_rec, compressors=comps, demand=demand, leak_coefficient=kL,
                   p0=p0, p_atm=p_atm, min_pressure=p_min, pipe_dp=pipe_dp, pipe_flow=pipe_q or 1.0,
-                  R=R_AIR, initial_states=states)
+                  R=R_AIR, initial_states=states, sequencer=seq_spec, unregulated_coefficient=k_unreg)
     out_step = (Qty(ci.simulation.output_step, "s", "simulation.output_step", positive=True)
                 if ci.simulation.output_step else None)
     price, currency = 0.0, "EUR"
@@ -405,8 +540,12 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
             for j, v in enumerate(ci.study.receiver_volumes)]
     return SystemCase(plant=plant, duration=duration, output_step=out_step, energy_price=price,
                       currency=currency, co2_intensity=co2, title=ci.title or "",
-                      study_volumes=vols, leak_note=note, base_dir=base_dir, t_amb=T_amb,
-                      secondary=secondary)
+                      study_volumes=vols, leak_note=note,
+                      study_pressures=[units.pressure_difference(v, f"study.pressure_reductions[{j}]",
+                                                                 what=f"study.pressure_reductions[{j}]",
+                                                                 positive=False)
+                                       for j, v in enumerate(ci.study.pressure_reductions)], base_dir=base_dir, t_amb=T_amb,
+                      secondary=secondary, treatment=treats)
 
 
 def _price(text: str) -> tuple[float, str]:

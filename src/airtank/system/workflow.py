@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from airtank._display import Display
 from airtank.constants import KWH, RHO_NORMAL
 from airtank.errors import InputError
 
@@ -40,7 +41,7 @@ __all__ = ["SystemResult", "simulate", "simulate_system", "volume_study"]
 
 
 @dataclass
-class SystemResult:
+class SystemResult(Display):
     """Result of :func:`simulate`: summary figures, per-compressor breakdown, time series."""
 
     summary: dict[str, Any]
@@ -49,6 +50,7 @@ class SystemResult:
     load_times: list[np.ndarray] = field(repr=False, default_factory=list)
     warnings: list[str] = field(default_factory=list)
     volume_study: list[dict[str, Any]] = field(default_factory=list)
+    pressure_study: list[dict[str, Any]] = field(default_factory=list)
 
     def __getitem__(self, key: str) -> Any:
         return self.summary[key]
@@ -59,6 +61,8 @@ class SystemResult:
         out["warnings"] = list(self.warnings)
         if self.volume_study:
             out["volume_study"] = [dict(v) for v in self.volume_study]
+        if self.pressure_study:
+            out["pressure_study"] = [dict(v) for v in self.pressure_study]
         return out
 
     def to_csv(self, path: str | Path) -> None:
@@ -75,8 +79,8 @@ class SystemResult:
 
         pd.DataFrame(cols).to_csv(path, index=False, float_format="%.9g")
 
-    def plot(self, path: str | Path) -> None:
-        """Write an interactive HTML plot (plotly) of pressure and compressor power."""
+    def figure(self) -> Any:
+        """The plotly figure of receiver and end-use pressure and compressor power."""
         import plotly.graph_objects as go
         from plotly.subplots import make_subplots
 
@@ -89,7 +93,11 @@ class SystemResult:
         for c, w in zip(self.compressors, s["P_W"], strict=True):
             fig.add_trace(go.Scattergl(x=t_h, y=w / 1e3, name=c["name"]), row=2, col=1)
         fig.update_xaxes(title_text="time [h]", row=2, col=1)
-        fig.write_html(str(path), include_plotlyjs="cdn")
+        return fig
+
+    def plot(self, path: str | Path) -> None:
+        """Write an interactive HTML plot (plotly) of pressure and compressor power."""
+        self.figure().write_html(str(path), include_plotlyjs="cdn")
 
 
 def _as_case(case_or_path: Any) -> SystemCase:
@@ -161,13 +169,21 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
     if receiver_volume is not None:
         V = units.quantity(receiver_volume, "m^3", "receiver_volume", positive=True)
         case = replace(case, plant=replace(case.plant, volume=V))
-    n_runs = 1 + (len(case.study_volumes) if study else 0)
+    n_runs = 1 + ((len(case.study_volumes) + len(case.study_pressures)) if study else 0)
     res = _run_case(case, _part(progress, 0, n_runs))
     if study and case.study_volumes:
+        nv = len(case.study_volumes)
         study_progress = None if progress is None else (
-            lambda f: progress((1.0 + f * (n_runs - 1)) / n_runs))
+            lambda f: progress((1.0 + f * nv) / n_runs))
         res.volume_study = volume_study(case, case.study_volumes, progress=study_progress, _known=res)
-    elif progress is not None:
+    if study and case.study_pressures:
+        from .studies import pressure_study
+
+        n0 = 1 + len(case.study_volumes)
+        res.pressure_study = pressure_study(
+            case, case.study_pressures, run_case=_run_case, base=res,
+            progress=None if progress is None else (lambda f: progress((n0 + f * len(case.study_pressures)) / n_runs)))
+    if progress is not None:
         progress(1.0)
     return res
 
@@ -358,6 +374,10 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "leak_kg": raw.leak_kg,
         "leak_m3": raw.leak_kg / rho_fad,
         "leak_fraction": raw.leak_kg / (raw.leak_kg + served) if raw.leak_kg + served > 0 else 0.0,
+        "unregulated_kg": raw.unregulated_kg,
+        "unregulated_m3": raw.unregulated_kg / rho_fad,
+        "unregulated_model": ("none" if plant.unregulated_coefficient == 0 else
+                              "k_u p: orifice law, the flow follows the absolute pressure"),
         "leak_model": case.leak_note or ("none" if plant.leak_coefficient == 0 else "k p"),
         "unserved_kg": raw.unserved_kg,
         "starved_time_s": raw.starved_s,
@@ -366,6 +386,20 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         "n_events": raw.n_events,
         "output_step_s": case.output_step or _default_output_step(dur),
     }
+    if case.treatment:
+        from .treatment import treatment_figures
+
+        tr = treatment_figures(case.treatment, raw.machines, dur, raw.int_p / dur, plant.p_atm, rho_fad, KWH)
+        summary["treatment"] = tr
+        extra = tr["electric_energy_kWh"] + tr["pressure_drop_energy_kWh"]
+        summary["plant_energy_kWh"] = E_kWh + extra   # compressors + treatment
+        summary["plant_cost"] = (E_kWh + extra) * case.energy_price
+        tr["cost"] = extra * case.energy_price
+    sq = plant.sequencer
+    if sq is not None:
+        summary["sequencer"] = {"mode": "shared_band", "order": list(sq.order), "start_delay_s": sq.start_delay,
+                                "stop_delay_s": sq.stop_delay,
+                                "rotation_period_s": sq.rotation_period if math.isfinite(sq.rotation_period) else None}
     if sec is not None:
         summary["secondary"] = {
             "receiver_volume_m3": sec.volume,

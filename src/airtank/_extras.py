@@ -47,6 +47,7 @@ EXTRAS: dict[str, str] = {
     "CoolProp": "real",
     "openpyxl": "excel",
     "numba": "fast",
+    "playwright": "pdf",
 }
 
 

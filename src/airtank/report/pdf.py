@@ -9,7 +9,7 @@ vector graphics at the page width.
 Chromium: ``$AIRTANK_CHROMIUM`` if set, else the system's ``chromium`` (Debian:
 ``apt-get install chromium``), else the browser Playwright downloads
 (``python -m playwright install chromium``).  Playwright itself is on PyPI
-(``pip install playwright``).  Either missing gives one clear
+(``pip install 'airtank[pdf]'``).  Either missing gives one clear
 :class:`~airtank.errors.InputError` naming what to install.
 """
 
@@ -26,8 +26,8 @@ __all__ = ["A4_CONTENT_WIDTH_PX", "chromium_executable", "html_to_pdf", "write_p
 A4_CONTENT_WIDTH_PX = round((210 - 2 * 12) / 25.4 * 96)
 _ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
          "--disable-component-update", "--disable-sync", "--no-first-run"]
-_INSTALL = ("install Playwright (pip install playwright) and a Chromium: apt-get install chromium "
-            "(Debian/Ubuntu) or python -m playwright install chromium")
+_INSTALL = ("install Playwright (pip install 'airtank[pdf]', or pip install playwright) and a Chromium: "
+            "apt-get install chromium (Debian/Ubuntu) or python -m playwright install chromium")
 
 
 def chromium_executable() -> str | None:

@@ -76,7 +76,28 @@ MAX_BINS = 1500  # plotted points per trace <= 2 x MAX_BINS: a year's report sta
 def envelope(t: Any, y: Any, bins: int = MAX_BINS) -> tuple[Any, Any]:
     """``(t, y)`` decimated to the min and the max of each of ``bins`` equal runs of samples,
     in time order: every extreme survives (a pressure dip below the minimum stays visible),
-    at most ``2 * bins`` points.  Shorter series are returned as they are."""
+    at most ``2 * bins`` points.  Shorter series are returned as they are.
+
+    Parameters
+    ----------
+    t : array
+        Sample times [any unit, e.g. h]; returned decimated alongside ``y``.
+    y : array
+        Sampled values [any unit, e.g. bar(a)].
+    bins : int
+        Number of equal runs of samples; each keeps its min and its max.
+
+    Returns
+    -------
+    tuple of arrays
+        ``(t, y)`` with at most ``2 * bins`` points, each one a sample of the input.
+
+    The design (a min/max envelope for plots at page scale) is in docs/architecture.md.
+
+    >>> t, y = envelope(np.arange(10_000.0), np.sin(np.arange(10_000.0)), bins=100)
+    >>> len(y) <= 200, bool(y.max() == np.sin(np.arange(10_000.0)).max())
+    (True, True)
+    """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     n = len(y)

@@ -32,7 +32,16 @@ _INSTALL = ("install Playwright (pip install 'airtank[pdf]', or pip install play
 
 def chromium_executable() -> str | None:
     """The Chromium to print with: ``$AIRTANK_CHROMIUM``, the system's ``chromium``, or None
-    (then Playwright's own downloaded browser is used, if any)."""
+    (then Playwright's own downloaded browser is used, if any).
+
+    Returns
+    -------
+    str or None
+        The executable's path, as in docs/architecture.md (report/pdf.py).
+
+    >>> chromium_executable() is None or isinstance(chromium_executable(), str)
+    True
+    """
     env = os.environ.get("AIRTANK_CHROMIUM")
     if env:
         return env

@@ -55,8 +55,35 @@ HELP: dict[tuple[str, str], str] = {
     (_S, "receiver.temperature"): "Air temperature in the receiver (isothermal), e.g. '25 degC' (default ambient).",
     (_S, "receiver.initial_pressure"): "Pressure at t = 0, e.g. '7 bar(g)' (default the highest cut-out).",
     (_S, "compressor.name"): "Name of the machine (used by [sequencer] order and in the plots).",
-    (_S, "compressor.control"): "Capacity control: load/unload, start/stop, modulation (inlet throttle) or "
-                                "variable speed (vsd).",
+    (_S, "compressor.control"): "Capacity control: load/unload, start/stop, modulation (inlet throttle), "
+                                "modulation with unload, variable displacement, variable speed (vsd) or "
+                                "centrifugal (inlet guide vanes, blow-off).",
+    (_S, "compressor.setpoint"): "vsd only: pressure the PI controller holds, e.g. '7 bar(g)' (without it the "
+                                 "vsd is proportional over its band).",
+    (_S, "compressor.proportional_band"): "PI vsd: pressure error that moves the speed over its whole range, "
+                                          "e.g. '0.5 bar' (default).",
+    (_S, "compressor.integral_time"): "PI vsd: integral (reset) time of the controller, e.g. '20 s' (default).",
+    (_S, "sequencer.mode"): "cascade: each machine on its own band (staggered); shared_band: one band for all, "
+                            "machines loaded in order with start/stop delays.",
+    (_S, "sequencer.start_delay"): "shared_band: time after the last change before the next machine loads, "
+                                   "e.g. '10 s' (default).",
+    (_S, "sequencer.stop_delay"): "shared_band: time after the last change before the last loaded machine "
+                                  "unloads, e.g. '10 s' (default).",
+    (_S, "sequencer.rotation_period"): "shared_band: rotate the lead machine every this long, e.g. '168 h' "
+                                       "(default never).",
+    (_S, "demand.regulated"): "true (default): the end use is behind a regulator and takes its flow whatever the "
+                              "pressure; false: unregulated, its flow follows the absolute pressure (orifice law).",
+    (_S, "demand.reference_pressure"): "Unregulated demand: the pressure at which its flow is given, e.g. "
+                                       "'7 bar(g)' (default the highest cut-out).",
+    (_S, "study.pressure_reductions"): "Pressure-reduction study: reductions of every compressor pressure, e.g. "
+                                       "['0.25 bar', '0.5 bar']; air and energy saved against the review's ERR rule (eq. 93).",
+    (_S, "treatment.name"): "Name of the dryer or filter (in the results).",
+    (_S, "treatment.kind"): "refrigerated, heatless or heated desiccant, hoc (heat of compression) dryer, or filter.",
+    (_S, "treatment.rated_flow"): "Rated flow of the dryer or filter, e.g. '10 m3/min FAD'.",
+    (_S, "treatment.pressure_drop"): "Pressure drop at the rated flow, e.g. '0.2 bar' (grows with the flow squared).",
+    (_S, "treatment.purge"): "Desiccant dryers: purge air, '15 %' of the rated flow or a flow, e.g. '1.5 m3/min FAD'.",
+    (_S, "treatment.power"): "Electric power of the dryer (refrigeration, heater), e.g. '2.2 kW'.",
+    (_S, "treatment.dew_point"): "Pressure dew point class it delivers, e.g. '3 degC' (stated, not modelled).",
     (_S, "compressor.fad"): "Free air delivery at full load, e.g. '7.5 m3/min FAD' or '265 scfm'.",
     (_S, "compressor.power_loaded"): "Electric power while loaded (at full flow), e.g. '45 kW'.",
     (_S, "compressor.power_unloaded"): "Electric power while running unloaded, e.g. '12 kW' (default 25 % of "

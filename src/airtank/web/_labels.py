@@ -15,7 +15,7 @@
 
 >>> d = describe("system", ["compressor", 0, "control"])
 >>> d["label"], d["choices"]
-('Control', ['load_unload', 'start_stop', 'modulation', 'vsd'])
+('Control', ['load_unload', 'start_stop', 'modulation', 'vsd', 'modulation_unload', 'variable_displacement', 'centrifugal'])
 >>> describe("system", ["compressor", 0, "power_unloaded"])["help"]
 "Electric power while running unloaded, e.g. '12 kW' (default 25 % of loaded)."
 """

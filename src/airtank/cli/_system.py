@@ -1,7 +1,7 @@
 """CLI of the compressed-air system simulation (issue 6).
 
 ``airtank system CASE.toml [--duration T] [--output-step T] [--volumes "1 m3,2 m3"]
-[--pressure-reductions "0.25 bar,0.5 bar"] [--json] [--csv FILE] [--plot FILE]``
+[--pressure-reductions "0.25 bar,0.5 bar"] [--scenarios/--no-scenarios] [--json] [--csv FILE] [--plot FILE]``
 
 Runs the plant described in the case file (see ``examples/system-*.toml``) event to
 event and prints the audit figures; ``--json`` prints one object with (at least)
@@ -28,6 +28,7 @@ def register(app: typer.Typer) -> None:
         output_step: str | None = typer.Option(None, "--output-step", help="Sampling step of the time series in --csv/--plot, e.g. '10 s' (does not change the figures)."),
         volumes: str | None = typer.Option(None, "--volumes", help="Receiver-upsizing study: comma-separated volumes, e.g. '1 m3,2 m3,4 m3' (overrides study.receiver_volumes)."),
         pressures: str | None = typer.Option(None, "--pressure-reductions", help="Pressure-reduction study: comma-separated reductions of every compressor pressure, e.g. '0.25 bar,0.5 bar' (overrides study.pressure_reductions): air and energy saved against the review's ERR rule (eq. 93)."),
+        scenarios: bool = typer.Option(True, "--scenarios/--no-scenarios", help="Compare the case's [[scenario]] tables (base case with overrides: receiver, leaks, pressures, controls, sequencer) side by side: energy, cost, CO2, cycles/h, min pressure, SPC and savings against the base."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI units, unit in the key)."),
         csv: Path | None = typer.Option(None, "--csv", help="Write the pressure/compressor time series to this CSV file."),
         plot: Path | None = typer.Option(None, "--plot", help="Write an interactive HTML plot to this file."),
@@ -63,6 +64,8 @@ def register(app: typer.Typer) -> None:
                 for v in pressures.split(",") if v.strip()])
         if vols is not None:
             sc = replace(sc, study_volumes=vols)
+        if not scenarios:
+            sc = replace(sc, scenarios=[])
         with progress_bar(progress, "simulating", as_json=as_json) as bar:
             res = simulate(sc, progress=bar)
         if csv is not None:
@@ -172,5 +175,29 @@ def _print_human(d: dict[str, Any]) -> None:
                      f"{v['energy_kWh']:.5g} kWh, saves {v['energy_saved_fraction']:.1%} "
                      f"(ERR rule eq. 93: {v['err_rule_fraction']:.1%}), air {v['air_saved_m3']:.4g} m3 FAD"))
     emit_table("airtank system", rows)
+    if d.get("scenarios"):
+        _print_scenarios(d["scenarios"], cur)
     for w in d["warnings"]:
         typer.echo(f"warning: {w}", err=True)
+    for sc in d.get("scenarios", [])[1:]:
+        for w in sc["warnings"]:
+            typer.echo(f"warning: scenario {sc['name']!r}: {w}", err=True)
+
+
+def _print_scenarios(rows: list[dict[str, Any]], cur: str) -> None:
+    """The ``[[scenario]]`` comparison as one table (a column per figure)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from airtank.units import format_pressure
+
+    t = Table(title="scenarios (savings against the base)")
+    for col in ("scenario", "energy kWh", "saved", f"cost {cur}", "CO2 kg", "cycles/h",
+                "p min (receiver)", "SPC kWh/m3", "time below min"):
+        t.add_column(col, justify="left" if col == "scenario" else "right")
+    for r in rows:
+        t.add_row(r["name"], f"{r['energy_kWh']:.5g}", f"{r['energy_saved_fraction']:+.1%}",
+                  f"{r['cost']:.5g}", f"{r['co2_kg']:.5g}",
+                  f"{r['cycles_per_hour']:.3g}", format_pressure(r["p_min_Pa"], gauge=True),
+                  f"{r['spc_kWh_per_m3']:.4g}", f"{r['time_below_min_s']:.4g} s")
+    Console(width=max(Console().width, 120)).print(t)

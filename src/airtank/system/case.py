@@ -48,6 +48,10 @@ Tables and keys (optional ones in brackets):
 * ``[study]`` [receiver_volumes = ["1 m3", ...]] (receiver-upsizing comparison),
   [pressure_reductions = ["0.5 bar", ...]] (pressure-reduction study: air and energy
   saved against the review's ERR rule, :mod:`airtank.system.studies`).
+* ``[[scenario]]`` name and overrides of the base case (``receiver.volume = "10 m3"``,
+  ``leaks.flow = "0.5 m3/min FAD"``, ``sequencer.mode = "shared_band"``, a compressor by
+  name: ``compressor.B.control = "vsd"``): each is the base case with its overrides,
+  validated like the base, simulated and compared (:func:`airtank.system.studies.scenario_study`).
 
 >>> case = parse_case({
 ...     "receiver": {"volume": "2 m3"},
@@ -226,6 +230,7 @@ class CaseIn(_M):
     economics: EconomicsIn = EconomicsIn()
     study: StudyIn = StudyIn()
     treatment: list[TreatmentIn] = []
+    scenario: list[dict[str, Any]] = []
 
 
 @dataclass
@@ -246,6 +251,7 @@ class SystemCase:
     t_amb: float = T_AMB_DEFAULT  #: inlet (FAD) temperature [K]
     secondary: Secondary | None = None  #: second receiver behind a pipe
     treatment: list[Any] = field(default_factory=list)  #: dryers and filters (system.treatment)
+    scenarios: list[tuple[str, SystemCase]] = field(default_factory=list)  #: ``[[scenario]]`` (name, case)
 
 
 def _loc(loc: tuple[Any, ...]) -> str:
@@ -545,7 +551,58 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
                                                                  what=f"study.pressure_reductions[{j}]",
                                                                  positive=False)
                                        for j, v in enumerate(ci.study.pressure_reductions)], base_dir=base_dir, t_amb=T_amb,
-                      secondary=secondary, treatment=treats)
+                      secondary=secondary, treatment=treats,
+                      scenarios=[_scenario(data, sc, j, base_dir) for j, sc in enumerate(ci.scenario)])
+
+
+def _merge(base: Any, over: Any, where: str) -> Any:
+    """``over`` merged into ``base``: tables key by key, a table over an array of named
+    tables (``[[compressor]]``, ``[[demand]]``) by name, anything else replaced."""
+    if isinstance(over, dict) and isinstance(base, dict):
+        out = dict(base)
+        for k, v in over.items():
+            path = k.split(".") if isinstance(k, str) else [k]
+            if len(path) > 1:   # a quoted dotted key, "receiver.volume" = ...
+                nested: Any = v
+                for part in reversed(path[1:]):
+                    nested = {part: nested}
+                k, v = path[0], nested
+            out[k] = _merge(out.get(k), v, f"{where}.{k}") if k in out else v
+        return out
+    if isinstance(over, dict) and isinstance(base, list):
+        out_l = [dict(x) if isinstance(x, dict) else x for x in base]
+        names = [x.get("name") if isinstance(x, dict) else None for x in out_l]
+        for nm, v in over.items():
+            if nm not in names:
+                known = ", ".join(repr(n) for n in names if n is not None) or "none has a name"
+                raise InputError(f"{where}: no entry named {nm!r} to override (names: {known})",
+                                 param=f"{where}.{nm}")
+            i = names.index(nm)
+            out_l[i] = _merge(out_l[i], v, f"{where}.{nm}")
+        return out_l
+    return over
+
+
+def _scenario(data: dict[str, Any], over: dict[str, Any], j: int,
+              base_dir: Path | None) -> tuple[str, SystemCase]:
+    """Scenario ``j``: the base case with the overrides, validated by :func:`parse_case`."""
+    name = over.get("name")
+    if not isinstance(name, str) or not name.strip():
+        raise InputError(f"scenario[{j}].name: every [[scenario]] needs a name, e.g. name = \"leak repair\"",
+                         param=f"scenario[{j}].name")
+    for k in ("scenario", "study"):
+        if k in over:
+            raise InputError(f"scenario {name!r}: [{k}] cannot be overridden in a scenario (it belongs "
+                             "to the base case)", param=f"scenario.{name}.{k}")
+    base = {k: v for k, v in data.items() if k not in ("scenario", "study")}
+    try:
+        merged = _merge(base, {k: v for k, v in over.items() if k != "name"}, "")
+        case = parse_case(merged, base_dir=base_dir)
+    except InputError as exc:
+        msg = exc.message.lstrip(".")
+        raise InputError(f"scenario {name!r}: {msg}",
+                         param=f"scenario.{name}.{(exc.param or '').lstrip('.')}".rstrip(".")) from None
+    return name, case
 
 
 def _price(text: str) -> tuple[float, str]:

@@ -31,7 +31,7 @@ from airtank.constants import KWH
 from .case import SystemCase
 from .compressors import Compressor
 
-__all__ = ["lowered_case", "pressure_study"]
+__all__ = ["lowered_case", "pressure_study", "scenario_figure", "scenario_study"]
 
 
 def _lower(c: Compressor, dp: float, p_atm: float) -> Compressor:
@@ -108,3 +108,62 @@ def pressure_study(case: SystemCase, reductions: list[float], *, run_case: Calla
     if progress is not None:
         progress(1.0)
     return rows
+
+
+#: the figures compared per scenario (summary keys of :func:`airtank.system.simulate`)
+_SCENARIO_KEYS = ("energy_kWh", "cost", "co2_kg", "cycles_per_hour", "starts_per_hour", "load_factor",
+                  "p_min_Pa", "time_below_min_s", "spc_kWh_per_m3", "delivered_m3", "leak_m3")
+
+
+def scenario_study(case: SystemCase, *, run_case: Callable[..., Any], base: Any = None,
+                   progress: Callable[[float], None] | None = None) -> list[dict[str, Any]]:
+    """One row per scenario of ``case.scenarios`` (the base case first, ``name = "base"``)
+    with its figures and the savings against the base (``energy_saved_kWh``,
+    ``energy_saved_fraction``, ``cost_saved``, ``co2_saved_kg``, ``cycles_per_hour_change``).
+
+    Every scenario runs over the base case's duration and output step, so the figures
+    compare the same time.
+    """
+    if base is None:
+        base = run_case(case, None)
+    b = base.summary
+    named: list[tuple[str, Any]] = [("base", base)]
+    n = max(len(case.scenarios), 1)
+    for i, (name, sc) in enumerate(case.scenarios):
+        sc = replace(sc, duration=case.duration, output_step=case.output_step)
+        named.append((name, run_case(sc, None if progress is None else (lambda f, i=i: progress((i + f) / n)))))
+    rows: list[dict[str, Any]] = []
+    for name, r in named:
+        s = r.summary
+        row: dict[str, Any] = {"name": name, **{k: s[k] for k in _SCENARIO_KEYS},
+                               "receiver_volume_m3": s["receiver_volume_m3"]}
+        e_saved = b["energy_kWh"] - s["energy_kWh"]
+        row["energy_saved_kWh"] = e_saved
+        row["energy_saved_fraction"] = e_saved / b["energy_kWh"] if b["energy_kWh"] > 0 else 0.0
+        row["cost_saved"] = b["cost"] - s["cost"]
+        row["co2_saved_kg"] = b["co2_kg"] - s["co2_kg"]
+        row["cycles_per_hour_change"] = (s["cycles_per_hour"] / b["cycles_per_hour"] - 1.0
+                                         if b["cycles_per_hour"] else 0.0)
+        row["warnings"] = list(r.warnings)
+        rows.append(row)
+    if progress is not None:
+        progress(1.0)
+    return rows
+
+
+def scenario_figure(rows: list[dict[str, Any]], currency: str = "EUR", p_atm: float = 101325.0) -> Any:
+    """Plotly figure of a scenario study: bars of energy, cost, cycles per hour and the
+    lowest receiver pressure [bar(g)] per scenario (``p_atm`` [Pa]: the site's)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    names = [r["name"] for r in rows]
+    panels = [("energy [kWh]", [r["energy_kWh"] for r in rows]),
+              (f"cost [{currency}]", [r["cost"] for r in rows]),
+              ("cycles per hour", [r["cycles_per_hour"] for r in rows]),
+              ("min receiver pressure [bar(g)]", [(r["p_min_Pa"] - p_atm) / 1e5 for r in rows])]
+    fig = make_subplots(rows=2, cols=2, subplot_titles=[t for t, _ in panels])
+    for k, (title, ys) in enumerate(panels):
+        fig.add_trace(go.Bar(x=names, y=ys, name=title, showlegend=False), row=k // 2 + 1, col=k % 2 + 1)
+    fig.update_layout(title_text="scenarios")
+    return fig

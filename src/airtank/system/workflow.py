@@ -51,6 +51,9 @@ class SystemResult(Display):
     warnings: list[str] = field(default_factory=list)
     volume_study: list[dict[str, Any]] = field(default_factory=list)
     pressure_study: list[dict[str, Any]] = field(default_factory=list)
+    scenario_study: list[dict[str, Any]] = field(default_factory=list)
+    currency: str = "EUR"
+    p_atm: float = 101325.0  #: site atmospheric pressure [Pa]
 
     def __getitem__(self, key: str) -> Any:
         return self.summary[key]
@@ -63,6 +66,8 @@ class SystemResult(Display):
             out["volume_study"] = [dict(v) for v in self.volume_study]
         if self.pressure_study:
             out["pressure_study"] = [dict(v) for v in self.pressure_study]
+        if self.scenario_study:
+            out["scenarios"] = [dict(v) for v in self.scenario_study]
         return out
 
     def to_csv(self, path: str | Path) -> None:
@@ -94,6 +99,15 @@ class SystemResult(Display):
             fig.add_trace(go.Scattergl(x=t_h, y=w / 1e3, name=c["name"]), row=2, col=1)
         fig.update_xaxes(title_text="time [h]", row=2, col=1)
         return fig
+
+    def scenario_figure(self) -> Any:
+        """The plotly bars of the ``[[scenario]]`` comparison (energy, cost, cycles per
+        hour, lowest pressure); :class:`InputError` when the case has no scenarios."""
+        if not self.scenario_study:
+            raise InputError("the case has no [[scenario]] to compare", param="scenario")
+        from .studies import scenario_figure
+
+        return scenario_figure(self.scenario_study, self.currency, self.p_atm)
 
     def plot(self, path: str | Path) -> None:
         """Write an interactive HTML plot (plotly) of pressure and compressor power."""
@@ -169,7 +183,7 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
     if receiver_volume is not None:
         V = units.quantity(receiver_volume, "m^3", "receiver_volume", positive=True)
         case = replace(case, plant=replace(case.plant, volume=V))
-    n_runs = 1 + ((len(case.study_volumes) + len(case.study_pressures)) if study else 0)
+    n_runs = 1 + ((len(case.study_volumes) + len(case.study_pressures) + len(case.scenarios)) if study else 0)
     res = _run_case(case, _part(progress, 0, n_runs))
     if study and case.study_volumes:
         nv = len(case.study_volumes)
@@ -183,6 +197,13 @@ def simulate(case_or_path: Any, *, duration: float | str | None = None,
         res.pressure_study = pressure_study(
             case, case.study_pressures, run_case=_run_case, base=res,
             progress=None if progress is None else (lambda f: progress((n0 + f * len(case.study_pressures)) / n_runs)))
+    if study and case.scenarios:
+        from .studies import scenario_study
+
+        n1 = 1 + len(case.study_volumes) + len(case.study_pressures)
+        res.scenario_study = scenario_study(
+            case, run_case=_run_case, base=res,
+            progress=None if progress is None else (lambda f: progress((n1 + f * len(case.scenarios)) / n_runs)))
     if progress is not None:
         progress(1.0)
     return res
@@ -412,7 +433,7 @@ def _summarise(case: SystemCase, raw: RawRun) -> SystemResult:
         }
     return SystemResult(summary=summary, compressors=comps, series=s,
                         load_times=[np.asarray(m.load_times) for m in raw.machines],
-                        warnings=warnings)
+                        warnings=warnings, currency=case.currency, p_atm=plant.p_atm)
 
 
 def _t_amb(case: SystemCase) -> float:

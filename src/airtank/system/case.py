@@ -599,9 +599,10 @@ def _scenario(data: dict[str, Any], over: dict[str, Any], j: int,
         merged = _merge(base, {k: v for k, v in over.items() if k != "name"}, "")
         case = parse_case(merged, base_dir=base_dir)
     except InputError as exc:
-        msg = exc.message.lstrip(".")
-        raise InputError(f"scenario {name!r}: {msg}",
-                         param=f"scenario.{name}.{(exc.param or '').lstrip('.')}".rstrip(".")) from None
+        msg, key = exc.message.lstrip("."), (exc.param or "").lstrip(".")
+        if key and key not in msg:
+            msg = f"{key}: {msg}"
+        raise InputError(f"scenario {name!r}: {msg}", param=f"scenario.{name}.{key}".rstrip(".")) from None
     return name, case
 
 

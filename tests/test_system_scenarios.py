@@ -119,3 +119,11 @@ def test_figure_has_the_four_panels():
     assert fig.data[3].y[0] == pytest.approx((res.scenario_study[0]["p_min_Pa"] - 101325.0) / 1e5)
     with pytest.raises(InputError):
         simulate(BASE).scenario_figure()
+
+
+def test_system_report_has_the_scenario_table_and_bars():
+    from airtank.cases import run_case
+    from airtank.report import render_html
+
+    text = render_html(run_case(EX / "system-scenarios.toml"))
+    assert 'id="plot-1"' in text and "<h3>scenarios</h3>" in text and "leak repair" in text

@@ -95,7 +95,7 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
     if KINDS.get(kind) == "engine":
         return [("Pressure, temperature and flow", engine_figure(res))]
     if kind == "system":
-        return [("Receiver pressure and compressor power", system_figure(res))]
+        return [("Receiver pressure and compressor power", system_figure(res)), *system_scenario_figures(res)]
     if hasattr(res, "figure"):
         return [(kind, res.figure())]
     fig = series_figure(res)
@@ -127,3 +127,11 @@ def series_figure(res: Any, max_panels: int = 8) -> Any:
     fig.update_layout(height=180 * len(cols) + 80, template="plotly_white",
                       margin={"l": 60, "r": 20, "t": 40, "b": 50})
     return fig
+
+
+def system_scenario_figures(res: Any) -> list[tuple[str, Any]]:
+    """The ``[[scenario]]`` comparison bars of a system case (none without scenarios)."""
+    r = getattr(res, "result", res)
+    if not getattr(r, "scenario_study", None):
+        return []
+    return [("Scenarios: energy, cost, cycles per hour, lowest pressure", r.scenario_figure())]

@@ -127,3 +127,17 @@ def test_system_report_has_the_scenario_table_and_bars():
 
     text = render_html(run_case(EX / "system-scenarios.toml"))
     assert 'id="plot-1"' in text and "<h3>scenarios</h3>" in text and "leak repair" in text
+
+
+def test_web_form_keeps_the_scenarios_round_trip():
+    """The web app's system workflow builds its form from the TOML: the scenarios are one
+    TOML field and come back unchanged."""
+    from airtank.web._workflow import assemble, example_text, form_from_case
+
+    _, text = example_text("system", "system-scenarios.toml")
+    data = tomllib.loads(text)
+    fields = [f for s in form_from_case(data, "system") for f in s["fields"]]
+    assert [f["type"] for f in fields if f["key"] == "scenario"] == ["toml"]
+    back = assemble(fields)
+    assert back["scenario"] == data["scenario"]
+    assert [n for n, _ in parse_case(back).scenarios] == [s["name"] for s in data["scenario"]]

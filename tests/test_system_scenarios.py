@@ -141,3 +141,9 @@ def test_web_form_keeps_the_scenarios_round_trip():
     back = assemble(fields)
     assert back["scenario"] == data["scenario"]
     assert [n for n, _ in parse_case(back).scenarios] == [s["name"] for s in data["scenario"]]
+
+
+@pytest.mark.parametrize("names", [["a", "a"], ["base"]])
+def test_scenario_names_are_unique_and_not_base(names):
+    with pytest.raises(InputError, match="scenario"):
+        parse_case(_case(*({"name": n} for n in names)))

@@ -552,7 +552,19 @@ def parse_case(data: dict[str, Any], base_dir: Path | None = None) -> SystemCase
                                                                  positive=False)
                                        for j, v in enumerate(ci.study.pressure_reductions)], base_dir=base_dir, t_amb=T_amb,
                       secondary=secondary, treatment=treats,
-                      scenarios=[_scenario(data, sc, j, base_dir) for j, sc in enumerate(ci.scenario)])
+                      scenarios=_scenarios(data, ci.scenario, base_dir))
+
+
+def _scenarios(data: dict[str, Any], overs: list[dict[str, Any]],
+               base_dir: Path | None) -> list[tuple[str, SystemCase]]:
+    out = [_scenario(data, sc, j, base_dir) for j, sc in enumerate(overs)]
+    names = [n for n, _ in out]
+    for n in names:
+        if n == "base" or names.count(n) > 1:
+            raise InputError(f"scenario {n!r}: " + ("'base' names the base case in the comparison"
+                                                    if n == "base" else "two scenarios have this name"),
+                             param=f"scenario.{n}.name")
+    return out
 
 
 def _merge(base: Any, over: Any, where: str) -> Any:

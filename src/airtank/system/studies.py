@@ -115,23 +115,60 @@ _SCENARIO_KEYS = ("energy_kWh", "cost", "co2_kg", "cycles_per_hour", "starts_per
                   "p_min_Pa", "time_below_min_s", "spc_kWh_per_m3", "delivered_m3", "leak_m3")
 
 
-def scenario_study(case: SystemCase, *, run_case: Callable[..., Any], base: Any = None,
+def scenario_study(case: SystemCase, *, run_case: Callable[..., Any] | None = None, base: Any = None,
                    progress: Callable[[float], None] | None = None) -> list[dict[str, Any]]:
-    """One row per scenario of ``case.scenarios`` (the base case first, ``name = "base"``)
-    with its figures and the savings against the base (``energy_saved_kWh``,
-    ``energy_saved_fraction``, ``cost_saved``, ``co2_saved_kg``, ``cycles_per_hour_change``).
+    """Simulate the base case and each of its ``[[scenario]]`` cases and compare them.
 
     Every scenario runs over the base case's duration and output step, so the figures
-    compare the same time.
+    compare the same time (design: docs/system.md, "Scenario studies").
+
+    Parameters
+    ----------
+    case : SystemCase
+        The parsed base case; its ``scenarios`` are ``(name, SystemCase)`` pairs.
+    run_case : callable, optional
+        ``run_case(case, progress) -> SystemResult`` (default: the plant simulation).
+    base : SystemResult, optional
+        The base case's result when already simulated.
+    progress : callable, optional
+        Called with the completed fraction of the study [-].
+
+    Returns
+    -------
+    list of dict
+        One row per case, the base first (``name = "base"``): ``energy_kWh``, ``cost``,
+        ``co2_kg``, ``cycles_per_hour``, ``load_factor``, ``p_min_Pa``, ``spc_kWh_per_m3``, ...
+        and the savings against the base (``energy_saved_kWh``, ``energy_saved_fraction``,
+        ``cost_saved``, ``co2_saved_kg``, ``cycles_per_hour_change``).
+
+    Examples
+    --------
+    >>> from airtank.system import parse_case
+    >>> case = parse_case({
+    ...     "receiver": {"volume": "2 m3"},
+    ...     "compressor": [{"name": "A", "fad": "7.5 m3/min FAD", "power_loaded": "45 kW",
+    ...                     "load_pressure": "6.5 bar(g)", "unload_pressure": "7.5 bar(g)"}],
+    ...     "demand": [{"flow": "3 m3/min FAD"}], "simulation": {"duration": "1 h"},
+    ...     "scenario": [{"name": "same"}, {"name": "4 m3", "receiver": {"volume": "4 m3"}}]})
+    >>> rows = scenario_study(case)
+    >>> [(r["name"], r["energy_saved_kWh"]) for r in rows][:2]
+    [('base', 0.0), ('same', 0.0)]
+    >>> rows[2]["cycles_per_hour"] < rows[0]["cycles_per_hour"]   # review eq. (1): N ~ 1/V
+    True
     """
+    if run_case is None:
+        from .workflow import _run_case
+
+        run_case = _run_case
+    run: Callable[..., Any] = run_case
     if base is None:
-        base = run_case(case, None)
+        base = run(case, None)
     b = base.summary
     named: list[tuple[str, Any]] = [("base", base)]
     n = max(len(case.scenarios), 1)
     for i, (name, sc) in enumerate(case.scenarios):
         sc = replace(sc, duration=case.duration, output_step=case.output_step)
-        named.append((name, run_case(sc, None if progress is None else (lambda f, i=i: progress((i + f) / n)))))
+        named.append((name, run(sc, None if progress is None else (lambda f, i=i: progress((i + f) / n)))))
     rows: list[dict[str, Any]] = []
     for name, r in named:
         s = r.summary
@@ -153,7 +190,30 @@ def scenario_study(case: SystemCase, *, run_case: Callable[..., Any], base: Any 
 
 def scenario_figure(rows: list[dict[str, Any]], currency: str = "EUR", p_atm: float = 101325.0) -> Any:
     """Plotly figure of a scenario study: bars of energy, cost, cycles per hour and the
-    lowest receiver pressure [bar(g)] per scenario (``p_atm`` [Pa]: the site's)."""
+    lowest receiver pressure per scenario (design: docs/system.md, "Scenario studies").
+
+    Parameters
+    ----------
+    rows : list of dict
+        The rows of :func:`scenario_study` (``name``, ``energy_kWh``, ``cost``,
+        ``cycles_per_hour``, ``p_min_Pa``).
+    currency : str
+        Currency of the cost.
+    p_atm : float
+        Site atmospheric pressure [Pa], for the gauge pressure shown.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Four bar panels; the pressure in bar(g).
+
+    Examples
+    --------
+    >>> fig = scenario_figure([{"name": "base", "energy_kWh": 10.0, "cost": 1.5,
+    ...                         "cycles_per_hour": 30.0, "p_min_Pa": 701325.0}])
+    >>> len(fig.data), fig.data[3].y[0]
+    (4, 6.0)
+    """
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 

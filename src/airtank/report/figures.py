@@ -179,7 +179,7 @@ def figures_for(case_result: Any) -> list[tuple[str, Any]]:
         if len(t) > 1 and t[-1] - t[0] > 2 * 86400:  # longer than two days: hourly (daily) profiles too
             unit = "Daily" if t[-1] - t[0] > 31 * 86400 else "Hourly"
             figs.insert(0, (f"{unit} energy and end-use pressure", hourly_figure(res)))
-        return figs
+        return [*figs, *system_scenario_figures(res)]
     if hasattr(res, "figure"):
         return [(kind, res.figure())]
     fig = series_figure(res)
@@ -211,3 +211,11 @@ def series_figure(res: Any, max_panels: int = 8) -> Any:
     fig.update_layout(height=180 * len(cols) + 80, template="plotly_white",
                       margin={"l": 60, "r": 20, "t": 40, "b": 50})
     return fig
+
+
+def system_scenario_figures(res: Any) -> list[tuple[str, Any]]:
+    """The ``[[scenario]]`` comparison bars of a system case (none without scenarios)."""
+    r = getattr(res, "result", res)
+    if not getattr(r, "scenario_study", None):
+        return []
+    return [("Scenarios: energy, cost, cycles per hour, lowest pressure", r.scenario_figure())]

@@ -58,32 +58,6 @@ HELP: dict[tuple[str, str], str] = {
     (_S, "compressor.control"): "Capacity control: load/unload, start/stop, modulation (inlet throttle), "
                                 "modulation with unload, variable displacement, variable speed (vsd) or "
                                 "centrifugal (inlet guide vanes, blow-off).",
-    (_S, "compressor.setpoint"): "vsd only: pressure the PI controller holds, e.g. '7 bar(g)' (without it the "
-                                 "vsd is proportional over its band).",
-    (_S, "compressor.proportional_band"): "PI vsd: pressure error that moves the speed over its whole range, "
-                                          "e.g. '0.5 bar' (default).",
-    (_S, "compressor.integral_time"): "PI vsd: integral (reset) time of the controller, e.g. '20 s' (default).",
-    (_S, "sequencer.mode"): "cascade: each machine on its own band (staggered); shared_band: one band for all, "
-                            "machines loaded in order with start/stop delays.",
-    (_S, "sequencer.start_delay"): "shared_band: time after the last change before the next machine loads, "
-                                   "e.g. '10 s' (default).",
-    (_S, "sequencer.stop_delay"): "shared_band: time after the last change before the last loaded machine "
-                                  "unloads, e.g. '10 s' (default).",
-    (_S, "sequencer.rotation_period"): "shared_band: rotate the lead machine every this long, e.g. '168 h' "
-                                       "(default never).",
-    (_S, "demand.regulated"): "true (default): the end use is behind a regulator and takes its flow whatever the "
-                              "pressure; false: unregulated, its flow follows the absolute pressure (orifice law).",
-    (_S, "demand.reference_pressure"): "Unregulated demand: the pressure at which its flow is given, e.g. "
-                                       "'7 bar(g)' (default the highest cut-out).",
-    (_S, "study.pressure_reductions"): "Pressure-reduction study: reductions of every compressor pressure, e.g. "
-                                       "['0.25 bar', '0.5 bar']; air and energy saved against the review's ERR rule (eq. 93).",
-    (_S, "treatment.name"): "Name of the dryer or filter (in the results).",
-    (_S, "treatment.kind"): "refrigerated, heatless or heated desiccant, hoc (heat of compression) dryer, or filter.",
-    (_S, "treatment.rated_flow"): "Rated flow of the dryer or filter, e.g. '10 m3/min FAD'.",
-    (_S, "treatment.pressure_drop"): "Pressure drop at the rated flow, e.g. '0.2 bar' (grows with the flow squared).",
-    (_S, "treatment.purge"): "Desiccant dryers: purge air, '15 %' of the rated flow or a flow, e.g. '1.5 m3/min FAD'.",
-    (_S, "treatment.power"): "Electric power of the dryer (refrigeration, heater), e.g. '2.2 kW'.",
-    (_S, "treatment.dew_point"): "Pressure dew point class it delivers, e.g. '3 degC' (stated, not modelled).",
     (_S, "compressor.fad"): "Free air delivery at full load, e.g. '7.5 m3/min FAD' or '265 scfm'.",
     (_S, "compressor.power_loaded"): "Electric power while loaded (at full flow), e.g. '45 kW'.",
     (_S, "compressor.power_unloaded"): "Electric power while running unloaded, e.g. '12 kW' (default 25 % of "
@@ -140,6 +114,24 @@ HELP: dict[tuple[str, str], str] = {
     (_S, "economics.energy_price"): "Price of electricity, e.g. '0.15 EUR/kWh'.",
     (_S, "economics.co2_intensity"): "CO₂ per kWh of electricity, e.g. '0.2958 kg/kWh'.",
     (_S, "study.receiver_volumes"): "Receiver volumes to compare, e.g. [\"1 m3\", \"3 m3\", \"5 m3\"].",
+    (_S, "study.pressure_reductions"): "Pressure reductions to study, e.g. [\"0.25 bar\", \"0.5 bar\"] (air and energy saved vs the ERR rule).",
+    (_S, "scenario"): "What-if scenarios: each a name and overrides of the base case, e.g. receiver.volume = '5 m3'.",
+    (_S, "compressor.setpoint"): "PI pressure setpoint of a VSD, e.g. '7 bar(g)'.",
+    (_S, "compressor.proportional_band"): "PI proportional band: pressure error over the whole speed range, e.g. '0.5 bar'.",
+    (_S, "compressor.integral_time"): "PI integral time, e.g. '20 s'.",
+    (_S, "sequencer.mode"): "Sequencer mode: 'cascade' (bands stepped by priority) or 'shared_band'.",
+    (_S, "sequencer.start_delay"): "Shared band: delay before the next machine loads, e.g. '10 s'.",
+    (_S, "sequencer.stop_delay"): "Shared band: delay before the last loaded machine unloads, e.g. '10 s'.",
+    (_S, "sequencer.rotation_period"): "Shared band: period of the rotation of the order, e.g. '168 h'.",
+    (_S, "demand.regulated"): "Whether the end use has a pressure regulator (false: flow follows the pressure).",
+    (_S, "demand.reference_pressure"): "Unregulated demand: pressure at which its flow is given, e.g. '7 bar(g)'.",
+    (_S, "treatment.name"): "Name of the dryer or filter.",
+    (_S, "treatment.kind"): "Kind: refrigerated, heatless, heated, hoc or filter.",
+    (_S, "treatment.rated_flow"): "Rated flow, e.g. '10 m3/min FAD'.",
+    (_S, "treatment.pressure_drop"): "Pressure drop at the rated flow, e.g. '0.2 bar'.",
+    (_S, "treatment.purge"): "Purge air: a share of the rated flow, e.g. '15 %', or a flow.",
+    (_S, "treatment.power"): "Electrical power, e.g. '1.5 kW'.",
+    (_S, "treatment.dew_point"): "Stated pressure dew point, e.g. '3 degC' (reported, not simulated).",
     # vehicle
     (_V, "kind"): "Case kind ('vehicle').",
     (_V, "title"): "Title of the case (report heading).",
